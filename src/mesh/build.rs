@@ -1,0 +1,182 @@
+//! Mesh construction from polygons: element checks, triangulation, topology.
+
+use super::topology::{referenced_vertices, Topology};
+use super::{Mesh, MeshWarning};
+use crate::error::{Error, Result};
+use nalgebra::Point3;
+
+/// Triangles whose area is below this fraction of the squared longest edge count as degenerate.
+const DEGENERATE_RELATIVE_AREA: f64 = 1e-12;
+
+impl Mesh {
+    /// Builds a mesh from positions and faces given as flat indices plus one size per face.
+    ///
+    /// Faces of 3 vertices are kept, quads are split along their shorter diagonal, larger polygons
+    /// are fanned from their first vertex. Fails with a message naming the first offending element.
+    pub fn from_faces(positions: Vec<Point3<f64>>, indices: &[u32], face_sizes: &[u32]) -> Result<Mesh> {
+        if positions.is_empty() {
+            return Err(Error::InvalidMesh("the mesh has no vertices".into()));
+        }
+        if face_sizes.is_empty() {
+            return Err(Error::InvalidMesh("the mesh has no faces".into()));
+        }
+        for (v, p) in positions.iter().enumerate() {
+            if !(p.x.is_finite() && p.y.is_finite() && p.z.is_finite()) {
+                return Err(Error::InvalidMesh(format!(
+                    "vertex {v} has a non-finite coordinate ({}, {}, {})",
+                    p.x, p.y, p.z
+                )));
+            }
+        }
+        let total: u64 = face_sizes.iter().map(|&s| s as u64).sum();
+        if total != indices.len() as u64 {
+            return Err(Error::InvalidMesh(format!(
+                "the face sizes add up to {total} indices, but {} indices were given",
+                indices.len()
+            )));
+        }
+        let n = positions.len();
+        let mut triangles = Vec::with_capacity(indices.len());
+        let mut triangle_face = Vec::with_capacity(indices.len());
+        let mut start = 0usize;
+        for (f, &size) in face_sizes.iter().enumerate() {
+            let face = &indices[start..start + size as usize];
+            start += size as usize;
+            if size < 3 {
+                return Err(Error::InvalidMesh(format!("face {f} has {size} vertices; a face needs at least 3")));
+            }
+            for (k, &v) in face.iter().enumerate() {
+                if v as usize >= n {
+                    return Err(Error::InvalidMesh(format!(
+                        "face {f} uses vertex {v}, but the mesh has {n} vertices"
+                    )));
+                }
+                if face[..k].contains(&v) {
+                    return Err(Error::InvalidMesh(format!("face {f} uses vertex {v} twice")));
+                }
+            }
+            for tri in triangulate(&positions, face) {
+                if is_degenerate(&positions, tri) {
+                    return Err(Error::InvalidMesh(format!(
+                        "face {f} has zero area (vertices {}, {}, {} are collinear or coincide)",
+                        tri[0], tri[1], tri[2]
+                    )));
+                }
+                triangles.push(tri);
+                triangle_face.push(f as u32);
+            }
+        }
+        Self::from_triangulation(positions, triangles, triangle_face, face_sizes.len())
+    }
+
+    /// Builds a mesh from triangles only.
+    pub fn from_triangles(positions: Vec<Point3<f64>>, triangles: &[[u32; 3]]) -> Result<Mesh> {
+        let flat: Vec<u32> = triangles.iter().flatten().copied().collect();
+        Self::from_faces(positions, &flat, &vec![3; triangles.len()])
+    }
+
+    /// Builds a mesh from a flat `xyz` array (3 doubles per vertex), as hosts pass it.
+    pub fn from_flat(xyz: &[f64], indices: &[u32], face_sizes: &[u32]) -> Result<Mesh> {
+        if xyz.len() % 3 != 0 {
+            return Err(Error::InvalidArgument(format!(
+                "xyz holds {} doubles, which is not a multiple of 3",
+                xyz.len()
+            )));
+        }
+        let positions = xyz.chunks_exact(3).map(|c| Point3::new(c[0], c[1], c[2])).collect();
+        Self::from_faces(positions, indices, face_sizes)
+    }
+
+    fn from_triangulation(
+        positions: Vec<Point3<f64>>,
+        triangles: Vec<[u32; 3]>,
+        triangle_face: Vec<u32>,
+        n_faces: usize,
+    ) -> Result<Mesh> {
+        let topology = Topology::build(&positions, &triangles, &triangle_face)?;
+        let used = referenced_vertices(positions.len(), &triangles);
+        let mut warnings = Vec::new();
+        let unused: Vec<u32> = (0..used.len() as u32).filter(|&v| !used[v as usize]).collect();
+        if let Some(&first) = unused.first() {
+            warnings.push(MeshWarning::UnreferencedVertices { count: unused.len(), first });
+        }
+        Ok(Mesh { positions, triangles, triangle_face, n_faces, topology, warnings })
+    }
+}
+
+fn triangulate(p: &[Point3<f64>], face: &[u32]) -> Vec<[u32; 3]> {
+    match *face {
+        [a, b, c] => vec![[a, b, c]],
+        [a, b, c, d] => {
+            let ac = (p[a as usize] - p[c as usize]).norm_squared();
+            let bd = (p[b as usize] - p[d as usize]).norm_squared();
+            if ac <= bd {
+                vec![[a, b, c], [a, c, d]]
+            } else {
+                vec![[a, b, d], [b, c, d]]
+            }
+        }
+        _ => (1..face.len() - 1).map(|i| [face[0], face[i], face[i + 1]]).collect(),
+    }
+}
+
+fn is_degenerate(p: &[Point3<f64>], [a, b, c]: [u32; 3]) -> bool {
+    let (pa, pb, pc) = (p[a as usize], p[b as usize], p[c as usize]);
+    let longest = (pb - pa).norm_squared().max((pc - pb).norm_squared()).max((pa - pc).norm_squared());
+    let cross = (pb - pa).cross(&(pc - pa)).norm();
+    longest == 0.0 || cross <= DEGENERATE_RELATIVE_AREA * longest
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An open cylinder of `nu` x `nv` quads, radius 1, height 1.
+    pub(crate) fn cylinder(nu: usize, nv: usize) -> (Vec<Point3<f64>>, Vec<u32>, Vec<u32>) {
+        let mut pos = Vec::new();
+        for j in 0..=nv {
+            for i in 0..nu {
+                let a = i as f64 / nu as f64 * std::f64::consts::TAU;
+                pos.push(Point3::new(a.cos(), a.sin(), j as f64 / nv as f64));
+            }
+        }
+        let id = |i: usize, j: usize| (j * nu + i % nu) as u32;
+        let mut idx = Vec::new();
+        for j in 0..nv {
+            for i in 0..nu {
+                idx.extend([id(i, j), id(i + 1, j), id(i + 1, j + 1), id(i, j + 1)]);
+            }
+        }
+        let sizes = vec![4; nu * nv];
+        (pos, idx, sizes)
+    }
+
+    #[test]
+    fn cylinder_has_two_loops_genus_zero() {
+        let (p, i, s) = cylinder(16, 4);
+        let m = Mesh::from_faces(p, &i, &s).unwrap();
+        assert_eq!(m.n_triangles(), 128);
+        assert_eq!(m.boundary_loops().len(), 2);
+        assert_eq!(m.topology().genus(), 0);
+        let bottom = m.boundary_loops().iter().find(|l| l.mean_z < 0.5).unwrap();
+        assert!(bottom.normal.z < -0.999, "bottom opening faces down: {:?}", bottom.normal);
+        assert_eq!(bottom.vertices.len(), 16);
+        assert!((bottom.perimeter - 16.0 * 2.0 * (std::f64::consts::PI / 16.0).sin()).abs() < 1e-12);
+    }
+
+    #[test]
+    fn errors_name_the_element() {
+        let (p, mut i, s) = cylinder(8, 2);
+        i[17] = 9001;
+        let e = Mesh::from_faces(p.clone(), &i, &s).unwrap_err();
+        assert_eq!(e, Error::InvalidMesh("face 4 uses vertex 9001, but the mesh has 24 vertices".into()));
+        let (_, mut i, _) = cylinder(8, 2);
+        i[0..4].reverse();
+        let e = Mesh::from_faces(p.clone(), &i, &s).unwrap_err().to_string();
+        assert!(e.contains("inconsistent orientation"), "{e}");
+        let mut q = p.clone();
+        q[3].y = f64::NAN;
+        let e = Mesh::from_faces(q, &cylinder(8, 2).1, &s).unwrap_err().to_string();
+        assert!(e.contains("vertex 3 has a non-finite"), "{e}");
+    }
+}

@@ -1,0 +1,1 @@
+//! Mesh files: OBJ, PLY (ascii and binary little endian), STL (ascii and binary).
