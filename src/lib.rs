@@ -1,9 +1,14 @@
 //! appg: automated printing path generation for robotic spatial printing of branching tube
-//! meshes, after Shi et al. 2022. One module per stage of the paper's workflow.
+//! meshes, after Shi et al. 2022. One module per stage of the paper's workflow:
+//! mesh -> heat_method -> slicing -> graph_gen -> dfs -> curve_adjust -> lattice -> path.
 #![deny(unsafe_code)]
 
+pub mod dfs;
 pub mod error;
+pub mod graph_gen;
 pub mod mesh;
+pub mod path;
+pub mod slicing;
 
 pub use error::{Error, Result};
 pub use mesh::Mesh;
