@@ -13,7 +13,11 @@ pub enum Error {
     /// A file could not be read or written.
     Io { path: String, message: String },
     /// A file was read but its content is malformed: `location` is "line N" or "byte N".
-    Parse { path: String, location: String, message: String },
+    Parse {
+        path: String,
+        location: String,
+        message: String,
+    },
     /// The input's topology does not allow the requested operation (no sink, cycle where a tree is needed, ...).
     Topology(String),
     /// A numerical solver failed (factorisation not positive definite, non-finite result, ...).
@@ -32,7 +36,11 @@ impl fmt::Display for Error {
             Error::InvalidArgument(m) => write!(f, "invalid argument: {m}"),
             Error::InvalidMesh(m) => write!(f, "invalid mesh: {m}"),
             Error::Io { path, message } => write!(f, "{path}: {message}"),
-            Error::Parse { path, location, message } => write!(f, "{path}:{location}: {message}"),
+            Error::Parse {
+                path,
+                location,
+                message,
+            } => write!(f, "{path}:{location}: {message}"),
             Error::Topology(m) => write!(f, "topology: {m}"),
             Error::SolverFailed(m) => write!(f, "solver failed: {m}"),
             Error::Cancelled => write!(f, "cancelled"),

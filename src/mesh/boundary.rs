@@ -108,8 +108,18 @@ impl BoundaryLoop {
         if normal.dot(&(centroid.coords - inner_centroid)) < 0.0 {
             normal = -normal;
         }
-        let max_plane_deviation = pts.iter().map(|p| (p - centroid).dot(&normal).abs()).fold(0.0, f64::max);
+        let max_plane_deviation = pts
+            .iter()
+            .map(|p| (p - centroid).dot(&normal).abs())
+            .fold(0.0, f64::max);
         let mean_z = pts.iter().map(|p| p.z).sum::<f64>() / m as f64;
-        BoundaryLoop { vertices, centroid, perimeter, mean_z, normal, max_plane_deviation }
+        BoundaryLoop {
+            vertices,
+            centroid,
+            perimeter,
+            mean_z,
+            normal,
+            max_plane_deviation,
+        }
     }
 }

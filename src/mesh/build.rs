@@ -43,7 +43,9 @@ impl Mesh {
             let face = &indices[start..start + size as usize];
             start += size as usize;
             if size < 3 {
-                return Err(Error::InvalidMesh(format!("face {f} has {size} vertices; a face needs at least 3")));
+                return Err(Error::InvalidMesh(format!(
+                    "face {f} has {size} vertices; a face needs at least 3"
+                )));
             }
             for (k, &v) in face.iter().enumerate() {
                 if v as usize >= n {
@@ -98,9 +100,19 @@ impl Mesh {
         let mut warnings = Vec::new();
         let unused: Vec<u32> = (0..used.len() as u32).filter(|&v| !used[v as usize]).collect();
         if let Some(&first) = unused.first() {
-            warnings.push(MeshWarning::UnreferencedVertices { count: unused.len(), first });
+            warnings.push(MeshWarning::UnreferencedVertices {
+                count: unused.len(),
+                first,
+            });
         }
-        Ok(Mesh { positions, triangles, triangle_face, n_faces, topology, warnings })
+        Ok(Mesh {
+            positions,
+            triangles,
+            triangle_face,
+            n_faces,
+            topology,
+            warnings,
+        })
     }
 }
 
@@ -122,7 +134,10 @@ fn triangulate(p: &[Point3<f64>], face: &[u32]) -> Vec<[u32; 3]> {
 
 fn is_degenerate(p: &[Point3<f64>], [a, b, c]: [u32; 3]) -> bool {
     let (pa, pb, pc) = (p[a as usize], p[b as usize], p[c as usize]);
-    let longest = (pb - pa).norm_squared().max((pc - pb).norm_squared()).max((pa - pc).norm_squared());
+    let longest = (pb - pa)
+        .norm_squared()
+        .max((pc - pb).norm_squared())
+        .max((pa - pc).norm_squared());
     let cross = (pb - pa).cross(&(pc - pa)).norm();
     longest == 0.0 || cross <= DEGENERATE_RELATIVE_AREA * longest
 }
@@ -159,7 +174,11 @@ mod tests {
         assert_eq!(m.boundary_loops().len(), 2);
         assert_eq!(m.topology().genus(), 0);
         let bottom = m.boundary_loops().iter().find(|l| l.mean_z < 0.5).unwrap();
-        assert!(bottom.normal.z < -0.999, "bottom opening faces down: {:?}", bottom.normal);
+        assert!(
+            bottom.normal.z < -0.999,
+            "bottom opening faces down: {:?}",
+            bottom.normal
+        );
         assert_eq!(bottom.vertices.len(), 16);
         assert!((bottom.perimeter - 16.0 * 2.0 * (std::f64::consts::PI / 16.0).sin()).abs() < 1e-12);
     }
@@ -169,7 +188,10 @@ mod tests {
         let (p, mut i, s) = cylinder(8, 2);
         i[17] = 9001;
         let e = Mesh::from_faces(p.clone(), &i, &s).unwrap_err();
-        assert_eq!(e, Error::InvalidMesh("face 4 uses vertex 9001, but the mesh has 24 vertices".into()));
+        assert_eq!(
+            e,
+            Error::InvalidMesh("face 4 uses vertex 9001, but the mesh has 24 vertices".into())
+        );
         let (_, mut i, _) = cylinder(8, 2);
         i[0..4].reverse();
         let e = Mesh::from_faces(p.clone(), &i, &s).unwrap_err().to_string();

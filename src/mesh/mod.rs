@@ -27,7 +27,10 @@ impl std::fmt::Display for MeshWarning {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
             MeshWarning::UnreferencedVertices { count, first } => {
-                write!(f, "{count} vertices are used by no face (first: vertex {first}); they are ignored")
+                write!(
+                    f,
+                    "{count} vertices are used by no face (first: vertex {first}); they are ignored"
+                )
             }
         }
     }
@@ -109,6 +112,8 @@ impl Mesh {
     }
     /// Total surface area.
     pub fn area(&self) -> f64 {
-        (0..self.triangles.len()).map(|t| 0.5 * self.triangle_cross(t).norm()).sum()
+        (0..self.triangles.len())
+            .map(|t| 0.5 * self.triangle_cross(t).norm())
+            .sum()
     }
 }

@@ -48,7 +48,10 @@ impl SourceSinks {
             }
             SourceSelection::Loop(i) => {
                 let l = loops.get(*i).ok_or_else(|| {
-                    Error::InvalidArgument(format!("source loop {i} does not exist: the mesh has {} boundary loops", loops.len()))
+                    Error::InvalidArgument(format!(
+                        "source loop {i} does not exist: the mesh has {} boundary loops",
+                        loops.len()
+                    ))
                 })?;
                 (l.vertices.clone(), Some(*i))
             }
@@ -74,7 +77,9 @@ impl SourceSinks {
             ));
         }
         if let Some(v) = sink_sets.iter().flatten().find(|v| source_vertices.contains(v)) {
-            return Err(Error::InvalidArgument(format!("vertex {v} is in both the source and a sink")));
+            return Err(Error::InvalidArgument(format!(
+                "vertex {v} is in both the source and a sink"
+            )));
         }
         let mut warnings = Vec::new();
         for (i, l) in loops.iter().enumerate() {
@@ -94,7 +99,13 @@ impl SourceSinks {
                 ));
             }
         }
-        Ok(SourceSinks { source: source_vertices, source_loop, sinks: sink_sets, sink_loops, warnings })
+        Ok(SourceSinks {
+            source: source_vertices,
+            source_loop,
+            sinks: sink_sets,
+            sink_loops,
+            warnings,
+        })
     }
 }
 
@@ -113,7 +124,9 @@ fn check_vertex_set(mesh: &Mesh, set: &[u32], what: &str) -> Result<()> {
 
 /// The boundary loop that holds every vertex of `set`, if any.
 fn loop_of_set(mesh: &Mesh, set: &[u32]) -> Option<usize> {
-    mesh.boundary_loops().iter().position(|l| set.iter().all(|v| l.vertices.contains(v)))
+    mesh.boundary_loops()
+        .iter()
+        .position(|l| set.iter().all(|v| l.vertices.contains(v)))
 }
 
 /// Groups a sink vertex set by the boundary loop each vertex lies on; off-boundary vertices form one more set.

@@ -104,7 +104,13 @@ impl Topology {
                 "the mesh has no boundary (it is closed); appg needs the open tube ends as source and sinks".into(),
             ));
         }
-        Ok(Topology { edges, edge_triangles, triangle_edges, boundary_loops, n_referenced_vertices })
+        Ok(Topology {
+            edges,
+            edge_triangles,
+            triangle_edges,
+            boundary_loops,
+            n_referenced_vertices,
+        })
     }
 }
 
@@ -172,7 +178,10 @@ fn check_single_component(n: usize, triangles: &[[u32; 3]], referenced: &[bool])
         union(&mut parent, tri[0], tri[1]);
         union(&mut parent, tri[1], tri[2]);
     }
-    let mut roots: Vec<u32> = (0..n as u32).filter(|&v| referenced[v as usize]).map(|v| find(&mut parent, v)).collect();
+    let mut roots: Vec<u32> = (0..n as u32)
+        .filter(|&v| referenced[v as usize])
+        .map(|v| find(&mut parent, v))
+        .collect();
     roots.sort_unstable();
     let mut sizes: Vec<usize> = Vec::new();
     let mut i = 0;
