@@ -5,6 +5,9 @@
 
 pub mod dfs;
 pub mod error;
+// The C ABI: the only module allowed to use unsafe code.
+#[allow(unsafe_code)]
+mod ffi;
 pub mod graph_gen;
 pub mod mesh;
 pub mod path;

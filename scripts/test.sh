@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# The test command (README "Tests"): Rust unit and integration tests, the header check, the C
+# harness (plain and under valgrind memcheck). Hosts' tests (C#, Python) and the fuzz smoke run
+# are appended here by their owners so that one command runs everything.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+cargo test

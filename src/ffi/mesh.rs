@@ -1,0 +1,283 @@
+//! The mesh handle: construction from flat arrays or a file, and read-only accessors.
+
+use super::args::{self, fill, fill2, flatten, input, output, put_handle, slice, Buffer};
+use super::error::{appg_error, free_handle, guard, Failure};
+use super::status::appg_status;
+use crate::mesh::Mesh;
+use std::ffi::c_char;
+
+/// A validated, open, oriented triangle mesh. Immutable once made: every function taking a
+/// `const appg_mesh *` may run on one mesh from several threads at once.
+pub struct appg_mesh {
+    pub(crate) mesh: Mesh,
+}
+
+/// One boundary loop (an open tube end) of a mesh.
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct appg_boundary_loop {
+    /// Length-weighted centroid of the loop polygon (x, y, z).
+    pub centroid: [f64; 3],
+    /// Unit normal of the best-fit plane, pointing out of the opening.
+    pub normal: [f64; 3],
+    pub perimeter: f64,
+    /// Mean z of the loop's vertices.
+    pub mean_z: f64,
+    /// Largest distance of a loop vertex from the best-fit plane.
+    pub max_plane_deviation: f64,
+    /// Number of vertices of the loop.
+    pub n_vertices: usize,
+}
+
+/// Builds a mesh from flat arrays: `xyz` holds `3 * n_vertices` coordinates, `indices` the
+/// `n_indices` vertex indices of `n_faces` faces whose sizes (3 = triangle, 4 = quad, more = a
+/// polygon fanned from its first vertex) are `face_sizes`; the sizes add up to `n_indices`.
+/// Quads are split along their shorter diagonal.
+///
+/// Fails with APPG_STATUS_INVALID_MESH naming the first offending element (index out of range,
+/// NaN coordinate, degenerate face, non-manifold edge or vertex, inconsistent orientation, ...).
+///
+/// Nullability: arrays may be NULL only when their length is 0; `out` must not be NULL.
+/// Ownership: the arrays are copied; on success `*out` is a new mesh the caller frees with
+/// `appg_mesh_free`. Thread-safe.
+#[no_mangle]
+pub unsafe extern "C" fn appg_mesh_new(
+    xyz: *const f64,
+    n_vertices: usize,
+    indices: *const u32,
+    n_indices: usize,
+    face_sizes: *const u32,
+    n_faces: usize,
+    out: *mut *mut appg_mesh,
+    err: *mut *mut appg_error,
+) -> appg_status {
+    guard(err, || {
+        let n_coords = n_vertices.checked_mul(3).ok_or_else(|| {
+            Failure::new(
+                appg_status::InvalidArgument,
+                format!("n_vertices {n_vertices} is larger than any array can be"),
+            )
+        })?;
+        let xyz = slice(xyz, n_coords, "xyz")?;
+        let indices = slice(indices, n_indices, "indices")?;
+        let face_sizes = slice(face_sizes, n_faces, "face_sizes")?;
+        let out = output(out, "out")?;
+        put_handle(
+            out,
+            appg_mesh {
+                mesh: Mesh::from_flat(xyz, indices, face_sizes)?,
+            },
+        );
+        Ok(())
+    })
+}
+
+/// Frees a mesh. NULL is a no-op; freeing twice is undefined. Handles made from the mesh (heat
+/// solvers, ...) own what they need and stay valid.
+#[no_mangle]
+pub unsafe extern "C" fn appg_mesh_free(mesh: *mut appg_mesh) {
+    free_handle(mesh)
+}
+
+/// Copies a mesh count into `*out`.
+unsafe fn count(
+    mesh: *const appg_mesh,
+    out: *mut usize,
+    err: *mut *mut appg_error,
+    what: impl FnOnce(&Mesh) -> usize,
+) -> appg_status {
+    guard(err, || {
+        let mesh = input(mesh, "mesh")?;
+        output(out, "out")?.write(what(&mesh.mesh));
+        Ok(())
+    })
+}
+
+/// Number of vertices (including unreferenced ones, which every stage ignores).
+/// Nullability: no argument but `err` may be NULL. Thread-safe.
+#[no_mangle]
+pub unsafe extern "C" fn appg_mesh_n_vertices(
+    mesh: *const appg_mesh,
+    out: *mut usize,
+    err: *mut *mut appg_error,
+) -> appg_status {
+    count(mesh, out, err, Mesh::n_vertices)
+}
+
+/// Number of triangles after triangulation. Nullability: no argument but `err` may be NULL. Thread-safe.
+#[no_mangle]
+pub unsafe extern "C" fn appg_mesh_n_triangles(
+    mesh: *const appg_mesh,
+    out: *mut usize,
+    err: *mut *mut appg_error,
+) -> appg_status {
+    count(mesh, out, err, Mesh::n_triangles)
+}
+
+/// Number of input faces (before quads were split). Nullability: no argument but `err` may be NULL.
+/// Thread-safe.
+#[no_mangle]
+pub unsafe extern "C" fn appg_mesh_n_faces(
+    mesh: *const appg_mesh,
+    out: *mut usize,
+    err: *mut *mut appg_error,
+) -> appg_status {
+    count(mesh, out, err, Mesh::n_faces)
+}
+
+/// Number of boundary loops (open tube ends). Nullability: no argument but `err` may be NULL.
+/// Thread-safe.
+#[no_mangle]
+pub unsafe extern "C" fn appg_mesh_n_boundary_loops(
+    mesh: *const appg_mesh,
+    out: *mut usize,
+    err: *mut *mut appg_error,
+) -> appg_status {
+    count(mesh, out, err, |m| m.boundary_loops().len())
+}
+
+/// The genus of the surface (0 for a branching tube). Nullability: no argument but `err` may be
+/// NULL. Thread-safe.
+#[no_mangle]
+pub unsafe extern "C" fn appg_mesh_genus(
+    mesh: *const appg_mesh,
+    out: *mut i64,
+    err: *mut *mut appg_error,
+) -> appg_status {
+    guard(err, || {
+        let mesh = input(mesh, "mesh")?;
+        output(out, "out")?.write(mesh.mesh.topology().genus());
+        Ok(())
+    })
+}
+
+/// Vertex positions, 3 doubles (x, y, z) per vertex, into `xyz` (caller buffer of `capacity`
+/// doubles); `*len` receives `3 * n_vertices`. BUFFER_TOO_SMALL leaves `xyz` untouched.
+/// Nullability: `xyz` may be NULL when `capacity` is 0. Thread-safe.
+#[no_mangle]
+pub unsafe extern "C" fn appg_mesh_positions(
+    mesh: *const appg_mesh,
+    xyz: *mut f64,
+    capacity: usize,
+    len: *mut usize,
+    err: *mut *mut appg_error,
+) -> appg_status {
+    guard(err, || {
+        let mesh = input(mesh, "mesh")?;
+        let out = Buffer::new(xyz, capacity, len, "xyz")?;
+        let flat: Vec<f64> = mesh.mesh.positions().iter().flat_map(|p| [p.x, p.y, p.z]).collect();
+        fill(out, &flat)
+    })
+}
+
+/// Triangles, 3 vertex indices per triangle, consistently oriented, into `indices`; `*len`
+/// receives `3 * n_triangles`. Nullability: `indices` may be NULL when `capacity` is 0. Thread-safe.
+#[no_mangle]
+pub unsafe extern "C" fn appg_mesh_triangles(
+    mesh: *const appg_mesh,
+    indices: *mut u32,
+    capacity: usize,
+    len: *mut usize,
+    err: *mut *mut appg_error,
+) -> appg_status {
+    guard(err, || {
+        let mesh = input(mesh, "mesh")?;
+        let out = Buffer::new(indices, capacity, len, "indices")?;
+        fill(out, mesh.mesh.triangles().as_flattened())
+    })
+}
+
+/// For each triangle, the index of the input face it came from; `*len` receives `n_triangles`.
+/// Nullability: `faces` may be NULL when `capacity` is 0. Thread-safe.
+#[no_mangle]
+pub unsafe extern "C" fn appg_mesh_triangle_faces(
+    mesh: *const appg_mesh,
+    faces: *mut u32,
+    capacity: usize,
+    len: *mut usize,
+    err: *mut *mut appg_error,
+) -> appg_status {
+    guard(err, || {
+        let mesh = input(mesh, "mesh")?;
+        let out = Buffer::new(faces, capacity, len, "faces")?;
+        fill(out, mesh.mesh.triangle_face())
+    })
+}
+
+/// The boundary loops as flat vertex indices plus offsets: loop `i` is
+/// `vertices[offsets[i] .. offsets[i + 1]]`, in the direction of the faces' orientation.
+/// `*vertices_len` receives the total vertex count, `*offsets_len` `n_boundary_loops + 1`; both
+/// buffers are written, or neither (BUFFER_TOO_SMALL). Nullability: a buffer may be NULL when its
+/// capacity is 0. Thread-safe.
+#[no_mangle]
+pub unsafe extern "C" fn appg_mesh_boundary_loops(
+    mesh: *const appg_mesh,
+    vertices: *mut u32,
+    vertices_capacity: usize,
+    vertices_len: *mut usize,
+    offsets: *mut u32,
+    offsets_capacity: usize,
+    offsets_len: *mut usize,
+    err: *mut *mut appg_error,
+) -> appg_status {
+    guard(err, || {
+        let mesh = input(mesh, "mesh")?;
+        let vertices = Buffer::new(vertices, vertices_capacity, vertices_len, "vertices")?;
+        let offsets = Buffer::new(offsets, offsets_capacity, offsets_len, "offsets")?;
+        let (flat, starts) = flatten(mesh.mesh.boundary_loops().iter().map(|l| &l.vertices))?;
+        fill2(vertices, &flat, offsets, &starts)
+    })
+}
+
+/// The geometry of boundary loop `index` (0 .. n_boundary_loops - 1) into `*out`; an index out
+/// of range is APPG_STATUS_INVALID_ARGUMENT. Nullability: `out` must not be NULL. Thread-safe.
+#[no_mangle]
+pub unsafe extern "C" fn appg_mesh_boundary_loop(
+    mesh: *const appg_mesh,
+    index: usize,
+    out: *mut appg_boundary_loop,
+    err: *mut *mut appg_error,
+) -> appg_status {
+    guard(err, || {
+        let mesh = input(mesh, "mesh")?;
+        let out = output(out, "out")?;
+        let loops = mesh.mesh.boundary_loops();
+        let l = loops.get(index).ok_or_else(|| {
+            Failure::new(
+                appg_status::InvalidArgument,
+                format!(
+                    "boundary loop {index} does not exist: the mesh has {} loops",
+                    loops.len()
+                ),
+            )
+        })?;
+        out.write(appg_boundary_loop {
+            centroid: l.centroid.coords.into(),
+            normal: l.normal.into(),
+            perimeter: l.perimeter,
+            mean_z: l.mean_z,
+            max_plane_deviation: l.max_plane_deviation,
+            n_vertices: l.vertices.len(),
+        });
+        Ok(())
+    })
+}
+
+/// The mesh's warnings (e.g. unreferenced vertices), one per line, as NUL-terminated UTF-8 into
+/// `text` (caller buffer of `capacity` bytes); `*len` receives the byte count including the NUL.
+/// Nullability: `text` may be NULL when `capacity` is 0. Thread-safe.
+#[no_mangle]
+pub unsafe extern "C" fn appg_mesh_warnings(
+    mesh: *const appg_mesh,
+    text: *mut c_char,
+    capacity: usize,
+    len: *mut usize,
+    err: *mut *mut appg_error,
+) -> appg_status {
+    guard(err, || {
+        let mesh = input(mesh, "mesh")?;
+        let out = Buffer::new(text, capacity, len, "text")?;
+        let lines: Vec<String> = mesh.mesh.warnings().iter().map(|w| w.to_string()).collect();
+        args::fill_str(out, &lines.join("\n"))
+    })
+}

@@ -1,0 +1,127 @@
+//! Builds every `ffi_tests/*.c` program against the cdylib cargo just built, runs it (exit 0 =
+//! pass), and runs it again under valgrind memcheck, which must report 0 errors and 0 leaks.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::sync::OnceLock;
+
+const CFLAGS: &[&str] = &["-std=c11", "-Wall", "-Wextra", "-Wpedantic", "-Werror", "-g", "-O1"];
+
+fn manifest_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The directory of `libappg.so`: the profile directory of the target dir, which is the test
+/// executable's parent's parent unless a separate build dir holds the executables.
+fn lib_dir() -> PathBuf {
+    let exe = std::env::current_exe().expect("current_exe");
+    let profile_dir = exe
+        .parent()
+        .and_then(Path::parent)
+        .expect("target/<profile>/deps/<test>");
+    let profile = profile_dir.file_name().expect("profile name");
+    let target_dir = std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| manifest_dir().join("target"));
+    [target_dir.join(profile), profile_dir.to_path_buf()]
+        .into_iter()
+        .find(|d| d.join("libappg.so").is_file())
+        .unwrap_or_else(|| panic!("libappg.so is in neither {target_dir:?}/{profile:?} nor {profile_dir:?}"))
+}
+
+struct Program {
+    name: String,
+    exe: PathBuf,
+    scratch: PathBuf,
+}
+
+/// Compiles every ffi_tests/*.c once per test binary.
+fn programs() -> &'static [Program] {
+    static PROGRAMS: OnceLock<Vec<Program>> = OnceLock::new();
+    PROGRAMS.get_or_init(|| {
+        let lib = lib_dir();
+        let out_dir = lib.join("ffi_tests");
+        std::fs::create_dir_all(&out_dir).expect("create output dir");
+        let mut sources: Vec<PathBuf> = std::fs::read_dir(manifest_dir().join("ffi_tests"))
+            .expect("read ffi_tests/")
+            .map(|e| e.expect("dir entry").path())
+            .filter(|p| p.extension().is_some_and(|e| e == "c"))
+            .collect();
+        sources.sort();
+        assert!(!sources.is_empty(), "ffi_tests/ holds no C program");
+        sources
+            .into_iter()
+            .map(|src| {
+                let name = src.file_stem().unwrap().to_string_lossy().into_owned();
+                let exe = out_dir.join(&name);
+                let out = Command::new("cc")
+                    .args(CFLAGS)
+                    .arg(format!("-DAPPG_EXPECTED_VERSION=\"{}\"", env!("CARGO_PKG_VERSION")))
+                    .arg("-I")
+                    .arg(manifest_dir().join("include"))
+                    .arg(&src)
+                    .arg("-o")
+                    .arg(&exe)
+                    .arg("-L")
+                    .arg(&lib)
+                    .arg(format!("-Wl,-rpath,{}", lib.display()))
+                    .args(["-lappg", "-lm"])
+                    .output()
+                    .expect("run cc");
+                assert_ok(&out, &format!("compiling {}", src.display()));
+                let scratch = out_dir.join(format!("{name}.scratch"));
+                std::fs::create_dir_all(&scratch).expect("create scratch dir");
+                Program { name, exe, scratch }
+            })
+            .collect()
+    })
+}
+
+fn assert_ok(out: &Output, what: &str) {
+    assert!(
+        out.status.success(),
+        "{what} failed ({}):\n{}\n{}",
+        out.status,
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+#[test]
+fn c_programs_pass() {
+    for p in programs() {
+        let out = Command::new(&p.exe).arg(&p.scratch).output().expect("run C program");
+        assert_ok(&out, &format!("ffi_tests/{}.c", p.name));
+        print!("{}", String::from_utf8_lossy(&out.stdout));
+    }
+}
+
+/// valgrind's exit code for an error it found (distinct from the programs' own failures).
+const VALGRIND_ERROR: i32 = 97;
+
+#[test]
+fn c_programs_are_valgrind_clean() {
+    for p in programs() {
+        let out = Command::new("valgrind")
+            .arg("--tool=memcheck")
+            .arg(format!("--error-exitcode={VALGRIND_ERROR}"))
+            .args(["--leak-check=full", "--show-leak-kinds=definite,indirect,possible"])
+            .args([
+                "--errors-for-leak-kinds=definite,indirect,possible",
+                "--track-origins=yes",
+            ])
+            .arg(&p.exe)
+            .arg(&p.scratch)
+            .output()
+            .expect("valgrind is installed (.ci/run installs it)");
+        let log = String::from_utf8_lossy(&out.stderr);
+        for line in log
+            .lines()
+            .filter(|l| l.contains("ERROR SUMMARY") || l.contains("definitely lost") || l.contains("All heap blocks"))
+        {
+            println!("valgrind {}: {}", p.name, line.split("== ").nth(1).unwrap_or(line));
+        }
+        assert_ok(&out, &format!("valgrind ffi_tests/{}.c", p.name));
+        assert!(log.contains("ERROR SUMMARY: 0 errors"), "valgrind {}:\n{log}", p.name);
+    }
+}
