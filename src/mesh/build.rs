@@ -134,11 +134,17 @@ fn triangulate(p: &[Point3<f64>], face: &[u32]) -> Vec<[u32; 3]> {
 
 fn is_degenerate(p: &[Point3<f64>], [a, b, c]: [u32; 3]) -> bool {
     let (pa, pb, pc) = (p[a as usize], p[b as usize], p[c as usize]);
-    let longest = (pb - pa)
-        .norm_squared()
-        .max((pc - pb).norm_squared())
-        .max((pa - pc).norm_squared());
-    let cross = (pb - pa).cross(&(pc - pa)).norm();
+    // Relative to the corners' magnitude, so that squaring huge coordinates cannot overflow.
+    let scale = [pa, pb, pc]
+        .iter()
+        .flat_map(|q| q.iter())
+        .fold(0.0f64, |m, x| m.max(x.abs()));
+    if scale == 0.0 {
+        return true;
+    }
+    let (u, v, w) = ((pb - pa) / scale, (pc - pb) / scale, (pa - pc) / scale);
+    let longest = u.norm_squared().max(v.norm_squared()).max(w.norm_squared());
+    let cross = u.cross(&(-w)).norm();
     longest == 0.0 || cross <= DEGENERATE_RELATIVE_AREA * longest
 }
 

@@ -13,8 +13,17 @@ pub fn read_vertex_set_json(path: impl AsRef<Path>) -> Result<Vec<u32>> {
 
 /// Parses a JSON list of vertex indices; `path` names the source in errors.
 pub fn parse_vertex_set_json(data: &[u8], path: &str) -> Result<Vec<u32>> {
-    let value: serde_json::Value =
-        serde_json::from_slice(data).map_err(|e| parse_error(path, Location::Line(e.line()), e.to_string()))?;
+    let value: serde_json::Value = serde_json::from_slice(data).map_err(|e| {
+        // serde_json appends the position to its message; the location carries the line.
+        let message = e.to_string();
+        let suffix = format!(" at line {} column {}", e.line(), e.column());
+        let message = message.strip_suffix(&suffix).unwrap_or(&message);
+        parse_error(
+            path,
+            Location::Line(e.line()),
+            format!("{message} (column {})", e.column()),
+        )
+    })?;
     let at = Location::Line(1);
     let list = value
         .as_array()
