@@ -8,6 +8,7 @@ pub mod error;
 pub mod graph_gen;
 pub mod mesh;
 pub mod path;
+pub mod prototype;
 pub mod slicing;
 
 pub use error::{Error, Result};

@@ -1,0 +1,115 @@
+//! Opening the tube: the closed surface is cut by the plane of each tube end, locally (inside a
+//! cylinder around that end's extension), and the part past the plane is dropped. New vertices lie
+//! exactly on the plane, so each opening is a planar boundary loop.
+
+use super::skeleton::TubeEnd;
+use nalgebra::Point3;
+use std::collections::HashMap;
+
+/// Vertices closer to a cut plane than this fraction of the edge length are moved onto it, so
+/// the cut makes no sliver.
+const SNAP: f64 = 0.3;
+
+/// The cut result: each vertex's end (when it lies on a cut plane) comes with the mesh.
+pub(crate) struct Cut {
+    pub positions: Vec<Point3<f64>>,
+    pub triangles: Vec<[u32; 3]>,
+    /// The index into `ends` of the plane a vertex lies on.
+    pub on_plane: Vec<Option<usize>>,
+}
+
+/// Cuts `triangles` at every end. `reach` bounds the region an end's cut may touch: within its
+/// radius plus `reach` of its axis, and past its plane up to the capped end of its extension
+/// (`extension` + 2 radii) plus `reach`.
+pub(crate) fn cut_ends(
+    mut positions: Vec<Point3<f64>>,
+    mut triangles: Vec<[u32; 3]>,
+    ends: &[TubeEnd],
+    edge: f64,
+    reach: f64,
+    extension: f64,
+) -> Cut {
+    let mut on_plane = vec![None; positions.len()];
+    for (e, end) in ends.iter().enumerate() {
+        let length = extension + 2.0 * end.radius + reach;
+        // Signed distance past the plane, or None outside this end's region.
+        let side = |p: &Point3<f64>| {
+            let d = p - end.center;
+            let s = d.dot(&end.direction);
+            let radial = (d - end.direction * s).norm();
+            (radial < end.radius + reach && s > -reach && s < length).then_some(s)
+        };
+        let mut s: Vec<Option<f64>> = positions.iter().map(side).collect();
+        for (v, sv) in s.iter_mut().enumerate() {
+            if let Some(x) = sv {
+                if x.abs() < SNAP * edge {
+                    positions[v] -= end.direction * *x;
+                    *x = 0.0;
+                    on_plane[v] = Some(e);
+                }
+            }
+        }
+        let sign = |v: u32| match s[v as usize] {
+            Some(x) if x > 0.0 => 1,
+            Some(0.0) => 0,
+            _ => -1,
+        };
+        let mut split: HashMap<(u32, u32), u32> = HashMap::new();
+        let mut kept = Vec::with_capacity(triangles.len());
+        for tri in &triangles {
+            let signs = tri.map(sign);
+            if signs.iter().all(|&x| x < 0) || !signs.contains(&1) {
+                if signs.contains(&-1) {
+                    kept.push(*tri);
+                }
+                continue;
+            }
+            if !signs.contains(&-1) {
+                continue;
+            }
+            let mut polygon = Vec::with_capacity(4);
+            for i in 0..3 {
+                let (a, b) = (tri[i], tri[(i + 1) % 3]);
+                if signs[i] <= 0 {
+                    polygon.push(a);
+                }
+                if signs[i] * signs[(i + 1) % 3] < 0 {
+                    let key = (a.min(b), a.max(b));
+                    let v = *split.entry(key).or_insert_with(|| {
+                        let (pa, pb) = (positions[a as usize], positions[b as usize]);
+                        let (sa, sb) = (s[a as usize].unwrap_or(0.0), s[b as usize].unwrap_or(0.0));
+                        let mut p = pa + (pb - pa) * (sa / (sa - sb));
+                        // Exactly on the plane, whatever the rounding of the interpolation.
+                        p -= end.direction * (p - end.center).dot(&end.direction);
+                        positions.push(p);
+                        on_plane.push(Some(e));
+                        (positions.len() - 1) as u32
+                    });
+                    polygon.push(v);
+                }
+            }
+            match polygon.len() {
+                3 => kept.push([polygon[0], polygon[1], polygon[2]]),
+                4 => {
+                    let d =
+                        |i: usize, j: usize| (positions[polygon[i] as usize] - positions[polygon[j] as usize]).norm();
+                    if d(0, 2) <= d(1, 3) {
+                        kept.push([polygon[0], polygon[1], polygon[2]]);
+                        kept.push([polygon[0], polygon[2], polygon[3]]);
+                    } else {
+                        kept.push([polygon[0], polygon[1], polygon[3]]);
+                        kept.push([polygon[1], polygon[2], polygon[3]]);
+                    }
+                }
+                _ => {}
+            }
+        }
+        triangles = kept;
+        s.resize(positions.len(), Some(0.0));
+    }
+    Cut {
+        positions,
+        triangles,
+        on_plane,
+    }
+}

@@ -1,0 +1,223 @@
+//! The paper's prototype meshes (Fig. 1, Fig. 11), made in code instead of Rhino's SubD multipipe
+//! + Quadremesh: a branching tube around a skeleton tree, open at every tube end.
+//!
+//! Method: the tube is the zero set of a smooth union of round cones, one per skeleton segment
+//! (smooth joints by construction, no self-intersection since the skeleton is checked for
+//! clearance), extended by a straight cylinder past each opening. Marching tetrahedra gives a
+//! closed, watertight, manifold surface of genus 0 for any valid skeleton; collapses, flips and
+//! tangential relaxation with projection onto the implicit surface make the triangles
+//! near-equilateral; each extension is then cut off by its end plane, leaving a planar boundary
+//! loop whose vertices are relaxed within that plane. Everything is sequential and ordered, so the
+//! same input gives bit-identical output.
+
+mod clip;
+mod contour;
+mod implicit;
+mod presets;
+pub mod quality;
+mod random;
+mod remesh;
+mod skeleton;
+mod splitmix;
+
+pub use presets::{multi_branch_skeleton, multi_level_skeleton, two_branch_skeleton};
+pub use random::{random_skeleton, RANDOM_SKELETON_MAX_EDGE};
+pub use skeleton::{Skeleton, SkeletonNode, TubeEnd};
+pub use splitmix::SplitMix64;
+
+use crate::error::{require_positive, Error, Result};
+use crate::mesh::Mesh;
+use implicit::TubeField;
+use nalgebra::{Point3, Vector3};
+use remesh::EditMesh;
+
+/// Grid step of the contouring, as a fraction of the target edge length (the clean-up then
+/// collapses the short edges marching tetrahedra leaves).
+const GRID_FRACTION: f64 = 0.75;
+/// Fewest edges allowed around the thinnest tube: below this the contouring cannot resolve it.
+const MIN_EDGES_AROUND: f64 = 8.0;
+/// Largest mesh built (vertices, estimated from the surface area); guards against absurd resolutions.
+const MAX_VERTICES: f64 = 4.0e6;
+/// Clean-up rounds after the cut, with the openings fixed in their planes.
+const CUT_ROUNDS: usize = 3;
+
+/// How fine the mesh is.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub enum Resolution {
+    /// Target edge length in mm.
+    EdgeLength(f64),
+    /// Number of edges around the root tube (the edge length follows from the root radius).
+    SegmentsAroundRoot(u32),
+}
+
+/// Options of the prototype builders.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct PrototypeOptions {
+    /// Height of the presets (mm; the paper's Table 1 prototype is 700 mm). The presets scale
+    /// uniformly with it; `from_skeleton` ignores it (the skeleton gives the size).
+    pub height: f64,
+    pub resolution: Resolution,
+    /// Branch count of `multi_branch` (2..=6; the paper's Fig. 1b has 3).
+    pub branch_count: usize,
+    /// Blend width of the joints, as a fraction of the thinnest radius (0 = sharp crease).
+    pub blend: f64,
+    /// Clean-up rounds (collapse, flip, relax) on the closed surface.
+    pub smoothing_rounds: usize,
+}
+
+impl Default for PrototypeOptions {
+    fn default() -> Self {
+        PrototypeOptions {
+            height: 700.0,
+            resolution: Resolution::SegmentsAroundRoot(48),
+            branch_count: 3,
+            blend: 0.5,
+            smoothing_rounds: 6,
+        }
+    }
+}
+
+impl PrototypeOptions {
+    fn check(&self) -> Result<()> {
+        require_positive("height", self.height)?;
+        match self.resolution {
+            Resolution::EdgeLength(l) => require_positive("resolution edge length", l)?,
+            Resolution::SegmentsAroundRoot(n) if n < 8 => {
+                return Err(Error::InvalidArgument(format!(
+                    "resolution of {n} segments around the root is too coarse; use at least 8"
+                )))
+            }
+            Resolution::SegmentsAroundRoot(_) => {}
+        }
+        if !(self.blend.is_finite() && (0.0..=1.0).contains(&self.blend)) {
+            return Err(Error::InvalidArgument(format!(
+                "blend must be in [0, 1], got {}",
+                self.blend
+            )));
+        }
+        if self.smoothing_rounds > 50 {
+            return Err(Error::InvalidArgument(format!(
+                "smoothing_rounds = {} is absurd; at most 50",
+                self.smoothing_rounds
+            )));
+        }
+        Ok(())
+    }
+
+    /// The target edge length for `skeleton` (mm).
+    pub fn edge_length(&self, skeleton: &Skeleton) -> f64 {
+        match self.resolution {
+            Resolution::EdgeLength(l) => l,
+            Resolution::SegmentsAroundRoot(n) => std::f64::consts::TAU * skeleton.nodes()[0].radius / f64::from(n),
+        }
+    }
+
+    /// Blend width (mm) and the clearance (mm) the skeleton's tube parts must keep.
+    fn blend_and_clearance(&self, skeleton: &Skeleton) -> (f64, f64) {
+        let blend = self.blend * skeleton.min_radius();
+        (blend, blend + 2.0 * self.edge_length(skeleton))
+    }
+}
+
+impl Skeleton {
+    /// Checks the skeleton against the builder's needs at these options (clearances depend on
+    /// the blend and the resolution); the error names the node or segment.
+    pub fn validate(&self, options: &PrototypeOptions) -> Result<()> {
+        options.check()?;
+        self.check_finite_radii()?;
+        let (_, clearance) = options.blend_and_clearance(self);
+        self.check(clearance)
+    }
+
+    fn check_finite_radii(&self) -> Result<()> {
+        // The clearance uses the smallest radius, so reject bad radii before computing it.
+        for (i, n) in self.nodes().iter().enumerate() {
+            if !(n.radius.is_finite() && n.radius > 0.0) {
+                return Err(Error::InvalidArgument(format!(
+                    "skeleton node {i} has radius {}; it must be finite and > 0",
+                    n.radius
+                )));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The paper's two-branch prototype (Fig. 1a): a root tube splitting into two.
+pub fn two_branch(options: &PrototypeOptions) -> Result<Mesh> {
+    from_skeleton(&two_branch_skeleton(options.height)?, options)
+}
+
+/// The paper's multi-branch prototype (Fig. 1b): a root splitting into `options.branch_count`.
+pub fn multi_branch(options: &PrototypeOptions) -> Result<Mesh> {
+    from_skeleton(&multi_branch_skeleton(options.height, options.branch_count)?, options)
+}
+
+/// The paper's multi-level-branch prototype (Fig. 1c): root -> 2, one child splitting again into 2.
+pub fn multi_level(options: &PrototypeOptions) -> Result<Mesh> {
+    from_skeleton(&multi_level_skeleton(options.height)?, options)
+}
+
+/// Builds the open branching tube around `skeleton`: one source loop at z = 0 facing down, one
+/// sink loop per leaf, each planar and perpendicular to its last segment.
+pub fn from_skeleton(skeleton: &Skeleton, options: &PrototypeOptions) -> Result<Mesh> {
+    skeleton.validate(options)?;
+    let len = options.edge_length(skeleton);
+    let thinnest = skeleton.min_radius();
+    if std::f64::consts::TAU * thinnest / len < MIN_EDGES_AROUND {
+        return Err(Error::InvalidArgument(format!(
+            "resolution too coarse: an edge length of {len:.3} mm gives fewer than {MIN_EDGES_AROUND} edges around \
+             the thinnest tube (radius {thinnest:.3} mm)"
+        )));
+    }
+    let area: f64 = skeleton
+        .segments()
+        .map(|(p, c)| {
+            let (a, b) = (skeleton.nodes()[p], skeleton.nodes()[c]);
+            std::f64::consts::PI * (a.radius + b.radius) * (b.position - a.position).norm()
+        })
+        .sum();
+    let estimate = area / (0.866 * len * len);
+    if estimate > MAX_VERTICES {
+        return Err(Error::InvalidArgument(format!(
+            "resolution too fine: an edge length of {len:.4} mm would give about {estimate:.0} vertices (at most \
+             {MAX_VERTICES:.0})"
+        )));
+    }
+    let (blend, clearance) = options.blend_and_clearance(skeleton);
+    let reach = 3.0 * len;
+    let field = TubeField::new(skeleton, blend.max(1e-9 * thinnest), reach, clearance);
+    let (lo, hi) = bounds(&field, reach);
+    let surface = contour::marching_tetrahedra(&field, lo, hi, GRID_FRACTION * len);
+    let mut closed = EditMesh::new(surface.positions, surface.triangles);
+    for _ in 0..options.smoothing_rounds {
+        closed.collapse_short_edges(len);
+        closed.flip_edges();
+        closed.relax(&field, len, &[]);
+    }
+    let (positions, triangles) = closed.compact();
+    let ends = skeleton.ends();
+    let cut = clip::cut_ends(positions, triangles, &ends, len, reach, clearance);
+    let mut open = EditMesh::new(cut.positions, cut.triangles);
+    open.pin_boundary(&cut.on_plane);
+    let normals: Vec<Vector3<f64>> = ends.iter().map(|e| e.direction).collect();
+    for _ in 0..CUT_ROUNDS {
+        open.collapse_short_edges(len);
+        open.flip_edges();
+        open.relax(&field, len, &normals);
+    }
+    let (positions, triangles) = open.compact();
+    Mesh::from_triangles(positions, &triangles)
+}
+
+/// Bounding box of the field's parts, where the surface can be.
+fn bounds(field: &TubeField, margin: f64) -> (Point3<f64>, Point3<f64>) {
+    let mut lo = Point3::from([f64::INFINITY; 3]);
+    let mut hi = Point3::from([f64::NEG_INFINITY; 3]);
+    for part in &field.parts {
+        let (a, b) = part.core_bounds();
+        lo = Point3::from(lo.coords.inf(&a.coords));
+        hi = Point3::from(hi.coords.sup(&b.coords));
+    }
+    (lo.map(|x| x - margin), hi.map(|x| x + margin))
+}

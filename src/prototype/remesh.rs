@@ -1,0 +1,351 @@
+//! Isotropic clean-up of the contoured surface: short-edge collapses (link condition, so the
+//! surface stays manifold), valence-improving edge flips, tangential relaxation with projection
+//! back onto the implicit surface. Marching tetrahedra leaves slivers; this makes the triangles
+//! near-equilateral at the target edge length.
+
+use super::implicit::TubeField;
+use nalgebra::{Point3, Vector3};
+
+/// Collapse edges shorter than this fraction of the target length.
+const SHORT: f64 = 0.6;
+/// ... unless an edge of the result would be longer than this fraction.
+const LONG: f64 = 1.4;
+/// Moved triangles may turn at most this far (cosine) in a collapse or flip.
+const MIN_NORMAL_COS: f64 = 0.3;
+
+/// A triangle mesh under edit: dead triangles are kept (indices stay stable) and skipped.
+pub(crate) struct EditMesh {
+    pub positions: Vec<Point3<f64>>,
+    pub triangles: Vec<[u32; 3]>,
+    pub alive: Vec<bool>,
+    /// Live triangles around each vertex.
+    pub around: Vec<Vec<u32>>,
+    /// Vertices that must not move off their plane (boundary of a cut), with the plane's normal.
+    pub pinned: Vec<Option<usize>>,
+}
+
+impl EditMesh {
+    pub fn new(positions: Vec<Point3<f64>>, triangles: Vec<[u32; 3]>) -> Self {
+        let mut around = vec![Vec::new(); positions.len()];
+        for (t, tri) in triangles.iter().enumerate() {
+            for &v in tri {
+                around[v as usize].push(t as u32);
+            }
+        }
+        EditMesh {
+            pinned: vec![None; positions.len()],
+            alive: vec![true; triangles.len()],
+            positions,
+            triangles,
+            around,
+        }
+    }
+
+    /// Pins the vertices that lie on a cut plane and on the boundary, to that plane.
+    pub fn pin_boundary(&mut self, on_plane: &[Option<usize>]) {
+        for v in 0..self.positions.len() as u32 {
+            let Some(end) = on_plane.get(v as usize).copied().flatten() else {
+                continue;
+            };
+            let boundary = self.neighbours(v).iter().any(|&w| self.edge_triangles(v, w).len() == 1);
+            if boundary {
+                self.pinned[v as usize] = Some(end);
+            }
+        }
+    }
+
+    fn normal(&self, tri: [u32; 3]) -> Vector3<f64> {
+        let [a, b, c] = tri.map(|v| self.positions[v as usize]);
+        (b - a).cross(&(c - a))
+    }
+
+    /// Neighbour vertices of `v`, sorted.
+    pub fn neighbours(&self, v: u32) -> Vec<u32> {
+        let mut n: Vec<u32> = self.around[v as usize]
+            .iter()
+            .flat_map(|&t| self.triangles[t as usize])
+            .filter(|&w| w != v)
+            .collect();
+        n.sort_unstable();
+        n.dedup();
+        n
+    }
+
+    /// The live triangles that contain both `a` and `b`.
+    fn edge_triangles(&self, a: u32, b: u32) -> Vec<u32> {
+        self.around[a as usize]
+            .iter()
+            .copied()
+            .filter(|&t| self.triangles[t as usize].contains(&b))
+            .collect()
+    }
+
+    /// Merges `b` into `a` at `target` if that keeps the surface manifold and unfolded.
+    fn try_collapse(&mut self, a: u32, b: u32, target: Point3<f64>, long: f64) -> bool {
+        if self.pinned[a as usize].is_some() || self.pinned[b as usize].is_some() {
+            return false;
+        }
+        let shared = self.edge_triangles(a, b);
+        if shared.len() != 2 {
+            return false;
+        }
+        let (na, nb) = (self.neighbours(a), self.neighbours(b));
+        let common = na.iter().filter(|v| nb.binary_search(v).is_ok()).count();
+        // Link condition: only the two opposite vertices may be shared, and no vertex drops below valence 3.
+        if common != 2 || na.len() + nb.len() < 8 {
+            return false;
+        }
+        let opposite: Vec<u32> = shared
+            .iter()
+            .flat_map(|&t| self.triangles[t as usize])
+            .filter(|&v| v != a && v != b)
+            .collect();
+        if opposite.iter().any(|&o| self.around[o as usize].len() <= 3) {
+            return false;
+        }
+        for &w in na.iter().chain(nb.iter()) {
+            if w != a && w != b && (self.positions[w as usize] - target).norm() > long {
+                return false;
+            }
+        }
+        for &v in &[a, b] {
+            for &t in &self.around[v as usize] {
+                if shared.contains(&t) {
+                    continue;
+                }
+                let old = self.triangles[t as usize];
+                let new = old.map(|x| if x == a || x == b { u32::MAX } else { x });
+                let [p, q, r] = new.map(|x| {
+                    if x == u32::MAX {
+                        target
+                    } else {
+                        self.positions[x as usize]
+                    }
+                });
+                let n_new = (q - p).cross(&(r - p));
+                let n_old = self.normal(old);
+                if n_new.dot(&n_old) <= MIN_NORMAL_COS * n_new.norm() * n_old.norm() {
+                    return false;
+                }
+            }
+        }
+        for &t in &shared {
+            self.alive[t as usize] = false;
+            for v in self.triangles[t as usize] {
+                self.around[v as usize].retain(|&x| x != t);
+            }
+        }
+        let moved = std::mem::take(&mut self.around[b as usize]);
+        for &t in &moved {
+            for x in self.triangles[t as usize].iter_mut() {
+                if *x == b {
+                    *x = a;
+                }
+            }
+        }
+        self.around[a as usize].extend(moved);
+        self.around[a as usize].sort_unstable();
+        self.positions[a as usize] = target;
+        true
+    }
+
+    /// Collapses every edge shorter than `SHORT * len`; returns how many.
+    pub fn collapse_short_edges(&mut self, len: f64) -> usize {
+        let mut count = 0;
+        for t in 0..self.triangles.len() {
+            for k in 0..3 {
+                if !self.alive[t] {
+                    break;
+                }
+                let (a, b) = (self.triangles[t][k], self.triangles[t][(k + 1) % 3]);
+                let (pa, pb) = (self.positions[a as usize], self.positions[b as usize]);
+                if (pa - pb).norm() < SHORT * len {
+                    let mid = Point3::from((pa.coords + pb.coords) * 0.5);
+                    let (keep, gone) = (a.min(b), a.max(b));
+                    if self.try_collapse(keep, gone, mid, LONG * len) {
+                        count += 1;
+                    }
+                }
+            }
+        }
+        count
+    }
+
+    /// Flips edges where that brings the four valences closer to 6 (4 on pinned boundary vertices).
+    pub fn flip_edges(&mut self) -> usize {
+        let mut count = 0;
+        for t in 0..self.triangles.len() {
+            for k in 0..3 {
+                if !self.alive[t] {
+                    break;
+                }
+                let (a, b) = (self.triangles[t][k], self.triangles[t][(k + 1) % 3]);
+                if self.try_flip(a, b) {
+                    count += 1;
+                }
+            }
+        }
+        count
+    }
+
+    fn ideal_valence(&self, v: u32) -> i64 {
+        if self.pinned[v as usize].is_some() {
+            4
+        } else {
+            6
+        }
+    }
+
+    fn valence(&self, v: u32) -> i64 {
+        let n = self.around[v as usize].len() as i64;
+        // A boundary vertex has one more neighbour than triangles.
+        if self.pinned[v as usize].is_some() {
+            n + 1
+        } else {
+            n
+        }
+    }
+
+    fn try_flip(&mut self, a: u32, b: u32) -> bool {
+        let shared = self.edge_triangles(a, b);
+        if shared.len() != 2 {
+            return false;
+        }
+        let (t1, t2) = (shared[0], shared[1]);
+        // Orient so t1 runs a -> b.
+        let runs = |t: u32, x: u32, y: u32| {
+            let tri = self.triangles[t as usize];
+            (0..3).any(|i| tri[i] == x && tri[(i + 1) % 3] == y)
+        };
+        let (t1, t2) = if runs(t1, a, b) { (t1, t2) } else { (t2, t1) };
+        let third = |t: u32| {
+            self.triangles[t as usize]
+                .into_iter()
+                .find(|&v| v != a && v != b)
+                .unwrap_or(a)
+        };
+        let (c, d) = (third(t1), third(t2));
+        if c == d || self.neighbours(c).binary_search(&d).is_ok() {
+            return false;
+        }
+        if self.around[a as usize].len() <= 3 || self.around[b as usize].len() <= 3 {
+            return false;
+        }
+        let dev = |v: u32, delta: i64| (self.valence(v) + delta - self.ideal_valence(v)).pow(2);
+        let before = dev(a, 0) + dev(b, 0) + dev(c, 0) + dev(d, 0);
+        let after = dev(a, -1) + dev(b, -1) + dev(c, 1) + dev(d, 1);
+        if after >= before {
+            return false;
+        }
+        let (new1, new2) = ([c, a, d], [d, b, c]);
+        let (n1, n2) = (self.normal(new1), self.normal(new2));
+        let n_old = self.normal(self.triangles[t1 as usize]) + self.normal(self.triangles[t2 as usize]);
+        if n1.dot(&n2) <= MIN_NORMAL_COS * n1.norm() * n2.norm()
+            || n1.dot(&n_old) <= 0.0
+            || n2.dot(&n_old) <= 0.0
+            || min_angle(self, new1).min(min_angle(self, new2)) < 0.15
+        {
+            return false;
+        }
+        self.triangles[t1 as usize] = new1;
+        self.triangles[t2 as usize] = new2;
+        self.around[a as usize].retain(|&x| x != t2);
+        self.around[b as usize].retain(|&x| x != t1);
+        self.around[c as usize].push(t2);
+        self.around[d as usize].push(t1);
+        self.around[c as usize].sort_unstable();
+        self.around[d as usize].sort_unstable();
+        true
+    }
+
+    /// Moves every free vertex toward its neighbours' centroid within its tangent plane, then back
+    /// onto the surface; pinned vertices slide within their cut plane only.
+    pub fn relax(&mut self, field: &TubeField, len: f64, plane_normals: &[Vector3<f64>]) {
+        let old = self.positions.clone();
+        for v in 0..old.len() as u32 {
+            if self.around[v as usize].is_empty() {
+                continue;
+            }
+            let nbrs = self.neighbours(v);
+            let p = old[v as usize];
+            let (target, normal) = match self.pinned[v as usize] {
+                Some(end) => {
+                    // Along the cut only: the centroid of the two boundary neighbours.
+                    let ring: Vec<u32> = nbrs
+                        .iter()
+                        .copied()
+                        .filter(|&w| self.pinned[w as usize] == Some(end))
+                        .collect();
+                    if ring.len() != 2 {
+                        continue;
+                    }
+                    let c = (old[ring[0] as usize].coords + old[ring[1] as usize].coords) * 0.5;
+                    (c, Some(&plane_normals[end]))
+                }
+                None => (
+                    nbrs.iter().map(|&w| old[w as usize].coords).sum::<Vector3<f64>>() / nbrs.len() as f64,
+                    None,
+                ),
+            };
+            let n = self.vertex_normal(v);
+            let mut step = target - p.coords;
+            step -= n * step.dot(&n);
+            if let Some(pn) = normal {
+                step -= pn * step.dot(pn);
+            }
+            let moved = field.project(p + step * 0.5, len, normal);
+            if self.keeps_orientation(v, moved) {
+                self.positions[v as usize] = moved;
+            }
+        }
+    }
+
+    fn vertex_normal(&self, v: u32) -> Vector3<f64> {
+        let n: Vector3<f64> = self.around[v as usize]
+            .iter()
+            .map(|&t| self.normal(self.triangles[t as usize]))
+            .sum();
+        n.try_normalize(1e-300).unwrap_or_else(Vector3::zeros)
+    }
+
+    fn keeps_orientation(&self, v: u32, to: Point3<f64>) -> bool {
+        self.around[v as usize].iter().all(|&t| {
+            let tri = self.triangles[t as usize];
+            let old = self.normal(tri);
+            let [a, b, c] = tri.map(|x| if x == v { to } else { self.positions[x as usize] });
+            let new = (b - a).cross(&(c - a));
+            new.dot(&old) > MIN_NORMAL_COS * new.norm() * old.norm()
+        })
+    }
+
+    /// Live triangles and referenced vertices, renumbered in order of first use.
+    pub fn compact(&self) -> (Vec<Point3<f64>>, Vec<[u32; 3]>) {
+        let mut map = vec![u32::MAX; self.positions.len()];
+        let mut positions = Vec::new();
+        let mut triangles = Vec::new();
+        for (t, tri) in self.triangles.iter().enumerate() {
+            if !self.alive[t] {
+                continue;
+            }
+            triangles.push(tri.map(|v| {
+                if map[v as usize] == u32::MAX {
+                    map[v as usize] = positions.len() as u32;
+                    positions.push(self.positions[v as usize]);
+                }
+                map[v as usize]
+            }));
+        }
+        (positions, triangles)
+    }
+}
+
+/// Smallest corner angle of a triangle, in radians.
+fn min_angle(m: &EditMesh, tri: [u32; 3]) -> f64 {
+    let p = tri.map(|v| m.positions[v as usize]);
+    (0..3)
+        .map(|i| {
+            let (u, w) = (p[(i + 1) % 3] - p[i], p[(i + 2) % 3] - p[i]);
+            u.angle(&w)
+        })
+        .fold(f64::INFINITY, f64::min)
+}
