@@ -11,6 +11,7 @@ mod ffi;
 pub mod graph_gen;
 pub mod mesh;
 pub mod path;
+pub mod prototype;
 pub mod slicing;
 
 pub use error::{Error, Result};
