@@ -1,0 +1,82 @@
+//! HeatMethod (paper 3.1): geodesic distance from the source loop by Crane's heat method, and the
+//! layer fields the slicer cuts into printing layers.
+//!
+//! [`HeatSolver::new`] factorises once; [`HeatSolver::distance`] and [`HeatSolver::layer_field`]
+//! then cost two triangular solves per source set. See `solver.rs` for the steps, `time_step.rs`
+//! for the choice of `t`, `layer_field.rs` for the equalised field's construction.
+
+pub mod analytic;
+mod gradient;
+mod layer_field;
+mod operators;
+mod solver;
+mod time_step;
+
+pub use gradient::scaled_unit;
+pub use layer_field::{FieldKind, LayerField};
+pub use solver::HeatSolver;
+pub use time_step::MAX_DECAY;
+
+use crate::error::Result;
+use crate::mesh::Mesh;
+use serde::{Deserialize, Serialize};
+use std::time::Instant;
+
+/// Boundary condition of the heat step (the Poisson step is always natural, pinned at one vertex).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+pub enum HeatBoundary {
+    /// No heat flux through the boundary: isolines meet every boundary loop at right angles.
+    /// Exact distances on straight tube ends; bends isolines near oblique ends.
+    Neumann,
+    /// Every boundary loop held at 0 (boundary sources at 1): each sink loop is an isoline of the
+    /// heat, so the distance's isolines run parallel to the sinks near them.
+    Dirichlet,
+    /// The mean of the two (Crane et al. 2013, section 3.2): their boundary errors largely cancel
+    /// (on an obliquely cut tube: 0.3% against 3.5% for either alone, see the solver's tests).
+    #[default]
+    Average,
+}
+
+/// Options of [`HeatSolver::new`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct HeatOptions {
+    /// `m` in `t = m h^2` (h: mean edge length). The solver raises `t` further when the heat would
+    /// underflow across the mesh (see [`MAX_DECAY`]).
+    pub time_step_factor: f64,
+    pub boundary: HeatBoundary,
+}
+
+impl Default for HeatOptions {
+    fn default() -> Self {
+        HeatOptions {
+            time_step_factor: 4.0,
+            boundary: HeatBoundary::default(),
+        }
+    }
+}
+
+/// A distance solve with its precompute and solve wall times (for `appg distance`).
+#[derive(Debug, Clone, Serialize)]
+pub struct TimedDistance {
+    pub distance: Vec<f64>,
+    pub precompute_s: f64,
+    pub solve_s: f64,
+    /// The heat-step time used.
+    pub time_step: f64,
+}
+
+/// Builds a solver and solves once, timing both phases.
+pub fn timed_distance(mesh: &Mesh, sources: &[u32], options: &HeatOptions) -> Result<TimedDistance> {
+    let start = Instant::now();
+    let solver = HeatSolver::new(mesh, options)?;
+    let precompute_s = start.elapsed().as_secs_f64();
+    let start = Instant::now();
+    let distance = solver.distance(sources)?;
+    let solve_s = start.elapsed().as_secs_f64();
+    Ok(TimedDistance {
+        distance,
+        precompute_s,
+        solve_s,
+        time_step: solver.time_step(),
+    })
+}
