@@ -9,6 +9,7 @@ pub mod error;
 #[allow(unsafe_code)]
 mod ffi;
 pub mod graph_gen;
+pub mod heat_method;
 pub mod mesh;
 pub mod path;
 pub mod prototype;
