@@ -3,6 +3,7 @@
 //! mesh -> heat_method -> slicing -> graph_gen -> dfs -> curve_adjust -> lattice -> path.
 #![deny(unsafe_code)]
 
+pub mod curve_adjust;
 pub mod dfs;
 pub mod error;
 pub mod graph_gen;
