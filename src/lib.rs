@@ -6,6 +6,9 @@
 pub mod curve_adjust;
 pub mod dfs;
 pub mod error;
+// The C ABI: the only module allowed to use unsafe code.
+#[allow(unsafe_code)]
+mod ffi;
 pub mod graph_gen;
 pub mod mesh;
 pub mod path;
