@@ -3,6 +3,7 @@
 //! mesh -> heat_method -> slicing -> graph_gen -> dfs -> curve_adjust -> lattice -> path.
 #![deny(unsafe_code)]
 
+pub mod curve_adjust;
 pub mod dfs;
 pub mod error;
 // The C ABI: the only module allowed to use unsafe code.
