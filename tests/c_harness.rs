@@ -23,7 +23,8 @@ fn lib_dir() -> PathBuf {
     let target_dir = std::env::var_os("CARGO_TARGET_DIR")
         .map(PathBuf::from)
         .unwrap_or_else(|| manifest_dir().join("target"));
-    [target_dir.join(profile), profile_dir.to_path_buf()]
+    // `cargo test` leaves the cdylib in deps/ (only `cargo build` copies it up a level).
+    [target_dir.join(profile), profile_dir.to_path_buf(), profile_dir.join("deps")]
         .into_iter()
         .find(|d| d.join("libappg.so").is_file())
         .unwrap_or_else(|| panic!("libappg.so is in neither {target_dir:?}/{profile:?} nor {profile_dir:?}"))
