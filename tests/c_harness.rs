@@ -23,11 +23,21 @@ fn lib_dir() -> PathBuf {
     let target_dir = std::env::var_os("CARGO_TARGET_DIR")
         .map(PathBuf::from)
         .unwrap_or_else(|| manifest_dir().join("target"));
-    // `cargo test` leaves the cdylib in deps/ (only `cargo build` copies it up a level).
-    [target_dir.join(profile), profile_dir.to_path_buf(), profile_dir.join("deps")]
-        .into_iter()
-        .find(|d| d.join("libappg.so").is_file())
-        .unwrap_or_else(|| panic!("libappg.so is in neither {target_dir:?}/{profile:?} nor {profile_dir:?}"))
+    // `cargo test` leaves the cdylib in deps/ (only `cargo build` copies it up a level, where an
+    // older copy may linger): take the newest.
+    [
+        target_dir.join(profile),
+        profile_dir.to_path_buf(),
+        profile_dir.join("deps"),
+    ]
+    .into_iter()
+    .filter_map(|d| {
+        let modified = d.join("libappg.so").metadata().and_then(|m| m.modified()).ok()?;
+        Some((modified, d))
+    })
+    .max_by_key(|(modified, _)| *modified)
+    .map(|(_, d)| d)
+    .unwrap_or_else(|| panic!("libappg.so is in neither {target_dir:?}/{profile:?} nor {profile_dir:?}(/deps)"))
 }
 
 struct Program {
