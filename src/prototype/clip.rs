@@ -6,9 +6,11 @@ use super::skeleton::TubeEnd;
 use nalgebra::Point3;
 use std::collections::HashMap;
 
-/// Vertices closer to a cut plane than this fraction of the edge length are moved onto it, so
-/// the cut makes no sliver.
-const SNAP: f64 = 0.3;
+/// Vertices closer to a cut plane than this fraction of the edge length are pushed away from it
+/// along the tube axis (staying on the straight tube), so the cut makes no sliver. No vertex is left
+/// on the plane: the cut is then the zero set of a piecewise linear function without zeros at
+/// vertices, a set of simple closed curves, so the cut mesh stays manifold.
+const PUSH: f64 = 0.3;
 
 /// The cut result: each vertex's end (when it lies on a cut plane) comes with the mesh.
 pub(crate) struct Cut {
@@ -42,26 +44,25 @@ pub(crate) fn cut_ends(
         let mut s: Vec<Option<f64>> = positions.iter().map(side).collect();
         for (v, sv) in s.iter_mut().enumerate() {
             if let Some(x) = sv {
-                if x.abs() < SNAP * edge {
-                    positions[v] -= end.direction * *x;
-                    *x = 0.0;
-                    on_plane[v] = Some(e);
-                }
+                let pushed = if *x > 0.0 {
+                    x.max(PUSH * edge)
+                } else {
+                    x.min(-PUSH * edge)
+                };
+                positions[v] += end.direction * (pushed - *x);
+                *x = pushed;
             }
         }
         let sign = |v: u32| match s[v as usize] {
             Some(x) if x > 0.0 => 1,
-            Some(0.0) => 0,
             _ => -1,
         };
         let mut split: HashMap<(u32, u32), u32> = HashMap::new();
         let mut kept = Vec::with_capacity(triangles.len());
         for tri in &triangles {
             let signs = tri.map(sign);
-            if signs.iter().all(|&x| x < 0) || !signs.contains(&1) {
-                if signs.contains(&-1) {
-                    kept.push(*tri);
-                }
+            if !signs.contains(&1) {
+                kept.push(*tri);
                 continue;
             }
             if !signs.contains(&-1) {
@@ -70,10 +71,10 @@ pub(crate) fn cut_ends(
             let mut polygon = Vec::with_capacity(4);
             for i in 0..3 {
                 let (a, b) = (tri[i], tri[(i + 1) % 3]);
-                if signs[i] <= 0 {
+                if signs[i] < 0 {
                     polygon.push(a);
                 }
-                if signs[i] * signs[(i + 1) % 3] < 0 {
+                if signs[i] != signs[(i + 1) % 3] {
                     let key = (a.min(b), a.max(b));
                     let v = *split.entry(key).or_insert_with(|| {
                         let (pa, pb) = (positions[a as usize], positions[b as usize]);
@@ -105,7 +106,6 @@ pub(crate) fn cut_ends(
             }
         }
         triangles = kept;
-        s.resize(positions.len(), Some(0.0));
     }
     Cut {
         positions,

@@ -33,7 +33,7 @@ use remesh::EditMesh;
 
 /// Grid step of the contouring, as a fraction of the target edge length (the clean-up then
 /// collapses the short edges marching tetrahedra leaves).
-const GRID_FRACTION: f64 = 0.75;
+const GRID_FRACTION: f64 = 1.0;
 /// Fewest edges allowed around the thinnest tube: below this the contouring cannot resolve it.
 const MIN_EDGES_AROUND: f64 = 8.0;
 /// Largest mesh built (vertices, estimated from the surface area); guards against absurd resolutions.
@@ -187,13 +187,16 @@ pub fn from_skeleton(skeleton: &Skeleton, options: &PrototypeOptions) -> Result<
     let (blend, clearance) = options.blend_and_clearance(skeleton);
     let reach = 3.0 * len;
     let field = TubeField::new(skeleton, blend.max(1e-9 * thinnest), reach, clearance);
-    let (lo, hi) = bounds(&field, reach);
+    // The smooth union bulges out by up to blend / 4 past the round cones.
+    let (lo, hi) = bounds(&field, reach + 0.25 * blend + len);
     let surface = contour::marching_tetrahedra(&field, lo, hi, GRID_FRACTION * len);
     let mut closed = EditMesh::new(surface.positions, surface.triangles);
     for _ in 0..options.smoothing_rounds {
+        closed.split_long_edges(&field, len, &[]);
         closed.collapse_short_edges(len);
         closed.flip_edges();
         closed.relax(&field, len, &[]);
+        closed = closed.compacted();
     }
     let (positions, triangles) = closed.compact();
     let ends = skeleton.ends();
@@ -202,12 +205,24 @@ pub fn from_skeleton(skeleton: &Skeleton, options: &PrototypeOptions) -> Result<
     open.pin_boundary(&cut.on_plane);
     let normals: Vec<Vector3<f64>> = ends.iter().map(|e| e.direction).collect();
     for _ in 0..CUT_ROUNDS {
+        open.split_long_edges(&field, len, &normals);
         open.collapse_short_edges(len);
         open.flip_edges();
         open.relax(&field, len, &normals);
     }
+    open.make_delaunay(len);
+    open.relax(&field, len, &normals);
+    open.make_delaunay(len);
     let (positions, triangles) = open.compact();
-    Mesh::from_triangles(positions, &triangles)
+    let mesh = Mesh::from_triangles(positions, &triangles)?;
+    if mesh.boundary_loops().len() != ends.len() {
+        return Err(Error::Topology(format!(
+            "internal: the tube mesh has {} openings but the skeleton has {} ends",
+            mesh.boundary_loops().len(),
+            ends.len()
+        )));
+    }
+    Ok(mesh)
 }
 
 /// Bounding box of the field's parts, where the surface can be.

@@ -6,10 +6,12 @@
 use super::implicit::TubeField;
 use nalgebra::{Point3, Vector3};
 
-/// Collapse edges shorter than this fraction of the target length.
-const SHORT: f64 = 0.6;
-/// ... unless an edge of the result would be longer than this fraction.
-const LONG: f64 = 1.4;
+/// Collapse edges shorter than this fraction of the target length (Botsch & Kobbelt 2004)...
+const SHORT: f64 = 0.8;
+/// ... unless an edge of the result would be longer than this fraction; split longer edges.
+const LONG: f64 = 4.0 / 3.0;
+/// Triangles with a corner below this (degrees) lose their shortest edge in the final clean-up.
+const NEEDLE_DEG: f64 = 20.0;
 /// Moved triangles may turn at most this far (cosine) in a collapse or flip.
 const MIN_NORMAL_COS: f64 = 0.3;
 
@@ -171,6 +173,63 @@ impl EditMesh {
         count
     }
 
+    /// Splits every edge longer than `LONG * len` at its midpoint, projected onto the surface.
+    pub fn split_long_edges(&mut self, field: &TubeField, len: f64, plane_normals: &[Vector3<f64>]) -> usize {
+        let mut count = 0;
+        let mut t = 0;
+        while t < self.triangles.len() {
+            for k in 0..3 {
+                if !self.alive[t] {
+                    break;
+                }
+                let (a, b) = (self.triangles[t][k], self.triangles[t][(k + 1) % 3]);
+                let (pa, pb) = (self.positions[a as usize], self.positions[b as usize]);
+                if (pa - pb).norm() > LONG * len {
+                    self.split(a, b, field, len, plane_normals);
+                    count += 1;
+                }
+            }
+            t += 1;
+        }
+        count
+    }
+
+    fn split(&mut self, a: u32, b: u32, field: &TubeField, len: f64, plane_normals: &[Vector3<f64>]) {
+        let shared = self.edge_triangles(a, b);
+        let mid = Point3::from((self.positions[a as usize].coords + self.positions[b as usize].coords) * 0.5);
+        // A split boundary edge stays on its cut plane.
+        let end = match (self.pinned[a as usize], self.pinned[b as usize]) {
+            (Some(x), Some(y)) if x == y && shared.len() == 1 => Some(x),
+            _ => None,
+        };
+        let m = self.positions.len() as u32;
+        self.positions
+            .push(field.project(mid, len, end.map(|e| &plane_normals[e])));
+        self.pinned.push(end);
+        self.around.push(Vec::new());
+        for t in shared {
+            let tri = self.triangles[t as usize];
+            let i = (0..3).find(|&i| tri[i] == a || tri[i] == b).unwrap_or(0);
+            // Rotate so the edge runs x -> y in this triangle's orientation: [x, y, c].
+            let (x, y, c) = if tri[(i + 1) % 3] == a || tri[(i + 1) % 3] == b {
+                (tri[i], tri[(i + 1) % 3], tri[(i + 2) % 3])
+            } else {
+                (tri[(i + 2) % 3], tri[i], tri[(i + 1) % 3])
+            };
+            let new = self.triangles.len() as u32;
+            self.triangles[t as usize] = [x, m, c];
+            self.triangles.push([m, y, c]);
+            self.alive.push(true);
+            self.around[y as usize].retain(|&s| s != t);
+            self.around[y as usize].push(new);
+            self.around[c as usize].push(new);
+            self.around[m as usize].extend([t, new]);
+        }
+        for v in [a, b, m] {
+            self.around[v as usize].sort_unstable();
+        }
+    }
+
     /// Flips edges where that brings the four valences closer to 6 (4 on pinned boundary vertices).
     pub fn flip_edges(&mut self) -> usize {
         let mut count = 0;
@@ -206,7 +265,46 @@ impl EditMesh {
         }
     }
 
+    /// Flips edges whose opposite angles add up to more than pi (a Delaunay mesh: positive cotan
+    /// weights for the heat method), then collapses the shortest edge of any remaining needle.
+    pub fn make_delaunay(&mut self, len: f64) {
+        for _ in 0..10 {
+            let mut flipped = 0;
+            for t in 0..self.triangles.len() {
+                for k in 0..3 {
+                    if self.alive[t] {
+                        let (a, b) = (self.triangles[t][k], self.triangles[t][(k + 1) % 3]);
+                        flipped += usize::from(self.try_flip_with(a, b, Criterion::Delaunay));
+                    }
+                }
+            }
+            if flipped == 0 {
+                break;
+            }
+        }
+        for t in 0..self.triangles.len() {
+            if !self.alive[t] || min_angle(self, self.triangles[t]) >= NEEDLE_DEG.to_radians() {
+                continue;
+            }
+            let tri = self.triangles[t];
+            let k = (0..3)
+                .min_by(|&i, &j| {
+                    let l =
+                        |i: usize| (self.positions[tri[i] as usize] - self.positions[tri[(i + 1) % 3] as usize]).norm();
+                    l(i).total_cmp(&l(j))
+                })
+                .unwrap_or(0);
+            let (a, b) = (tri[k], tri[(k + 1) % 3]);
+            let mid = Point3::from((self.positions[a as usize].coords + self.positions[b as usize].coords) * 0.5);
+            self.try_collapse(a.min(b), a.max(b), mid, 2.0 * LONG * len);
+        }
+    }
+
     fn try_flip(&mut self, a: u32, b: u32) -> bool {
+        self.try_flip_with(a, b, Criterion::Valence)
+    }
+
+    fn try_flip_with(&mut self, a: u32, b: u32, criterion: Criterion) -> bool {
         let shared = self.edge_triangles(a, b);
         if shared.len() != 2 {
             return false;
@@ -225,16 +323,28 @@ impl EditMesh {
                 .unwrap_or(a)
         };
         let (c, d) = (third(t1), third(t2));
-        if c == d || self.neighbours(c).binary_search(&d).is_ok() {
+        if c == d || self.around[a as usize].len() <= 3 || self.around[b as usize].len() <= 3 {
             return false;
         }
-        if self.around[a as usize].len() <= 3 || self.around[b as usize].len() <= 3 {
-            return false;
-        }
-        let dev = |v: u32, delta: i64| (self.valence(v) + delta - self.ideal_valence(v)).pow(2);
-        let before = dev(a, 0) + dev(b, 0) + dev(c, 0) + dev(d, 0);
-        let after = dev(a, -1) + dev(b, -1) + dev(c, 1) + dev(d, 1);
-        if after >= before {
+        let better = match criterion {
+            Criterion::Valence => {
+                let dev = |v: u32, delta: i64| (self.valence(v) + delta - self.ideal_valence(v)).pow(2);
+                let before = dev(a, 0) + dev(b, 0) + dev(c, 0) + dev(d, 0);
+                let after = dev(a, -1) + dev(b, -1) + dev(c, 1) + dev(d, 1);
+                after < before
+            }
+            Criterion::Delaunay => {
+                let p = |v: u32| self.positions[v as usize];
+                let angle = |o: u32| (p(a) - p(o)).angle(&(p(b) - p(o)));
+                angle(c) + angle(d) > std::f64::consts::PI + 1e-9
+            }
+        };
+        // The flip would duplicate an existing edge c-d (checked last: it is the costly test).
+        if !better
+            || self.around[c as usize]
+                .iter()
+                .any(|&t| self.triangles[t as usize].contains(&d))
+        {
             return false;
         }
         let (new1, new2) = ([c, a, d], [d, b, c]);
@@ -318,8 +428,26 @@ impl EditMesh {
         })
     }
 
+    /// The same mesh without dead triangles and unused vertices (faster passes); pins are kept.
+    pub fn compacted(&self) -> EditMesh {
+        let (map, positions, triangles) = self.renumbered();
+        let mut m = EditMesh::new(positions, triangles);
+        for (old, &new) in map.iter().enumerate() {
+            if new != u32::MAX {
+                m.pinned[new as usize] = self.pinned[old];
+            }
+        }
+        m
+    }
+
     /// Live triangles and referenced vertices, renumbered in order of first use.
     pub fn compact(&self) -> (Vec<Point3<f64>>, Vec<[u32; 3]>) {
+        let (_, positions, triangles) = self.renumbered();
+        (positions, triangles)
+    }
+
+    /// Old-to-new vertex map (u32::MAX for unused), positions and triangles.
+    fn renumbered(&self) -> (Vec<u32>, Vec<Point3<f64>>, Vec<[u32; 3]>) {
         let mut map = vec![u32::MAX; self.positions.len()];
         let mut positions = Vec::new();
         let mut triangles = Vec::new();
@@ -335,8 +463,14 @@ impl EditMesh {
                 map[v as usize]
             }));
         }
-        (positions, triangles)
+        (map, positions, triangles)
     }
+}
+
+#[derive(Clone, Copy)]
+enum Criterion {
+    Valence,
+    Delaunay,
 }
 
 /// Smallest corner angle of a triangle, in radians.
