@@ -3,9 +3,14 @@
 //! mesh -> heat_method -> slicing -> graph_gen -> dfs -> curve_adjust -> lattice -> path.
 #![deny(unsafe_code)]
 
+pub mod curve_adjust;
 pub mod dfs;
 pub mod error;
+// The C ABI: the only module allowed to use unsafe code.
+#[allow(unsafe_code)]
+mod ffi;
 pub mod graph_gen;
+pub mod heat_method;
 pub mod mesh;
 pub mod path;
 pub mod prototype;
