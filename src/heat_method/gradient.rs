@@ -31,32 +31,29 @@ pub fn scaled_unit(v: Vector3<f64>) -> Option<Vector3<f64>> {
     Some(w / w.norm())
 }
 
-/// The unit negative gradient of `u` on every face (zero where `u` is constant on the face).
+/// The unit negative gradient of `u` on face `t` (zero where `u` is constant on the face).
 ///
-/// Heat values far from the source are tiny (1e-300 on fine meshes), so each face first divides its
+/// Heat values far from the source are tiny (1e-300 on fine meshes), so the face first divides its
 /// three values by their largest magnitude: the direction only needs their ratios, which stay well
 /// resolved long after `u^2` has underflowed to 0.
-pub fn normalized_negative_gradient(s: Surface, u: &[f64]) -> Vec<Vector3<f64>> {
-    (0..s.triangles.len())
-        .map(|t| {
-            let tri = s.triangles[t];
-            let vals = tri.map(|v| u[v as usize]);
-            let top = vals.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-            if !top.is_finite() || top <= 0.0 {
-                return Vector3::zeros();
-            }
-            let (_, rotated) = face_frame(s, t);
-            let g = rotated[0] * (vals[0] / top) + rotated[1] * (vals[1] / top) + rotated[2] * (vals[2] / top);
-            scaled_unit(-g).unwrap_or_else(Vector3::zeros)
-        })
-        .collect()
+pub fn unit_descent(s: Surface, t: usize, u: &[f64]) -> Vector3<f64> {
+    let vals = s.triangles[t].map(|v| u[v as usize]);
+    let top = vals.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    if !top.is_finite() || top <= 0.0 {
+        return Vector3::zeros();
+    }
+    let (_, rotated) = face_frame(s, t);
+    let g = rotated[0] * (vals[0] / top) + rotated[1] * (vals[1] / top) + rotated[2] * (vals[2] / top);
+    scaled_unit(-g).unwrap_or_else(Vector3::zeros)
 }
 
-/// Integrated divergence `b_i = sum_f area_f X_f . grad(phi_i)`: the right-hand side of `L phi = b`
-/// for the positive semi-definite cotan Laplacian `L`, i.e. the least-squares fit `grad phi ~ X`.
-pub fn integrated_divergence(s: Surface, field: &[Vector3<f64>]) -> Vec<f64> {
+/// Integrated divergence `b_i = sum_f area_f X_f . grad(phi_i)` of the per-face field `field(t)`:
+/// the right-hand side of `L phi = b` for the positive semi-definite cotan Laplacian `L`, i.e. the
+/// least-squares fit `grad phi ~ X`. Taking the field as a function avoids storing it.
+pub fn integrated_divergence(s: Surface, field: impl Fn(usize) -> Vector3<f64>) -> Vec<f64> {
     let mut b = vec![0.0; s.positions.len()];
-    for (t, x) in field.iter().enumerate() {
+    for t in 0..s.triangles.len() {
+        let x = field(t);
         let (cross, rotated) = face_frame(s, t);
         // area * grad(phi_c) = |cross|/2 * rotated_c / |cross|^2.
         let scale = 0.5 / cross.norm();
@@ -117,7 +114,8 @@ mod tests {
         let mesh = tilted_pair();
         let a = Vector3::new(0.7, -1.3, 2.0);
         let f: Vec<f64> = mesh.positions().iter().map(|p| a.dot(&p.coords) + 10.0).collect();
-        let reference = normalized_negative_gradient(surface(&mesh), &f);
+        let unit = |u: &[f64]| (0..2).map(|t| unit_descent(surface(&mesh), t, u)).collect::<Vec<_>>();
+        let reference = unit(&f);
         // The same field scaled to 1e-305: the squared norm of the raw gradient underflows to 0.
         let tiny: Vec<f64> = f.iter().map(|x| x * 1e-306).collect();
         let raw = face_gradients(surface(&mesh), &tiny)[0];
@@ -135,7 +133,7 @@ mod tests {
     fn divergence_is_the_adjoint_of_the_gradient_and_sums_to_zero() {
         let mesh = tilted_pair();
         let x = vec![Vector3::new(0.3, 0.9, -0.1), Vector3::new(-0.5, 0.2, 0.8)];
-        let b = integrated_divergence(surface(&mesh), &x);
+        let b = integrated_divergence(surface(&mesh), |t| x[t]);
         assert!(b.iter().sum::<f64>().abs() < 1e-12);
         // <b, f> = sum_f area_f X_f . grad f for any f.
         let f = [0.3, -1.0, 2.5, 0.7];

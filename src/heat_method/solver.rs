@@ -5,7 +5,7 @@
 //! the sources. All systems share one sparsity pattern, so one symbolic Cholesky analysis serves the
 //! heat matrices and the Poisson matrix; the numeric factorisations run in parallel.
 
-use super::gradient::{integrated_divergence, normalized_negative_gradient, Surface};
+use super::gradient::{integrated_divergence, unit_descent, Surface};
 use super::operators::{edge_lengths, Operators, Pattern};
 use super::time_step::time_step;
 use super::{HeatBoundary, HeatOptions};
@@ -31,6 +31,7 @@ pub struct HeatSolver {
     /// Boundary vertices: held at 0 (or 1 when a source) by the Dirichlet heat step.
     on_boundary: Vec<bool>,
     time_step: f64,
+    mean_edge_length: f64,
     options: HeatOptions,
     heat_neumann: Option<HeatSystem>,
     heat_dirichlet: Option<HeatSystem>,
@@ -119,6 +120,7 @@ impl HeatSolver {
             referenced,
             on_boundary,
             time_step: t,
+            mean_edge_length: mesh.mean_edge_length(),
             options: options.clone(),
             heat_neumann: heat_neumann?,
             heat_dirichlet: heat_dirichlet?,
@@ -166,8 +168,7 @@ impl HeatSolver {
     pub fn distance(&self, sources: &[u32]) -> Result<Vec<f64>> {
         let is_source = self.source_mask(sources)?;
         let u = self.heat(&is_source)?;
-        let x = normalized_negative_gradient(self.surface(), &u);
-        let mut b = integrated_divergence(self.surface(), &x);
+        let mut b = integrated_divergence(self.surface(), |t| unit_descent(self.surface(), t, &u));
         b[self.pinned] = 0.0;
         for (v, bv) in b.iter_mut().enumerate() {
             if !self.referenced[v] {
@@ -265,17 +266,15 @@ impl HeatSolver {
     fn initial_heat(&self, is_source: &[bool]) -> Vec<f64> {
         let p = &self.positions;
         let mut u0 = vec![0.0; self.n_vertices()];
-        let mut total_length = 0.0;
         for &[a, b] in &self.edges {
             let (a, b) = (a as usize, b as usize);
-            let len = (p[a] - p[b]).norm();
-            total_length += len;
             if is_source[a] && is_source[b] {
+                let len = (p[a] - p[b]).norm();
                 u0[a] += 0.5 * len;
                 u0[b] += 0.5 * len;
             }
         }
-        let h = total_length / self.edges.len().max(1) as f64;
+        let h = self.mean_edge_length;
         let root_t = self.time_step.sqrt();
         for (v, x) in u0.iter_mut().enumerate() {
             if is_source[v] {
