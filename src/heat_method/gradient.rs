@@ -120,19 +120,18 @@ mod tests {
         let tiny: Vec<f64> = f.iter().map(|x| x * 1e-306).collect();
         let raw = face_gradients(surface(&mesh), &tiny)[0];
         assert_eq!(raw.norm_squared(), 0.0, "the test must exercise underflow");
-        for (r, x) in reference
-            .iter()
-            .zip(normalized_negative_gradient(surface(&mesh), &tiny))
-        {
+        for (t, (r, x)) in reference.iter().zip(unit(&tiny)).enumerate() {
+            let n = mesh.triangle_cross(t).normalize();
+            let descent = -(a - n * n.dot(&a)).normalize();
+            assert!((r - descent).norm() < 1e-12);
             assert!((r - x).norm() < 1e-12);
-            assert!((x.norm() - 1.0).abs() < 1e-12);
         }
     }
 
     #[test]
     fn divergence_is_the_adjoint_of_the_gradient_and_sums_to_zero() {
         let mesh = tilted_pair();
-        let x = vec![Vector3::new(0.3, 0.9, -0.1), Vector3::new(-0.5, 0.2, 0.8)];
+        let x = [Vector3::new(0.3, 0.9, -0.1), Vector3::new(-0.5, 0.2, 0.8)];
         let b = integrated_divergence(surface(&mesh), |t| x[t]);
         assert!(b.iter().sum::<f64>().abs() < 1e-12);
         // <b, f> = sum_f area_f X_f . grad f for any f.
