@@ -9,9 +9,11 @@
 mod bands;
 mod branches;
 mod cycles;
+mod junctions;
 mod report;
 pub(crate) mod union_find;
 
+pub use junctions::Junction;
 pub use report::{TopologyClass, TopologyReport};
 
 use crate::error::Result;
@@ -46,6 +48,8 @@ pub struct CurveGraph {
     pub curve_path: Vec<[u32; 2]>,
     /// Independent cycles of the graph (empty for a tree), each as the curves on it.
     pub cycles: Vec<Vec<u32>>,
+    /// The splits of the tube, each one or more joints close together acting as one k-way joint.
+    pub junctions: Vec<Junction>,
     /// Findings a user should see (a band joining several curves below to several above, ...).
     pub warnings: Vec<String>,
 }
@@ -100,6 +104,10 @@ pub fn build(mesh: &Mesh, field: &[f64], layers: &Layers) -> Result<CurveGraph> 
     by_level.sort_by_key(|&c| layers.curves[c as usize].level_index);
     let (branches, curve_path) = branches::branches(&lower, &upper, &by_level, &centre_z);
     let cycles = cycles::cycles(&lower, &upper);
+    let centres: Vec<_> = layers.curves.iter().map(|c| c.centre).collect();
+    let lengths: Vec<f64> = layers.curves.iter().map(|c| c.length).collect();
+    let upper_count: Vec<usize> = upper.iter().map(Vec::len).collect();
+    let junctions = junctions::junctions(&branches, &upper_count, &centres, &lengths);
     Ok(CurveGraph {
         n_curves: n,
         edges,
@@ -109,6 +117,7 @@ pub fn build(mesh: &Mesh, field: &[f64], layers: &Layers) -> Result<CurveGraph> 
         branches,
         curve_path,
         cycles,
+        junctions,
         warnings,
     })
 }

@@ -32,9 +32,13 @@ pub struct TopologyReport {
     pub n_leaves: usize,
     /// Bottoms: curves with no lower neighbour (1 for a tube printed from one source).
     pub n_roots: usize,
-    /// Largest number of ancestors of a branch in the branch tree (0 for a single tube).
+    /// Splits of the tube (joints close together count as one k-way split).
+    pub n_junctions: usize,
+    /// Branches once each junction counts as one k-way split: the skeleton's branch count.
+    pub n_skeleton_branches: usize,
+    /// Largest number of junctions on a way from the root up (0 for a single tube).
     pub depth: usize,
-    /// Largest number of children of one branch.
+    /// Largest number of branches leaving one junction.
     pub max_children: usize,
     pub class: TopologyClass,
     pub joints: Vec<u32>,
@@ -49,20 +53,30 @@ impl TopologyReport {
         let n = graph.n_curves;
         let leaves: Vec<u32> = (0..n as u32).filter(|&c| graph.upper[c as usize].is_empty()).collect();
         let roots: Vec<u32> = (0..n as u32).filter(|&c| graph.lower[c as usize].is_empty()).collect();
-        let mut depth_of = vec![0usize; graph.branches.len()];
-        // Branches are numbered depth-first, so a parent precedes its children.
+        let nb = graph.branches.len();
+        let mut internal = vec![false; nb];
+        for j in &graph.junctions {
+            for &b in &j.internal {
+                if let Some(slot) = internal.get_mut(b as usize) {
+                    *slot = true;
+                }
+            }
+        }
+        // Junctions passed on the way up to each branch; a parent precedes its children (depth-first
+        // numbering), and a branch inside a junction passes nothing new.
+        let mut depth_of = vec![0usize; nb];
         for (b, branch) in graph.branches.iter().enumerate() {
-            if let Some(p) = branch.parent {
-                depth_of[b] = depth_of.get(p as usize).map_or(0, |d| d + 1);
+            if let Some(p) = branch.parent.filter(|&p| (p as usize) < b) {
+                depth_of[b] = depth_of[p as usize] + usize::from(!internal[b]);
             }
         }
         let depth = depth_of.iter().copied().max().unwrap_or(0);
-        let max_children = graph.branches.iter().map(|b| b.children.len()).max().unwrap_or(0);
+        let max_children = graph.junctions.iter().map(|j| j.outgoing.len()).max().unwrap_or(0);
         let class = if !graph.cycles.is_empty() {
             TopologyClass::Cyclic
         } else if roots.len() > 1 {
             TopologyClass::Combination
-        } else if graph.branches.len() <= 1 {
+        } else if depth == 0 {
             TopologyClass::SingleTube
         } else if depth == 1 && max_children == 2 {
             TopologyClass::TwoBranch
@@ -78,6 +92,8 @@ impl TopologyReport {
             n_edges: graph.edges.len(),
             n_branches: graph.branches.len(),
             n_joints: graph.joints.len(),
+            n_junctions: graph.junctions.len(),
+            n_skeleton_branches: nb - internal.iter().filter(|&&i| i).count(),
             n_leaves: leaves.len(),
             n_roots: roots.len(),
             depth,

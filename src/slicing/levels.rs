@@ -4,17 +4,17 @@
 //! A level through (or within a hair of) a saddle vertex gives a figure-8 or a loop pinched to a
 //! thin waist. Saddles are found combinatorially (the link of an interior vertex changes sign at
 //! least four times, ties broken by vertex index), and a level closer than the clearance to a saddle
-//! value is moved to exactly the clearance on its own side. Boundary vertices are not tested: a level
+//! value is moved to the nearest value clear of all saddles. A level holding a boundary loop (the
+//! source, a sink) is never moved: it must stay a layer. Boundary vertices are not tested: a level
 //! meeting the boundary gives an open curve, which is reported instead.
 
+use super::marching::on_level_tolerance;
 use super::SliceOptions;
 use crate::error::{Error, Result};
 use crate::mesh::Mesh;
 
 /// A top level this close to the field maximum (fraction of the interval) is snapped onto it.
 const TOP_SNAP: f64 = 1e-6;
-/// Attempts to move one level clear of a cluster of saddle values before giving up with a warning.
-const NUDGE_ATTEMPTS: usize = 16;
 
 /// The levels chosen for a field.
 #[derive(Debug, Clone)]
@@ -145,36 +145,55 @@ fn nudge_off_saddles(
         return levels;
     }
     let saddles = saddles(mesh, field);
+    let pinned = boundary_values(mesh, field);
+    let tol = on_level_tolerance(field, &levels);
     for k in 0..levels.len() {
-        let original = levels[k];
-        let mut level = original;
-        for _ in 0..NUDGE_ATTEMPTS {
-            match conflicting(&saddles, level, clearance) {
-                None => break,
-                Some((s, _)) => level = if level >= s { s + clearance } else { s - clearance },
-            }
-        }
-        if let Some((s, v)) = conflicting(&saddles, level, clearance) {
+        let level = levels[k];
+        let Some((s, v)) = conflicting(&saddles, level, clearance) else {
+            continue;
+        };
+        let i = pinned.partition_point(|&b| b < level - tol);
+        if pinned.get(i).is_some_and(|&b| b <= level + tol) {
             warnings.push(format!(
-                "level {k} ({original}) stays within {clearance} of the saddle at vertex {v} (field {s}): \
-                 saddles too dense to clear; the curves there may be pinched"
+                "level {k} ({level}) holds a boundary loop and stays, though the saddle at vertex {v} \
+                 (field {s}) lies within {clearance} of it"
             ));
             continue;
         }
         let below = if k > 0 { levels[k - 1] } else { f64::NEG_INFINITY };
         let above = levels.get(k + 1).copied().unwrap_or(f64::INFINITY);
-        if level != original {
-            if level <= below || level >= above {
+        // The nearest value clear of every saddle: just past one of the saddles around the level.
+        let lo = saddles.partition_point(|x| x.0 < (level - 4.0 * clearance).max(below));
+        let best = saddles[lo..]
+            .iter()
+            .take_while(|x| x.0 < (level + 4.0 * clearance).min(above))
+            .flat_map(|x| [x.0 - clearance, x.0 + clearance])
+            .filter(|&c| c > below && c < above && conflicting(&saddles, c, clearance).is_none())
+            .min_by(|a, b| (a - level).abs().total_cmp(&(b - level).abs()));
+        match best {
+            Some(moved) => {
                 warnings.push(format!(
-                    "level {k} ({original}) is within {clearance} of a saddle but cannot be moved past its neighbours"
+                    "level {k} moved from {level} to {moved}: the saddle at vertex {v} (field {s}) lay within \
+                     {clearance} of it"
                 ));
-                continue;
+                levels[k] = moved;
             }
-            warnings.push(format!(
-                "level {k} moved from {original} to {level}: a saddle value lies within {clearance} of it"
-            ));
-            levels[k] = level;
+            None => warnings.push(format!(
+                "level {k} ({level}) stays within {clearance} of the saddle at vertex {v} (field {s}): saddles \
+                 too dense to clear; the curves there may be pinched"
+            )),
         }
     }
     levels
+}
+
+/// Field values of the boundary vertices, ascending: levels through them hold a source or sink loop.
+fn boundary_values(mesh: &Mesh, field: &[f64]) -> Vec<f64> {
+    let mut out: Vec<f64> = mesh
+        .boundary_loops()
+        .iter()
+        .flat_map(|l| l.vertices.iter().map(|&v| field[v as usize]))
+        .collect();
+    out.sort_by(f64::total_cmp);
+    out
 }

@@ -12,7 +12,7 @@ use crate::mesh::Mesh;
 /// crosses all edges of the vertex's fan at that vertex).
 const MERGE_RELATIVE: f64 = 1e-9;
 /// Vertex values this close to a level (relative to the field's magnitude) count as on it.
-pub(crate) const ON_LEVEL: f64 = 1e-10;
+const ON_LEVEL: f64 = 1e-10;
 
 /// The side of every vertex for every level, and the crossings of each level.
 pub(crate) struct LevelSet<'a> {
@@ -40,12 +40,8 @@ pub(crate) struct Chain {
 impl<'a> LevelSet<'a> {
     /// `field` must have one finite value per vertex and `levels` must ascend.
     pub fn new(mesh: &'a Mesh, field: &[f64], levels: &'a [f64]) -> Self {
-        let scale = levels
-            .iter()
-            .chain(field.iter())
-            .fold(0.0f64, |m, &x| m.max(x.abs()))
-            .max(f64::MIN_POSITIVE);
-        let field: Vec<f64> = field.iter().map(|&f| snap(f, levels, ON_LEVEL * scale)).collect();
+        let tol = on_level_tolerance(field, levels);
+        let field: Vec<f64> = field.iter().map(|&f| snap(f, levels, tol)).collect();
         let edges = mesh.topology().edges();
         // A vertex on a level lies above it only when no neighbour is higher: a plateau top.
         let mut has_higher = vec![false; field.len()];
@@ -200,6 +196,12 @@ impl<'a> LevelSet<'a> {
             t = if t1 == t { t2 } else { t1 };
         }
     }
+}
+
+/// Distance within which a field value counts as on a level.
+pub(crate) fn on_level_tolerance(field: &[f64], levels: &[f64]) -> f64 {
+    let scale = levels.iter().chain(field).fold(0.0f64, |m, &x| m.max(x.abs()));
+    ON_LEVEL * scale.max(f64::MIN_POSITIVE)
 }
 
 fn span(above: &[u32], a: u32, b: u32) -> (usize, usize) {
