@@ -6,6 +6,7 @@
 pub mod dfs;
 pub mod error;
 pub mod graph_gen;
+pub mod lattice;
 pub mod mesh;
 pub mod path;
 pub mod slicing;

@@ -1,0 +1,141 @@
+//! Branch articulation (paper Fig. 9): at a joint, the parent's top-layer nodes are shared out among
+//! the children's first layers. Each child node gets a parent node, one-to-one over all children, so
+//! the mapped parent nodes form the child's true base layer.
+//!
+//! The paper takes each child node's closest parent node; taken literally that maps several child
+//! nodes near the crotch to one parent node and leaves others unused (gaps, doubled struts). Here
+//! each child receives a contiguous arc of the parent ring (arcs in the angular order of the
+//! children's centres around the parent), and the child ring is matched to its arc order-preservingly
+//! with the cyclic shift of least total squared distance: the closest correspondence that stays a
+//! bijection.
+
+use nalgebra::{Point3, Vector3};
+
+/// The base layer of one child: for each child node k, the parent node column `columns[k]`.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct ChildBase {
+    pub columns: Vec<u32>,
+    /// Largest distance between a child node and its parent node (mm).
+    pub max_distance: f64,
+}
+
+/// Newell normal of a closed polygon: follows its turning sense by the right-hand rule.
+pub fn newell_normal(ring: &[Point3<f64>]) -> Vector3<f64> {
+    let n = ring.len();
+    (0..n).fold(Vector3::zeros(), |acc, i| {
+        let (a, b) = (ring[i], ring[(i + 1) % n]);
+        acc + Vector3::new(
+            (a.y - b.y) * (a.z + b.z),
+            (a.z - b.z) * (a.x + b.x),
+            (a.x - b.x) * (a.y + b.y),
+        )
+    })
+}
+
+fn centroid(ring: &[Point3<f64>]) -> Point3<f64> {
+    let sum = ring.iter().fold(Vector3::zeros(), |acc, p| acc + p.coords);
+    Point3::from(sum / ring.len().max(1) as f64)
+}
+
+/// Articulates `children` (node rings whose sizes sum to `parent.len()`) onto the `parent` ring.
+pub fn articulate(parent: &[Point3<f64>], children: &[Vec<Point3<f64>>]) -> Vec<ChildBase> {
+    let np = parent.len();
+    let centre = centroid(parent);
+    let normal = newell_normal(parent).try_normalize(1e-12).unwrap_or_else(Vector3::z);
+    let u = (parent[0] - centre).cross(&normal).cross(&normal).try_normalize(1e-12).unwrap_or_else(|| {
+        let any = if normal.x.abs() < 0.9 { Vector3::x() } else { Vector3::y() };
+        normal.cross(&any).normalize()
+    });
+    let v = normal.cross(&u);
+    let angle = |p: Point3<f64>| {
+        let d = p - centre;
+        d.dot(&v).atan2(d.dot(&u))
+    };
+    // Children in counter-clockwise order (the parent ring's own sense, by the Newell normal).
+    let mut ring_order: Vec<usize> = (0..children.len()).collect();
+    let child_angle: Vec<f64> = children.iter().map(|c| angle(centroid(c))).collect();
+    ring_order.sort_by(|&a, &b| child_angle[a].total_cmp(&child_angle[b]));
+    let node_angle: Vec<f64> = parent.iter().map(|&p| angle(p)).collect();
+    let wrap = |a: f64| (a + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI;
+    // Rotation of the arcs: the one putting each arc's middle closest (in angle) to its child.
+    let arc_cost = |offset: usize| -> f64 {
+        let mut start = offset;
+        ring_order
+            .iter()
+            .map(|&c| {
+                let len = children[c].len();
+                let mid = (start + len / 2) % np;
+                start += len;
+                len as f64 * wrap(node_angle[mid] - child_angle[c]).abs()
+            })
+            .sum()
+    };
+    let offset = (0..np).min_by(|&a, &b| arc_cost(a).total_cmp(&arc_cost(b))).unwrap_or(0);
+    let mut bases = vec![ChildBase { columns: vec![], max_distance: 0.0 }; children.len()];
+    let mut start = offset;
+    for &c in &ring_order {
+        let arc: Vec<usize> = (0..children[c].len()).map(|j| (start + j) % np).collect();
+        start += arc.len();
+        bases[c] = match_to_arc(&children[c], parent, &arc, newell_normal(&children[c]).dot(&normal) >= 0.0);
+    }
+    bases
+}
+
+/// Order-preserving cyclic match of `child` onto `arc`: the child node at `(s +- j) mod n` gets
+/// `arc[j]`, with the sign following the child's turning sense and `s` of least squared distance.
+fn match_to_arc(child: &[Point3<f64>], parent: &[Point3<f64>], arc: &[usize], same_sense: bool) -> ChildBase {
+    let n = child.len();
+    let index = |s: usize, j: usize| if same_sense { (s + j) % n } else { (s + n - j % n) % n };
+    let cost = |s: usize| -> f64 { (0..n).map(|j| (child[index(s, j)] - parent[arc[j]]).norm_squared()).sum() };
+    let shift = (0..n).min_by(|&a, &b| cost(a).total_cmp(&cost(b))).unwrap_or(0);
+    let mut columns = vec![0u32; n];
+    let mut max_distance: f64 = 0.0;
+    for (j, &a) in arc.iter().enumerate() {
+        let k = index(shift, j);
+        columns[k] = a as u32;
+        max_distance = max_distance.max((child[k] - parent[a]).norm());
+    }
+    ChildBase { columns, max_distance }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ring(cx: f64, r: f64, z: f64, n: usize) -> Vec<Point3<f64>> {
+        (0..n)
+            .map(|i| {
+                let a = std::f64::consts::TAU * i as f64 / n as f64;
+                Point3::new(cx + r * a.cos(), r * a.sin(), z)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn two_children_share_the_parent_ring_one_to_one() {
+        let parent = ring(0.0, 40.0, 0.0, 40);
+        let children = vec![ring(-20.0, 20.0, 10.0, 20), ring(20.0, 20.0, 10.0, 20)];
+        let bases = articulate(&parent, &children);
+        let mut used: Vec<u32> = bases.iter().flat_map(|b| b.columns.clone()).collect();
+        used.sort();
+        assert_eq!(used, (0..40).collect::<Vec<u32>>(), "every parent node used exactly once");
+        // The left child gets the left half of the parent ring (x <= 0 up to the waist).
+        assert!(bases[0].columns.iter().all(|&c| parent[c as usize].x <= 1e-9));
+        assert!(bases[1].columns.iter().all(|&c| parent[c as usize].x >= -1e-9));
+        // The outermost child node maps onto the outermost parent node.
+        assert_eq!(bases[0].columns[10], 20);
+        assert!(bases[0].max_distance < 45.0, "max distance {}", bases[0].max_distance);
+    }
+
+    #[test]
+    fn a_reversed_child_is_matched_in_reverse() {
+        let parent = ring(0.0, 40.0, 0.0, 20);
+        let mut child = ring(0.0, 40.0, 10.0, 20);
+        child.reverse();
+        let bases = articulate(&parent, &[child.clone()]);
+        for (k, &c) in bases[0].columns.iter().enumerate() {
+            let d = child[k] - parent[c as usize];
+            assert!((d.x.abs() + d.y.abs()) < 1e-9, "child node {k} sits above its parent node");
+        }
+    }
+}

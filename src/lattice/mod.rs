@@ -1,0 +1,446 @@
+//! Lattice: nodes and woven struts over the adjusted, ordered layers (paper 2.2, 3.5, Figs. 8-9).
+//!
+//! Every node carries its hierarchy path `{branch; layer; k}` (the paper's N = {n_ijk}) and whether
+//! it is internal (on the curve) or external (offset outward). Struts are stored directed and in
+//! printing order, so [`crate::path::Path`] only adds travels, tool axes and speeds.
+
+pub mod articulation;
+pub mod node_division;
+pub mod offset;
+pub mod weaving;
+
+#[cfg(test)]
+pub(crate) mod synthetic;
+
+pub use articulation::ChildBase;
+pub use offset::OffsetMode;
+pub use weaving::{Beneath, Strut};
+
+use crate::dfs::Order;
+use crate::error::{invalid_arg, require_positive, Error, Result};
+use crate::graph_gen::CurveGraph;
+use crate::mesh::Mesh;
+use crate::slicing::Layers;
+use nalgebra::Point3;
+use serde::Serialize;
+
+/// Parameters of the lattice.
+#[derive(Debug, Clone, Serialize, serde::Deserialize)]
+pub struct LatticeOptions {
+    /// Target arc length between consecutive nodes of a layer (mm). Node counts are equal on the
+    /// layers of a branch and add up at joints, so actual spacings vary around this target.
+    pub node_interval: f64,
+    /// Printable distance of the external nodes from the internal ones (mm); the paper uses 30.
+    pub offset: f64,
+    pub offset_mode: OffsetMode,
+    /// Weaving pattern: `[0, 1]` (the paper's {0;1}) or `[1, 0]` (zigzags leaning the other way).
+    pub weave_pattern: [u8; 2],
+}
+
+impl Default for LatticeOptions {
+    fn default() -> Self {
+        LatticeOptions { node_interval: 30.0, offset: 30.0, offset_mode: OffsetMode::CentreVector, weave_pattern: [0, 1] }
+    }
+}
+
+/// A lattice node `n_ijk`.
+#[derive(Debug, Clone, Serialize)]
+pub struct Node {
+    pub position: Point3<f64>,
+    /// `{branch; layer; k}`: DataTree path of its curve plus its index on the curve.
+    pub path: [u32; 3],
+    pub external: bool,
+    /// The curve the node belongs to.
+    pub curve: u32,
+}
+
+/// The nodes of one curve's layer, by column k.
+#[derive(Debug, Clone, Serialize)]
+pub struct CurveRing {
+    pub int: Vec<u32>,
+    pub ext: Vec<u32>,
+}
+
+/// One joint: the parent's top curve and each child's articulated base layer.
+#[derive(Debug, Clone, Serialize)]
+pub struct Joint {
+    pub parent_curve: u32,
+    /// `(child's first curve, base)`: base column k is the parent node column under child column k.
+    pub children: Vec<(u32, ChildBase)>,
+}
+
+/// The woven lattice.
+#[derive(Debug, Clone, Serialize)]
+pub struct Lattice {
+    pub nodes: Vec<Node>,
+    /// Directed struts in printing order (DFS branch order).
+    pub struts: Vec<Strut>,
+    /// Per curve (index as in `Layers::curves`), its node columns.
+    pub rings: Vec<CurveRing>,
+    /// Per curve, the layer its step is woven onto.
+    pub beneath: Vec<Beneath>,
+    /// Node count of each branch's layers.
+    pub branch_nodes: Vec<u32>,
+    pub joints: Vec<Joint>,
+    pub options: LatticeOptions,
+}
+
+impl Lattice {
+    /// Builds the lattice with centre-vector offsets. For [`OffsetMode::SurfaceNormal`] use
+    /// [`Lattice::build_on_mesh`], which has the mesh the normals come from.
+    pub fn build(layers: &Layers, graph: &CurveGraph, order: &Order, options: &LatticeOptions) -> Result<Lattice> {
+        if options.offset_mode == OffsetMode::SurfaceNormal {
+            return invalid_arg!("offset mode SurfaceNormal needs the mesh: call Lattice::build_on_mesh");
+        }
+        build(layers, graph, order, options, None)
+    }
+
+    /// Builds the lattice; with [`OffsetMode::SurfaceNormal`] the offsets follow the normals of the
+    /// mesh the layers were sliced from (each curve point's mesh edge).
+    pub fn build_on_mesh(
+        mesh: &Mesh,
+        layers: &Layers,
+        graph: &CurveGraph,
+        order: &Order,
+        options: &LatticeOptions,
+    ) -> Result<Lattice> {
+        build(layers, graph, order, options, Some(mesh))
+    }
+
+    /// Node positions as `x, y, z` triples.
+    pub fn node_xyz(&self) -> Vec<f64> {
+        self.nodes.iter().flat_map(|n| [n.position.x, n.position.y, n.position.z]).collect()
+    }
+
+    /// Node paths as `branch, layer, k, external` quadruples.
+    pub fn node_paths(&self) -> Vec<u32> {
+        self.nodes.iter().flat_map(|n| [n.path[0], n.path[1], n.path[2], n.external as u32]).collect()
+    }
+
+    /// Struts as `a, b` pairs in printing order.
+    pub fn strut_pairs(&self) -> Vec<u32> {
+        self.struts.iter().flat_map(|s| [s.a, s.b]).collect()
+    }
+
+    /// Whether node `i` lies on a build-plate layer (the first layer of a root branch).
+    pub fn on_plate(&self, node: u32) -> bool {
+        self.nodes
+            .get(node as usize)
+            .and_then(|n| self.beneath.get(n.curve as usize))
+            .is_some_and(|b| matches!(b, Beneath::Plate))
+    }
+
+    /// Length of a strut (mm).
+    pub fn strut_length(&self, s: &Strut) -> f64 {
+        (self.nodes[s.b as usize].position - self.nodes[s.a as usize].position).norm()
+    }
+}
+
+fn validate_options(o: &LatticeOptions) -> Result<()> {
+    require_positive("node_interval", o.node_interval)?;
+    require_positive("offset", o.offset)?;
+    if o.weave_pattern != [0, 1] && o.weave_pattern != [1, 0] {
+        return invalid_arg!("weave_pattern must be [0, 1] or [1, 0], got {:?}", o.weave_pattern);
+    }
+    Ok(())
+}
+
+/// Checks the stage inputs agree with each other; returns each curve's `(branch, layer)`.
+fn validate_inputs(layers: &Layers, graph: &CurveGraph, order: &Order) -> Result<Vec<(usize, usize)>> {
+    let nc = layers.curves.len();
+    if nc == 0 || graph.branches.is_empty() {
+        return Err(Error::EmptyResult("no curve or no branch to build a lattice on".into()));
+    }
+    if graph.n_curves != nc {
+        return invalid_arg!("graph has {} curves but layers have {nc}", graph.n_curves);
+    }
+    let mut place = vec![None; nc];
+    for (b, branch) in graph.branches.iter().enumerate() {
+        if branch.curves.is_empty() {
+            return Err(Error::Topology(format!("branch {b} has no curve")));
+        }
+        if let Some(p) = branch.parent {
+            if p as usize >= graph.branches.len() {
+                return Err(Error::Topology(format!("branch {b} names parent {p}, which does not exist")));
+            }
+        }
+        for (j, &c) in branch.curves.iter().enumerate() {
+            let slot = place.get_mut(c as usize).ok_or_else(|| {
+                Error::Topology(format!("branch {b} layer {j} is curve {c}, out of range (have {nc})"))
+            })?;
+            if slot.replace((b, j)).is_some() {
+                return Err(Error::Topology(format!("curve {c} belongs to more than one branch")));
+            }
+        }
+    }
+    let place: Vec<(usize, usize)> = place
+        .iter()
+        .enumerate()
+        .map(|(c, p)| p.ok_or_else(|| Error::Topology(format!("curve {c} is in no branch"))))
+        .collect::<Result<_>>()?;
+    for (i, curve) in layers.curves.iter().enumerate() {
+        if !curve.closed {
+            return Err(Error::Topology(format!("curve {i} is open: a lattice ring needs a closed curve")));
+        }
+        if curve.points.len() < 3 {
+            return Err(Error::Topology(format!("curve {i} has {} points, need 3", curve.points.len())));
+        }
+        let finite = curve.points.iter().all(|p| p.coords.iter().all(|v| v.is_finite()));
+        if !finite || !curve.centre.coords.iter().all(|v| v.is_finite()) || !(curve.length > 0.0) {
+            return invalid_arg!("curve {i} has a non-finite point, centre or a zero length");
+        }
+        if curve.edges.len() != curve.points.len() {
+            return invalid_arg!("curve {i} has {} points but {} edges", curve.points.len(), curve.edges.len());
+        }
+    }
+    let mut printed = vec![false; nc];
+    if order.curves.len() != nc {
+        return invalid_arg!("order has {} curves, layers have {nc}", order.curves.len());
+    }
+    for (i, &c) in order.curves.iter().enumerate() {
+        let (b, j) = *place
+            .get(c as usize)
+            .ok_or_else(|| Error::Topology(format!("order position {i} is curve {c}, out of range")))?;
+        if printed[c as usize] {
+            return Err(Error::Topology(format!("order prints curve {c} twice (position {i})")));
+        }
+        let below = if j > 0 {
+            Some(graph.branches[b].curves[j - 1])
+        } else {
+            graph.branches[b].parent.and_then(|p| graph.branches[p as usize].curves.last().copied())
+        };
+        if let Some(l) = below {
+            if !printed[l as usize] {
+                return Err(Error::Topology(format!(
+                    "order prints curve {c} (position {i}) before curve {l} beneath it"
+                )));
+            }
+        }
+        printed[c as usize] = true;
+    }
+    Ok(place)
+}
+
+fn build(
+    layers: &Layers,
+    graph: &CurveGraph,
+    order: &Order,
+    options: &LatticeOptions,
+    mesh: Option<&Mesh>,
+) -> Result<Lattice> {
+    validate_options(options)?;
+    let place = validate_inputs(layers, graph, order)?;
+    let curves = &layers.curves;
+    node_division::top_down_order(graph)?;
+    check_offset_scale(layers, graph, options.offset)?;
+    let counts = node_division::branch_counts(graph, curves, options.node_interval)?;
+
+    // Internal positions per curve, then the external ones.
+    let divided: Vec<_> = curves.iter().enumerate().map(|(c, curve)| node_division::divide(curve, counts[place[c].0])).collect();
+    let mut nodes = Vec::new();
+    let mut rings = vec![CurveRing { int: vec![], ext: vec![] }; curves.len()];
+    for &c in &order.curves {
+        let c = c as usize;
+        let normals = match (options.offset_mode, mesh) {
+            (OffsetMode::SurfaceNormal, Some(m)) => Some(offset::curve_normals(m, c, &curves[c])?),
+            _ => None,
+        };
+        let ext = offset::offset_nodes(c, &curves[c], &divided[c], options.offset, normals.as_deref())?;
+        let (b, j) = place[c];
+        for (external, list) in [(false, divided[c].iter().map(|d| d.0).collect::<Vec<_>>()), (true, ext)] {
+            for (k, position) in list.into_iter().enumerate() {
+                let id = nodes.len() as u32;
+                nodes.push(Node { position, path: [b as u32, j as u32, k as u32], external, curve: c as u32 });
+                if external {
+                    rings[c].ext.push(id);
+                } else {
+                    rings[c].int.push(id);
+                }
+            }
+        }
+    }
+
+    // What each step weaves onto: the plate, the layer below, or an articulated base at a joint.
+    let mut beneath = vec![Beneath::Plate; curves.len()];
+    let mut joints = Vec::new();
+    for (b, branch) in graph.branches.iter().enumerate() {
+        for w in branch.curves.windows(2) {
+            beneath[w[1] as usize] = Beneath::Curve { curve: w[0], columns: None };
+        }
+        if branch.children.is_empty() {
+            continue;
+        }
+        let top = *branch.curves.last().unwrap_or(&0);
+        let parent_pos: Vec<Point3<f64>> = divided[top as usize].iter().map(|d| d.0).collect();
+        let firsts: Vec<u32> = branch.children.iter().map(|&ch| graph.branches[ch as usize].curves[0]).collect();
+        let child_pos: Vec<Vec<Point3<f64>>> =
+            firsts.iter().map(|&f| divided[f as usize].iter().map(|d| d.0).collect()).collect();
+        let bases = articulation::articulate(&parent_pos, &child_pos);
+        for (&f, base) in firsts.iter().zip(&bases) {
+            beneath[f as usize] = Beneath::Curve { curve: top, columns: Some(base.columns.clone()) };
+        }
+        debug_assert!(counts[b] == firsts.iter().map(|&f| divided[f as usize].len()).sum::<usize>());
+        joints.push(Joint { parent_curve: top, children: firsts.into_iter().zip(bases).collect() });
+    }
+
+    let positions: Vec<Point3<f64>> = nodes.iter().map(|n| n.position).collect();
+    let struts = weaving::weave(&weaving::WeaveInput {
+        rings: &rings,
+        beneath: &beneath,
+        positions: &positions,
+        order: &order.curves,
+        reverse: options.weave_pattern == [1, 0],
+    });
+    if struts.is_empty() {
+        return Err(Error::EmptyResult("the weave produced no strut".into()));
+    }
+    Ok(Lattice {
+        nodes,
+        struts,
+        rings,
+        beneath,
+        branch_nodes: counts.iter().map(|&n| n as u32).collect(),
+        joints,
+        options: options.clone(),
+    })
+}
+
+/// An offset larger than ten times a branch's mean radius puts the external nodes far outside
+/// the geometry: almost surely a unit mistake (metres for millimetres), so refuse it.
+fn check_offset_scale(layers: &Layers, graph: &CurveGraph, offset: f64) -> Result<()> {
+    for (b, branch) in graph.branches.iter().enumerate() {
+        let radii: Vec<f64> = branch
+            .curves
+            .iter()
+            .map(|&c| {
+                let curve = &layers.curves[c as usize];
+                curve.points.iter().map(|p| (p - curve.centre).norm()).sum::<f64>() / curve.points.len() as f64
+            })
+            .collect();
+        let radius = radii.iter().sum::<f64>() / radii.len() as f64;
+        if offset > 10.0 * radius {
+            return invalid_arg!(
+                "offset {offset} mm is more than 10 times the mean radius {radius:.3} mm of branch {b}"
+            );
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::path::StrutKind;
+    use std::collections::HashSet;
+
+    fn undirected(l: &Lattice) -> HashSet<(u32, u32)> {
+        l.struts.iter().map(|s| (s.a.min(s.b), s.a.max(s.b))).collect()
+    }
+
+    fn breaks(l: &Lattice) -> usize {
+        l.struts.windows(2).filter(|w| w[0].b != w[1].a).count()
+    }
+
+    #[test]
+    fn tube_lattice_is_one_walk_with_all_four_types_and_no_repeat() {
+        let (layers, graph, order) = synthetic::tube(5, 50.0, 20.0, 64);
+        let l = Lattice::build(&layers, &graph, &order, &LatticeOptions::default()).unwrap();
+        let n = l.branch_nodes[0] as usize;
+        assert!(l.rings.iter().all(|r| r.int.len() == n && r.ext.len() == n), "equal counts per branch");
+        assert_eq!(l.nodes.len(), 5 * 2 * n);
+        assert_eq!(undirected(&l).len(), l.struts.len(), "no strut twice");
+        assert_eq!(breaks(&l), 0, "one continuous walk");
+        assert_eq!(l.struts.len(), 4 * n + 4 * (9 * n - 1));
+        for kind in [StrutKind::HorizontalZigzag, StrutKind::Horizontal, StrutKind::VerticalZigzag, StrutKind::InclinedZigzag] {
+            assert!(l.struts.iter().any(|s| s.kind == kind), "{kind:?} present");
+        }
+        let touched: HashSet<u32> = l.struts.iter().flat_map(|s| [s.a, s.b]).collect();
+        assert_eq!(touched.len(), l.nodes.len(), "every node reached");
+        // Paths: external flag and {branch; layer; k}.
+        let node = &l.nodes[l.rings[3].ext[2] as usize];
+        assert_eq!((node.path, node.external), ([0, 3, 2], true));
+        // Vertical struts join consecutive layers, one layer interval apart.
+        for s in l.struts.iter().filter(|s| s.kind == StrutKind::VerticalZigzag) {
+            let (a, b) = (&l.nodes[s.a as usize], &l.nodes[s.b as usize]);
+            assert_eq!(a.path[1].abs_diff(b.path[1]), 1);
+            assert_eq!(a.external, b.external);
+            assert!(((a.position.z - b.position.z).abs() - 20.0).abs() < 1e-9);
+        }
+        for s in l.struts.iter().filter(|s| s.kind == StrutKind::InclinedZigzag) {
+            let (a, b) = (&l.nodes[s.a as usize], &l.nodes[s.b as usize]);
+            let (lower, upper) = if a.path[1] < b.path[1] { (a, b) } else { (b, a) };
+            assert!(!lower.external && upper.external, "inclined: internal lower to external upper");
+        }
+    }
+
+    #[test]
+    fn pattern_one_zero_mirrors_the_zigzag_diagonals() {
+        let (layers, graph, order) = synthetic::tube(2, 50.0, 20.0, 64);
+        let lean = |pattern| {
+            let options = LatticeOptions { weave_pattern: pattern, ..Default::default() };
+            let l = Lattice::build(&layers, &graph, &order, &options).unwrap();
+            let n = l.branch_nodes[0];
+            // The first vertical diagonal: upper internal k to lower internal k +- 1.
+            let s = l.struts.iter().find(|s| {
+                s.kind == StrutKind::VerticalZigzag && l.nodes[s.a as usize].path[2] != l.nodes[s.b as usize].path[2]
+            });
+            let s = s.unwrap();
+            ((l.nodes[s.b as usize].path[2] + n - l.nodes[s.a as usize].path[2]) % n, n)
+        };
+        assert_eq!(lean([0, 1]).0, 1);
+        let (back, n) = lean([1, 0]);
+        assert_eq!(back, n - 1, "pattern {{1;0}} leans back by one column");
+    }
+
+    #[test]
+    fn y_joint_is_articulated_one_to_one_and_travels_only_at_the_jump() {
+        let (layers, graph, order) = synthetic::y_tree(6, 5, 40.0, 20.0);
+        let options = LatticeOptions { node_interval: 12.0, ..Default::default() };
+        let l = Lattice::build(&layers, &graph, &order, &options).unwrap();
+        let nb = &l.branch_nodes;
+        assert_eq!(nb[1] + nb[2], nb[0], "children's counts add up to the parent's");
+        assert_eq!(l.joints.len(), 1);
+        let mut used: Vec<u32> = l.joints[0].children.iter().flat_map(|(_, b)| b.columns.clone()).collect();
+        used.sort();
+        assert_eq!(used, (0..nb[0]).collect::<Vec<_>>(), "every parent top node bases one child node");
+        assert_eq!(undirected(&l).len(), l.struts.len(), "no strut twice");
+        assert_eq!(breaks(&l), order.jumps.len(), "travels only at order jumps");
+        let touched: HashSet<u32> = l.struts.iter().flat_map(|s| [s.a, s.b]).collect();
+        assert_eq!(touched.len(), l.nodes.len());
+        // Joint struts reach from each child's first layer down to the parent's top layer.
+        let top = *graph.branches[0].curves.last().unwrap();
+        for (first, _) in &l.joints[0].children {
+            let down = l.struts.iter().filter(|s| {
+                s.curve == *first && s.kind == StrutKind::VerticalZigzag && l.nodes[s.b as usize].curve == top
+            });
+            assert!(down.count() > 0, "child {first} is woven onto the parent's top layer");
+        }
+    }
+
+    #[test]
+    fn bad_options_and_inputs_are_rejected_with_a_message() {
+        let (layers, graph, order) = synthetic::tube(3, 50.0, 20.0, 32);
+        let bad = [
+            LatticeOptions { node_interval: f64::NAN, ..Default::default() },
+            LatticeOptions { node_interval: -1.0, ..Default::default() },
+            LatticeOptions { offset: 0.0, ..Default::default() },
+            LatticeOptions { offset: 30_000.0, ..Default::default() },
+            LatticeOptions { weave_pattern: [0, 0], ..Default::default() },
+            LatticeOptions { offset_mode: OffsetMode::SurfaceNormal, ..Default::default() },
+        ];
+        for o in bad {
+            match Lattice::build(&layers, &graph, &order, &o) {
+                Err(Error::InvalidArgument(m)) => assert!(!m.is_empty()),
+                other => panic!("{o:?} gave {other:?}"),
+            }
+        }
+        let mut reversed = order.clone();
+        reversed.curves.reverse();
+        assert!(matches!(Lattice::build(&layers, &graph, &reversed, &Default::default()), Err(Error::Topology(_))));
+        let mut open = layers.clone();
+        open.curves[1].closed = false;
+        assert!(matches!(Lattice::build(&open, &graph, &order, &Default::default()), Err(Error::Topology(_))));
+        let empty = Layers::default();
+        assert!(matches!(Lattice::build(&empty, &graph, &order, &Default::default()), Err(Error::EmptyResult(_))));
+    }
+}

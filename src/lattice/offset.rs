@@ -1,0 +1,117 @@
+//! External nodes (paper 3.5): each internal node moved outward by the printable distance, along the
+//! vector from its curve's centre (the paper) or along the surface normal (option).
+
+use super::node_division::CurveParam;
+use crate::error::{Error, Result};
+use crate::mesh::Mesh;
+use crate::slicing::Curve;
+use nalgebra::{Point3, Vector3};
+
+/// Direction along which external nodes are offset.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum OffsetMode {
+    /// From the curve centre through the node, as the paper does.
+    CentreVector,
+    /// The mesh normal at the node, turned to point away from the curve centre.
+    SurfaceNormal,
+}
+
+/// The external position of each internal node of `curve`.
+pub fn offset_nodes(
+    curve_index: usize,
+    curve: &Curve,
+    nodes: &[(Point3<f64>, CurveParam)],
+    distance: f64,
+    normals: Option<&[Vector3<f64>]>,
+) -> Result<Vec<Point3<f64>>> {
+    nodes
+        .iter()
+        .enumerate()
+        .map(|(k, &(p, param))| {
+            let radial = p - curve.centre;
+            let dir = match normals {
+                None => radial,
+                Some(n) => {
+                    let next = (param.segment + 1) % n.len();
+                    let normal = n[param.segment] * (1.0 - param.t) + n[next] * param.t;
+                    if normal.dot(&radial) < 0.0 {
+                        -normal
+                    } else {
+                        normal
+                    }
+                }
+            };
+            dir.try_normalize(1e-9).map(|d| p + d * distance).ok_or_else(|| {
+                Error::InvalidArgument(format!(
+                    "curve {curve_index}, node {k}: no offset direction (node at the curve centre or zero normal)"
+                ))
+            })
+        })
+        .collect()
+}
+
+/// The mesh normal at each point of `curve`: the area-weighted normal of the triangles of the
+/// edge the point lies on.
+pub fn curve_normals(mesh: &Mesh, curve_index: usize, curve: &Curve) -> Result<Vec<Vector3<f64>>> {
+    let topo = mesh.topology();
+    let edge_tris = topo.edge_triangles();
+    curve
+        .edges
+        .iter()
+        .enumerate()
+        .map(|(i, &e)| {
+            let tris = edge_tris.get(e as usize).ok_or_else(|| {
+                Error::InvalidArgument(format!(
+                    "curve {curve_index}, point {i}: edge {e} is not an edge of the mesh ({} edges)",
+                    edge_tris.len()
+                ))
+            })?;
+            Ok(tris
+                .iter()
+                .filter(|&&t| (t as usize) < mesh.n_triangles())
+                .fold(Vector3::zeros(), |acc, &t| acc + mesh.triangle_cross(t as usize)))
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::lattice::node_division::divide;
+    use crate::lattice::synthetic;
+
+    #[test]
+    fn centre_vector_offset_moves_nodes_radially_by_the_distance() {
+        let layers = synthetic::tube(1, 50.0, 20.0, 64).0;
+        let curve = &layers.curves[0];
+        let nodes = divide(curve, 8);
+        let ext = offset_nodes(0, curve, &nodes, 30.0, None).unwrap();
+        for (e, (p, _)) in ext.iter().zip(&nodes) {
+            assert!(((e - curve.centre).norm() - 80.0).abs() < 1e-9);
+            assert!(((e - p).norm() - 30.0).abs() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn surface_normal_offset_is_turned_outward() {
+        let layers = synthetic::tube(1, 50.0, 20.0, 16).0;
+        let curve = &layers.curves[0];
+        // Inward-pointing, tilted normals: the offset must still go outward.
+        let normals: Vec<Vector3<f64>> =
+            curve.points.iter().map(|p| -(p - curve.centre) + Vector3::new(0.0, 0.0, 10.0)).collect();
+        let nodes = divide(curve, 4);
+        let ext = offset_nodes(0, curve, &nodes, 30.0, Some(&normals)).unwrap();
+        for (e, (p, _)) in ext.iter().zip(&nodes) {
+            assert!((e - curve.centre).norm() > (p - curve.centre).norm());
+            assert!(e.z < p.z, "follows the (flipped) normal, not the radial vector");
+        }
+    }
+
+    #[test]
+    fn a_node_at_the_centre_is_an_error() {
+        let mut layers = synthetic::tube(1, 50.0, 20.0, 16).0;
+        layers.curves[0].centre = layers.curves[0].points[0];
+        let nodes = divide(&layers.curves[0], 4);
+        assert!(matches!(offset_nodes(0, &layers.curves[0], &nodes, 30.0, None), Err(Error::InvalidArgument(_))));
+    }
+}

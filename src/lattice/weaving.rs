@@ -1,0 +1,154 @@
+//! Weaving (paper Fig. 8): the struts of the lattice, in printing order, as one walk per layer.
+//!
+//! The paper weaves pairs of node lists with the pattern {0;1} (one node from each list in turn):
+//! (a) internal/external of a layer, (b) along a layer, (c) lower/upper layer, internal and external,
+//! (d) internal lower/external upper. Printed pass by pass those zigzags would need travels or
+//! doubled struts between passes, so here all the zigzags of one layer step are interleaved column by
+//! column into a single walk (an Euler trail of the step's struts): per column k, with L the lower
+//! and U the new layer, I internal, E external, k' the next column:
+//!
+//! ```text
+//! E_L[k] -> E_U[k]   (c)     I_U[k] -> E_U[k]   (a)     I_U[k] -> I_L[k']  (c)
+//! E_U[k] -> I_L[k]   (d)     E_U[k] -> I_U[k']  (a)     I_L[k'] -> E_U[k]  (d)
+//! I_L[k] -> I_U[k]   (c)     I_U[k'] -> I_U[k]  (b)     E_U[k] -> E_L[k']  (c)
+//! ```
+//!
+//! The walk ends at E_L[k'], where the next column starts. The last column omits its final strut so
+//! the layer ends on the new layer (E_U), where the next layer's walk starts: the start column turns
+//! by one per layer (a spiral seam) and every strut is printed once. The build-plate layer has no
+//! lower layer: E[k] -> I[k] -> I[k'] -> E[k] -> E[k'] (a, b, a, b). At a joint, a child's lower
+//! layer is its articulated base; the walk from the parent's last node to the child's first goes
+//! along the parent's external ring (b), which no layer step uses.
+
+use super::CurveRing;
+use crate::path::StrutKind;
+use nalgebra::Point3;
+use serde::Serialize;
+use std::collections::HashSet;
+
+/// A strut, directed as printed: from node `a` to node `b`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Strut {
+    pub a: u32,
+    pub b: u32,
+    pub kind: StrutKind,
+    /// The curve whose layer step prints this strut.
+    pub curve: u32,
+}
+
+/// The layer beneath a curve's layer step.
+#[derive(Debug, Clone, Serialize)]
+pub enum Beneath {
+    /// First layer of a root branch: on the build plate.
+    Plate,
+    /// The layer of curve `curve`; `columns[k]` (when articulated) is the node column of that curve
+    /// under column k of this one, else column k itself.
+    Curve { curve: u32, columns: Option<Vec<u32>> },
+}
+
+/// Everything the weave reads.
+pub struct WeaveInput<'a> {
+    pub rings: &'a [CurveRing],
+    pub beneath: &'a [Beneath],
+    pub positions: &'a [Point3<f64>],
+    pub order: &'a [u32],
+    /// Pattern {1;0}: the zigzags lean the other way (columns walked against the curve orientation).
+    pub reverse: bool,
+}
+
+/// All struts in printing order.
+pub fn weave(input: &WeaveInput) -> Vec<Strut> {
+    let mut out = Vec::new();
+    let mut walked: HashSet<(u32, u32)> = HashSet::new();
+    let mut current: Option<u32> = None;
+    for &c in input.order {
+        let ring = &input.rings[c as usize];
+        let n = ring.int.len();
+        let step = |j: usize, c0: usize| -> usize {
+            if input.reverse {
+                (c0 + n * (j / n + 1) - j % n) % n
+            } else {
+                (c0 + j) % n
+            }
+        };
+        let mut push = |a: u32, b: u32, kind: StrutKind| out.push(Strut { a, b, kind, curve: c });
+        match &input.beneath[c as usize] {
+            Beneath::Plate => {
+                let c0 = current.map_or(0, |p| nearest(input.positions, &ring.ext, p));
+                for j in 0..n {
+                    let (k, k1) = (step(j, c0), step(j + 1, c0));
+                    push(ring.ext[k], ring.int[k], StrutKind::HorizontalZigzag);
+                    push(ring.int[k], ring.int[k1], StrutKind::Horizontal);
+                    push(ring.int[k1], ring.ext[k], StrutKind::HorizontalZigzag);
+                    push(ring.ext[k], ring.ext[k1], StrutKind::Horizontal);
+                    walked.insert((ring.ext[k].min(ring.ext[k1]), ring.ext[k].max(ring.ext[k1])));
+                }
+                current = Some(ring.ext[c0]);
+            }
+            Beneath::Curve { curve, columns } => {
+                let below = &input.rings[*curve as usize];
+                let col = |k: usize| columns.as_ref().map_or(k, |m| m[k] as usize);
+                let li: Vec<u32> = (0..n).map(|k| below.int[col(k)]).collect();
+                let le: Vec<u32> = (0..n).map(|k| below.ext[col(k)]).collect();
+                let c0 = match current.and_then(|p| le.iter().position(|&e| e == p)) {
+                    Some(k) => k,
+                    None => {
+                        let start = current.map_or(0, |p| nearest(input.positions, &le, p));
+                        if let Some(p) = current {
+                            for (a, b) in ring_walk(&below.ext, p, le[start], &walked) {
+                                walked.insert((a.min(b), a.max(b)));
+                                push(a, b, StrutKind::Horizontal);
+                            }
+                        }
+                        start
+                    }
+                };
+                for j in 0..n {
+                    let (k, k1) = (step(j, c0), step(j + 1, c0));
+                    let (ui, ue) = (ring.int[k], ring.ext[k]);
+                    push(le[k], ue, StrutKind::VerticalZigzag);
+                    push(ue, li[k], StrutKind::InclinedZigzag);
+                    push(li[k], ui, StrutKind::VerticalZigzag);
+                    push(ui, ue, StrutKind::HorizontalZigzag);
+                    push(ue, ring.int[k1], StrutKind::HorizontalZigzag);
+                    push(ring.int[k1], ui, StrutKind::Horizontal);
+                    push(ui, li[k1], StrutKind::VerticalZigzag);
+                    push(li[k1], ue, StrutKind::InclinedZigzag);
+                    if j + 1 < n {
+                        push(ue, le[k1], StrutKind::VerticalZigzag);
+                    }
+                }
+                current = Some(ring.ext[step(n - 1, c0)]);
+            }
+        }
+    }
+    out
+}
+
+/// Index in `ids` of the node nearest to node `p`.
+fn nearest(positions: &[Point3<f64>], ids: &[u32], p: u32) -> usize {
+    let at = positions[p as usize];
+    (0..ids.len())
+        .min_by(|&a, &b| {
+            let da = (positions[ids[a] as usize] - at).norm_squared();
+            let db = (positions[ids[b] as usize] - at).norm_squared();
+            da.total_cmp(&db)
+        })
+        .unwrap_or(0)
+}
+
+/// The struts walking along `ring` from node `from` to node `to` the shorter way round, or none when
+/// `from` is not on the ring or that way repeats a strut already walked (the path then travels).
+fn ring_walk(ring: &[u32], from: u32, to: u32, walked: &HashSet<(u32, u32)>) -> Vec<(u32, u32)> {
+    let n = ring.len();
+    let (Some(i), Some(j)) = (ring.iter().position(|&x| x == from), ring.iter().position(|&x| x == to)) else {
+        return vec![];
+    };
+    let forward = (j + n - i) % n;
+    let (len, dir) = if forward <= n - forward { (forward, 1) } else { (n - forward, n - 1) };
+    let moves: Vec<(u32, u32)> = (0..len).map(|s| (ring[(i + s * dir) % n], ring[(i + (s + 1) * dir) % n])).collect();
+    if moves.iter().any(|&(a, b)| walked.contains(&(a.min(b), a.max(b)))) {
+        return vec![];
+    }
+    moves
+}
