@@ -15,7 +15,7 @@ use nalgebra::{Point3, Vector3};
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct ChildBase {
     pub columns: Vec<u32>,
-    /// Largest distance between a child node and its parent node (mm).
+    /// Largest distance between a child node and its parent node, internal or external (mm).
     pub max_distance: f64,
 }
 
@@ -37,15 +37,33 @@ fn centroid(ring: &[Point3<f64>]) -> Point3<f64> {
     Point3::from(sum / ring.len().max(1) as f64)
 }
 
-/// Articulates `children` (node rings whose sizes sum to `parent.len()`) onto the `parent` ring.
-pub fn articulate(parent: &[Point3<f64>], children: &[Vec<Point3<f64>>]) -> Vec<ChildBase> {
+/// A layer's node positions by column: on the curve and offset outward.
+#[derive(Debug, Clone)]
+pub struct RingPositions {
+    pub int: Vec<Point3<f64>>,
+    pub ext: Vec<Point3<f64>>,
+}
+
+/// Articulates `children` (rings whose sizes sum to the parent's) onto the `parent` ring. The
+/// distance of a correspondence counts both the internal and the external pair, as both are struts.
+pub fn articulate(parent_ring: &RingPositions, children_rings: &[RingPositions]) -> Vec<ChildBase> {
+    let parent = &parent_ring.int;
+    let children: Vec<&Vec<Point3<f64>>> = children_rings.iter().map(|c| &c.int).collect();
     let np = parent.len();
     let centre = centroid(parent);
     let normal = newell_normal(parent).try_normalize(1e-12).unwrap_or_else(Vector3::z);
-    let u = (parent[0] - centre).cross(&normal).cross(&normal).try_normalize(1e-12).unwrap_or_else(|| {
-        let any = if normal.x.abs() < 0.9 { Vector3::x() } else { Vector3::y() };
-        normal.cross(&any).normalize()
-    });
+    let u = (parent[0] - centre)
+        .cross(&normal)
+        .cross(&normal)
+        .try_normalize(1e-12)
+        .unwrap_or_else(|| {
+            let any = if normal.x.abs() < 0.9 {
+                Vector3::x()
+            } else {
+                Vector3::y()
+            };
+            normal.cross(&any).normalize()
+        });
     let v = normal.cross(&u);
     let angle = |p: Point3<f64>| {
         let d = p - centre;
@@ -70,30 +88,43 @@ pub fn articulate(parent: &[Point3<f64>], children: &[Vec<Point3<f64>>]) -> Vec<
             })
             .sum()
     };
-    let offset = (0..np).min_by(|&a, &b| arc_cost(a).total_cmp(&arc_cost(b))).unwrap_or(0);
-    let mut bases = vec![ChildBase { columns: vec![], max_distance: 0.0 }; children.len()];
+    let offset = (0..np)
+        .min_by(|&a, &b| arc_cost(a).total_cmp(&arc_cost(b)))
+        .unwrap_or(0);
+    let mut bases = vec![
+        ChildBase {
+            columns: vec![],
+            max_distance: 0.0
+        };
+        children.len()
+    ];
     let mut start = offset;
     for &c in &ring_order {
         let arc: Vec<usize> = (0..children[c].len()).map(|j| (start + j) % np).collect();
         start += arc.len();
-        bases[c] = match_to_arc(&children[c], parent, &arc, newell_normal(&children[c]).dot(&normal) >= 0.0);
+        let same_sense = newell_normal(children[c]).dot(&normal) >= 0.0;
+        bases[c] = match_to_arc(&children_rings[c], parent_ring, &arc, same_sense);
     }
     bases
 }
 
 /// Order-preserving cyclic match of `child` onto `arc`: the child node at `(s +- j) mod n` gets
 /// `arc[j]`, with the sign following the child's turning sense and `s` of least squared distance.
-fn match_to_arc(child: &[Point3<f64>], parent: &[Point3<f64>], arc: &[usize], same_sense: bool) -> ChildBase {
-    let n = child.len();
+fn match_to_arc(child: &RingPositions, parent: &RingPositions, arc: &[usize], same_sense: bool) -> ChildBase {
+    let n = child.int.len();
     let index = |s: usize, j: usize| if same_sense { (s + j) % n } else { (s + n - j % n) % n };
-    let cost = |s: usize| -> f64 { (0..n).map(|j| (child[index(s, j)] - parent[arc[j]]).norm_squared()).sum() };
+    let pair = |k: usize, a: usize| {
+        (child.int[k] - parent.int[a]).norm_squared() + (child.ext[k] - parent.ext[a]).norm_squared()
+    };
+    let cost = |s: usize| -> f64 { (0..n).map(|j| pair(index(s, j), arc[j])).sum() };
     let shift = (0..n).min_by(|&a, &b| cost(a).total_cmp(&cost(b))).unwrap_or(0);
     let mut columns = vec![0u32; n];
     let mut max_distance: f64 = 0.0;
     for (j, &a) in arc.iter().enumerate() {
         let k = index(shift, j);
         columns[k] = a as u32;
-        max_distance = max_distance.max((child[k] - parent[a]).norm());
+        let ext = (child.ext[k] - parent.ext[a]).norm();
+        max_distance = max_distance.max((child.int[k] - parent.int[a]).norm()).max(ext);
     }
     ChildBase { columns, max_distance }
 }
@@ -102,13 +133,20 @@ fn match_to_arc(child: &[Point3<f64>], parent: &[Point3<f64>], arc: &[usize], sa
 mod tests {
     use super::*;
 
-    fn ring(cx: f64, r: f64, z: f64, n: usize) -> Vec<Point3<f64>> {
+    fn circle(cx: f64, r: f64, z: f64, n: usize) -> Vec<Point3<f64>> {
         (0..n)
             .map(|i| {
                 let a = std::f64::consts::TAU * i as f64 / n as f64;
                 Point3::new(cx + r * a.cos(), r * a.sin(), z)
             })
             .collect()
+    }
+
+    fn ring(cx: f64, r: f64, z: f64, n: usize) -> RingPositions {
+        RingPositions {
+            int: circle(cx, r, z, n),
+            ext: circle(cx, r + 30.0, z, n),
+        }
     }
 
     #[test]
@@ -118,24 +156,32 @@ mod tests {
         let bases = articulate(&parent, &children);
         let mut used: Vec<u32> = bases.iter().flat_map(|b| b.columns.clone()).collect();
         used.sort();
-        assert_eq!(used, (0..40).collect::<Vec<u32>>(), "every parent node used exactly once");
+        assert_eq!(
+            used,
+            (0..40).collect::<Vec<u32>>(),
+            "every parent node used exactly once"
+        );
         // The left child gets the left half of the parent ring (x <= 0 up to the waist).
-        assert!(bases[0].columns.iter().all(|&c| parent[c as usize].x <= 1e-9));
-        assert!(bases[1].columns.iter().all(|&c| parent[c as usize].x >= -1e-9));
+        assert!(bases[0].columns.iter().all(|&c| parent.int[c as usize].x <= 1e-9));
+        assert!(bases[1].columns.iter().all(|&c| parent.int[c as usize].x >= -1e-9));
         // The outermost child node maps onto the outermost parent node.
         assert_eq!(bases[0].columns[10], 20);
-        assert!(bases[0].max_distance < 45.0, "max distance {}", bases[0].max_distance);
+        assert!(bases[0].max_distance < 80.0, "max distance {}", bases[0].max_distance);
     }
 
     #[test]
     fn a_reversed_child_is_matched_in_reverse() {
         let parent = ring(0.0, 40.0, 0.0, 20);
         let mut child = ring(0.0, 40.0, 10.0, 20);
-        child.reverse();
+        child.int.reverse();
+        child.ext.reverse();
         let bases = articulate(&parent, &[child.clone()]);
         for (k, &c) in bases[0].columns.iter().enumerate() {
-            let d = child[k] - parent[c as usize];
-            assert!((d.x.abs() + d.y.abs()) < 1e-9, "child node {k} sits above its parent node");
+            let d = child.int[k] - parent.int[c as usize];
+            assert!(
+                (d.x.abs() + d.y.abs()) < 1e-9,
+                "child node {k} sits above its parent node"
+            );
         }
     }
 }

@@ -12,7 +12,7 @@ pub mod weaving;
 #[cfg(test)]
 pub(crate) mod synthetic;
 
-pub use articulation::ChildBase;
+pub use articulation::{ChildBase, RingPositions};
 pub use offset::OffsetMode;
 pub use weaving::{Beneath, Strut};
 
@@ -39,7 +39,12 @@ pub struct LatticeOptions {
 
 impl Default for LatticeOptions {
     fn default() -> Self {
-        LatticeOptions { node_interval: 30.0, offset: 30.0, offset_mode: OffsetMode::CentreVector, weave_pattern: [0, 1] }
+        LatticeOptions {
+            node_interval: 30.0,
+            offset: 30.0,
+            offset_mode: OffsetMode::CentreVector,
+            weave_pattern: [0, 1],
+        }
     }
 }
 
@@ -109,12 +114,18 @@ impl Lattice {
 
     /// Node positions as `x, y, z` triples.
     pub fn node_xyz(&self) -> Vec<f64> {
-        self.nodes.iter().flat_map(|n| [n.position.x, n.position.y, n.position.z]).collect()
+        self.nodes
+            .iter()
+            .flat_map(|n| [n.position.x, n.position.y, n.position.z])
+            .collect()
     }
 
     /// Node paths as `branch, layer, k, external` quadruples.
     pub fn node_paths(&self) -> Vec<u32> {
-        self.nodes.iter().flat_map(|n| [n.path[0], n.path[1], n.path[2], n.external as u32]).collect()
+        self.nodes
+            .iter()
+            .flat_map(|n| [n.path[0], n.path[1], n.path[2], n.external as u32])
+            .collect()
     }
 
     /// Struts as `a, b` pairs in printing order.
@@ -161,7 +172,9 @@ fn validate_inputs(layers: &Layers, graph: &CurveGraph, order: &Order) -> Result
         }
         if let Some(p) = branch.parent {
             if p as usize >= graph.branches.len() {
-                return Err(Error::Topology(format!("branch {b} names parent {p}, which does not exist")));
+                return Err(Error::Topology(format!(
+                    "branch {b} names parent {p}, which does not exist"
+                )));
             }
         }
         for (j, &c) in branch.curves.iter().enumerate() {
@@ -180,17 +193,31 @@ fn validate_inputs(layers: &Layers, graph: &CurveGraph, order: &Order) -> Result
         .collect::<Result<_>>()?;
     for (i, curve) in layers.curves.iter().enumerate() {
         if !curve.closed {
-            return Err(Error::Topology(format!("curve {i} is open: a lattice ring needs a closed curve")));
+            return Err(Error::Topology(format!(
+                "curve {i} is open: a lattice ring needs a closed curve"
+            )));
         }
         if curve.points.len() < 3 {
-            return Err(Error::Topology(format!("curve {i} has {} points, need 3", curve.points.len())));
+            return Err(Error::Topology(format!(
+                "curve {i} has {} points, need 3",
+                curve.points.len()
+            )));
         }
-        let finite = curve.points.iter().all(|p| p.coords.iter().all(|v| v.is_finite()));
-        if !finite || !curve.centre.coords.iter().all(|v| v.is_finite()) || !(curve.length > 0.0) {
+        let finite = curve
+            .points
+            .iter()
+            .chain([&curve.centre])
+            .all(|p| p.coords.iter().all(|v| v.is_finite()));
+        let has_length = curve.length.is_finite() && curve.length > 0.0;
+        if !(finite && has_length) {
             return invalid_arg!("curve {i} has a non-finite point, centre or a zero length");
         }
         if curve.edges.len() != curve.points.len() {
-            return invalid_arg!("curve {i} has {} points but {} edges", curve.points.len(), curve.edges.len());
+            return invalid_arg!(
+                "curve {i} has {} points but {} edges",
+                curve.points.len(),
+                curve.edges.len()
+            );
         }
     }
     let mut printed = vec![false; nc];
@@ -207,7 +234,9 @@ fn validate_inputs(layers: &Layers, graph: &CurveGraph, order: &Order) -> Result
         let below = if j > 0 {
             Some(graph.branches[b].curves[j - 1])
         } else {
-            graph.branches[b].parent.and_then(|p| graph.branches[p as usize].curves.last().copied())
+            graph.branches[b]
+                .parent
+                .and_then(|p| graph.branches[p as usize].curves.last().copied())
         };
         if let Some(l) = below {
             if !printed[l as usize] {
@@ -236,21 +265,39 @@ fn build(
     let counts = node_division::branch_counts(graph, curves, options.node_interval)?;
 
     // Internal positions per curve, then the external ones.
-    let divided: Vec<_> = curves.iter().enumerate().map(|(c, curve)| node_division::divide(curve, counts[place[c].0])).collect();
-    let mut nodes = Vec::new();
-    let mut rings = vec![CurveRing { int: vec![], ext: vec![] }; curves.len()];
-    for &c in &order.curves {
-        let c = c as usize;
+    let mut positions_of = Vec::with_capacity(curves.len());
+    for (c, curve) in curves.iter().enumerate() {
+        let divided = node_division::divide(curve, counts[place[c].0]);
         let normals = match (options.offset_mode, mesh) {
-            (OffsetMode::SurfaceNormal, Some(m)) => Some(offset::curve_normals(m, c, &curves[c])?),
+            (OffsetMode::SurfaceNormal, Some(m)) => Some(offset::curve_normals(m, c, curve)?),
             _ => None,
         };
-        let ext = offset::offset_nodes(c, &curves[c], &divided[c], options.offset, normals.as_deref())?;
+        let ext = offset::offset_nodes(c, curve, &divided, options.offset, normals.as_deref())?;
+        positions_of.push(RingPositions {
+            int: divided.into_iter().map(|d| d.0).collect(),
+            ext,
+        });
+    }
+    let mut nodes = Vec::new();
+    let mut rings = vec![
+        CurveRing {
+            int: vec![],
+            ext: vec![]
+        };
+        curves.len()
+    ];
+    for &c in &order.curves {
+        let c = c as usize;
         let (b, j) = place[c];
-        for (external, list) in [(false, divided[c].iter().map(|d| d.0).collect::<Vec<_>>()), (true, ext)] {
-            for (k, position) in list.into_iter().enumerate() {
+        for (external, list) in [(false, &positions_of[c].int), (true, &positions_of[c].ext)] {
+            for (k, &position) in list.iter().enumerate() {
                 let id = nodes.len() as u32;
-                nodes.push(Node { position, path: [b as u32, j as u32, k as u32], external, curve: c as u32 });
+                nodes.push(Node {
+                    position,
+                    path: [b as u32, j as u32, k as u32],
+                    external,
+                    curve: c as u32,
+                });
                 if external {
                     rings[c].ext.push(id);
                 } else {
@@ -265,22 +312,39 @@ fn build(
     let mut joints = Vec::new();
     for (b, branch) in graph.branches.iter().enumerate() {
         for w in branch.curves.windows(2) {
-            beneath[w[1] as usize] = Beneath::Curve { curve: w[0], columns: None };
+            beneath[w[1] as usize] = Beneath::Curve {
+                curve: w[0],
+                columns: None,
+            };
         }
         if branch.children.is_empty() {
             continue;
         }
         let top = *branch.curves.last().unwrap_or(&0);
-        let parent_pos: Vec<Point3<f64>> = divided[top as usize].iter().map(|d| d.0).collect();
-        let firsts: Vec<u32> = branch.children.iter().map(|&ch| graph.branches[ch as usize].curves[0]).collect();
-        let child_pos: Vec<Vec<Point3<f64>>> =
-            firsts.iter().map(|&f| divided[f as usize].iter().map(|d| d.0).collect()).collect();
-        let bases = articulation::articulate(&parent_pos, &child_pos);
+        let firsts: Vec<u32> = branch
+            .children
+            .iter()
+            .map(|&ch| graph.branches[ch as usize].curves[0])
+            .collect();
+        let child_pos: Vec<RingPositions> = firsts.iter().map(|&f| positions_of[f as usize].clone()).collect();
+        let bases = articulation::articulate(&positions_of[top as usize], &child_pos);
         for (&f, base) in firsts.iter().zip(&bases) {
-            beneath[f as usize] = Beneath::Curve { curve: top, columns: Some(base.columns.clone()) };
+            beneath[f as usize] = Beneath::Curve {
+                curve: top,
+                columns: Some(base.columns.clone()),
+            };
         }
-        debug_assert!(counts[b] == firsts.iter().map(|&f| divided[f as usize].len()).sum::<usize>());
-        joints.push(Joint { parent_curve: top, children: firsts.into_iter().zip(bases).collect() });
+        debug_assert!(
+            counts[b]
+                == firsts
+                    .iter()
+                    .map(|&f| positions_of[f as usize].int.len())
+                    .sum::<usize>()
+        );
+        joints.push(Joint {
+            parent_curve: top,
+            children: firsts.into_iter().zip(bases).collect(),
+        });
     }
 
     let positions: Vec<Point3<f64>> = nodes.iter().map(|n| n.position).collect();
@@ -346,12 +410,20 @@ mod tests {
         let (layers, graph, order) = synthetic::tube(5, 50.0, 20.0, 64);
         let l = Lattice::build(&layers, &graph, &order, &LatticeOptions::default()).unwrap();
         let n = l.branch_nodes[0] as usize;
-        assert!(l.rings.iter().all(|r| r.int.len() == n && r.ext.len() == n), "equal counts per branch");
+        assert!(
+            l.rings.iter().all(|r| r.int.len() == n && r.ext.len() == n),
+            "equal counts per branch"
+        );
         assert_eq!(l.nodes.len(), 5 * 2 * n);
         assert_eq!(undirected(&l).len(), l.struts.len(), "no strut twice");
         assert_eq!(breaks(&l), 0, "one continuous walk");
         assert_eq!(l.struts.len(), 4 * n + 4 * (9 * n - 1));
-        for kind in [StrutKind::HorizontalZigzag, StrutKind::Horizontal, StrutKind::VerticalZigzag, StrutKind::InclinedZigzag] {
+        for kind in [
+            StrutKind::HorizontalZigzag,
+            StrutKind::Horizontal,
+            StrutKind::VerticalZigzag,
+            StrutKind::InclinedZigzag,
+        ] {
             assert!(l.struts.iter().any(|s| s.kind == kind), "{kind:?} present");
         }
         let touched: HashSet<u32> = l.struts.iter().flat_map(|s| [s.a, s.b]).collect();
@@ -369,7 +441,10 @@ mod tests {
         for s in l.struts.iter().filter(|s| s.kind == StrutKind::InclinedZigzag) {
             let (a, b) = (&l.nodes[s.a as usize], &l.nodes[s.b as usize]);
             let (lower, upper) = if a.path[1] < b.path[1] { (a, b) } else { (b, a) };
-            assert!(!lower.external && upper.external, "inclined: internal lower to external upper");
+            assert!(
+                !lower.external && upper.external,
+                "inclined: internal lower to external upper"
+            );
         }
     }
 
@@ -377,7 +452,10 @@ mod tests {
     fn pattern_one_zero_mirrors_the_zigzag_diagonals() {
         let (layers, graph, order) = synthetic::tube(2, 50.0, 20.0, 64);
         let lean = |pattern| {
-            let options = LatticeOptions { weave_pattern: pattern, ..Default::default() };
+            let options = LatticeOptions {
+                weave_pattern: pattern,
+                ..Default::default()
+            };
             let l = Lattice::build(&layers, &graph, &order, &options).unwrap();
             let n = l.branch_nodes[0];
             // The first vertical diagonal: upper internal k to lower internal k +- 1.
@@ -385,7 +463,10 @@ mod tests {
                 s.kind == StrutKind::VerticalZigzag && l.nodes[s.a as usize].path[2] != l.nodes[s.b as usize].path[2]
             });
             let s = s.unwrap();
-            ((l.nodes[s.b as usize].path[2] + n - l.nodes[s.a as usize].path[2]) % n, n)
+            (
+                (l.nodes[s.b as usize].path[2] + n - l.nodes[s.a as usize].path[2]) % n,
+                n,
+            )
         };
         assert_eq!(lean([0, 1]).0, 1);
         let (back, n) = lean([1, 0]);
@@ -394,15 +475,26 @@ mod tests {
 
     #[test]
     fn y_joint_is_articulated_one_to_one_and_travels_only_at_the_jump() {
-        let (layers, graph, order) = synthetic::y_tree(6, 5, 40.0, 20.0);
-        let options = LatticeOptions { node_interval: 12.0, ..Default::default() };
+        let (layers, graph, order) = synthetic::y_tree(6, 5, 30.0, 20.0);
+        let options = LatticeOptions {
+            node_interval: 12.0,
+            ..Default::default()
+        };
         let l = Lattice::build(&layers, &graph, &order, &options).unwrap();
         let nb = &l.branch_nodes;
         assert_eq!(nb[1] + nb[2], nb[0], "children's counts add up to the parent's");
         assert_eq!(l.joints.len(), 1);
-        let mut used: Vec<u32> = l.joints[0].children.iter().flat_map(|(_, b)| b.columns.clone()).collect();
+        let mut used: Vec<u32> = l.joints[0]
+            .children
+            .iter()
+            .flat_map(|(_, b)| b.columns.clone())
+            .collect();
         used.sort();
-        assert_eq!(used, (0..nb[0]).collect::<Vec<_>>(), "every parent top node bases one child node");
+        assert_eq!(
+            used,
+            (0..nb[0]).collect::<Vec<_>>(),
+            "every parent top node bases one child node"
+        );
         assert_eq!(undirected(&l).len(), l.struts.len(), "no strut twice");
         assert_eq!(breaks(&l), order.jumps.len(), "travels only at order jumps");
         let touched: HashSet<u32> = l.struts.iter().flat_map(|s| [s.a, s.b]).collect();
@@ -421,12 +513,30 @@ mod tests {
     fn bad_options_and_inputs_are_rejected_with_a_message() {
         let (layers, graph, order) = synthetic::tube(3, 50.0, 20.0, 32);
         let bad = [
-            LatticeOptions { node_interval: f64::NAN, ..Default::default() },
-            LatticeOptions { node_interval: -1.0, ..Default::default() },
-            LatticeOptions { offset: 0.0, ..Default::default() },
-            LatticeOptions { offset: 30_000.0, ..Default::default() },
-            LatticeOptions { weave_pattern: [0, 0], ..Default::default() },
-            LatticeOptions { offset_mode: OffsetMode::SurfaceNormal, ..Default::default() },
+            LatticeOptions {
+                node_interval: f64::NAN,
+                ..Default::default()
+            },
+            LatticeOptions {
+                node_interval: -1.0,
+                ..Default::default()
+            },
+            LatticeOptions {
+                offset: 0.0,
+                ..Default::default()
+            },
+            LatticeOptions {
+                offset: 30_000.0,
+                ..Default::default()
+            },
+            LatticeOptions {
+                weave_pattern: [0, 0],
+                ..Default::default()
+            },
+            LatticeOptions {
+                offset_mode: OffsetMode::SurfaceNormal,
+                ..Default::default()
+            },
         ];
         for o in bad {
             match Lattice::build(&layers, &graph, &order, &o) {
@@ -436,11 +546,20 @@ mod tests {
         }
         let mut reversed = order.clone();
         reversed.curves.reverse();
-        assert!(matches!(Lattice::build(&layers, &graph, &reversed, &Default::default()), Err(Error::Topology(_))));
+        assert!(matches!(
+            Lattice::build(&layers, &graph, &reversed, &Default::default()),
+            Err(Error::Topology(_))
+        ));
         let mut open = layers.clone();
         open.curves[1].closed = false;
-        assert!(matches!(Lattice::build(&open, &graph, &order, &Default::default()), Err(Error::Topology(_))));
+        assert!(matches!(
+            Lattice::build(&open, &graph, &order, &Default::default()),
+            Err(Error::Topology(_))
+        ));
         let empty = Layers::default();
-        assert!(matches!(Lattice::build(&empty, &graph, &order, &Default::default()), Err(Error::EmptyResult(_))));
+        assert!(matches!(
+            Lattice::build(&empty, &graph, &order, &Default::default()),
+            Err(Error::EmptyResult(_))
+        ));
     }
 }

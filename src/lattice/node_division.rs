@@ -32,7 +32,11 @@ pub fn divide(curve: &Curve, n: usize) -> Vec<(Point3<f64>, CurveParam)> {
             segment += 1;
         }
         let len = seg_len(segment);
-        let t = if len > 0.0 { ((s - start) / len).clamp(0.0, 1.0) } else { 0.0 };
+        let t = if len > 0.0 {
+            ((s - start) / len).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
         let a = pts[segment];
         let b = pts[(segment + 1) % m];
         out.push((a + (b - a) * t, CurveParam { segment, t }));
@@ -45,7 +49,11 @@ pub fn divide(curve: &Curve, n: usize) -> Vec<(Point3<f64>, CurveParam)> {
 pub fn apportion(total: usize, weights: &[f64], mins: &[usize]) -> Vec<usize> {
     let sum_w: f64 = weights.iter().sum();
     let quota: Vec<f64> = weights.iter().map(|w| total as f64 * w / sum_w).collect();
-    let mut share: Vec<usize> = quota.iter().zip(mins).map(|(q, &m)| (q.floor() as usize).max(m)).collect();
+    let mut share: Vec<usize> = quota
+        .iter()
+        .zip(mins)
+        .map(|(q, &m)| (q.floor() as usize).max(m))
+        .collect();
     loop {
         let assigned: usize = share.iter().sum();
         if assigned == total {
@@ -70,7 +78,12 @@ pub fn apportion(total: usize, weights: &[f64], mins: &[usize]) -> Vec<usize> {
 /// spacing over all layers is, in the least-squares log sense, closest to `interval`.
 pub fn branch_counts(graph: &CurveGraph, curves: &[Curve], interval: f64) -> Result<Vec<usize>> {
     let nb = graph.branches.len();
-    let first_len = |b: usize| graph.branches[b].curves.first().map_or(0.0, |&c| curves[c as usize].length);
+    let first_len = |b: usize| {
+        graph.branches[b]
+            .curves
+            .first()
+            .map_or(0.0, |&c| curves[c as usize].length)
+    };
     // Smallest count each branch needs so that every descendant gets MIN_NODES (bottom-up).
     let order = top_down_order(graph)?;
     let mut need = vec![MIN_NODES; nb];
@@ -95,12 +108,18 @@ pub fn branch_counts(graph: &CurveGraph, curves: &[Curve], interval: f64) -> Res
             .flat_map(|&b| graph.branches[b].curves.iter().map(move |&c| (b, c)))
             .map(|(b, c)| (b, curves[c as usize].length.ln()))
             .collect();
-        let estimate = logs.iter().map(|&(b, l)| l - (fraction[b] * interval).ln()).sum::<f64>() / logs.len() as f64;
+        let estimate = logs
+            .iter()
+            .map(|&(b, l)| l - (fraction[b] * interval).ln())
+            .sum::<f64>()
+            / logs.len() as f64;
         let centre = estimate.exp().round().max(1.0) as usize;
         let lo = centre.saturating_sub(3).max(need[root]);
         let hi = (centre + 3).max(lo);
         let cost = |candidate: &[usize]| -> f64 {
-            logs.iter().map(|&(b, l)| (l - (candidate[b] as f64 * interval).ln()).powi(2)).sum()
+            logs.iter()
+                .map(|&(b, l)| (l - (candidate[b] as f64 * interval).ln()).powi(2))
+                .sum()
         };
         let mut best: Option<(f64, Vec<usize>)> = None;
         for n_root in lo..=hi {
@@ -128,7 +147,12 @@ fn distribute(graph: &CurveGraph, tree: &[usize], curves: &[Curve], need: &[usiz
         }
         let weights: Vec<f64> = children
             .iter()
-            .map(|&c| graph.branches[c].curves.first().map_or(1.0, |&k| curves[k as usize].length))
+            .map(|&c| {
+                graph.branches[c]
+                    .curves
+                    .first()
+                    .map_or(1.0, |&k| curves[k as usize].length)
+            })
             .collect();
         let mins: Vec<usize> = children.iter().map(|&c| need[c]).collect();
         for (c, n) in children.iter().zip(apportion(counts[b], &weights, &mins)) {
@@ -146,7 +170,9 @@ pub fn top_down_order(graph: &CurveGraph) -> Result<Vec<usize>> {
         let mut stack = vec![root];
         while let Some(b) = stack.pop() {
             if std::mem::replace(&mut seen[b], true) {
-                return Err(Error::Topology(format!("branch {b} is reached twice through its parents")));
+                return Err(Error::Topology(format!(
+                    "branch {b} is reached twice through its parents"
+                )));
             }
             order.push(b);
             for &c in &graph.branches[b].children {
@@ -161,7 +187,9 @@ pub fn top_down_order(graph: &CurveGraph) -> Result<Vec<usize>> {
         }
     }
     if let Some(b) = seen.iter().position(|s| !s) {
-        return Err(Error::Topology(format!("branch {b} does not descend from a root branch (a cycle?)")));
+        return Err(Error::Topology(format!(
+            "branch {b} does not descend from a root branch (a cycle?)"
+        )));
     }
     Ok(order)
 }
@@ -209,6 +237,9 @@ mod tests {
         let counts = branch_counts(&graph, &layers.curves, 15.0).unwrap();
         assert_eq!(counts[1] + counts[2], counts[0]);
         let root_len = layers.curves[0].length;
-        assert!(((root_len / counts[0] as f64) - 15.0).abs() < 5.0, "root spacing near the target");
+        assert!(
+            ((root_len / counts[0] as f64) - 15.0).abs() < 5.0,
+            "root spacing near the target"
+        );
     }
 }

@@ -97,8 +97,11 @@ mod tests {
         let layers = synthetic::tube(1, 50.0, 20.0, 16).0;
         let curve = &layers.curves[0];
         // Inward-pointing, tilted normals: the offset must still go outward.
-        let normals: Vec<Vector3<f64>> =
-            curve.points.iter().map(|p| -(p - curve.centre) + Vector3::new(0.0, 0.0, 10.0)).collect();
+        let normals: Vec<Vector3<f64>> = curve
+            .points
+            .iter()
+            .map(|p| -(p - curve.centre) + Vector3::new(0.0, 0.0, 10.0))
+            .collect();
         let nodes = divide(curve, 4);
         let ext = offset_nodes(0, curve, &nodes, 30.0, Some(&normals)).unwrap();
         for (e, (p, _)) in ext.iter().zip(&nodes) {
@@ -112,6 +115,9 @@ mod tests {
         let mut layers = synthetic::tube(1, 50.0, 20.0, 16).0;
         layers.curves[0].centre = layers.curves[0].points[0];
         let nodes = divide(&layers.curves[0], 4);
-        assert!(matches!(offset_nodes(0, &layers.curves[0], &nodes, 30.0, None), Err(Error::InvalidArgument(_))));
+        assert!(matches!(
+            offset_nodes(0, &layers.curves[0], &nodes, 30.0, None),
+            Err(Error::InvalidArgument(_))
+        ));
     }
 }

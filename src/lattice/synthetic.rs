@@ -42,14 +42,20 @@ pub fn graph(n_curves: usize, branches: Vec<(Vec<u32>, Option<u32>)>) -> CurveGr
         for (j, &c) in curves.iter().enumerate() {
             g.curve_path[c as usize] = [i as u32, j as u32];
         }
-        g.branches.push(Branch { curves: curves.clone(), parent: *parent, children: vec![] });
+        g.branches.push(Branch {
+            curves: curves.clone(),
+            parent: *parent,
+            children: vec![],
+        });
         if let Some(p) = parent {
             g.branches[*p as usize].children.push(i as u32);
         }
     }
     for b in 0..g.branches.len() {
         let curves = g.branches[b].curves.clone();
-        let below = g.branches[b].parent.and_then(|p| g.branches[p as usize].curves.last().copied());
+        let below = g.branches[b]
+            .parent
+            .and_then(|p| g.branches[p as usize].curves.last().copied());
         for (j, &c) in curves.iter().enumerate() {
             let lower = if j == 0 { below } else { Some(curves[j - 1]) };
             if let Some(l) = lower {
@@ -59,7 +65,9 @@ pub fn graph(n_curves: usize, branches: Vec<(Vec<u32>, Option<u32>)>) -> CurveGr
             }
         }
     }
-    g.joints = (0..n_curves as u32).filter(|&c| g.lower[c as usize].len() + g.upper[c as usize].len() >= 3).collect();
+    g.joints = (0..n_curves as u32)
+        .filter(|&c| g.lower[c as usize].len() + g.upper[c as usize].len() >= 3)
+        .collect();
     g
 }
 
@@ -73,22 +81,38 @@ pub fn order(graph: &CurveGraph, layers: &Layers, curves: Vec<u32>) -> Order {
             travel += (layers.curves[curves[i] as usize].centre - layers.curves[curves[i - 1] as usize].centre).norm();
         }
     }
-    Order { curves, jumps, jump_travel: travel }
+    Order {
+        curves,
+        jumps,
+        jump_travel: travel,
+    }
 }
 
 /// A vertical tube of `n_layers` circles of `radius`, `spacing` apart, `points` points each.
 pub fn tube(n_layers: usize, radius: f64, spacing: f64, points: usize) -> (Layers, CurveGraph, Order) {
     let curves: Vec<Curve> = (0..n_layers)
-        .map(|j| circle(Point3::new(0.0, 0.0, j as f64 * spacing), radius, points, j as u32, j as f64 * spacing))
+        .map(|j| {
+            circle(
+                Point3::new(0.0, 0.0, j as f64 * spacing),
+                radius,
+                points,
+                j as u32,
+                j as f64 * spacing,
+            )
+        })
         .collect();
-    let layers = Layers { levels: curves.iter().map(|c| c.level).collect(), curves, warnings: vec![] };
+    let layers = Layers {
+        levels: curves.iter().map(|c| c.level).collect(),
+        curves,
+        warnings: vec![],
+    };
     let g = graph(n_layers, vec![((0..n_layers as u32).collect(), None)]);
     let o = order(&g, &layers, (0..n_layers as u32).collect());
     (layers, g, o)
 }
 
 /// A Y: `root` circles of `radius`, then two leaning stacks of `child` circles of half the radius
-/// whose first rings touch at the crotch. DFS order: root, left child, (jump) right child.
+/// whose first rings are 12 mm apart at the crotch. DFS order: root, left child, (jump) right child.
 pub fn y_tree(root: usize, child: usize, radius: f64, spacing: f64) -> (Layers, CurveGraph, Order) {
     let mut curves = vec![];
     for j in 0..root {
@@ -101,14 +125,18 @@ pub fn y_tree(root: usize, child: usize, radius: f64, spacing: f64) -> (Layers, 
         for j in 0..child {
             let level = root + j;
             let z = level as f64 * spacing;
-            let x = side * (radius / 2.0 + 4.0 * j as f64);
+            let x = side * (radius / 2.0 + 6.0 + 4.0 * j as f64);
             ids.push(curves.len() as u32);
             curves.push(circle(Point3::new(x, 0.0, z), radius / 2.0, 64, level as u32, z));
         }
         branches.push((ids, Some(0)));
     }
     let n = curves.len();
-    let layers = Layers { levels: (0..root + child).map(|j| j as f64 * spacing).collect(), curves, warnings: vec![] };
+    let layers = Layers {
+        levels: (0..root + child).map(|j| j as f64 * spacing).collect(),
+        curves,
+        warnings: vec![],
+    };
     let g = graph(n, branches);
     let o = order(&g, &layers, (0..n as u32).collect());
     (layers, g, o)

@@ -17,8 +17,11 @@
 //! the layer ends on the new layer (E_U), where the next layer's walk starts: the start column turns
 //! by one per layer (a spiral seam) and every strut is printed once. The build-plate layer has no
 //! lower layer: E[k] -> I[k] -> I[k'] -> E[k] -> E[k'] (a, b, a, b). At a joint, a child's lower
-//! layer is its articulated base; the walk from the parent's last node to the child's first goes
-//! along the parent's external ring (b), which no layer step uses.
+//! layer is its articulated base, an arc of the parent ring: the column at the arc's ends is walked
+//! last and without the struts that would cross the crotch (I_U[k] -> E_U[k], I_U[k] -> I_L[k'],
+//! I_L[k'] -> E_U[k], E_U[k] -> E_L[k']): E_L -> E_U -> I_L -> I_U -> I_U[k'] -> E_U. The walk from
+//! the parent's last node to the child's first goes along the parent's external ring (b), which no
+//! layer step uses.
 
 use super::CurveRing;
 use crate::path::StrutKind;
@@ -90,10 +93,25 @@ pub fn weave(input: &WeaveInput) -> Vec<Strut> {
                 let col = |k: usize| columns.as_ref().map_or(k, |m| m[k] as usize);
                 let li: Vec<u32> = (0..n).map(|k| below.int[col(k)]).collect();
                 let le: Vec<u32> = (0..n).map(|k| below.ext[col(k)]).collect();
-                let c0 = match current.and_then(|p| le.iter().position(|&e| e == p)) {
-                    Some(k) => k,
-                    None => {
-                        let start = current.map_or(0, |p| nearest(input.positions, &le, p));
+                // An articulated base is an arc of the parent ring: the column whose successor
+                // jumps from one arc end to the other (across the crotch) is walked last.
+                let wrap = columns.as_ref().and_then(|m| {
+                    let np = below.int.len();
+                    (0..n).find(|&k| {
+                        let (a, b) = (m[k] as usize, m[step(1, k)] as usize);
+                        (a + 1) % np != b && (b + 1) % np != a
+                    })
+                });
+                let at = current.and_then(|p| le.iter().position(|&e| e == p));
+                let c0 = match (wrap, at) {
+                    (None, Some(k)) => k,
+                    (Some(w), Some(k)) if k == step(1, w) => k,
+                    _ => {
+                        let start = match (wrap, current) {
+                            (Some(w), _) => step(1, w),
+                            (None, Some(p)) => nearest(input.positions, &le, p),
+                            (None, None) => 0,
+                        };
                         if let Some(p) = current {
                             for (a, b) in ring_walk(&below.ext, p, le[start], &walked) {
                                 walked.insert((a.min(b), a.max(b)));
@@ -109,6 +127,12 @@ pub fn weave(input: &WeaveInput) -> Vec<Strut> {
                     push(le[k], ue, StrutKind::VerticalZigzag);
                     push(ue, li[k], StrutKind::InclinedZigzag);
                     push(li[k], ui, StrutKind::VerticalZigzag);
+                    if wrap.is_some() && j + 1 == n {
+                        // Nothing reaches across the crotch; the ring closes and the walk ends on E_U.
+                        push(ui, ring.int[k1], StrutKind::Horizontal);
+                        push(ring.int[k1], ue, StrutKind::HorizontalZigzag);
+                        continue;
+                    }
                     push(ui, ue, StrutKind::HorizontalZigzag);
                     push(ue, ring.int[k1], StrutKind::HorizontalZigzag);
                     push(ring.int[k1], ui, StrutKind::Horizontal);
@@ -145,8 +169,14 @@ fn ring_walk(ring: &[u32], from: u32, to: u32, walked: &HashSet<(u32, u32)>) -> 
         return vec![];
     };
     let forward = (j + n - i) % n;
-    let (len, dir) = if forward <= n - forward { (forward, 1) } else { (n - forward, n - 1) };
-    let moves: Vec<(u32, u32)> = (0..len).map(|s| (ring[(i + s * dir) % n], ring[(i + (s + 1) * dir) % n])).collect();
+    let (len, dir) = if forward <= n - forward {
+        (forward, 1)
+    } else {
+        (n - forward, n - 1)
+    };
+    let moves: Vec<(u32, u32)> = (0..len)
+        .map(|s| (ring[(i + s * dir) % n], ring[(i + (s + 1) * dir) % n]))
+        .collect();
     if moves.iter().any(|&(a, b)| walked.contains(&(a.min(b), a.max(b)))) {
         return vec![];
     }
