@@ -11,6 +11,7 @@ pub mod error;
 mod ffi;
 pub mod graph_gen;
 pub mod heat_method;
+pub mod lattice;
 pub mod mesh;
 pub mod path;
 pub mod prototype;
