@@ -84,6 +84,11 @@ typedef int32_t appg_status;
 #endif // __cplusplus
 
 /**
+ * The chosen source and sinks as vertex sets. Immutable; shareable between threads.
+ */
+typedef struct appg_ends appg_ends;
+
+/**
  * An error returned through an `appg_error **err` parameter: a status and a message naming what
  * was wrong and where. Opaque; read with `appg_error_status` / `appg_error_message`, release
  * with `appg_error_free`.
@@ -126,6 +131,74 @@ typedef struct appg_boundary_loop {
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus
+
+/**
+ * Chooses the source and sinks of `mesh`.
+ *
+ * Source: the explicit vertex set `source_vertices` when `n_source_vertices > 0` (compas_slicer's
+ * `boundaryLOW.json`; `source_loop` must then be -1), else boundary loop `source_loop`, else
+ * (`source_loop == -1`) the loop with the lowest mean z. Sinks: the vertex set `sink_vertices`
+ * (split by boundary loop) when `n_sink_vertices > 0`, else every other boundary loop.
+ *
+ * Nullability: arrays may be NULL when their length is 0; `mesh` and `out` must not be NULL.
+ * Ownership: on success `*out` is new; free it with `appg_ends_free`. Thread-safe.
+ */
+appg_status appg_ends_select(const struct appg_mesh *mesh,
+                             int64_t source_loop,
+                             const uint32_t *source_vertices,
+                             size_t n_source_vertices,
+                             const uint32_t *sink_vertices,
+                             size_t n_sink_vertices,
+                             struct appg_ends **out,
+                             struct appg_error **err);
+
+/**
+ * Frees a source/sinks selection. NULL is a no-op; freeing twice is undefined.
+ */
+void appg_ends_free(struct appg_ends *ends);
+
+/**
+ * The source vertices into `vertices`; `*len` receives their count.
+ * Nullability: `vertices` may be NULL when `capacity` is 0. Thread-safe.
+ */
+appg_status appg_ends_source(const struct appg_ends *ends,
+                             uint32_t *vertices,
+                             size_t capacity,
+                             size_t *len,
+                             struct appg_error **err);
+
+/**
+ * The boundary loop the source is, or -1 when it is an explicit vertex set on no single loop.
+ * Thread-safe.
+ */
+appg_status appg_ends_source_loop(const struct appg_ends *ends,
+                                  int64_t *out,
+                                  struct appg_error **err);
+
+/**
+ * The sinks as flat vertex indices plus offsets: sink `i` is `vertices[offsets[i] .. offsets[i + 1]]`.
+ * Both buffers are written, or neither. Nullability: a buffer may be NULL when its capacity is 0.
+ * Thread-safe.
+ */
+appg_status appg_ends_sinks(const struct appg_ends *ends,
+                            uint32_t *vertices,
+                            size_t vertices_capacity,
+                            size_t *vertices_len,
+                            uint32_t *offsets,
+                            size_t offsets_capacity,
+                            size_t *offsets_len,
+                            struct appg_error **err);
+
+/**
+ * Findings about the chosen ends (a source not facing down, a loop far from planar), one per
+ * line, as a NUL-terminated string into `text`; `*len` receives its size including the NUL.
+ * Thread-safe.
+ */
+appg_status appg_ends_warnings(const struct appg_ends *ends,
+                               char *text,
+                               size_t capacity,
+                               size_t *len,
+                               struct appg_error **err);
 
 /**
  * The status of an error; `APPG_STATUS_OK` for NULL (no error).
@@ -176,6 +249,32 @@ appg_status appg_mesh_new(const double *xyz,
                           size_t n_faces,
                           struct appg_mesh **out,
                           struct appg_error **err);
+
+/**
+ * Reads a mesh file: `.obj` (polygons, `v/vt/vn` forms, negative indices), `.ply` (ascii or
+ * binary) or `.stl` (ascii or binary; vertices welded by exact position), by extension.
+ *
+ * Fails with APPG_STATUS_IO (cannot read), APPG_STATUS_PARSE (malformed content; the message
+ * gives the file and the line or byte offset), APPG_STATUS_INVALID_MESH (the file's mesh is
+ * invalid) or APPG_STATUS_INVALID_ARGUMENT (unknown extension, `path` not UTF-8).
+ *
+ * Nullability: `path` (NUL-terminated UTF-8) and `out` must not be NULL. Ownership: on success
+ * `*out` is a new mesh the caller frees with `appg_mesh_free`. Thread-safe.
+ */
+appg_status appg_mesh_load(const char *path,
+                           struct appg_mesh **out,
+                           struct appg_error **err);
+
+/**
+ * Writes the mesh to `path` as `.obj`, `.ply` or `.stl`, by extension. Fails with APPG_STATUS_IO when the file cannot be written and
+ * APPG_STATUS_INVALID_ARGUMENT for another extension.
+ *
+ * Nullability: `mesh` and `path` (NUL-terminated UTF-8) must not be NULL. Thread-safe (two
+ * calls must not write the same file at once).
+ */
+appg_status appg_mesh_save(const struct appg_mesh *mesh,
+                           const char *path,
+                           struct appg_error **err);
 
 /**
  * Frees a mesh. NULL is a no-op; freeing twice is undefined. Handles made from the mesh (heat

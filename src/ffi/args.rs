@@ -3,7 +3,7 @@
 
 use super::error::{Failure, FfiResult};
 use super::status::appg_status;
-use std::ffi::c_char;
+use std::ffi::{c_char, CStr};
 use std::mem::MaybeUninit;
 
 fn null(name: &str) -> Failure {
@@ -54,6 +54,22 @@ pub(crate) unsafe fn slice<'a, T>(p: *const T, n: usize, name: &str) -> FfiResul
         ));
     }
     Ok(std::slice::from_raw_parts(p, n))
+}
+
+/// A NUL-terminated UTF-8 string argument.
+///
+/// # Safety
+/// `p` is NULL or points to a NUL-terminated string that outlives the call.
+pub(crate) unsafe fn string<'a>(p: *const c_char, name: &str) -> FfiResult<&'a str> {
+    if p.is_null() {
+        return Err(null(name));
+    }
+    CStr::from_ptr(p).to_str().map_err(|e| {
+        Failure::new(
+            appg_status::InvalidArgument,
+            format!("`{name}` is not valid UTF-8 (byte {})", e.valid_up_to()),
+        )
+    })
 }
 
 /// An output slot for one value, written only once the call has succeeded.

@@ -83,6 +83,12 @@ pub(crate) fn guard_value<T>(fallback: T, body: impl FnOnce() -> T) -> T {
     catch_unwind(AssertUnwindSafe(body)).unwrap_or(fallback)
 }
 
+/// The panic boundary of `appg_*_options_default()`: a panic yields all-zero options, which the
+/// stages reject as invalid arguments.
+pub(crate) fn guard_options<T: Default>(body: impl FnOnce() -> T) -> T {
+    guard_value(T::default(), body)
+}
+
 /// Frees a handle made by `Box::into_raw`; NULL is a no-op.
 ///
 /// # Safety

@@ -3,7 +3,7 @@
 use super::args::{self, fill, fill2, flatten, input, output, put_handle, slice, Buffer};
 use super::error::{appg_error, free_handle, guard, Failure};
 use super::status::appg_status;
-use crate::mesh::Mesh;
+use crate::mesh::{io, Mesh};
 use std::ffi::c_char;
 
 /// A validated, open, oriented triangle mesh. Immutable once made: every function taking a
@@ -69,6 +69,67 @@ pub unsafe extern "C" fn appg_mesh_new(
             },
         );
         Ok(())
+    })
+}
+
+/// Reads a mesh file: `.obj` (polygons, `v/vt/vn` forms, negative indices), `.ply` (ascii or
+/// binary) or `.stl` (ascii or binary; vertices welded by exact position), by extension.
+///
+/// Fails with APPG_STATUS_IO (cannot read), APPG_STATUS_PARSE (malformed content; the message
+/// gives the file and the line or byte offset), APPG_STATUS_INVALID_MESH (the file's mesh is
+/// invalid) or APPG_STATUS_INVALID_ARGUMENT (unknown extension, `path` not UTF-8).
+///
+/// Nullability: `path` (NUL-terminated UTF-8) and `out` must not be NULL. Ownership: on success
+/// `*out` is a new mesh the caller frees with `appg_mesh_free`. Thread-safe.
+#[no_mangle]
+pub unsafe extern "C" fn appg_mesh_load(
+    path: *const c_char,
+    out: *mut *mut appg_mesh,
+    err: *mut *mut appg_error,
+) -> appg_status {
+    guard(err, || {
+        let path = args::string(path, "path")?;
+        let out = output(out, "out")?;
+        put_handle(
+            out,
+            appg_mesh {
+                mesh: Mesh::load(path)?,
+            },
+        );
+        Ok(())
+    })
+}
+
+/// Writes the mesh to `path` as `.obj`, `.ply` or `.stl`, by extension. Fails with APPG_STATUS_IO when the file cannot be written and
+/// APPG_STATUS_INVALID_ARGUMENT for another extension.
+///
+/// Nullability: `mesh` and `path` (NUL-terminated UTF-8) must not be NULL. Thread-safe (two
+/// calls must not write the same file at once).
+#[no_mangle]
+pub unsafe extern "C" fn appg_mesh_save(
+    mesh: *const appg_mesh,
+    path: *const c_char,
+    err: *mut *mut appg_error,
+) -> appg_status {
+    guard(err, || {
+        let mesh = input(mesh, "mesh")?;
+        let path = args::string(path, "path")?;
+        let ext = std::path::Path::new(path)
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
+        let write: fn(&Mesh, &str) -> crate::Result<()> = match ext.as_deref() {
+            Some("obj") => |m, p| io::write_obj(m, p),
+            Some("ply") => |m, p| io::write_ply(m, p),
+            Some("stl") => |m, p| io::write_stl(m, p),
+            _ => {
+                return Err(Failure::new(
+                    appg_status::InvalidArgument,
+                    format!("{path}: unknown mesh file type; expected .obj, .ply or .stl"),
+                ))
+            }
+        };
+        Ok(write(&mesh.mesh, path)?)
     })
 }
 

@@ -18,6 +18,7 @@
 #![allow(non_camel_case_types)]
 
 mod args;
+mod ends;
 mod error;
 mod mesh;
 mod status;
