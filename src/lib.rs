@@ -5,9 +5,11 @@
 
 pub mod dfs;
 pub mod error;
+pub mod export;
 pub mod graph_gen;
 pub mod mesh;
 pub mod path;
+pub mod render;
 pub mod slicing;
 
 pub use error::{Error, Result};

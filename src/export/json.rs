@@ -1,0 +1,160 @@
+//! `result.json`: everything a run produced, in one schema-versioned document.
+//!
+//! The document borrows the stage results and serialises them with serde as they are (their
+//! field names are the contracts of src/*/mod.rs), next to a mesh summary and the stage timings.
+//! Parts a run did not reach are absent. Bump [`SCHEMA_VERSION`] when a key changes meaning or
+//! disappears; adding keys does not bump it.
+
+use super::write_error;
+use crate::dfs::Order;
+use crate::error::Result;
+use crate::graph_gen::CurveGraph;
+use crate::mesh::{Mesh, SourceSinks};
+use crate::path::Visit;
+use crate::slicing::Layers;
+use nalgebra::Point3;
+use serde::{Deserialize, Serialize};
+use std::io::Write;
+
+/// The value of the document's `schema` key.
+pub const SCHEMA: &str = "appg.result";
+/// The value of the document's `schema_version` key.
+pub const SCHEMA_VERSION: u32 = 1;
+
+/// What the document says about the input mesh.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MeshSummary {
+    pub n_vertices: usize,
+    pub n_triangles: usize,
+    pub n_faces: usize,
+    pub n_boundary_loops: usize,
+    pub genus: i64,
+    pub area_mm2: f64,
+    pub mean_edge_length_mm: f64,
+    pub bbox_min: Point3<f64>,
+    pub bbox_max: Point3<f64>,
+}
+
+impl MeshSummary {
+    pub fn of(mesh: &Mesh) -> Self {
+        let (bbox_min, bbox_max) = mesh.bounding_box();
+        MeshSummary {
+            n_vertices: mesh.n_vertices(),
+            n_triangles: mesh.n_triangles(),
+            n_faces: mesh.n_faces(),
+            n_boundary_loops: mesh.boundary_loops().len(),
+            genus: mesh.topology().genus(),
+            area_mm2: mesh.area(),
+            mean_edge_length_mm: mesh.mean_edge_length(),
+            bbox_min,
+            bbox_max,
+        }
+    }
+}
+
+/// Wall-clock time of one stage.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StageTiming {
+    pub stage: String,
+    pub seconds: f64,
+}
+
+/// The whole document. Build it with [`ResultDocument::new`] and fill what the run produced.
+#[derive(Debug, Clone, Serialize)]
+pub struct ResultDocument<'a> {
+    pub schema: &'static str,
+    pub schema_version: u32,
+    pub appg_version: &'static str,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub options: Option<serde_json::Value>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mesh: Option<MeshSummary>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub source_sinks: Option<&'a SourceSinks>,
+    /// The layer field, one value (mm) per mesh vertex.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub field: Option<&'a [f64]>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub layers: Option<&'a Layers>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub graph: Option<&'a CurveGraph>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub order: Option<&'a Order>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub visits: Option<&'a [Visit]>,
+    pub timings: Vec<StageTiming>,
+    pub warnings: Vec<String>,
+}
+
+impl<'a> ResultDocument<'a> {
+    /// An empty document: schema keys only.
+    pub fn new() -> Self {
+        ResultDocument {
+            schema: SCHEMA,
+            schema_version: SCHEMA_VERSION,
+            appg_version: env!("CARGO_PKG_VERSION"),
+            options: None,
+            mesh: None,
+            source_sinks: None,
+            field: None,
+            layers: None,
+            graph: None,
+            order: None,
+            visits: None,
+            timings: Vec::new(),
+            warnings: Vec::new(),
+        }
+    }
+
+    /// Writes the document as pretty JSON.
+    pub fn write(&self, out: &mut dyn Write) -> Result<()> {
+        serde_json::to_writer_pretty(&mut *out, self).map_err(|e| crate::error::Error::Io {
+            path: "result.json".into(),
+            message: format!("write failed: {e}"),
+        })?;
+        out.write_all(b"\n").map_err(write_error("result.json"))
+    }
+}
+
+impl Default for ResultDocument<'_> {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::export::test_data::visits;
+    use serde_json::Value;
+
+    #[test]
+    fn visits_round_trip_through_json() {
+        let v = visits();
+        let doc = ResultDocument {
+            visits: Some(&v),
+            timings: vec![StageTiming {
+                stage: "path".into(),
+                seconds: 0.25,
+            }],
+            ..ResultDocument::new()
+        };
+        let mut buf = Vec::new();
+        doc.write(&mut buf).unwrap();
+        let back: Value = serde_json::from_slice(&buf).unwrap();
+        assert_eq!(back["schema"], SCHEMA);
+        assert_eq!(back["schema_version"], SCHEMA_VERSION);
+        assert!(back.get("layers").is_none(), "absent parts are left out");
+        let timings: Vec<StageTiming> = serde_json::from_value(back["timings"].clone()).unwrap();
+        assert_eq!(timings, doc.timings);
+        let visits = back["visits"].as_array().unwrap();
+        assert_eq!(visits.len(), v.len());
+        for (j, visit) in visits.iter().zip(&v) {
+            let p: Point3<f64> = serde_json::from_value(j["position"].clone()).unwrap();
+            assert_eq!(p, visit.position);
+            assert_eq!(j["kind"], serde_json::to_value(visit.kind).unwrap());
+            assert_eq!(j["extrude"], visit.extrude);
+            assert_eq!(j["speed"].as_f64(), Some(visit.speed));
+        }
+    }
+}

@@ -1,0 +1,368 @@
+//! KUKA KRL: a `NAME.src` + `NAME.dat` pair, split into numbered sub-programs `NAME_001` ...
+//! called from the main one when the path is long (controllers refuse very large files).
+//!
+//! Every visit is a `LIN {X, Y, Z, A, B, C}` (mm, Z-Y'-X'' Euler degrees of the tool frame, see
+//! [`rotation::tool_frame`]) in `$BASE = BASE_DATA[base]`, `$TOOL = TOOL_DATA[tool]`. The extruder
+//! output is switched by `TRIGGER WHEN DISTANCE=0 ... DO $OUT[n]=...` on the move that starts
+//! (or stops) extruding, so the advance run is never stopped; `$VEL.CP` (m/s) is set whenever the
+//! speed changes; `WAIT SEC` dwells. An axis-specific PTP to a home position fixes the robot's
+//! configuration (S/T) before the first LIN, since LIN keeps whatever configuration it starts in.
+
+use super::{check_identifier, check_visits, fixed, parts, rotation, write_error};
+use crate::error::{Error, Result};
+use crate::path::Visit;
+use serde::{Deserialize, Serialize};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+/// KRL export settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct KrlOptions {
+    /// Program name (file stem of the main `.src`/`.dat`); a KRL identifier of at most 20 characters.
+    pub name: String,
+    /// `$BASE = BASE_DATA[base]`: the work object the path coordinates are in.
+    pub base: u32,
+    /// `$TOOL = TOOL_DATA[tool]`: the extruder's TCP at the nozzle tip, tool Z along the nozzle.
+    pub tool: u32,
+    /// The digital output `$OUT[n]` that runs the extruder.
+    pub extruder_output: u32,
+    /// Axis values A1..A6 (deg) of the PTP start and end position.
+    pub home: [f64; 6],
+    /// Orientation speed `$VEL.ORI1`/`$VEL.ORI2` (deg/s).
+    pub vel_ori: f64,
+    /// Approximate positioning distance (mm) for `C_DIS`; `None` stops exactly at every node.
+    pub cdis: Option<f64>,
+    /// Emit `WAIT SEC` for visits with a dwell.
+    pub dwell: bool,
+    /// At most this many LIN moves per file; longer paths go into numbered sub-programs.
+    pub max_moves_per_file: usize,
+}
+
+impl Default for KrlOptions {
+    fn default() -> Self {
+        KrlOptions {
+            name: "appg_print".into(),
+            base: 1,
+            tool: 1,
+            extruder_output: 1,
+            home: [0.0, -90.0, 90.0, 0.0, 0.0, 0.0],
+            vel_ori: 200.0,
+            cdis: None,
+            dwell: true,
+            max_moves_per_file: 5000,
+        }
+    }
+}
+
+impl KrlOptions {
+    fn check(&self) -> Result<()> {
+        check_identifier("KRL program name", &self.name, 20)?;
+        for (what, n) in [("base", self.base), ("tool", self.tool)] {
+            if !(1..=32).contains(&n) {
+                return Err(Error::InvalidArgument(format!(
+                    "KRL {what} index must be 1..32, got {n}"
+                )));
+            }
+        }
+        if !(1..=4096).contains(&self.extruder_output) {
+            return Err(Error::InvalidArgument(format!(
+                "KRL extruder output must be $OUT[1..4096], got {}",
+                self.extruder_output
+            )));
+        }
+        if !self.home.iter().all(|a| a.is_finite()) {
+            return Err(Error::InvalidArgument("KRL home axis values must be finite".into()));
+        }
+        crate::error::require_positive("KRL vel_ori", self.vel_ori)?;
+        if let Some(d) = self.cdis {
+            crate::error::require_positive("KRL cdis", d)?;
+        }
+        if self.max_moves_per_file == 0 {
+            return Err(Error::InvalidArgument("KRL max_moves_per_file must be >= 1".into()));
+        }
+        Ok(())
+    }
+}
+
+/// One file of a KRL program.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum KrlFile {
+    /// The main program's `.src` (file 0) and `.dat`.
+    MainSrc,
+    MainDat,
+    /// Sub-program `p` (0-based; named `NAME_{p+1:03}`).
+    PartSrc(usize),
+    PartDat(usize),
+}
+
+/// A planned KRL program: which visits go in which file. Write each file with [`KrlProgram::write`].
+pub struct KrlProgram<'a> {
+    visits: &'a [Visit],
+    options: KrlOptions,
+    /// Visit ranges of the sub-programs; empty when everything fits in the main program.
+    parts: Vec<std::ops::Range<usize>>,
+}
+
+impl<'a> KrlProgram<'a> {
+    /// Checks the path and options and plans the split.
+    pub fn new(visits: &'a [Visit], options: &KrlOptions) -> Result<Self> {
+        check_visits(visits)?;
+        options.check()?;
+        let parts = if visits.len() > options.max_moves_per_file {
+            parts(visits.len(), options.max_moves_per_file)
+        } else {
+            Vec::new()
+        };
+        if parts.len() > 999 {
+            return Err(Error::InvalidArgument(format!(
+                "KRL program would need {} sub-programs (at most 999): raise max_moves_per_file",
+                parts.len()
+            )));
+        }
+        Ok(KrlProgram {
+            visits,
+            options: options.clone(),
+            parts,
+        })
+    }
+
+    /// Every file of the program, main program first.
+    pub fn files(&self) -> Vec<KrlFile> {
+        let mut files = vec![KrlFile::MainSrc, KrlFile::MainDat];
+        for p in 0..self.parts.len() {
+            files.extend([KrlFile::PartSrc(p), KrlFile::PartDat(p)]);
+        }
+        files
+    }
+
+    /// The file name of `file` (the controller requires it to match the DEF/DEFDAT name).
+    pub fn file_name(&self, file: KrlFile) -> String {
+        match file {
+            KrlFile::MainSrc => format!("{}.src", self.options.name),
+            KrlFile::MainDat => format!("{}.dat", self.options.name),
+            KrlFile::PartSrc(p) => format!("{}.src", self.part_name(p)),
+            KrlFile::PartDat(p) => format!("{}.dat", self.part_name(p)),
+        }
+    }
+
+    fn part_name(&self, p: usize) -> String {
+        format!("{}_{:03}", self.options.name, p + 1)
+    }
+
+    /// Writes one file of the program.
+    pub fn write(&self, file: KrlFile, out: &mut dyn Write) -> Result<()> {
+        let target = self.file_name(file);
+        let text = match file {
+            KrlFile::MainSrc => self.main_src(),
+            KrlFile::MainDat => self.main_dat(),
+            KrlFile::PartSrc(p) => self.part_src(p),
+            KrlFile::PartDat(p) => self.part_dat(p),
+        }?;
+        out.write_all(text.as_bytes()).map_err(write_error(&target))
+    }
+
+    /// Writes every file into `dir` and returns their paths, main program first.
+    pub fn write_dir(&self, dir: &Path) -> Result<Vec<PathBuf>> {
+        self.files()
+            .into_iter()
+            .map(|f| {
+                let path = dir.join(self.file_name(f));
+                let mut file = std::fs::File::create(&path).map_err(|e| Error::Io {
+                    path: path.display().to_string(),
+                    message: format!("cannot create: {e}"),
+                })?;
+                self.write(f, &mut file)?;
+                Ok(path)
+            })
+            .collect()
+    }
+
+    fn main_src(&self) -> Result<String> {
+        let o = &self.options;
+        let mut s = format!("DEF {}()\n", o.name);
+        s += &format!(
+            "  ; appg {}: {} visits{}\n",
+            env!("CARGO_PKG_VERSION"),
+            self.visits.len(),
+            if self.parts.is_empty() {
+                String::new()
+            } else {
+                format!(" in {} sub-programs", self.parts.len())
+            }
+        );
+        s += "  BAS(#INITMOV, 0) ; default PTP speeds and accelerations\n";
+        s += &format!("  $BASE = BASE_DATA[{}]\n  $TOOL = TOOL_DATA[{}]\n", o.base, o.tool);
+        s += &format!(
+            "  $VEL.ORI1 = {}\n  $VEL.ORI2 = {}\n",
+            fixed(o.vel_ori, 1),
+            fixed(o.vel_ori, 1)
+        );
+        if let Some(d) = o.cdis {
+            s += &format!("  $APO.CDIS = {}\n", fixed(d, 3));
+        }
+        s += &format!("  $OUT[{}] = FALSE\n", o.extruder_output);
+        s += "  PTP APPG_HOME ; axis-specific start: fixes the configuration the LIN moves keep\n";
+        if self.parts.is_empty() {
+            self.moves(0..self.visits.len(), &mut s)?;
+        } else {
+            for p in 0..self.parts.len() {
+                s += &format!("  {}()\n", self.part_name(p));
+            }
+        }
+        s += &format!("  $OUT[{}] = FALSE\n", o.extruder_output);
+        s += "  PTP APPG_HOME\nEND\n";
+        Ok(s)
+    }
+
+    fn main_dat(&self) -> Result<String> {
+        let h = self.options.home.map(|a| fixed(a, 3));
+        Ok(format!(
+            "DEFDAT {} PUBLIC\n  DECL AXIS APPG_HOME={{A1 {},A2 {},A3 {},A4 {},A5 {},A6 {}}}\nENDDAT\n",
+            self.options.name, h[0], h[1], h[2], h[3], h[4], h[5]
+        ))
+    }
+
+    fn part_src(&self, p: usize) -> Result<String> {
+        let range = self.part_range(p)?;
+        let mut s = format!(
+            "DEF {}()\n  ; visits {}..{} of {}\n",
+            self.part_name(p),
+            range.start,
+            range.end - 1,
+            self.visits.len()
+        );
+        self.moves(range, &mut s)?;
+        s += "END\n";
+        Ok(s)
+    }
+
+    fn part_dat(&self, p: usize) -> Result<String> {
+        self.part_range(p)?;
+        Ok(format!("DEFDAT {}\nENDDAT\n", self.part_name(p)))
+    }
+
+    fn part_range(&self, p: usize) -> Result<std::ops::Range<usize>> {
+        self.parts.get(p).cloned().ok_or_else(|| {
+            Error::InvalidArgument(format!(
+                "KRL program has {} sub-programs, no part {p}",
+                self.parts.len()
+            ))
+        })
+    }
+
+    /// The moves into visits `range`. Speed and extruder state are carried from the visit
+    /// before the range, so each part sets what it needs and nothing more.
+    fn moves(&self, range: std::ops::Range<usize>, s: &mut String) -> Result<()> {
+        let o = &self.options;
+        let before = range.start.checked_sub(1).and_then(|i| self.visits.get(i));
+        let mut extruding = before.is_some_and(|v| v.extrude);
+        let mut speed = None;
+        for v in &self.visits[range] {
+            if speed != Some(v.speed) {
+                *s += &format!("  $VEL.CP = {}\n", fixed(v.speed, 5));
+                speed = Some(v.speed);
+            }
+            if v.extrude != extruding {
+                *s += &format!(
+                    "  TRIGGER WHEN DISTANCE=0 DELAY=0 DO $OUT[{}]={}\n",
+                    o.extruder_output,
+                    if v.extrude { "TRUE" } else { "FALSE" }
+                );
+                extruding = v.extrude;
+            }
+            let frame = rotation::tool_frame(&v.tool_axis)?;
+            let [a, b, c] = rotation::krl_abc(&frame);
+            let p = v.position;
+            *s += &format!(
+                "  LIN {{X {}, Y {}, Z {}, A {}, B {}, C {}}}{}\n",
+                fixed(p.x, 3),
+                fixed(p.y, 3),
+                fixed(p.z, 3),
+                fixed(a, 4),
+                fixed(b, 4),
+                fixed(c, 4),
+                if o.cdis.is_some() { " C_DIS" } else { "" }
+            );
+            if o.dwell && v.dwell > 0.0 {
+                *s += &format!("  WAIT SEC {}\n", fixed(v.dwell, 3));
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::export::test_data::visits;
+
+    fn text(p: &KrlProgram, f: KrlFile) -> String {
+        let mut buf = Vec::new();
+        p.write(f, &mut buf).unwrap();
+        String::from_utf8(buf).unwrap()
+    }
+
+    #[test]
+    fn small_path_stays_in_one_program() {
+        let v = visits();
+        let p = KrlProgram::new(&v, &KrlOptions::default()).unwrap();
+        assert_eq!(p.files(), vec![KrlFile::MainSrc, KrlFile::MainDat]);
+        let src = text(&p, KrlFile::MainSrc);
+        assert!(src.starts_with("DEF appg_print()\n"));
+        assert_eq!(src.matches("\n  LIN ").count(), v.len());
+        // Off -> on at visit 1, on -> off at visit 5, off -> on at visit 6.
+        assert_eq!(src.matches("TRIGGER WHEN DISTANCE=0").count(), 3);
+        assert!(src.contains("WAIT SEC 0.500"));
+        // The PTP comes before the first LIN.
+        assert!(src.find("PTP APPG_HOME").unwrap() < src.find("LIN").unwrap());
+        assert!(text(&p, KrlFile::MainDat).starts_with("DEFDAT appg_print PUBLIC"));
+    }
+
+    #[test]
+    fn long_path_is_split_into_called_parts() {
+        let v = visits();
+        let o = KrlOptions {
+            max_moves_per_file: 3,
+            ..KrlOptions::default()
+        };
+        let p = KrlProgram::new(&v, &o).unwrap();
+        assert_eq!(p.files().len(), 2 + 2 * 3);
+        let main = text(&p, KrlFile::MainSrc);
+        assert!(main.contains("  appg_print_001()\n  appg_print_002()\n  appg_print_003()\n"));
+        assert!(!main.contains("\n  LIN "));
+        let lins: usize = (0..3)
+            .map(|i| text(&p, KrlFile::PartSrc(i)).matches("\n  LIN ").count())
+            .sum();
+        assert_eq!(lins, v.len());
+        // Part 2 starts at visit 3, whose move extrudes like the one before: no trigger there.
+        assert!(text(&p, KrlFile::PartSrc(1))
+            .lines()
+            .nth(2)
+            .unwrap()
+            .contains("$VEL.CP"));
+        assert_eq!(p.file_name(KrlFile::PartDat(2)), "appg_print_003.dat");
+        assert!(p.write(KrlFile::PartSrc(3), &mut Vec::new()).is_err());
+    }
+
+    #[test]
+    fn bad_options_are_refused() {
+        let v = visits();
+        for o in [
+            KrlOptions {
+                name: "9lives".into(),
+                ..KrlOptions::default()
+            },
+            KrlOptions {
+                extruder_output: 0,
+                ..KrlOptions::default()
+            },
+            KrlOptions {
+                cdis: Some(-1.0),
+                ..KrlOptions::default()
+            },
+        ] {
+            assert!(matches!(KrlProgram::new(&v, &o), Err(Error::InvalidArgument(_))));
+        }
+    }
+}
