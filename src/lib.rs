@@ -6,6 +6,9 @@
 pub mod dfs;
 pub mod error;
 pub mod export;
+// The C ABI: the only module allowed to use unsafe code.
+#[allow(unsafe_code)]
+mod ffi;
 pub mod graph_gen;
 pub mod mesh;
 pub mod path;
