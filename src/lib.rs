@@ -6,6 +6,7 @@
 pub mod curve_adjust;
 pub mod dfs;
 pub mod error;
+pub mod export;
 // The C ABI: the only module allowed to use unsafe code.
 #[allow(unsafe_code)]
 mod ffi;
@@ -15,6 +16,7 @@ pub mod lattice;
 pub mod mesh;
 pub mod path;
 pub mod prototype;
+pub mod render;
 pub mod slicing;
 
 pub use error::{Error, Result};
