@@ -5,4 +5,6 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
+# `cargo test` includes tests/hosts.rs: the C# binding under mono (+ its valgrind run) and the Python
+# binding (plain and under valgrind); without mcs/mono/python3 they skip unless APPG_REQUIRE_HOSTS=1.
 cargo test

@@ -1,0 +1,97 @@
+using System;
+
+namespace Appg
+{
+    /// <summary>A validated, open, oriented triangle mesh (appg_mesh). Immutable; safe to share between threads.</summary>
+    public sealed class Mesh : IDisposable
+    {
+        internal readonly MeshHandle Handle;
+
+        /// <summary>
+        /// A mesh from flat arrays: 3 doubles per vertex, the faces' vertex indices, and each face's size
+        /// (3 = triangle, 4 = quad, more = polygon). Throws AppgException (InvalidMesh) naming the first bad element.
+        /// </summary>
+        public Mesh(double[] xyz, uint[] indices, uint[] faceSizes)
+        {
+            if (xyz == null) throw new ArgumentNullException(nameof(xyz));
+            if (xyz.Length % 3 != 0) throw new ArgumentException("xyz holds " + xyz.Length + " doubles, not a multiple of 3", nameof(xyz));
+            IntPtr err;
+            int status = Native.appg_mesh_new(xyz, Buffers.Size(xyz.Length / 3), indices, Buffers.Size(indices),
+                faceSizes, Buffers.Size(faceSizes), out Handle, out err);
+            Errors.Check(status, err);
+        }
+
+        /// <summary>A triangle mesh: 3 indices per triangle.</summary>
+        public static Mesh FromTriangles(double[] xyz, uint[] triangles)
+        {
+            if (triangles == null) throw new ArgumentNullException(nameof(triangles));
+            var sizes = new uint[triangles.Length / 3];
+            for (int i = 0; i < sizes.Length; i++) sizes[i] = 3;
+            return new Mesh(xyz, triangles, sizes);
+        }
+
+        public int VertexCount => Count(Native.appg_mesh_n_vertices);
+        public int TriangleCount => Count(Native.appg_mesh_n_triangles);
+        public int FaceCount => Count(Native.appg_mesh_n_faces);
+        public int BoundaryLoopCount => Count(Native.appg_mesh_n_boundary_loops);
+
+        public long Genus
+        {
+            get
+            {
+                long genus;
+                IntPtr err;
+                Errors.Check(Native.appg_mesh_genus(Handle, out genus, out err), err);
+                return genus;
+            }
+        }
+
+        /// <summary>Vertex positions as x, y, z triples.</summary>
+        public double[] Positions() =>
+            Buffers.Read((double[] b, UIntPtr c, out UIntPtr l, out IntPtr e) => Native.appg_mesh_positions(Handle, b, c, out l, out e));
+
+        public Point3[] Points() => Point3.FromXyz(Positions());
+
+        /// <summary>3 vertex indices per triangle, consistently oriented.</summary>
+        public uint[] Triangles() =>
+            Buffers.Read((uint[] b, UIntPtr c, out UIntPtr l, out IntPtr e) => Native.appg_mesh_triangles(Handle, b, c, out l, out e));
+
+        /// <summary>For each triangle, the input face it came from.</summary>
+        public uint[] TriangleFaces() =>
+            Buffers.Read((uint[] b, UIntPtr c, out UIntPtr l, out IntPtr e) => Native.appg_mesh_triangle_faces(Handle, b, c, out l, out e));
+
+        /// <summary>The vertex indices of each boundary loop, in the faces' orientation.</summary>
+        public uint[][] BoundaryLoops()
+        {
+            uint[] vertices, offsets;
+            Buffers.Read((uint[] v, UIntPtr vc, out UIntPtr vl, uint[] o, UIntPtr oc, out UIntPtr ol, out IntPtr e) =>
+                Native.appg_mesh_boundary_loops(Handle, v, vc, out vl, o, oc, out ol, out e), out vertices, out offsets);
+            return Groups.Split(vertices, offsets);
+        }
+
+        public BoundaryLoopInfo BoundaryLoop(int index)
+        {
+            if (index < 0) throw new ArgumentOutOfRangeException(nameof(index));
+            BoundaryLoopInfo info;
+            IntPtr err;
+            Errors.Check(Native.appg_mesh_boundary_loop(Handle, Buffers.Size(index), out info, out err), err);
+            return info;
+        }
+
+        /// <summary>Warnings about the input (e.g. unreferenced vertices), one per line; "" when none.</summary>
+        public string Warnings() =>
+            Utf8.FromBuffer(Buffers.Read((byte[] b, UIntPtr c, out UIntPtr l, out IntPtr e) => Native.appg_mesh_warnings(Handle, b, c, out l, out e)));
+
+        public void Dispose() => Handle.Dispose();
+
+        private delegate int CountFn(MeshHandle mesh, out UIntPtr n, out IntPtr err);
+
+        private int Count(CountFn fn)
+        {
+            UIntPtr n;
+            IntPtr err;
+            Errors.Check(fn(Handle, out n, out err), err);
+            return Buffers.Length(n);
+        }
+    }
+}

@@ -1,0 +1,80 @@
+// Assertions and the reference file written by tests/hosts.rs: one `key v1 v2 ...` line per value,
+// computed by the Rust library on the same input.
+using System;
+using System.Collections.Generic;
+using System.Globalization;
+using System.IO;
+using System.Linq;
+
+namespace Appg.Tests
+{
+    internal static class Check
+    {
+        internal static int Passed;
+
+        internal static void That(bool cond, string what)
+        {
+            if (!cond) throw new Exception("CHECK failed: " + what);
+            Passed++;
+        }
+
+        internal static void Equal<T>(T want, T got, string what) =>
+            That(EqualityComparer<T>.Default.Equals(want, got), what + ": want " + want + ", got " + got);
+
+        internal static void Near(double want, double got, double tol, string what) =>
+            That(Math.Abs(want - got) <= tol, what + ": want " + want.ToString("R") + ", got " + got.ToString("R"));
+
+        internal static void Sequence<T>(IEnumerable<T> want, IEnumerable<T> got, string what) =>
+            That(want.SequenceEqual(got), what + ": sequences differ");
+
+        /// <summary>`action` throws an AppgException with `status` whose message contains `needle`.</summary>
+        internal static AppgException Throws(Status status, string needle, Action action, string what)
+        {
+            try
+            {
+                action();
+            }
+            catch (AppgException e)
+            {
+                That(e.Status == status, what + ": want " + status + ", got " + e.Status + " (" + e.Message + ")");
+                That(e.Message.Contains(needle), what + ": message \"" + e.Message + "\" lacks \"" + needle + "\"");
+                That(e.StatusName == "APPG_STATUS_" + Upper(status.ToString()), what + ": status name " + e.StatusName);
+                return e;
+            }
+            throw new Exception("CHECK failed: " + what + ": no AppgException");
+        }
+
+        private static string Upper(string camel) =>
+            string.Concat(camel.Select((c, i) => i > 0 && char.IsUpper(c) ? "_" + c : char.ToUpperInvariant(c).ToString()));
+    }
+
+    internal sealed class Reference
+    {
+        private readonly Dictionary<string, double[]> values = new Dictionary<string, double[]>();
+
+        internal Reference(string path)
+        {
+            foreach (string line in File.ReadAllLines(path))
+            {
+                string[] parts = line.Split(new[] { ' ' }, StringSplitOptions.RemoveEmptyEntries);
+                if (parts.Length == 0) continue;
+                values[parts[0]] = parts.Skip(1).Select(s => double.Parse(s, CultureInfo.InvariantCulture)).ToArray();
+            }
+        }
+
+        internal bool Has(string key) => values.ContainsKey(key);
+
+        internal double[] Doubles(string key)
+        {
+            double[] v;
+            if (!values.TryGetValue(key, out v)) throw new Exception("reference lacks " + key);
+            return v;
+        }
+
+        internal uint[] UInts(string key) => Doubles(key).Select(d => checked((uint)d)).ToArray();
+
+        internal int Int(string key) => checked((int)Doubles(key).Single());
+
+        internal double Double(string key) => Doubles(key).Single();
+    }
+}
