@@ -131,6 +131,8 @@ pub fn y_layers() -> (Layers, CurveGraph) {
         branches,
         curve_path,
         cycles: vec![],
+        junctions: vec![],
+        warnings: vec![],
     };
     let layers = Layers {
         levels: (0..10).map(|j| 40.0 * j as f64).collect(),
