@@ -1,70 +1,15 @@
 //! Builds every `ffi_tests/*.c` program against the cdylib cargo just built, runs it (exit 0 =
 //! pass), and runs it again under valgrind memcheck, which must report 0 errors and 0 leaks.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+#[path = "support/native.rs"]
+mod native;
+
+use native::{assert_ok, manifest_dir, private_library, target_profile_dir};
+use std::path::PathBuf;
+use std::process::Command;
 use std::sync::OnceLock;
 
 const CFLAGS: &[&str] = &["-std=c11", "-Wall", "-Wextra", "-Wpedantic", "-Werror", "-g", "-O1"];
-
-fn manifest_dir() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-/// The functions the checked-in header declares.
-fn header_functions() -> Vec<String> {
-    let header = std::fs::read_to_string(manifest_dir().join("include/appg.h")).expect("read include/appg.h");
-    header
-        .split(|c: char| !(c.is_ascii_alphanumeric() || c == '_' || c == '('))
-        .filter_map(|w| w.strip_suffix('('))
-        .filter(|w| w.starts_with("appg_"))
-        .map(str::to_string)
-        .collect()
-}
-
-/// Whether the shared library at `path` defines every function of the header.
-fn exports_header(path: &Path) -> bool {
-    let Ok(out) = Command::new("nm").args(["-D", "--defined-only"]).arg(path).output() else {
-        return false;
-    };
-    let symbols = String::from_utf8_lossy(&out.stdout);
-    let defined: std::collections::HashSet<&str> =
-        symbols.lines().filter_map(|l| l.split_whitespace().nth(2)).collect();
-    header_functions().iter().all(|f| defined.contains(f.as_str()))
-}
-
-/// The cdylib cargo built for this test run: next to the test executable (in `deps/`) or in its
-/// profile directory; the first that exports the whole header. (A build directory shared with
-/// another checkout of appg can hold that checkout's library.)
-fn built_library() -> PathBuf {
-    let exe = std::env::current_exe().expect("current_exe");
-    let deps = exe.parent().expect("the test executable has a directory");
-    let candidates = [deps, deps.parent().unwrap_or(deps), &target_profile_dir()];
-    candidates
-        .iter()
-        .map(|d| d.join("libappg.so"))
-        .find(|p| p.is_file() && exports_header(p))
-        .unwrap_or_else(|| {
-            panic!(
-                "no libappg.so next to {deps:?} exports every function of include/appg.h: another checkout \
-                 sharing the build directory may have replaced it; `touch src/lib.rs` and rerun"
-            )
-        })
-}
-
-/// This checkout's `target/<profile>`: a build directory may be shared between checkouts.
-fn target_profile_dir() -> PathBuf {
-    let target = std::env::var_os("CARGO_TARGET_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| manifest_dir().join("target"));
-    let exe = std::env::current_exe().expect("current_exe");
-    let profile = exe
-        .parent()
-        .and_then(Path::parent)
-        .and_then(Path::file_name)
-        .expect("profile");
-    target.join(profile)
-}
 
 fn out_dir() -> PathBuf {
     target_profile_dir().join("ffi_tests")
@@ -81,10 +26,7 @@ fn programs() -> &'static [Program] {
     static PROGRAMS: OnceLock<Vec<Program>> = OnceLock::new();
     PROGRAMS.get_or_init(|| {
         let out_dir = out_dir();
-        std::fs::create_dir_all(&out_dir).expect("create output dir");
-        // A private copy, taken now, so that a concurrent build elsewhere cannot swap it.
-        let lib = out_dir.clone();
-        std::fs::copy(built_library(), lib.join("libappg.so")).expect("copy libappg.so");
+        let lib = private_library(&out_dir);
         let mut sources: Vec<PathBuf> = std::fs::read_dir(manifest_dir().join("ffi_tests"))
             .expect("read ffi_tests/")
             .map(|e| e.expect("dir entry").path())
@@ -118,16 +60,6 @@ fn programs() -> &'static [Program] {
             })
             .collect()
     })
-}
-
-fn assert_ok(out: &Output, what: &str) {
-    assert!(
-        out.status.success(),
-        "{what} failed ({}):\n{}\n{}",
-        out.status,
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
 }
 
 #[test]

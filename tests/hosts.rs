@@ -8,29 +8,19 @@
 
 use appg::mesh::Mesh;
 use std::fmt::Write as _;
+#[path = "support/native.rs"]
+mod native;
+
+use native::{assert_ok, manifest_dir, private_library, target_profile_dir};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 use std::sync::OnceLock;
 
-fn manifest_dir() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-/// The directory of `libappg.so` (same search as tests/c_harness.rs).
+/// This run's cdylib, copied privately once.
 fn lib_dir() -> PathBuf {
-    let exe = std::env::current_exe().expect("current_exe");
-    let profile_dir = exe
-        .parent()
-        .and_then(Path::parent)
-        .expect("target/<profile>/deps/<test>");
-    let profile = profile_dir.file_name().expect("profile name");
-    let target_dir = std::env::var_os("CARGO_TARGET_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| manifest_dir().join("target"));
-    [target_dir.join(profile), profile_dir.to_path_buf()]
-        .into_iter()
-        .find(|d| d.join("libappg.so").is_file())
-        .unwrap_or_else(|| panic!("libappg.so is in neither {target_dir:?}/{profile:?} nor {profile_dir:?}"))
+    static DIR: OnceLock<PathBuf> = OnceLock::new();
+    DIR.get_or_init(|| private_library(&target_profile_dir().join("hosts_lib")))
+        .clone()
 }
 
 fn scratch() -> PathBuf {
@@ -54,16 +44,6 @@ fn have(tool: &str, version_arg: &str) -> bool {
         eprintln!("SKIPPED: `{tool}` is not installed (apt-get install mono-mcs mono-runtime python3 valgrind)");
     }
     found
-}
-
-fn assert_ok(out: &Output, what: &str) {
-    assert!(
-        out.status.success(),
-        "{what} failed ({}):\n{}\n{}",
-        out.status,
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
 }
 
 /// An open cylinder of `nu` x `nv` quads, radius 1, height 1, axis z (ffi_tests/check.h's).
