@@ -310,6 +310,21 @@ fn file_catalog() {
         "no-xyz.ply",
         "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\n0\n",
     );
+    let p24 = obj(
+        "list-x.ply",
+        "ply\nformat ascii 1.0\nelement vertex 1\nproperty list uchar float x\nproperty float y\nproperty float z\nend_header\n1 0 0 0\n",
+    );
+    let p25 = obj(
+        "scalar-face.ply",
+        "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n\
+         element face 1\nproperty int vertex_indices\nend_header\n0 0 0\n0\n",
+    );
+    let p26 = obj(
+        "empty-element.ply",
+        "ply\nformat ascii 1.0\nelement nothing 9000000000000000000\nelement vertex 1\nproperty float x\n\
+         property float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n\
+         0 0 0\n3 0 0 1\n",
+    );
     let missing = dir.join("missing.obj");
     let io_message = std::fs::read(&missing).unwrap_err().to_string();
     check(vec![
@@ -457,7 +472,22 @@ fn file_catalog() {
         (
             "PLY vertex without y, z",
             Mesh::load(&p23),
-            parse(&p23, "line 3", "the vertex element lacks an x, y or z property"),
+            parse(&p23, "line 3", "the vertex element lacks a scalar x, y or z property"),
+        ),
+        (
+            "PLY coordinate given as a list",
+            Mesh::load(&p24),
+            parse(&p24, "line 3", "the vertex element lacks a scalar x, y or z property"),
+        ),
+        (
+            "PLY vertex_indices not a list",
+            Mesh::load(&p25),
+            parse(&p25, "line 7", "the face element has no vertex_indices list"),
+        ),
+        (
+            "PLY huge element without properties, then a bad index",
+            Mesh::load(&p26),
+            parse(&p26, "line 12", "face 0 uses vertex 1, but the file has 1 vertices"),
         ),
         (
             "missing file",

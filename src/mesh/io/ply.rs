@@ -76,8 +76,11 @@ struct Element {
 }
 
 impl Element {
-    fn find(&self, names: &[&[u8]]) -> Option<usize> {
-        self.properties.iter().position(|(n, _)| names.contains(&n.as_slice()))
+    /// The first property with one of `names` that is a list (or a scalar when `list` is false).
+    fn find(&self, names: &[&[u8]], list: bool) -> Option<usize> {
+        self.properties
+            .iter()
+            .position(|(n, p)| names.contains(&n.as_slice()) && matches!(p, Property::List { .. }) == list)
     }
 }
 
@@ -109,14 +112,14 @@ pub fn parse_ply(data: &[u8], path: &str) -> Result<PolygonSoup> {
     for (k, element) in header.elements.iter().enumerate() {
         let name = String::from_utf8_lossy(&element.name);
         let xyz = if Some(k) == vertex_element {
-            let axes = [&b"x"[..], b"y", b"z"].map(|a| element.find(&[a]));
+            let axes = [&b"x"[..], b"y", b"z"].map(|a| element.find(&[a], false));
             match axes {
                 [Some(x), Some(y), Some(z)] => Some([x, y, z]),
                 _ => {
                     return Err(parse_error(
                         path,
                         Location::Line(element.line),
-                        "the vertex element lacks an x, y or z property",
+                        "the vertex element lacks a scalar x, y or z property",
                     ))
                 }
             }
@@ -124,16 +127,24 @@ pub fn parse_ply(data: &[u8], path: &str) -> Result<PolygonSoup> {
             None
         };
         let face_list = if Some(k) == face_element {
-            Some(element.find(&[b"vertex_indices", b"vertex_index"]).ok_or_else(|| {
-                parse_error(
-                    path,
-                    Location::Line(element.line),
-                    "the face element has no vertex_indices list",
-                )
-            })?)
+            Some(
+                element
+                    .find(&[b"vertex_indices", b"vertex_index"], true)
+                    .ok_or_else(|| {
+                        parse_error(
+                            path,
+                            Location::Line(element.line),
+                            "the face element has no vertex_indices list",
+                        )
+                    })?,
+            )
         } else {
             None
         };
+        if element.properties.is_empty() {
+            // Nothing to read, however large the count.
+            continue;
+        }
         for i in 0..element.count {
             let at = body.start_location();
             let fail = |body: &Body, fault: Fault| {
