@@ -5,6 +5,7 @@ use crate::error::{Error, Result};
 use crate::mesh::Mesh;
 use nalgebra::Point3;
 use std::borrow::Cow;
+use std::collections::{HashMap, HashSet};
 
 /// Polygons to write: positions, flat indices and face sizes, and the triangles for STL.
 #[derive(Debug, Clone)]
@@ -124,23 +125,49 @@ impl Mesh {
 /// Appends the outline of one face's triangles, starting at the first triangle's first vertex
 /// (which reproduces the input order for triangles, quads and fans).
 fn outline(tris: &[[u32; 3]], out: &mut Vec<u32>) {
-    let directed: Vec<(u32, u32)> = tris
+    let directed: HashSet<(u32, u32)> = tris
         .iter()
         .flat_map(|t| [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])])
         .collect();
-    let rim: Vec<(u32, u32)> = directed
+    // Each vertex of a face has one outgoing outline edge; inner diagonals come in both directions.
+    let next: HashMap<u32, u32> = directed
         .iter()
+        .filter(|&&(a, b)| !directed.contains(&(b, a)))
         .copied()
-        .filter(|&(a, b)| !directed.contains(&(b, a)))
         .collect();
     let start = tris[0][0];
     let mut v = start;
-    let begin = out.len();
-    loop {
+    for _ in 0..next.len() {
         out.push(v);
-        match rim.iter().find(|e| e.0 == v) {
-            Some(&(_, next)) if next != start && out.len() - begin < rim.len() => v = next,
+        match next.get(&v) {
+            Some(&n) if n != start => v = n,
             _ => break,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_large_polygon_comes_back_whole() {
+        let n = 2000;
+        let mut p: Vec<Point3<f64>> = (0..n)
+            .map(|i| {
+                let a = i as f64 / n as f64 * std::f64::consts::TAU;
+                Point3::new(a.cos(), a.sin(), 0.0)
+            })
+            .collect();
+        // A rim of quads around the polygon keeps the mesh open with one boundary loop.
+        p.extend(p.clone().iter().map(|q| Point3::new(q.x * 2.0, q.y * 2.0, 0.0)));
+        let mut idx: Vec<u32> = (0..n).collect();
+        let mut sizes = vec![n];
+        for i in 0..n {
+            idx.extend([(i + 1) % n, i, n + i, n + (i + 1) % n]);
+            sizes.push(4);
+        }
+        let mesh = Mesh::from_faces(p, &idx, &sizes).unwrap();
+        assert_eq!(mesh.polygons(), (idx, sizes));
     }
 }
