@@ -178,3 +178,29 @@ fn resolution_controls_vertex_count() {
         coarse.mean_edge_length()
     );
 }
+
+#[test]
+fn prototypes_round_trip_through_obj() {
+    let dir = std::env::temp_dir().join(format!("appg-prototypes-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let o = PrototypeOptions::default();
+    let cases = [
+        ("two_branch", prototype::two_branch(&o).unwrap(), 2),
+        ("multi_branch", prototype::multi_branch(&o).unwrap(), 3),
+        ("multi_level", prototype::multi_level(&o).unwrap(), 3),
+    ];
+    for (name, mesh, sinks) in cases {
+        let path = dir.join(format!("{name}.obj"));
+        appg::mesh::io::write_obj(&mesh, &path).unwrap();
+        let back = Mesh::load(&path).unwrap();
+        assert_eq!(back.n_vertices(), mesh.n_vertices(), "{name}");
+        assert_eq!(back.triangles(), mesh.triangles(), "{name}");
+        // Full-precision coordinates: the same positions, bit for bit.
+        assert_eq!(back.positions(), mesh.positions(), "{name}");
+        assert_eq!(back.topology().genus(), 0, "{name}");
+        let ss = SourceSinks::select(&back, &SourceSelection::Auto, None).unwrap();
+        assert_eq!(ss.sinks.len(), sinks, "{name}");
+        assert!(ss.warnings.is_empty(), "{name}: {:?}", ss.warnings);
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}

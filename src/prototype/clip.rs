@@ -6,11 +6,11 @@ use super::skeleton::TubeEnd;
 use nalgebra::Point3;
 use std::collections::HashMap;
 
-/// Vertices closer to a cut plane than this fraction of the edge length are pushed away from it
-/// along the tube axis (staying on the straight tube), so the cut makes no sliver. No vertex is left
-/// on the plane: the cut is then the zero set of a piecewise linear function without zeros at
-/// vertices, a set of simple closed curves, so the cut mesh stays manifold.
-const PUSH: f64 = 0.3;
+/// A vertex exactly on a cut plane is moved inward by this fraction of the edge length: with no
+/// vertex on the plane, the cut is the zero set of a piecewise linear function without zeros at
+/// vertices, a set of simple closed curves, so the cut mesh stays manifold. The slivers the cut
+/// makes next to vertices close to the plane are collapsed afterwards.
+const OFF_PLANE: f64 = 1e-3;
 
 /// The cut result: each vertex's end (when it lies on a cut plane) comes with the mesh.
 pub(crate) struct Cut {
@@ -44,13 +44,10 @@ pub(crate) fn cut_ends(
         let mut s: Vec<Option<f64>> = positions.iter().map(side).collect();
         for (v, sv) in s.iter_mut().enumerate() {
             if let Some(x) = sv {
-                let pushed = if *x > 0.0 {
-                    x.max(PUSH * edge)
-                } else {
-                    x.min(-PUSH * edge)
-                };
-                positions[v] += end.direction * (pushed - *x);
-                *x = pushed;
+                if x.abs() <= 1e-9 * edge {
+                    positions[v] -= end.direction * (OFF_PLANE * edge + *x);
+                    *x = -OFF_PLANE * edge;
+                }
             }
         }
         let sign = |v: u32| match s[v as usize] {
@@ -111,5 +108,49 @@ pub(crate) fn cut_ends(
         positions,
         triangles,
         on_plane,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::Mesh;
+    use crate::prototype::contour::tests::column_surface;
+    use nalgebra::Vector3;
+
+    #[test]
+    fn cut_leaves_two_planar_openings() {
+        let (_, s) = column_surface(2.0);
+        let ends = [
+            TubeEnd {
+                node: 0,
+                center: Point3::origin(),
+                direction: -Vector3::z(),
+                radius: 20.0,
+            },
+            TubeEnd {
+                node: 1,
+                center: Point3::new(0.0, 0.0, 100.0),
+                direction: Vector3::z(),
+                radius: 20.0,
+            },
+        ];
+        let cut = cut_ends(s.positions, s.triangles, &ends, 2.0, 6.0, 10.0);
+        let (lo_z, hi_z) = cut
+            .triangles
+            .iter()
+            .flatten()
+            .fold((f64::MAX, f64::MIN), |(lo, hi), &v| {
+                let z = cut.positions[v as usize].z;
+                (lo.min(z), hi.max(z))
+            });
+        assert!(lo_z == 0.0 && hi_z == 100.0, "cut exactly at the planes: {lo_z} {hi_z}");
+        let m = Mesh::from_triangles(cut.positions.clone(), &cut.triangles).unwrap();
+        assert_eq!(m.boundary_loops().len(), 2);
+        for l in m.boundary_loops() {
+            assert!(l.max_plane_deviation < 1e-12);
+            assert!(l.vertices.iter().all(|&v| cut.on_plane[v as usize].is_some()));
+        }
+        assert_eq!(m.topology().genus(), 0);
     }
 }

@@ -120,3 +120,61 @@ fn evaluate_layer(field: &TubeField, values: &mut [f64], z: usize, nx: usize, ny
         }
     }
 }
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+    use crate::prototype::Skeleton;
+    use std::collections::HashMap;
+
+    /// A 100 mm column of radius 20 with its 30 mm extension below z = 0 and above z = 100.
+    pub(crate) fn column_surface(h: f64) -> (TubeField, Surface) {
+        let mut k = Skeleton::new(Point3::origin(), 20.0);
+        k.add_node(0, Point3::new(0.0, 0.0, 100.0), 20.0).unwrap();
+        let field = TubeField::new(&k, 5.0, 3.0 * h, 10.0);
+        let lo = Point3::new(-30.0, -30.0, -80.0);
+        let hi = Point3::new(30.0, 30.0, 180.0);
+        let s = marching_tetrahedra(&field, lo, hi, h);
+        (field, s)
+    }
+
+    /// Each directed edge once and its reverse once: closed, manifold along edges, consistently oriented.
+    pub(crate) fn assert_closed_oriented(positions: &[Point3<f64>], triangles: &[[u32; 3]]) {
+        let mut directed: HashMap<(u32, u32), usize> = HashMap::new();
+        for t in triangles {
+            for i in 0..3 {
+                *directed.entry((t[i], t[(i + 1) % 3])).or_default() += 1;
+            }
+        }
+        for (&(a, b), &n) in &directed {
+            assert_eq!(n, 1, "directed edge {a}->{b} used {n} times");
+            assert_eq!(directed.get(&(b, a)), Some(&1), "edge {a}-{b} has no opposite");
+        }
+        let (v, e, f) = (
+            positions.len() as i64,
+            directed.len() as i64 / 2,
+            triangles.len() as i64,
+        );
+        assert_eq!(v - e + f, 2, "Euler characteristic of a sphere");
+    }
+
+    pub(crate) fn volume(positions: &[Point3<f64>], triangles: &[[u32; 3]]) -> f64 {
+        triangles
+            .iter()
+            .map(|t| {
+                let [a, b, c] = t.map(|i| positions[i as usize].coords);
+                a.dot(&b.cross(&c)) / 6.0
+            })
+            .sum()
+    }
+
+    #[test]
+    fn contour_is_a_closed_outward_sphere() {
+        let (_, s) = column_surface(2.0);
+        assert_closed_oriented(&s.positions, &s.triangles);
+        // Each extension is 10 mm + one radius long: a cylinder from z = -30 to z = 130, sphere caps.
+        let exact = std::f64::consts::PI * 400.0 * 160.0 + 4.0 / 3.0 * std::f64::consts::PI * 8000.0;
+        let v = volume(&s.positions, &s.triangles);
+        assert!((v / exact - 1.0).abs() < 0.005, "volume {v} vs {exact}");
+    }
+}

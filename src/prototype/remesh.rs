@@ -82,19 +82,23 @@ impl EditMesh {
             .collect()
     }
 
-    /// Merges `b` into `a` at `target` if that keeps the surface manifold and unfolded.
+    /// Merges `b` into `a` at `target` if that keeps the surface manifold and unfolded. Pinned
+    /// (boundary) vertices only merge along their boundary, or absorb an interior neighbour.
     fn try_collapse(&mut self, a: u32, b: u32, target: Point3<f64>, long: f64) -> bool {
-        if self.pinned[a as usize].is_some() || self.pinned[b as usize].is_some() {
-            return false;
-        }
         let shared = self.edge_triangles(a, b);
-        if shared.len() != 2 {
+        let on_boundary = match (self.pinned[a as usize], self.pinned[b as usize]) {
+            (None, None) | (Some(_), None) => false,
+            (Some(x), Some(y)) if x == y && shared.len() == 1 => true,
+            _ => return false,
+        };
+        if shared.len() != if on_boundary { 1 } else { 2 } {
             return false;
         }
         let (na, nb) = (self.neighbours(a), self.neighbours(b));
         let common = na.iter().filter(|v| nb.binary_search(v).is_ok()).count();
-        // Link condition: only the two opposite vertices may be shared, and no vertex drops below valence 3.
-        if common != 2 || na.len() + nb.len() < 8 {
+        // Link condition: only the opposite vertices may be shared; the result keeps valence >= 4 (3 on the boundary).
+        let result_valence = na.len() + nb.len() - common - 2;
+        if common != shared.len() || result_valence < if on_boundary { 3 } else { 4 } {
             return false;
         }
         let opposite: Vec<u32> = shared
@@ -102,7 +106,8 @@ impl EditMesh {
             .flat_map(|&t| self.triangles[t as usize])
             .filter(|&v| v != a && v != b)
             .collect();
-        if opposite.iter().any(|&o| self.around[o as usize].len() <= 3) {
+        let fewest = |o: u32| if self.pinned[o as usize].is_some() { 1 } else { 3 };
+        if opposite.iter().any(|&o| self.around[o as usize].len() <= fewest(o)) {
             return false;
         }
         for &w in na.iter().chain(nb.iter()) {
@@ -163,8 +168,13 @@ impl EditMesh {
                 let (pa, pb) = (self.positions[a as usize], self.positions[b as usize]);
                 if (pa - pb).norm() < SHORT * len {
                     let mid = Point3::from((pa.coords + pb.coords) * 0.5);
-                    let (keep, gone) = (a.min(b), a.max(b));
-                    if self.try_collapse(keep, gone, mid, LONG * len) {
+                    // A boundary vertex stays where it is when it absorbs an interior one.
+                    let (keep, gone, target) = match (self.pinned[a as usize], self.pinned[b as usize]) {
+                        (Some(_), None) => (a, b, pa),
+                        (None, Some(_)) => (b, a, pb),
+                        _ => (a.min(b), a.max(b), mid),
+                    };
+                    if self.try_collapse(keep, gone, target, LONG * len) {
                         count += 1;
                     }
                 }
@@ -296,7 +306,12 @@ impl EditMesh {
                 .unwrap_or(0);
             let (a, b) = (tri[k], tri[(k + 1) % 3]);
             let mid = Point3::from((self.positions[a as usize].coords + self.positions[b as usize].coords) * 0.5);
-            self.try_collapse(a.min(b), a.max(b), mid, 2.0 * LONG * len);
+            let (keep, gone, target) = match (self.pinned[a as usize], self.pinned[b as usize]) {
+                (Some(_), None) => (a, b, self.positions[a as usize]),
+                (None, Some(_)) => (b, a, self.positions[b as usize]),
+                _ => (a.min(b), a.max(b), mid),
+            };
+            self.try_collapse(keep, gone, target, 2.0 * LONG * len);
         }
     }
 
@@ -482,4 +497,40 @@ fn min_angle(m: &EditMesh, tri: [u32; 3]) -> f64 {
             u.angle(&w)
         })
         .fold(f64::INFINITY, f64::min)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::prototype::contour::tests::{assert_closed_oriented, column_surface, volume};
+
+    fn worst_angle(m: &EditMesh) -> f64 {
+        (0..m.triangles.len())
+            .filter(|&t| m.alive[t])
+            .map(|t| min_angle(m, m.triangles[t]).to_degrees())
+            .fold(180.0, f64::min)
+    }
+
+    #[test]
+    fn clean_up_keeps_a_closed_sphere_and_removes_slivers() {
+        let (field, s) = column_surface(3.0);
+        let v0 = volume(&s.positions, &s.triangles);
+        let mut m = EditMesh::new(s.positions, s.triangles);
+        let before = worst_angle(&m);
+        for _ in 0..5 {
+            m.split_long_edges(&field, 3.0, &[]);
+            m.collapse_short_edges(3.0);
+            m.flip_edges();
+            m.relax(&field, 3.0, &[]);
+        }
+        m.make_delaunay(3.0);
+        let (p, t) = m.compact();
+        assert_closed_oriented(&p, &t);
+        let after = worst_angle(&m);
+        assert!(before < 5.0 && after > 15.0, "worst angle {before} -> {after}");
+        assert!((volume(&p, &t) / v0 - 1.0).abs() < 0.01, "the shape is kept");
+        // Every vertex back on the implicit surface.
+        let off = p.iter().map(|q| field.value(q).abs()).fold(0.0, f64::max);
+        assert!(off < 0.05, "max distance from the surface {off}");
+    }
 }

@@ -376,3 +376,127 @@ pub(crate) fn segment_distance(p0: Point3<f64>, p1: Point3<f64>, q0: Point3<f64>
     };
     ((p0 + d1 * s) - (q0 + d2 * t)).norm()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::prototype::{two_branch_skeleton, PrototypeOptions};
+
+    fn message(k: &Skeleton) -> String {
+        match k.validate(&PrototypeOptions::default()) {
+            Err(Error::InvalidArgument(m)) => m,
+            other => panic!("expected InvalidArgument, got {other:?}"),
+        }
+    }
+
+    fn column(top: Point3<f64>, radius: f64) -> Skeleton {
+        let mut k = Skeleton::new(Point3::origin(), 60.0);
+        k.add_node(0, top, radius).unwrap();
+        k
+    }
+
+    #[test]
+    fn the_presets_are_valid() {
+        assert!(two_branch_skeleton(700.0)
+            .unwrap()
+            .validate(&PrototypeOptions::default())
+            .is_ok());
+    }
+
+    #[test]
+    fn bad_values_are_named() {
+        let m = message(&column(Point3::new(0.0, 0.0, f64::NAN), 60.0));
+        assert!(m.contains("node 1 has a non-finite position"), "{m}");
+        let m = message(&column(Point3::new(0.0, 0.0, 400.0), 0.0));
+        assert!(m.contains("node 1 has radius 0"), "{m}");
+        let m = message(&column(Point3::new(0.0, 0.0, 400.0), -3.0));
+        assert!(m.contains("node 1 has radius -3"), "{m}");
+        let mut k = column(Point3::new(0.0, 0.0, 400.0), 60.0);
+        assert!(k.add_node(7, Point3::new(0.0, 0.0, 500.0), 10.0).is_err());
+        k.add_node(1, Point3::new(0.0, 0.0, 400.0), 50.0).unwrap();
+        let m = message(&k);
+        assert!(m.contains("segment 2 (node 1 -> node 2) has zero length"), "{m}");
+    }
+
+    #[test]
+    fn radius_longer_than_segment_is_refused() {
+        let mut k = column(Point3::new(0.0, 0.0, 300.0), 60.0);
+        k.add_node(1, Point3::new(0.0, 0.0, 340.0), 55.0).unwrap();
+        let m = message(&k);
+        assert!(
+            m.contains("segment 2 (node 1 -> node 2) is 40.000 mm long but its radius is 60.000 mm"),
+            "{m}"
+        );
+    }
+
+    #[test]
+    fn root_must_stand_on_the_platform() {
+        let mut k = Skeleton::new(Point3::new(0.0, 0.0, 5.0), 60.0);
+        k.add_node(0, Point3::new(0.0, 0.0, 400.0), 60.0).unwrap();
+        assert!(message(&k).contains("root (node 0) is at z = 5"));
+        let k = column(Point3::new(50.0, 0.0, 400.0), 60.0);
+        assert!(message(&k).contains("must go straight up"));
+        assert!(message(&Skeleton::new(Point3::origin(), 60.0)).contains("at least one segment"));
+    }
+
+    #[test]
+    fn crossing_and_fused_branches_are_refused() {
+        // Two branches that cross each other above the joint.
+        let mut k = column(Point3::new(0.0, 0.0, 300.0), 60.0);
+        let a = k.add_node(1, Point3::new(150.0, 0.0, 450.0), 40.0).unwrap();
+        let b = k.add_node(1, Point3::new(-150.0, 0.0, 450.0), 40.0).unwrap();
+        k.add_node(a, Point3::new(-150.0, 0.0, 800.0), 30.0).unwrap();
+        k.add_node(b, Point3::new(150.0, 0.0, 800.0), 30.0).unwrap();
+        let m = message(&k);
+        assert!(m.contains("would intersect"), "{m}");
+        assert!(
+            m.contains("segment 4 (node 2 -> node 4)") || m.contains("segment 5 (node 3 -> node 5)"),
+            "{m}"
+        );
+        // Siblings 5 degrees apart.
+        let mut k = column(Point3::new(0.0, 0.0, 300.0), 60.0);
+        k.add_node(1, Point3::new(0.0, 0.0, 700.0), 40.0).unwrap();
+        k.add_node(1, Point3::new(35.0, 0.0, 700.0), 40.0).unwrap();
+        let m = message(&k);
+        assert!(
+            m.contains("segments 2 and 3 leave node 1 only 5.0 degrees apart"),
+            "{m}"
+        );
+        // A branch folding back down.
+        let mut k = column(Point3::new(0.0, 0.0, 300.0), 60.0);
+        k.add_node(1, Point3::new(300.0, 0.0, 200.0), 40.0).unwrap();
+        let m = message(&k);
+        assert!(m.contains("segment 2 bends"), "{m}");
+    }
+
+    #[test]
+    fn short_end_segments_are_refused() {
+        let mut k = column(Point3::new(0.0, 0.0, 300.0), 60.0);
+        k.add_node(1, Point3::new(60.0, 0.0, 370.0), 40.0).unwrap();
+        k.add_node(1, Point3::new(-200.0, 0.0, 600.0), 40.0).unwrap();
+        let m = message(&k);
+        assert!(
+            m.contains("segment 2 (node 1 -> node 2) ends a tube but is only"),
+            "{m}"
+        );
+    }
+
+    #[test]
+    fn segment_distance_matches_hand_values() {
+        let o = Point3::origin();
+        let d = segment_distance(
+            o,
+            Point3::new(1.0, 0.0, 0.0),
+            Point3::new(0.5, 1.0, -1.0),
+            Point3::new(0.5, 1.0, 1.0),
+        );
+        assert!((d - 1.0).abs() < 1e-12);
+        let d = segment_distance(
+            o,
+            Point3::new(1.0, 0.0, 0.0),
+            Point3::new(3.0, 0.0, 0.0),
+            Point3::new(4.0, 0.0, 0.0),
+        );
+        assert!((d - 2.0).abs() < 1e-12);
+    }
+}
