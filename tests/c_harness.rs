@@ -24,10 +24,14 @@ fn lib_dir() -> PathBuf {
         .map(PathBuf::from)
         .unwrap_or_else(|| manifest_dir().join("target"));
     // `cargo test` leaves the cdylib in deps/ (only `cargo build` copies it up a level).
-    [target_dir.join(profile), profile_dir.to_path_buf(), profile_dir.join("deps")]
-        .into_iter()
-        .find(|d| d.join("libappg.so").is_file())
-        .unwrap_or_else(|| panic!("libappg.so is in neither {target_dir:?}/{profile:?} nor {profile_dir:?}"))
+    [
+        target_dir.join(profile),
+        profile_dir.to_path_buf(),
+        profile_dir.join("deps"),
+    ]
+    .into_iter()
+    .find(|d| d.join("libappg.so").is_file())
+    .unwrap_or_else(|| panic!("libappg.so is in neither {target_dir:?}/{profile:?} nor {profile_dir:?}"))
 }
 
 struct Program {
