@@ -14,6 +14,16 @@
 #include <stdint.h>
 
 /**
+ * `appg_prototype_options.resolution_kind`: `resolution` is the number of edges around the root tube.
+ */
+#define APPG_RESOLUTION_SEGMENTS_AROUND_ROOT 0
+
+/**
+ * `appg_prototype_options.resolution_kind`: `resolution` is the target edge length in mm.
+ */
+#define APPG_RESOLUTION_EDGE_LENGTH 1
+
+/**
  * The ABI generation of this header. It grows whenever a function signature, a status number or
  * a `#[repr(C)]` struct changes (structs only gain fields at the end); a host compares it with
  * `appg_abi_version()` at load time and refuses a library of another generation.
@@ -127,6 +137,36 @@ typedef struct appg_boundary_loop {
    */
   size_t n_vertices;
 } appg_boundary_loop;
+
+/**
+ * Options of the prototype builders; start from `appg_prototype_options_default()`.
+ */
+typedef struct appg_prototype_options {
+  /**
+   * Height of the presets in mm (the paper's prototype: 700); ignored by `from_skeleton`.
+   */
+  double height;
+  /**
+   * `APPG_RESOLUTION_SEGMENTS_AROUND_ROOT` or `APPG_RESOLUTION_EDGE_LENGTH`.
+   */
+  uint32_t resolution_kind;
+  /**
+   * Edges around the root tube, or the edge length in mm, by `resolution_kind`.
+   */
+  double resolution;
+  /**
+   * Branch count of `multi_branch` (2..=6).
+   */
+  uint32_t branch_count;
+  /**
+   * Blend width of the joints as a fraction of the thinnest radius (0 = sharp crease).
+   */
+  double blend;
+  /**
+   * Clean-up rounds on the surface.
+   */
+  uint32_t smoothing_rounds;
+} appg_prototype_options;
 
 #ifdef __cplusplus
 extern "C" {
@@ -387,6 +427,53 @@ appg_status appg_mesh_warnings(const struct appg_mesh *mesh,
                                size_t capacity,
                                size_t *len,
                                struct appg_error **err);
+
+/**
+ * The default prototype options (700 mm high). Thread-safe.
+ */
+struct appg_prototype_options appg_prototype_options_default(void);
+
+/**
+ * The two-branch prototype (a root tube splitting into two; paper Fig. 1a), root opening at z = 0.
+ *
+ * Nullability: `options` and `out` must not be NULL. Ownership: on success `*out` is a new mesh
+ * the caller frees with `appg_mesh_free`. Thread-safe. Deterministic.
+ */
+appg_status appg_prototype_two_branch(const struct appg_prototype_options *options,
+                                      struct appg_mesh **out,
+                                      struct appg_error **err);
+
+/**
+ * The multi-branch prototype (a root splitting into `options->branch_count` tubes; Fig. 1b).
+ * Nullability, ownership, threads: as `appg_prototype_two_branch`.
+ */
+appg_status appg_prototype_multi_branch(const struct appg_prototype_options *options,
+                                        struct appg_mesh **out,
+                                        struct appg_error **err);
+
+/**
+ * The multi-level-branch prototype (root -> 2, one child splitting again into 2; Fig. 1c).
+ * Nullability, ownership, threads: as `appg_prototype_two_branch`.
+ */
+appg_status appg_prototype_multi_level(const struct appg_prototype_options *options,
+                                       struct appg_mesh **out,
+                                       struct appg_error **err);
+
+/**
+ * A tube mesh around a skeleton tree of `n_nodes` nodes: node `i` sits at `xyz[3i..3i+3]` with
+ * tube radius `radii[i]`; `parents[i]` is its parent node, which must come before it
+ * (`parents[i] < i`); node 0 is the root (its `parents[0]` is ignored). `options->height` is ignored.
+ *
+ * Nullability: arrays must hold `n_nodes` entries (`n_nodes >= 2`); `options`, `out` not NULL.
+ * Ownership: on success `*out` is a new mesh the caller frees with `appg_mesh_free`. Thread-safe.
+ */
+appg_status appg_prototype_from_skeleton(const double *xyz,
+                                         const double *radii,
+                                         const uint32_t *parents,
+                                         size_t n_nodes,
+                                         const struct appg_prototype_options *options,
+                                         struct appg_mesh **out,
+                                         struct appg_error **err);
 
 /**
  * The name of a status code (`"APPG_STATUS_TOPOLOGY"`), or `"APPG_STATUS_UNKNOWN"` for a number

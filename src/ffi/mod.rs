@@ -21,5 +21,6 @@ mod args;
 mod ends;
 mod error;
 mod mesh;
+mod prototype;
 mod status;
 mod version;
