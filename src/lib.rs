@@ -3,6 +3,7 @@
 //! mesh -> heat_method -> slicing -> graph_gen -> dfs -> curve_adjust -> lattice -> path.
 #![deny(unsafe_code)]
 
+pub mod curve_adjust;
 pub mod dfs;
 pub mod error;
 pub mod export;
@@ -10,8 +11,11 @@ pub mod export;
 #[allow(unsafe_code)]
 mod ffi;
 pub mod graph_gen;
+pub mod heat_method;
+pub mod lattice;
 pub mod mesh;
 pub mod path;
+pub mod prototype;
 pub mod render;
 pub mod slicing;
 
