@@ -15,6 +15,7 @@ pub mod heat_method;
 pub mod lattice;
 pub mod mesh;
 pub mod path;
+pub mod pipeline;
 pub mod prototype;
 pub mod render;
 pub mod slicing;

@@ -8,9 +8,10 @@
 use super::write_error;
 use crate::dfs::Order;
 use crate::error::Result;
-use crate::graph_gen::CurveGraph;
+use crate::graph_gen::{CurveGraph, TopologyReport};
+use crate::lattice::Lattice;
 use crate::mesh::{Mesh, SourceSinks};
-use crate::path::Visit;
+use crate::path::{Figures, PrintabilityReport, Visit};
 use crate::slicing::Layers;
 use nalgebra::Point3;
 use serde::{Deserialize, Serialize};
@@ -79,9 +80,20 @@ pub struct ResultDocument<'a> {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub graph: Option<&'a CurveGraph>,
     #[serde(skip_serializing_if = "Option::is_none")]
+    pub topology: Option<&'a TopologyReport>,
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub order: Option<&'a Order>,
+    /// Lattice nodes (with their `{branch;layer;k}` paths) and struts.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lattice: Option<&'a Lattice>,
+    /// The path's node visits with tool axes.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub visits: Option<&'a [Visit]>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub printability: Option<&'a PrintabilityReport>,
+    /// The Table 1 figures.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub figures: Option<&'a Figures>,
     pub timings: Vec<StageTiming>,
     pub warnings: Vec<String>,
 }
@@ -99,8 +111,12 @@ impl<'a> ResultDocument<'a> {
             field: None,
             layers: None,
             graph: None,
+            topology: None,
             order: None,
+            lattice: None,
             visits: None,
+            printability: None,
+            figures: None,
             timings: Vec::new(),
             warnings: Vec::new(),
         }

@@ -1,0 +1,74 @@
+//! `appg prototype`: the paper's three input meshes (Fig. 1), written to a mesh file.
+
+use appg::mesh::io::{write_obj, write_ply, write_stl};
+use appg::prototype::{self, PrototypeOptions};
+use appg::{Error, Mesh, Result};
+use clap::{Args, ValueEnum};
+use std::path::{Path, PathBuf};
+
+#[derive(Clone, Copy, ValueEnum)]
+pub enum Kind {
+    TwoBranch,
+    MultiBranch,
+    MultiLevel,
+}
+
+#[derive(Args)]
+pub struct PrototypeArgs {
+    kind: Kind,
+    /// Height (mm).
+    #[arg(long)]
+    height: Option<f64>,
+    /// Number of branches of multi-branch (2..=6).
+    #[arg(long)]
+    branches: Option<usize>,
+    /// Output mesh file (.obj, .ply or .stl).
+    #[arg(short, long)]
+    out: PathBuf,
+}
+
+/// The prototype `kind` with the given height (default options otherwise).
+pub fn build(kind: Kind, height: Option<f64>, branches: Option<usize>) -> Result<Mesh> {
+    let defaults = PrototypeOptions::default();
+    let options = PrototypeOptions {
+        height: height.unwrap_or(defaults.height),
+        branch_count: branches.unwrap_or(defaults.branch_count),
+        ..defaults
+    };
+    match kind {
+        Kind::TwoBranch => prototype::two_branch(&options),
+        Kind::MultiBranch => prototype::multi_branch(&options),
+        Kind::MultiLevel => prototype::multi_level(&options),
+    }
+}
+
+/// Writes `mesh` in the format its extension names.
+pub fn write_mesh(mesh: &Mesh, path: &Path) -> Result<()> {
+    match path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .as_deref()
+    {
+        Some("obj") => write_obj(mesh, path),
+        Some("ply") => write_ply(mesh, path),
+        Some("stl") => write_stl(mesh, path),
+        _ => Err(Error::InvalidArgument(format!(
+            "{}: unknown mesh file type; use .obj, .ply or .stl",
+            path.display()
+        ))),
+    }
+}
+
+pub fn run(args: &PrototypeArgs) -> Result<()> {
+    let mesh = build(args.kind, args.height, args.branches)?;
+    write_mesh(&mesh, &args.out)?;
+    println!(
+        "{}: {} vertices, {} triangles, {} boundary loops",
+        args.out.display(),
+        mesh.n_vertices(),
+        mesh.n_triangles(),
+        mesh.boundary_loops().len()
+    );
+    Ok(())
+}

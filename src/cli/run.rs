@@ -1,0 +1,50 @@
+//! `appg run` and `appg demo`: the whole pipeline, every export, the summary.
+
+use super::progress::Progress;
+use super::prototype::{build, Kind};
+use super::{outputs, summary};
+use appg::pipeline::{run_with_progress, PipelineOptions};
+use appg::{Mesh, Result};
+use std::path::Path;
+
+fn run_mesh(
+    mesh: &Mesh,
+    options: &PipelineOptions,
+    out: &Path,
+    json: bool,
+    with_paper: bool,
+    progress: &Progress,
+) -> Result<()> {
+    let result = run_with_progress(mesh, options, &mut |i, name| progress.stage(i, name))?;
+    progress.note(&format!("writing exports into {}", out.display()));
+    let written = outputs::write_all(out, mesh, options, &result)?;
+    if json {
+        println!("{}", summary::json(&result, &written));
+    } else {
+        summary::print_table(&result, with_paper);
+        summary::print_files(&written);
+    }
+    Ok(())
+}
+
+pub fn run(mesh: &Path, options: &PipelineOptions, out: &Path, json: bool, progress: &Progress) -> Result<()> {
+    progress.note(&format!("reading {}", mesh.display()));
+    let mesh = Mesh::load(mesh)?;
+    run_mesh(&mesh, options, out, json, false, progress)
+}
+
+/// The README's main job: the 700 mm two-branch prototype with every default.
+pub fn demo(out: &Path, progress: &Progress) -> Result<()> {
+    progress.note("building the two-branch prototype (700 mm)");
+    let mesh = build(Kind::TwoBranch, None, None)?;
+    std::fs::create_dir_all(out).map_err(|e| appg::Error::Io {
+        path: out.display().to_string(),
+        message: format!("cannot create the output directory: {e}"),
+    })?;
+    let mesh_path = out.join("two_branch.obj");
+    super::prototype::write_mesh(&mesh, &mesh_path)?;
+    run_mesh(&mesh, &PipelineOptions::default(), out, false, true, progress)?;
+    println!("  {:<30} {}", "input mesh", mesh_path.display());
+    println!("Picture of the lattice: {}", out.join("lattice.png").display());
+    Ok(())
+}

@@ -1,0 +1,95 @@
+//! What `run` and `demo` print: the Table 1 row (next to the paper's for the demo), the stage
+//! times and the files; or, with `--json`, a machine-readable summary.
+
+use appg::pipeline::PipelineResult;
+use std::path::PathBuf;
+
+/// The paper's Table 1 row for its method (APSP) on the 700 mm two-branch prototype.
+const PAPER: [(&str, &str); 6] = [
+    ("CT (s)", "2.4"),
+    ("L_path (mm)", "106739"),
+    ("Time_unit (s)", "50"),
+    ("N_layer", "31"),
+    ("N_node", "2628"),
+    ("mean L_strut (mm)", "-"),
+];
+
+/// Prints the Table 1 figures, with the paper's column when `with_paper`.
+pub fn print_table(r: &PipelineResult, with_paper: bool) {
+    let f = &r.figures;
+    let ours = [
+        format!("{:.3}", f.ct_s),
+        format!("{:.0}", f.l_path_mm),
+        format!("{:.1}", f.time_unit_s),
+        f.n_layer.to_string(),
+        f.n_node.to_string(),
+        format!("{:.1}", f.mean_strut_mm),
+    ];
+    if with_paper {
+        println!("Table 1 (two-branch prototype, 700 mm)   appg        paper (APSP)");
+    } else {
+        println!("Table 1 figures                          appg");
+    }
+    for ((name, paper), value) in PAPER.iter().zip(&ours) {
+        if with_paper {
+            println!("  {name:<38} {value:<11} {paper}");
+        } else {
+            println!("  {name:<38} {value}");
+        }
+    }
+    println!(
+        "  struts {} ({} mm extruded), travels {} ({:.0} mm), max tilt {:.1} deg",
+        f.n_strut, f.extruded_mm as u64, f.n_travel, f.travel_mm, f.max_tilt_deg
+    );
+    let violations = &r.path.report.violations;
+    if violations.is_empty() {
+        println!("  printable: every strut in range, supported, tilt within the clamp");
+    } else {
+        println!("  NOT printable: {} violations (see result.json)", violations.len());
+    }
+    let stages: Vec<String> = r
+        .timings
+        .iter()
+        .map(|t| format!("{} {:.1} ms", t.stage, t.seconds * 1e3))
+        .collect();
+    println!("  stage times: {}", stages.join(", "));
+    for w in &r.warnings {
+        println!("  warning: {w}");
+    }
+}
+
+pub fn print_files(written: &[(String, Vec<PathBuf>)]) {
+    println!("Files:");
+    for (what, paths) in written {
+        let names: Vec<String> = paths.iter().map(|p| p.display().to_string()).collect();
+        let shown = if names.len() > 4 {
+            format!("{} ... ({} files)", names[..2].join(", "), names.len())
+        } else {
+            names.join(", ")
+        };
+        println!("  {what:<30} {shown}");
+    }
+}
+
+/// The `--json` summary of a run.
+pub fn json(r: &PipelineResult, written: &[(String, Vec<PathBuf>)]) -> serde_json::Value {
+    let f = &r.figures;
+    let files: Vec<String> = written
+        .iter()
+        .flat_map(|(_, p)| p.iter().map(|p| p.display().to_string()))
+        .collect();
+    serde_json::json!({
+        "n_layer": f.n_layer,
+        "n_node": f.n_node,
+        "n_strut": f.n_strut,
+        "l_path_mm": f.l_path_mm,
+        "time_unit_s": f.time_unit_s,
+        "mean_strut_mm": f.mean_strut_mm,
+        "ct_s": f.ct_s,
+        "violations": r.path.report.violations,
+        "printable": r.path.report.violations.is_empty(),
+        "timings": r.timings,
+        "warnings": r.warnings,
+        "files": files,
+    })
+}

@@ -1,0 +1,229 @@
+//! The `appg` binary: its commands on real input, and every kind of bad input giving one clear
+//! line on stderr and a non-zero exit, never a panic message.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn appg(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_appg"))
+        .args(args)
+        .output()
+        .expect("the appg binary runs")
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("cli").join(name);
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Asserts a failure with exit `code` and exactly one stderr line starting `appg:` that contains
+/// `needle`.
+fn assert_one_line_error(out: &Output, code: i32, needle: &str) {
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(code), "exit code; stderr: {stderr}");
+    assert_eq!(stderr.lines().count(), 1, "one line: {stderr:?}");
+    assert!(stderr.starts_with("appg: "), "{stderr:?}");
+    assert!(!stderr.contains("panicked"), "{stderr:?}");
+    assert!(stderr.contains(needle), "{stderr:?} should mention {needle:?}");
+}
+
+/// An open cylinder (r 50, h 200) as an OBJ of quads.
+fn cylinder_obj(dir: &Path) -> PathBuf {
+    let (n, rings) = (24, 21);
+    let mut s = String::new();
+    for j in 0..rings {
+        for k in 0..n {
+            let a = std::f64::consts::TAU * k as f64 / n as f64;
+            s += &format!("v {} {} {}\n", 50.0 * a.cos(), 50.0 * a.sin(), 10.0 * j as f64);
+        }
+    }
+    for j in 0..rings - 1 {
+        for k in 0..n {
+            let id = |j: usize, k: usize| j * n + k % n + 1;
+            s += &format!(
+                "f {} {} {} {}\n",
+                id(j, k),
+                id(j, k + 1),
+                id(j + 1, k + 1),
+                id(j + 1, k)
+            );
+        }
+    }
+    let path = dir.join("cylinder.obj");
+    std::fs::write(&path, s).unwrap();
+    path
+}
+
+#[test]
+fn usage_errors_are_one_line_and_exit_2() {
+    assert_one_line_error(&appg(&[]), 2, "missing command");
+    assert_one_line_error(&appg(&["frobnicate"]), 2, "frobnicate");
+    assert_one_line_error(&appg(&["run", "m.obj", "--bogus"]), 2, "--bogus");
+    assert_one_line_error(&appg(&["run", "m.obj", "--speed", "fast"]), 2, "fast");
+    assert_one_line_error(
+        &appg(&["run", "m.obj", "--layers", "3", "--layer-interval", "5"]),
+        2,
+        "--layer",
+    );
+    assert_one_line_error(&appg(&["run", "m.obj", "--source", "top"]), 2, "loop:N");
+    assert_one_line_error(&appg(&["prototype", "three-branch", "-o", "x.obj"]), 2, "three-branch");
+    let help = appg(&["--help"]);
+    assert!(help.status.success() && String::from_utf8_lossy(&help.stdout).contains("demo"));
+}
+
+#[test]
+fn missing_and_bad_files_are_one_line() {
+    let dir = tmp("bad_files");
+    let missing = dir.join("missing.obj");
+    assert_one_line_error(&appg(&["run", missing.to_str().unwrap()]), 1, "missing.obj");
+    let garbage = dir.join("garbage.obj");
+    std::fs::write(&garbage, "v 0 0 0\nv 1 0 0\nf 1 2 9\n").unwrap();
+    assert_one_line_error(&appg(&["topology", garbage.to_str().unwrap()]), 1, "garbage.obj");
+    let text = dir.join("mesh.txt");
+    std::fs::write(&text, "hello").unwrap();
+    assert_one_line_error(&appg(&["run", text.to_str().unwrap()]), 1, "mesh.txt");
+    let mesh = cylinder_obj(&dir);
+    let bad_sources = dir.join("sources.json");
+    std::fs::write(&bad_sources, "[0, 1, \"two\"]").unwrap();
+    let arg = format!("vertices:{}", bad_sources.display());
+    assert_one_line_error(
+        &appg(&["run", mesh.to_str().unwrap(), "--source", &arg]),
+        1,
+        "sources.json",
+    );
+}
+
+#[test]
+fn impossible_parameters_are_one_line() {
+    let dir = tmp("parameters");
+    let mesh = cylinder_obj(&dir);
+    let m = mesh.to_str().unwrap();
+    for (flag, value, needle) in [
+        ("--offset", "-5", "offset"),
+        ("--speed", "0", "speed"),
+        ("--layer-interval", "nan", "layer_interval"),
+        ("--node-interval", "-1", "node_interval"),
+        ("--max-tilt", "120", "max_tilt"),
+        ("--layers", "0", "layer count"),
+        ("--source", "loop:99", "loop 99"),
+    ] {
+        assert_one_line_error(&appg(&["run", m, flag, value, "-o", dir.to_str().unwrap()]), 1, needle);
+    }
+}
+
+#[test]
+fn distance_writes_one_value_per_vertex() {
+    let dir = tmp("distance");
+    let mesh = cylinder_obj(&dir);
+    let out = dir.join("d.txt");
+    let run = appg(&[
+        "distance",
+        mesh.to_str().unwrap(),
+        "--sources",
+        "auto",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let values: Vec<f64> = std::fs::read_to_string(&out)
+        .unwrap()
+        .lines()
+        .map(|l| l.parse().unwrap())
+        .collect();
+    assert_eq!(values.len(), 24 * 21);
+    // Distance from the bottom loop of a cylinder is the height.
+    let top = values[20 * 24..].iter().sum::<f64>() / 24.0;
+    assert!((top - 200.0).abs() < 5.0, "top ring at {top}");
+    let json: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    assert!(json["precompute_s"].as_f64().unwrap() >= 0.0 && json["solve_s"].as_f64().unwrap() >= 0.0);
+}
+
+#[test]
+fn topology_json_has_the_counts() {
+    let dir = tmp("topology");
+    let mesh = cylinder_obj(&dir);
+    let run = appg(&["topology", mesh.to_str().unwrap(), "--json"]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    assert_eq!(json["branches"], 1);
+    assert_eq!(json["joints"], 0);
+    assert_eq!(json["leaves"], 1);
+    assert_eq!(json["cycles"], 0);
+    assert_eq!(json["class"], "SingleTube");
+}
+
+#[test]
+fn run_json_summary_and_files() {
+    let dir = tmp("run");
+    let mesh = cylinder_obj(&dir);
+    let out = dir.join("out");
+    let run = appg(&[
+        "run",
+        mesh.to_str().unwrap(),
+        "--json",
+        "-o",
+        out.to_str().unwrap(),
+        "--layer-interval",
+        "25",
+    ]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    for key in ["n_layer", "n_node", "l_path_mm", "time_unit_s", "mean_strut_mm", "ct_s"] {
+        assert!(json[key].as_f64().is_some_and(|v| v > 0.0), "{key}: {}", json[key]);
+    }
+    assert!(json["violations"].is_array());
+    assert!(
+        String::from_utf8_lossy(&run.stderr).is_empty(),
+        "no progress when stderr is not a terminal"
+    );
+    for f in [
+        "result.json",
+        "appg_print.src",
+        "appg_print.dat",
+        "appg_print.mod",
+        "appg_print.gcode",
+        "path.csv",
+    ] {
+        assert!(out.join(f).is_file(), "{f} written");
+    }
+    let result: serde_json::Value = serde_json::from_slice(&std::fs::read(out.join("result.json")).unwrap()).unwrap();
+    assert_eq!(result["schema"], "appg.result");
+    assert_eq!(
+        result["visits"].as_array().unwrap().len(),
+        std::fs::read_to_string(out.join("path.csv")).unwrap().lines().count() - 1
+    );
+}
+
+#[test]
+fn demo_writes_everything_and_the_table() {
+    let out = tmp("demo");
+    let run = appg(&["demo", "-o", out.to_str().unwrap()]);
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    assert!(
+        stdout.contains("N_node") && stdout.contains("2628"),
+        "Table 1 with the paper's column: {stdout}"
+    );
+    for f in [
+        "two_branch.obj",
+        "result.json",
+        "appg_print.src",
+        "appg_print.mod",
+        "appg_print.gcode",
+        "path.csv",
+    ] {
+        assert!(out.join(f).is_file(), "{f} written");
+    }
+    for picture in ["lattice", "skeleton", "field"] {
+        let png = std::fs::read(out.join(format!("{picture}.png"))).unwrap();
+        let pm = tiny_skia::Pixmap::decode_png(&png).unwrap();
+        let inked = pm.pixels().iter().filter(|c| c.red() < 200 || c.blue() < 200).count();
+        assert!(
+            inked * 200 > pm.pixels().len(),
+            "{picture}.png is not blank: {inked} pixels drawn"
+        );
+        assert!(out.join(format!("{picture}.svg")).is_file());
+    }
+}
