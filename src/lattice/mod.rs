@@ -35,15 +35,30 @@ pub struct LatticeOptions {
     pub offset_mode: OffsetMode,
     /// Weaving pattern: `[0, 1]` (the paper's {0;1}) or `[1, 0]` (zigzags leaning the other way).
     pub weave_pattern: [u8; 2],
+    /// Printable strut length range (mm), as in `PathOptions`: node counts keep the ring spacing at
+    /// least `strut_min` and the external spacing at most `EXT_SPACING_SHARE * strut_max`, so
+    /// that ring struts and the zigzag diagonals over them stay printable.
+    pub strut_min: f64,
+    pub strut_max: f64,
+}
+
+impl LatticeOptions {
+    /// Share of `strut_max` left to the external ring spacing: the diagonal over it also climbs one
+    /// layer (up to 0.6 of `strut_max`), and sqrt(0.8^2 + 0.6^2) = 1.
+    pub const EXT_SPACING_SHARE: f64 = 0.8;
+    /// Layer interval (mm) at which the 700 mm two-branch prototype gets the paper's 31 layers.
+    pub const PAPER_LAYER_INTERVAL: f64 = 22.0;
 }
 
 impl Default for LatticeOptions {
     fn default() -> Self {
         LatticeOptions {
-            node_interval: 30.0,
+            node_interval: 15.0,
             offset: 30.0,
             offset_mode: OffsetMode::CentreVector,
             weave_pattern: [0, 1],
+            strut_min: 10.0,
+            strut_max: 80.0,
         }
     }
 }
@@ -150,6 +165,15 @@ impl Lattice {
 fn validate_options(o: &LatticeOptions) -> Result<()> {
     require_positive("node_interval", o.node_interval)?;
     require_positive("offset", o.offset)?;
+    require_positive("strut_min", o.strut_min)?;
+    require_positive("strut_max", o.strut_max)?;
+    if o.strut_min >= o.strut_max {
+        return invalid_arg!(
+            "strut_min {} mm must be below strut_max {} mm",
+            o.strut_min,
+            o.strut_max
+        );
+    }
     if o.weave_pattern != [0, 1] && o.weave_pattern != [1, 0] {
         return invalid_arg!("weave_pattern must be [0, 1] or [1, 0], got {:?}", o.weave_pattern);
     }
@@ -262,7 +286,13 @@ fn build(
     let curves = &layers.curves;
     node_division::top_down_order(graph)?;
     check_offset_scale(layers, graph, options.offset)?;
-    let counts = node_division::branch_counts(graph, curves, options.node_interval)?;
+    let spacing = node_division::Spacing {
+        target: options.node_interval,
+        min: options.strut_min,
+        max_ext: LatticeOptions::EXT_SPACING_SHARE * options.strut_max,
+        offset: options.offset,
+    };
+    let counts = node_division::branch_counts(graph, curves, spacing)?;
 
     // Internal positions per curve, then the external ones.
     let mut positions_of = Vec::with_capacity(curves.len());

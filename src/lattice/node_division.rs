@@ -44,88 +44,121 @@ pub fn divide(curve: &Curve, n: usize) -> Vec<(Point3<f64>, CurveParam)> {
     out
 }
 
-/// Splits `total` into integer shares proportional to `weights` (largest remainder), each at least its
-/// `min`. The caller guarantees `total >= sum(mins)`.
-pub fn apportion(total: usize, weights: &[f64], mins: &[usize]) -> Vec<usize> {
+/// Splits `total` into integer shares proportional to `weights` (largest remainder), each within
+/// `[mins[i], maxs[i]]` where the bounds allow it; past them the maxima give way first, never the
+/// minima. The caller guarantees `total >= sum(mins)`.
+pub fn apportion(total: usize, weights: &[f64], mins: &[usize], maxs: &[usize]) -> Vec<usize> {
     let sum_w: f64 = weights.iter().sum();
     let quota: Vec<f64> = weights.iter().map(|w| total as f64 * w / sum_w).collect();
-    let mut share: Vec<usize> = quota
-        .iter()
-        .zip(mins)
-        .map(|(q, &m)| (q.floor() as usize).max(m))
+    let mut share: Vec<usize> = (0..quota.len())
+        .map(|i| (quota[i].floor() as usize).min(maxs[i]).max(mins[i]))
         .collect();
-    loop {
-        let assigned: usize = share.iter().sum();
-        if assigned == total {
-            return share;
-        }
-        let candidates = (0..share.len()).filter(|&i| assigned < total || share[i] > mins[i]);
-        let pick = if assigned < total {
-            candidates.max_by(|&i, &j| (quota[i] - share[i] as f64).total_cmp(&(quota[j] - share[j] as f64)))
-        } else {
-            candidates.max_by(|&i, &j| (share[i] as f64 - quota[i]).total_cmp(&(share[j] as f64 - quota[j])))
-        };
-        match pick {
-            Some(i) if assigned < total => share[i] += 1,
-            Some(i) => share[i] -= 1,
-            None => return share,
+    for respect_max in [true, false] {
+        loop {
+            let assigned: usize = share.iter().sum();
+            if assigned == total {
+                return share;
+            }
+            let grow = assigned < total;
+            let movable = (0..share.len()).filter(|&i| {
+                if grow {
+                    !respect_max || share[i] < maxs[i]
+                } else {
+                    share[i] > mins[i]
+                }
+            });
+            // Move the share furthest from its quota in the needed direction.
+            let gap = |i: usize| {
+                if grow {
+                    quota[i] - share[i] as f64
+                } else {
+                    share[i] as f64 - quota[i]
+                }
+            };
+            match movable.max_by(|&i, &j| gap(i).total_cmp(&gap(j))) {
+                Some(i) if grow => share[i] += 1,
+                Some(i) => share[i] -= 1,
+                None => break,
+            }
         }
     }
+    share
 }
 
+/// What the node counts aim at: arc spacing near `target`, never below `min` on a layer, and the
+/// spacing of the external nodes (whose ring is longer by about `2 pi offset`) at most `max_ext`.
+#[derive(Debug, Clone, Copy)]
+pub struct Spacing {
+    pub target: f64,
+    pub min: f64,
+    pub max_ext: f64,
+    pub offset: f64,
+}
+
+/// Weight of a spacing outside its printable bounds against the log-deviation from the target.
+const OUT_OF_BOUNDS_WEIGHT: f64 = 1e4;
+
 /// Node count of every branch: equal on the layers of a branch, children's counts summing to the
-/// parent's (shared by the perimeter of their first layers), the root count chosen so that the arc
-/// spacing over all layers is, in the least-squares log sense, closest to `interval`.
-pub fn branch_counts(graph: &CurveGraph, curves: &[Curve], interval: f64) -> Result<Vec<usize>> {
+/// parent's (shared by the perimeter of their first layers). Each root's count is the one whose
+/// spacings over all layers of its tree are, in the least-squares log sense, closest to the
+/// target, with spacings outside the printable bounds weighted heavily.
+pub fn branch_counts(graph: &CurveGraph, curves: &[Curve], spacing: Spacing) -> Result<Vec<usize>> {
     let nb = graph.branches.len();
-    let first_len = |b: usize| {
-        graph.branches[b]
-            .curves
-            .first()
-            .map_or(0.0, |&c| curves[c as usize].length)
-    };
-    // Smallest count each branch needs so that every descendant gets MIN_NODES (bottom-up).
     let order = top_down_order(graph)?;
-    let mut need = vec![MIN_NODES; nb];
+    let ext_extra = std::f64::consts::TAU * spacing.offset;
+    // Printable count range of each branch alone, then of its subtree (bottom-up): a parent's count
+    // is its children's sum, so it must also lie within the sum of their ranges.
+    let mut range: Vec<(usize, usize)> = (0..nb)
+        .map(|b| {
+            let lens = graph.branches[b].curves.iter().map(|&c| curves[c as usize].length);
+            let longest = lens.clone().fold(0.0, f64::max);
+            let shortest = lens.fold(f64::INFINITY, f64::min);
+            let lo = (((longest + ext_extra) / spacing.max_ext).ceil() as usize).max(MIN_NODES);
+            let hi = ((shortest / spacing.min).floor() as usize).max(lo);
+            (lo, hi)
+        })
+        .collect();
     for &b in order.iter().rev() {
-        let sum: usize = graph.branches[b].children.iter().map(|&c| need[c as usize]).sum();
-        need[b] = need[b].max(sum);
-    }
-    // Fraction of its root's count each branch receives, for the initial estimate.
-    let mut fraction = vec![1.0; nb];
-    for &b in &order {
         let children = &graph.branches[b].children;
-        let sum: f64 = children.iter().map(|&c| first_len(c as usize)).sum();
-        for &c in children {
-            fraction[c as usize] = fraction[b] * first_len(c as usize) / sum;
+        if children.is_empty() {
+            continue;
         }
+        let lo: usize = children.iter().map(|&c| range[c as usize].0).sum();
+        let hi: usize = children.iter().map(|&c| range[c as usize].1).sum();
+        let (own_lo, own_hi) = range[b];
+        let lo = own_lo.max(lo);
+        range[b] = (lo, own_hi.min(hi).max(lo));
     }
     let mut counts = vec![0usize; nb];
     for root in order.iter().copied().filter(|&b| graph.branches[b].parent.is_none()) {
         let tree = subtree(graph, root);
-        let logs: Vec<(usize, f64)> = tree
+        let lengths: Vec<(usize, f64)> = tree
             .iter()
-            .flat_map(|&b| graph.branches[b].curves.iter().map(move |&c| (b, c)))
-            .map(|(b, c)| (b, curves[c as usize].length.ln()))
+            .flat_map(|&b| {
+                graph.branches[b]
+                    .curves
+                    .iter()
+                    .map(move |&c| (b, curves[c as usize].length))
+            })
             .collect();
-        let estimate = logs
-            .iter()
-            .map(|&(b, l)| l - (fraction[b] * interval).ln())
-            .sum::<f64>()
-            / logs.len() as f64;
-        let centre = estimate.exp().round().max(1.0) as usize;
-        let lo = centre.saturating_sub(3).max(need[root]);
-        let hi = (centre + 3).max(lo);
         let cost = |candidate: &[usize]| -> f64 {
-            logs.iter()
-                .map(|&(b, l)| (l - (candidate[b] as f64 * interval).ln()).powi(2))
+            lengths
+                .iter()
+                .map(|&(b, len)| {
+                    let n = candidate[b] as f64;
+                    let (s, s_ext) = (len / n, (len + ext_extra) / n);
+                    let below = (spacing.min / s).ln().max(0.0);
+                    let above = (s_ext / spacing.max_ext).ln().max(0.0);
+                    (s / spacing.target).ln().powi(2) + OUT_OF_BOUNDS_WEIGHT * (below.powi(2) + above.powi(2))
+                })
                 .sum()
         };
+        let (lo, hi) = range[root];
         let mut best: Option<(f64, Vec<usize>)> = None;
-        for n_root in lo..=hi {
+        for n_root in lo..=hi.min(lo + MAX_CANDIDATES) {
             let mut trial = counts.clone();
             trial[root] = n_root;
-            distribute(graph, &tree, curves, &need, &mut trial);
+            distribute(graph, &tree, curves, &range, &mut trial);
             let c = cost(&trial);
             if best.as_ref().is_none_or(|(bc, _)| c < *bc) {
                 best = Some((c, trial));
@@ -138,8 +171,11 @@ pub fn branch_counts(graph: &CurveGraph, curves: &[Curve], interval: f64) -> Res
     Ok(counts)
 }
 
+/// Root counts tried above the minimum: bounds the search on absurdly fine intervals.
+const MAX_CANDIDATES: usize = 20_000;
+
 /// Fills the counts of the descendants of `tree[0]` from its count, top-down.
-fn distribute(graph: &CurveGraph, tree: &[usize], curves: &[Curve], need: &[usize], counts: &mut [usize]) {
+fn distribute(graph: &CurveGraph, tree: &[usize], curves: &[Curve], range: &[(usize, usize)], counts: &mut [usize]) {
     for &b in tree {
         let children: Vec<usize> = graph.branches[b].children.iter().map(|&c| c as usize).collect();
         if children.is_empty() {
@@ -154,8 +190,13 @@ fn distribute(graph: &CurveGraph, tree: &[usize], curves: &[Curve], need: &[usiz
                     .map_or(1.0, |&k| curves[k as usize].length)
             })
             .collect();
-        let mins: Vec<usize> = children.iter().map(|&c| need[c]).collect();
-        for (c, n) in children.iter().zip(apportion(counts[b], &weights, &mins)) {
+        // Minimum: enough for every descendant's MIN_NODES, whatever the printable ranges say.
+        let mins: Vec<usize> = children.iter().map(|&c| subtree_leaves(graph, c) * MIN_NODES).collect();
+        let lows: Vec<usize> = children.iter().map(|&c| range[c].0).collect();
+        let highs: Vec<usize> = children.iter().map(|&c| range[c].1).collect();
+        let lows_fit = lows.iter().sum::<usize>() <= counts[b];
+        let shares = apportion(counts[b], &weights, if lows_fit { &lows } else { &mins }, &highs);
+        for (c, n) in children.iter().zip(shares) {
             counts[*c] = n;
         }
     }
@@ -194,6 +235,13 @@ pub fn top_down_order(graph: &CurveGraph) -> Result<Vec<usize>> {
     Ok(order)
 }
 
+fn subtree_leaves(graph: &CurveGraph, root: usize) -> usize {
+    subtree(graph, root)
+        .iter()
+        .filter(|&&b| graph.branches[b].children.is_empty())
+        .count()
+}
+
 fn subtree(graph: &CurveGraph, root: usize) -> Vec<usize> {
     let mut out = vec![root];
     let mut i = 0;
@@ -226,20 +274,43 @@ mod tests {
 
     #[test]
     fn apportion_sums_exactly_and_respects_minimums() {
-        assert_eq!(apportion(40, &[1.0, 1.0], &[3, 3]), vec![20, 20]);
-        assert_eq!(apportion(41, &[2.0, 1.0, 1.0], &[3, 3, 3]).iter().sum::<usize>(), 41);
-        assert_eq!(apportion(10, &[100.0, 1.0], &[3, 3]), vec![7, 3]);
+        let free = [usize::MAX; 3];
+        assert_eq!(apportion(40, &[1.0, 1.0], &[3, 3], &free), vec![20, 20]);
+        assert_eq!(
+            apportion(41, &[2.0, 1.0, 1.0], &[3, 3, 3], &free).iter().sum::<usize>(),
+            41
+        );
+        assert_eq!(apportion(10, &[100.0, 1.0], &[3, 3], &free), vec![7, 3]);
+        // Upper bounds hold while they can, then give way; minima never do.
+        assert_eq!(apportion(20, &[3.0, 1.0], &[3, 3], &[12, 12]), vec![12, 8]);
+        assert_eq!(apportion(30, &[3.0, 1.0], &[3, 3], &[12, 12]).iter().sum::<usize>(), 30);
     }
 
     #[test]
     fn counts_are_equal_per_branch_and_add_up_at_joints() {
         let (layers, graph, _) = synthetic::y_tree(6, 5, 40.0, 20.0);
-        let counts = branch_counts(&graph, &layers.curves, 15.0).unwrap();
+        let free = Spacing {
+            target: 15.0,
+            min: 1.0,
+            max_ext: 1e3,
+            offset: 30.0,
+        };
+        let counts = branch_counts(&graph, &layers.curves, free).unwrap();
         assert_eq!(counts[1] + counts[2], counts[0]);
         let root_len = layers.curves[0].length;
         assert!(
             ((root_len / counts[0] as f64) - 15.0).abs() < 5.0,
             "root spacing near the target"
         );
+        // A tight upper bound on the external spacing forces more nodes than the target asks for.
+        let tight = Spacing { max_ext: 12.0, ..free };
+        let more = branch_counts(&graph, &layers.curves, tight).unwrap();
+        assert!(more[0] > counts[0]);
+        for (b, branch) in graph.branches.iter().enumerate() {
+            for &c in &branch.curves {
+                let ext = (layers.curves[c as usize].length + std::f64::consts::TAU * 30.0) / more[b] as f64;
+                assert!(ext <= 12.0 + 1e-9, "branch {b}: external spacing {ext}");
+            }
+        }
     }
 }

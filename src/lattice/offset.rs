@@ -1,6 +1,7 @@
 //! External nodes (paper 3.5): each internal node moved outward by the printable distance, along the
 //! vector from its curve's centre (the paper) or along the surface normal (option).
 
+use super::articulation::newell_normal;
 use super::node_division::CurveParam;
 use crate::error::{Error, Result};
 use crate::mesh::Mesh;
@@ -10,7 +11,9 @@ use nalgebra::{Point3, Vector3};
 /// Direction along which external nodes are offset.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum OffsetMode {
-    /// From the curve centre through the node, as the paper does.
+    /// From the curve centre through the node, as the paper does, within the curve's mean plane:
+    /// near a joint the curves are far from planar (the crotch points rise above the centre) and
+    /// the unprojected vector would throw those external nodes up into the crotch.
     CentreVector,
     /// The mesh normal at the node, turned to point away from the curve centre.
     SurfaceNormal,
@@ -24,11 +27,15 @@ pub fn offset_nodes(
     distance: f64,
     normals: Option<&[Vector3<f64>]>,
 ) -> Result<Vec<Point3<f64>>> {
+    let plane = newell_normal(&curve.points)
+        .try_normalize(1e-12)
+        .unwrap_or_else(Vector3::z);
     nodes
         .iter()
         .enumerate()
         .map(|(k, &(p, param))| {
-            let radial = p - curve.centre;
+            let out = p - curve.centre;
+            let radial = out - plane * out.dot(&plane);
             let dir = match normals {
                 None => radial,
                 Some(n) => {
@@ -90,6 +97,19 @@ mod tests {
             assert!(((e - curve.centre).norm() - 80.0).abs() < 1e-9);
             assert!(((e - p).norm() - 30.0).abs() < 1e-9);
         }
+    }
+
+    #[test]
+    fn centre_vector_offset_stays_in_the_curve_plane() {
+        let mut layers = synthetic::tube(1, 50.0, 20.0, 64).0;
+        // Lift two opposite points (a saddle-like rise): their offsets stay horizontal.
+        layers.curves[0].points[16].z += 15.0;
+        layers.curves[0].points[48].z += 15.0;
+        let curve = &layers.curves[0];
+        let nodes = divide(curve, 4);
+        let ext = offset_nodes(0, curve, &nodes, 30.0, None).unwrap();
+        assert!(nodes[1].0.z > 10.0, "node 1 sits on the raised point");
+        assert!((ext[1].z - nodes[1].0.z).abs() < 1e-9 && ((ext[1] - nodes[1].0).norm() - 30.0).abs() < 1e-9);
     }
 
     #[test]

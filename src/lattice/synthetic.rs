@@ -37,6 +37,7 @@ pub fn graph(n_curves: usize, branches: Vec<(Vec<u32>, Option<u32>)>) -> CurveGr
         branches: vec![],
         curve_path: vec![[0, 0]; n_curves],
         cycles: vec![],
+        warnings: vec![],
     };
     for (i, (curves, parent)) in branches.iter().enumerate() {
         for (j, &c) in curves.iter().enumerate() {
