@@ -302,7 +302,14 @@ fn build(
             (OffsetMode::SurfaceNormal, Some(m)) => Some(offset::curve_normals(m, c, curve)?),
             _ => None,
         };
-        let ext = offset::offset_nodes(c, curve, &divided, options.offset, normals.as_deref())?;
+        let ext = offset::offset_nodes(
+            c,
+            curve,
+            &divided,
+            options.offset,
+            options.offset_mode,
+            normals.as_deref(),
+        )?;
         positions_of.push(RingPositions {
             int: divided.into_iter().map(|d| d.0).collect(),
             ext,

@@ -17,6 +17,10 @@ pub enum OffsetMode {
     CentreVector,
     /// The mesh normal at the node, turned to point away from the curve centre.
     SurfaceNormal,
+    /// The outward normal of the node ring within the curve's mean plane (perpendicular to the
+    /// chord from the previous to the next node): on non-convex curves, such as the waisted curves
+    /// just below a joint, centre vectors of neighbouring nodes cross and external nodes bunch up.
+    CurveNormal,
 }
 
 /// The external position of each internal node of `curve`.
@@ -25,20 +29,23 @@ pub fn offset_nodes(
     curve: &Curve,
     nodes: &[(Point3<f64>, CurveParam)],
     distance: f64,
+    mode: OffsetMode,
     normals: Option<&[Vector3<f64>]>,
 ) -> Result<Vec<Point3<f64>>> {
     let plane = newell_normal(&curve.points)
         .try_normalize(1e-12)
         .unwrap_or_else(Vector3::z);
+    let m = nodes.len();
     nodes
         .iter()
         .enumerate()
         .map(|(k, &(p, param))| {
             let out = p - curve.centre;
             let radial = out - plane * out.dot(&plane);
-            let dir = match normals {
-                None => radial,
-                Some(n) => {
+            let dir = match (mode, normals) {
+                (OffsetMode::CurveNormal, _) => (nodes[(k + 1) % m].0 - nodes[(k + m - 1) % m].0).cross(&plane),
+                (_, None) => radial,
+                (_, Some(n)) => {
                     let next = (param.segment + 1) % n.len();
                     let normal = n[param.segment] * (1.0 - param.t) + n[next] * param.t;
                     if normal.dot(&radial) < 0.0 {
@@ -92,7 +99,7 @@ mod tests {
         let layers = synthetic::tube(1, 50.0, 20.0, 64).0;
         let curve = &layers.curves[0];
         let nodes = divide(curve, 8);
-        let ext = offset_nodes(0, curve, &nodes, 30.0, None).unwrap();
+        let ext = offset_nodes(0, curve, &nodes, 30.0, OffsetMode::CentreVector, None).unwrap();
         for (e, (p, _)) in ext.iter().zip(&nodes) {
             assert!(((e - curve.centre).norm() - 80.0).abs() < 1e-9);
             assert!(((e - p).norm() - 30.0).abs() < 1e-9);
@@ -107,9 +114,22 @@ mod tests {
         layers.curves[0].points[48].z += 15.0;
         let curve = &layers.curves[0];
         let nodes = divide(curve, 4);
-        let ext = offset_nodes(0, curve, &nodes, 30.0, None).unwrap();
+        let ext = offset_nodes(0, curve, &nodes, 30.0, OffsetMode::CentreVector, None).unwrap();
         assert!(nodes[1].0.z > 10.0, "node 1 sits on the raised point");
         assert!((ext[1].z - nodes[1].0.z).abs() < 1e-9 && ((ext[1] - nodes[1].0).norm() - 30.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn curve_normal_offset_is_perpendicular_to_the_ring() {
+        let layers = synthetic::tube(1, 50.0, 20.0, 64).0;
+        let curve = &layers.curves[0];
+        let nodes = divide(curve, 8);
+        let ext = offset_nodes(0, curve, &nodes, 30.0, OffsetMode::CurveNormal, None).unwrap();
+        for (k, e) in ext.iter().enumerate() {
+            let chord = nodes[(k + 1) % 8].0 - nodes[(k + 7) % 8].0;
+            assert!((e - nodes[k].0).dot(&chord).abs() < 1e-9);
+            assert!(((e - curve.centre).norm() - 80.0).abs() < 1e-9, "outward on a circle");
+        }
     }
 
     #[test]
@@ -123,7 +143,7 @@ mod tests {
             .map(|p| -(p - curve.centre) + Vector3::new(0.0, 0.0, 10.0))
             .collect();
         let nodes = divide(curve, 4);
-        let ext = offset_nodes(0, curve, &nodes, 30.0, Some(&normals)).unwrap();
+        let ext = offset_nodes(0, curve, &nodes, 30.0, OffsetMode::SurfaceNormal, Some(&normals)).unwrap();
         for (e, (p, _)) in ext.iter().zip(&nodes) {
             assert!((e - curve.centre).norm() > (p - curve.centre).norm());
             assert!(e.z < p.z, "follows the (flipped) normal, not the radial vector");
@@ -136,7 +156,7 @@ mod tests {
         layers.curves[0].centre = layers.curves[0].points[0];
         let nodes = divide(&layers.curves[0], 4);
         assert!(matches!(
-            offset_nodes(0, &layers.curves[0], &nodes, 30.0, None),
+            offset_nodes(0, &layers.curves[0], &nodes, 30.0, OffsetMode::CentreVector, None),
             Err(Error::InvalidArgument(_))
         ));
     }
