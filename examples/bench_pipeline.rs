@@ -6,7 +6,8 @@
 //!
 //! The first part runs the paper's 700 mm two-branch prototype (best of `--repeat` runs per stage).
 //! `--large` adds the same prototype meshed at EDGE_MM (0.9 gives ~300k vertices) with a lattice of
-//! about 100k nodes, and prints each stage's growth against the small run.
+//! about 100k nodes (strut range scaled with the node interval), and prints each stage's growth
+//! against the small run.
 
 use appg::curve_adjust;
 use appg::dfs;
@@ -39,7 +40,9 @@ struct Run {
     joints_max_mm: f64,
 }
 
-fn run(mesh: &Mesh, layer_interval: f64, node_interval: f64) -> appg::Result<Run> {
+/// `scale` shrinks the printable strut range with the intervals, so a fine lattice is not capped by it.
+fn run(mesh: &Mesh, layer_interval: f64, node_interval: f64, scale: f64) -> appg::Result<Run> {
+    let (strut_min, strut_max) = (10.0 * scale, 80.0 * scale);
     let mut seconds = [0.0; 10];
     let mut t = Instant::now();
     let mut lap = |i: usize| {
@@ -77,7 +80,16 @@ fn run(mesh: &Mesh, layer_interval: f64, node_interval: f64) -> appg::Result<Run
         },
     )?;
     lap(7);
-    let path = Path::build(&lattice, &graph, &adjusted, &PathOptions::default())?;
+    let path = Path::build(
+        &lattice,
+        &graph,
+        &adjusted,
+        &PathOptions {
+            strut_min,
+            strut_max,
+            ..Default::default()
+        },
+    )?;
     lap(8);
     let mut figures = Figures::compute(&lattice, &path, &adjusted);
     lap(9);
@@ -95,9 +107,9 @@ fn run(mesh: &Mesh, layer_interval: f64, node_interval: f64) -> appg::Result<Run
 }
 
 fn best_of(mesh: &Mesh, layer_interval: f64, node_interval: f64, repeat: usize) -> appg::Result<Run> {
-    let mut best = run(mesh, layer_interval, node_interval)?;
+    let mut best = run(mesh, layer_interval, node_interval, 1.0)?;
     for _ in 1..repeat {
-        let next = run(mesh, layer_interval, node_interval)?;
+        let next = run(mesh, layer_interval, node_interval, 1.0)?;
         for (b, n) in best.seconds.iter_mut().zip(next.seconds) {
             *b = b.min(n);
         }
@@ -198,7 +210,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             "\nlarge mesh ({edge} mm edges) built in {:.1} s (not part of CT)",
             t.elapsed().as_secs_f64()
         );
-        let r = run(&big, large_layer, large_node)?;
+        let r = run(&big, large_layer, large_node, large_node / node_interval)?;
         print_stages(
             &format!("two-branch, layer {large_layer:.2} mm, node {large_node:.2} mm"),
             &big,
