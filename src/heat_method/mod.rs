@@ -26,14 +26,17 @@ use std::time::Instant;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 pub enum HeatBoundary {
     /// No heat flux through the boundary: isolines meet every boundary loop at right angles.
-    /// Exact distances on straight tube ends; bends isolines near oblique ends.
+    /// Exact distances on straight tube ends; bends isolines near oblique ends. The default: the
+    /// most accurate on the prototypes (ends cut square to the branch) and the cheapest (one heat
+    /// factorisation).
+    #[default]
     Neumann,
     /// Every boundary loop held at 0 (boundary sources at 1): each sink loop is an isoline of the
     /// heat, so the distance's isolines run parallel to the sinks near them.
     Dirichlet,
-    /// The mean of the two (Crane et al. 2013, section 3.2): their boundary errors largely cancel
-    /// (on an obliquely cut tube: 0.3% against 3.5% for either alone, see the solver's tests).
-    #[default]
+    /// The mean of the two (Crane et al. 2013, section 3.2): their boundary errors largely cancel.
+    /// Use it for tube ends cut obliquely (at m = 2 on an obliquely cut cylinder: 0.51% mean error
+    /// against 2.3% for Neumann and 2.9% for Dirichlet). Costs a second heat factorisation.
     Average,
 }
 
@@ -41,7 +44,10 @@ pub enum HeatBoundary {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct HeatOptions {
     /// `m` in `t = m h^2` (h: mean edge length). The solver raises `t` further when the heat would
-    /// underflow across the mesh (see [`MAX_DECAY`]).
+    /// underflow across the mesh (see [`MAX_DECAY`]). Default 2, measured against exact polyhedral
+    /// geodesics (MMP) on the two-branch prototype: mean error 0.74 / 0.37 / 0.33 / 0.39 / 0.48% for
+    /// m = 0.5 / 1 / 2 / 4 / 8 at 4.6k vertices, 0.71 / 0.34 / 0.27 / 0.31 / 0.39% at 8.8k; the best
+    /// m grows slowly under refinement (larger t smooths the direction noise of the triangulation).
     pub time_step_factor: f64,
     pub boundary: HeatBoundary,
 }
@@ -49,7 +55,7 @@ pub struct HeatOptions {
 impl Default for HeatOptions {
     fn default() -> Self {
         HeatOptions {
-            time_step_factor: 4.0,
+            time_step_factor: 2.0,
             boundary: HeatBoundary::default(),
         }
     }

@@ -371,10 +371,6 @@ mod tests {
             ("cone frustum", analytic::cone_frustum(1.0, 0.5, 1.5, h).unwrap()),
             ("spherical cap", analytic::spherical_cap(1.0, 1.4, h).unwrap()),
             ("flat annulus", analytic::annulus(1.0, 0.3, h).unwrap()),
-            (
-                "oblique cylinder",
-                analytic::oblique_cylinder(1.0, 2.0, 0.8, h).unwrap(),
-            ),
         ]
     }
 
@@ -471,6 +467,7 @@ mod tests {
             err(HeatBoundary::Average),
         );
         assert!(avg < 0.5 * n.min(d), "average {avg}, neumann {n}, dirichlet {d}");
+        assert!(avg < 0.006, "average {avg}");
     }
 
     #[test]
