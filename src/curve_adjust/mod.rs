@@ -26,6 +26,17 @@ pub fn adjust(layers: &Layers, graph: &CurveGraph, order: &Order) -> Result<Laye
             layers.curves.len()
         )));
     }
+    for (c, curve) in layers.curves.iter().enumerate() {
+        let n = curve.points.len();
+        if n == 0 || curve.edges.len() != n || curve.params.len() != n {
+            return Err(Error::InvalidArgument(format!(
+                "curve {c} has {n} points, {} edges and {} parameters; it needs at least one point and one \
+                 edge and parameter per point",
+                curve.edges.len(),
+                curve.params.len()
+            )));
+        }
+    }
     // A valid order prints every curve after its reference.
     validate_flagged(graph, &order.curves, &order.jumps)?;
     let mut out = layers.clone();

@@ -89,13 +89,23 @@ pub(super) fn adjacency(mesh: &Mesh, field: &[f64], layers: &Layers) -> Result<(
     let mut warnings = Vec::new();
     let mut roots: Vec<u32> = bands.keys().copied().collect();
     roots.sort_unstable();
+    let genus_zero = mesh.topology().genus() == 0;
     for r in roots {
         let (under, over) = &bands[&r];
         if under.len() > 1 && over.len() > 1 {
+            let rule = if genus_zero {
+                "the surface has genus 0, so they are joined by a tree of nearest centres"
+            } else {
+                "all pairs are made adjacent"
+            };
             warnings.push(format!(
-                "one band joins curves {under:?} below to {over:?} above (a merge and a split within one \
-                 layer interval): all pairs are made adjacent; a smaller interval resolves it"
+                "one band joins curves {under:?} below to {over:?} above (a merge and a split within one layer \
+                 interval): {rule}; a smaller interval resolves it"
             ));
+            if genus_zero {
+                edges.extend(nearest_tree(under, over, layers));
+                continue;
+            }
         }
         for &l in under {
             for &u in over {
@@ -105,6 +115,49 @@ pub(super) fn adjacency(mesh: &Mesh, field: &[f64], layers: &Layers) -> Result<(
     }
     edges.sort_unstable();
     Ok((edges, warnings))
+}
+
+/// A tree joining the curves under and over one band (m + n - 1 edges): each upper curve to its
+/// nearest lower one, each lower curve left alone to its nearest upper one, then the nearest pairs
+/// across the remaining parts. On a genus-0 surface the band holds no handle, so a tree is right;
+/// which tree only a finer slicing could tell, nearness is the guess.
+fn nearest_tree(under: &[u32], over: &[u32], layers: &Layers) -> Vec<[u32; 2]> {
+    let dist = |l: u32, u: u32| (layers.curves[l as usize].centre - layers.curves[u as usize].centre).norm();
+    let nearest = |from: u32, among: &[u32], d: &dyn Fn(u32) -> f64| {
+        among
+            .iter()
+            .copied()
+            .min_by(|&a, &b| d(a).total_cmp(&d(b)))
+            .unwrap_or(from)
+    };
+    let mut edges: Vec<[u32; 2]> = over.iter().map(|&u| [nearest(u, under, &|l| dist(l, u)), u]).collect();
+    for &l in under {
+        if !edges.iter().any(|e| e[0] == l) {
+            edges.push([l, nearest(l, over, &|u| dist(l, u))]);
+        }
+    }
+    // Local indices: lower curves first, then upper ones.
+    let local = |c: u32, upper: bool| {
+        let list = if upper { over } else { under };
+        list.iter().position(|&x| x == c).unwrap_or(0) + if upper { under.len() } else { 0 }
+    };
+    let mut parts = UnionFind::new(under.len() + over.len());
+    for &[l, u] in &edges {
+        parts.union(local(l, false) as u32, local(u, true) as u32);
+    }
+    loop {
+        let best = under
+            .iter()
+            .flat_map(|&l| over.iter().map(move |&u| (l, u)))
+            .filter(|&(l, u)| parts.find(local(l, false) as u32) != parts.find(local(u, true) as u32))
+            .min_by(|a, b| dist(a.0, a.1).total_cmp(&dist(b.0, b.1)));
+        let Some((l, u)) = best else {
+            break;
+        };
+        parts.union(local(l, false) as u32, local(u, true) as u32);
+        edges.push([l, u]);
+    }
+    edges
 }
 
 fn key(level: usize, edge: u32) -> u64 {
@@ -156,4 +209,38 @@ fn check_layers(mesh: &Mesh, layers: &Layers) -> Result<()> {
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::slicing::Curve;
+    use nalgebra::Point3;
+
+    fn at(x: f64, z: f64) -> Curve {
+        Curve {
+            points: vec![Point3::new(x, 0.0, z)],
+            edges: vec![0],
+            params: vec![0.0],
+            closed: true,
+            level_index: z as u32,
+            level: z,
+            length: 1.0,
+            centre: Point3::new(x, 0.0, z),
+        }
+    }
+
+    #[test]
+    fn an_ambiguous_band_is_joined_by_a_tree_of_nearest_centres() {
+        // Two curves below (x = 0, 10), three above (x = -1, 9, 30).
+        let layers = Layers {
+            levels: vec![0.0, 1.0],
+            curves: vec![at(0.0, 0.0), at(10.0, 0.0), at(-1.0, 1.0), at(9.0, 1.0), at(30.0, 1.0)],
+            warnings: Vec::new(),
+        };
+        let mut edges = nearest_tree(&[0, 1], &[2, 3, 4], &layers);
+        edges.sort_unstable();
+        // Each upper to its nearest lower, then the nearest pair joining {0, 2} to {1, 3, 4}.
+        assert_eq!(edges, vec![[0, 2], [0, 3], [1, 3], [1, 4]]);
+    }
 }

@@ -51,8 +51,9 @@ pub struct TopologyReport {
 impl TopologyReport {
     pub fn new(graph: &CurveGraph) -> TopologyReport {
         let n = graph.n_curves;
-        let leaves: Vec<u32> = (0..n as u32).filter(|&c| graph.upper[c as usize].is_empty()).collect();
-        let roots: Vec<u32> = (0..n as u32).filter(|&c| graph.lower[c as usize].is_empty()).collect();
+        let none = |list: &[Vec<u32>], c: u32| list.get(c as usize).is_none_or(Vec::is_empty);
+        let leaves: Vec<u32> = (0..n as u32).filter(|&c| none(&graph.upper, c)).collect();
+        let roots: Vec<u32> = (0..n as u32).filter(|&c| none(&graph.lower, c)).collect();
         let nb = graph.branches.len();
         let mut internal = vec![false; nb];
         for j in &graph.junctions {

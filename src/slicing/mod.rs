@@ -278,6 +278,30 @@ mod tests {
     }
 
     #[test]
+    fn levels_meeting_the_boundary_give_reported_open_curves() {
+        let mesh = mesh_of(&cylinder(10.0, 100.0, 24, 10));
+        // Tilted: the bottom and top rings are no isolines.
+        let field: Vec<f64> = mesh.positions().iter().map(|p| p.z + 0.3 * p.x).collect();
+        let layers = slice(&mesh, &field, &options(2.0)).unwrap();
+        let open: Vec<&Curve> = layers.curves.iter().filter(|c| !c.closed).collect();
+        assert!(open.len() >= 4, "{} open curves", open.len());
+        let topo = mesh.topology();
+        for c in &open {
+            let ends = [c.edges[0], c.edges[c.edges.len() - 1]];
+            assert!(
+                ends.iter().all(|&e| topo.is_boundary_edge(e as usize)),
+                "open curves end on the boundary"
+            );
+        }
+        assert!(
+            layers.warnings.iter().any(|w| w.contains("open")),
+            "{:?}",
+            layers.warnings
+        );
+        assert_on_level(&mesh, &field, &layers);
+    }
+
+    #[test]
     fn tiny_loops_are_dropped_and_reported() {
         let mesh = mesh_of(&cylinder(10.0, 100.0, 24, 10));
         let field = z_field(&mesh);
