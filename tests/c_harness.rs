@@ -1,32 +1,18 @@
 //! Builds every `ffi_tests/*.c` program against the cdylib cargo just built, runs it (exit 0 =
 //! pass), and runs it again under valgrind memcheck, which must report 0 errors and 0 leaks.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+#[path = "support/native.rs"]
+mod native;
+
+use native::{assert_ok, manifest_dir, private_library, target_profile_dir};
+use std::path::PathBuf;
+use std::process::Command;
 use std::sync::OnceLock;
 
 const CFLAGS: &[&str] = &["-std=c11", "-Wall", "-Wextra", "-Wpedantic", "-Werror", "-g", "-O1"];
 
-fn manifest_dir() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-/// The directory of `libappg.so`: the profile directory of the target dir, which is the test
-/// executable's parent's parent unless a separate build dir holds the executables.
-fn lib_dir() -> PathBuf {
-    let exe = std::env::current_exe().expect("current_exe");
-    let profile_dir = exe
-        .parent()
-        .and_then(Path::parent)
-        .expect("target/<profile>/deps/<test>");
-    let profile = profile_dir.file_name().expect("profile name");
-    let target_dir = std::env::var_os("CARGO_TARGET_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| manifest_dir().join("target"));
-    [target_dir.join(profile), profile_dir.to_path_buf()]
-        .into_iter()
-        .find(|d| d.join("libappg.so").is_file())
-        .unwrap_or_else(|| panic!("libappg.so is in neither {target_dir:?}/{profile:?} nor {profile_dir:?}"))
+fn out_dir() -> PathBuf {
+    target_profile_dir().join("ffi_tests")
 }
 
 struct Program {
@@ -39,9 +25,8 @@ struct Program {
 fn programs() -> &'static [Program] {
     static PROGRAMS: OnceLock<Vec<Program>> = OnceLock::new();
     PROGRAMS.get_or_init(|| {
-        let lib = lib_dir();
-        let out_dir = lib.join("ffi_tests");
-        std::fs::create_dir_all(&out_dir).expect("create output dir");
+        let out_dir = out_dir();
+        let lib = private_library(&out_dir);
         let mut sources: Vec<PathBuf> = std::fs::read_dir(manifest_dir().join("ffi_tests"))
             .expect("read ffi_tests/")
             .map(|e| e.expect("dir entry").path())
@@ -75,16 +60,6 @@ fn programs() -> &'static [Program] {
             })
             .collect()
     })
-}
-
-fn assert_ok(out: &Output, what: &str) {
-    assert!(
-        out.status.success(),
-        "{what} failed ({}):\n{}\n{}",
-        out.status,
-        String::from_utf8_lossy(&out.stdout),
-        String::from_utf8_lossy(&out.stderr)
-    );
 }
 
 #[test]
