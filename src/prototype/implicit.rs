@@ -127,41 +127,39 @@ impl TubeField {
             .fold(FAR, |acc, c| self.combine(acc, c, p))
     }
 
-    /// Central-difference gradient with step `h`.
-    pub fn gradient(&self, p: &Point3<f64>, h: f64) -> Vector3<f64> {
-        let mut g = Vector3::zeros();
-        for i in 0..3 {
-            let mut e = Vector3::zeros();
-            e[i] = h;
-            g[i] = (self.value(&(p + e)) - self.value(&(p - e))) / (2.0 * h);
-        }
-        g
+    /// Forward-difference gradient with step `h`, given the value `f` at `p`.
+    fn gradient(&self, p: &Point3<f64>, f: f64, h: f64) -> Vector3<f64> {
+        Vector3::from_fn(|i, _| {
+            let mut q = *p;
+            q[i] += h;
+            (self.value(&q) - f) / h
+        })
     }
 
     /// Newton steps onto the surface along the gradient, optionally within a plane (normal `n`);
-    /// `h` is the mesh edge length: the gradient step is a small fraction of it, a move at most `h`.
+    /// `h` is the mesh edge length: it scales the tolerance and the gradient step, and no step
+    /// moves further than `h` (the surface is always that close to the mesh).
     pub fn project(&self, p: Point3<f64>, h: f64, plane_normal: Option<&Vector3<f64>>) -> Point3<f64> {
         let mut q = p;
-        for _ in 0..3 {
+        for _ in 0..4 {
             let f = self.value(&q);
-            let mut g = self.gradient(&q, 0.01 * h);
+            if f.abs() < 1e-6 * h || f.abs() >= FAR * 0.5 {
+                break;
+            }
+            let mut g = self.gradient(&q, f, 1e-4 * h);
             if let Some(n) = plane_normal {
                 g -= n * g.dot(n);
             }
             let g2 = g.norm_squared();
-            if g2.is_nan() || g2 <= 1e-12 || f.abs() >= FAR * 0.5 {
+            if g2.is_nan() || g2 <= 1e-12 {
                 break;
             }
             let step = g * (f / g2);
-            // Never jump further than one edge: the surface is always that close to the mesh.
             q -= if step.norm() > h {
                 step * (h / step.norm())
             } else {
                 step
             };
-            if f.abs() < 1e-9 {
-                break;
-            }
         }
         q
     }

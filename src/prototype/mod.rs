@@ -236,3 +236,65 @@ fn bounds(field: &TubeField, margin: f64) -> (Point3<f64>, Point3<f64>) {
     }
     (lo.map(|x| x - margin), hi.map(|x| x + margin))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn err(r: Result<Mesh>) -> String {
+        match r {
+            Err(Error::InvalidArgument(m)) => m,
+            other => panic!("expected InvalidArgument, got {:?}", other.map(|m| m.n_vertices())),
+        }
+    }
+
+    #[test]
+    fn absurd_options_are_refused() {
+        let coarse = PrototypeOptions {
+            resolution: Resolution::EdgeLength(40.0),
+            ..PrototypeOptions::default()
+        };
+        assert!(err(two_branch(&coarse)).contains("resolution too coarse"));
+        let fine = PrototypeOptions {
+            resolution: Resolution::EdgeLength(0.2),
+            ..PrototypeOptions::default()
+        };
+        assert!(err(two_branch(&fine)).contains("resolution too fine"));
+        for bad in [f64::NAN, -1.0, 0.0] {
+            let o = PrototypeOptions {
+                resolution: Resolution::EdgeLength(bad),
+                ..PrototypeOptions::default()
+            };
+            assert!(err(two_branch(&o)).contains("resolution edge length"));
+            let o = PrototypeOptions {
+                height: bad,
+                ..PrototypeOptions::default()
+            };
+            assert!(err(multi_level(&o)).contains("height"));
+        }
+        let o = PrototypeOptions {
+            branch_count: 9,
+            ..PrototypeOptions::default()
+        };
+        assert!(err(multi_branch(&o)).contains("multi-branch count must be 2..=6"));
+        let o = PrototypeOptions {
+            blend: 2.0,
+            ..PrototypeOptions::default()
+        };
+        assert!(err(two_branch(&o)).contains("blend"));
+    }
+
+    #[test]
+    fn height_scales_the_presets() {
+        let o = PrototypeOptions {
+            height: 350.0,
+            resolution: Resolution::SegmentsAroundRoot(32),
+            ..PrototypeOptions::default()
+        };
+        let m = two_branch(&o).unwrap();
+        let ends = two_branch_skeleton(350.0).unwrap().ends();
+        assert_eq!(ends[1].center.z, 350.0);
+        let top = m.boundary_loops().iter().map(|l| l.centroid.z).fold(0.0, f64::max);
+        assert!((top - 350.0).abs() < 0.01, "sinks at the scaled height: {top}");
+    }
+}

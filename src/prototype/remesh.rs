@@ -73,13 +73,17 @@ impl EditMesh {
         n
     }
 
-    /// The live triangles that contain both `a` and `b`.
-    fn edge_triangles(&self, a: u32, b: u32) -> Vec<u32> {
-        self.around[a as usize]
-            .iter()
-            .copied()
-            .filter(|&t| self.triangles[t as usize].contains(&b))
-            .collect()
+    /// The (one or two) live triangles that contain both `a` and `b`; no allocation, this runs
+    /// for every edge of every pass.
+    fn edge_triangles(&self, a: u32, b: u32) -> EdgeTriangles {
+        let mut e = EdgeTriangles { t: [0; 2], n: 0 };
+        for &t in &self.around[a as usize] {
+            if self.triangles[t as usize].contains(&b) && e.n < 2 {
+                e.t[e.n] = t;
+                e.n += 1;
+            }
+        }
+        e
     }
 
     /// Merges `b` into `a` at `target` if that keeps the surface manifold and unfolded. Pinned
@@ -136,7 +140,7 @@ impl EditMesh {
                 }
             }
         }
-        for &t in &shared {
+        for &t in shared.iter() {
             self.alive[t as usize] = false;
             for v in self.triangles[t as usize] {
                 self.around[v as usize].retain(|&x| x != t);
@@ -217,7 +221,7 @@ impl EditMesh {
             .push(field.project(mid, len, end.map(|e| &plane_normals[e])));
         self.pinned.push(end);
         self.around.push(Vec::new());
-        for t in shared {
+        for &t in shared.iter() {
             let tri = self.triangles[t as usize];
             let i = (0..3).find(|&i| tri[i] == a || tri[i] == b).unwrap_or(0);
             // Rotate so the edge runs x -> y in this triangle's orientation: [x, y, c].
@@ -249,7 +253,8 @@ impl EditMesh {
                     break;
                 }
                 let (a, b) = (self.triangles[t][k], self.triangles[t][(k + 1) % 3]);
-                if self.try_flip(a, b) {
+                // Each interior edge appears in two triangles; visit it once.
+                if a < b && self.try_flip(a, b) {
                     count += 1;
                 }
             }
@@ -284,7 +289,7 @@ impl EditMesh {
                 for k in 0..3 {
                     if self.alive[t] {
                         let (a, b) = (self.triangles[t][k], self.triangles[t][(k + 1) % 3]);
-                        flipped += usize::from(self.try_flip_with(a, b, Criterion::Delaunay));
+                        flipped += usize::from(a < b && self.try_flip_with(a, b, Criterion::Delaunay));
                     }
                 }
             }
@@ -349,9 +354,11 @@ impl EditMesh {
                 after < before
             }
             Criterion::Delaunay => {
+                // The opposite angles sum past pi iff sin(alpha + beta) < 0 (each is below pi).
                 let p = |v: u32| self.positions[v as usize];
-                let angle = |o: u32| (p(a) - p(o)).angle(&(p(b) - p(o)));
-                angle(c) + angle(d) > std::f64::consts::PI + 1e-9
+                let (u1, v1, u2, v2) = (p(a) - p(c), p(b) - p(c), p(a) - p(d), p(b) - p(d));
+                let sin_sum = u1.cross(&v1).norm() * u2.dot(&v2) + u1.dot(&v1) * u2.cross(&v2).norm();
+                sin_sum < -1e-9 * u1.norm() * v1.norm() * u2.norm() * v2.norm()
             }
         };
         // The flip would duplicate an existing edge c-d (checked last: it is the costly test).
@@ -479,6 +486,19 @@ impl EditMesh {
             }));
         }
         (map, positions, triangles)
+    }
+}
+
+/// The triangles of an edge in a manifold mesh: at most two.
+struct EdgeTriangles {
+    t: [u32; 2],
+    n: usize,
+}
+
+impl std::ops::Deref for EdgeTriangles {
+    type Target = [u32];
+    fn deref(&self) -> &[u32] {
+        &self.t[..self.n]
     }
 }
 
