@@ -15,7 +15,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         edges.into_iter().map(Resolution::EdgeLength).collect()
     };
     println!(
-        "prototype     edge_mm  vertices triangles  time_s  min_angle mean_min_angle <20deg  max_aspect sinks genus"
+        "prototype     edge_mm  vertices triangles  time_s  min_angle mean_min_angle <20deg  max_aspect non_delaunay sinks genus"
     );
     for resolution in resolutions {
         let options = PrototypeOptions {
@@ -35,7 +35,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let q = TriangleQuality::of(&mesh);
             let ss = SourceSinks::select(&mesh, &SourceSelection::Auto, None)?;
             println!(
-                "{name:<13} {:>7.3} {:>9} {:>9} {:>7.2} {:>10.1} {:>14.1} {:>6.3} {:>11.2} {:>5} {:>5}",
+                "{name:<13} {:>7.3} {:>9} {:>9} {:>7.2} {:>10.1} {:>14.1} {:>6.3} {:>11.2} {:>12} {:>5} {:>5}",
                 mesh.mean_edge_length(),
                 mesh.n_vertices(),
                 mesh.n_triangles(),
@@ -44,6 +44,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 q.mean_min_angle_deg,
                 q.below_20_deg,
                 q.max_aspect_ratio,
+                q.non_delaunay_edges,
                 ss.sinks.len(),
                 mesh.topology().genus()
             );

@@ -17,6 +17,8 @@ pub struct TriangleQuality {
     pub below_20_deg: f64,
     pub min_edge: f64,
     pub max_edge: f64,
+    /// Interior edges whose opposite angles add up past pi: negative cotan weights for the heat method.
+    pub non_delaunay_edges: usize,
 }
 
 impl TriangleQuality {
@@ -30,6 +32,7 @@ impl TriangleQuality {
             below_20_deg: 0.0,
             min_edge: f64::INFINITY,
             max_edge: 0.0,
+            non_delaunay_edges: 0,
         };
         let n = mesh.n_triangles().max(1) as f64;
         for t in 0..mesh.n_triangles() {
@@ -55,6 +58,26 @@ impl TriangleQuality {
             q.min_edge = e.iter().copied().fold(q.min_edge, f64::min);
             q.max_edge = e.iter().copied().fold(q.max_edge, f64::max);
         }
+        q.non_delaunay_edges = non_delaunay_edges(mesh);
         q
     }
+}
+
+fn non_delaunay_edges(mesh: &Mesh) -> usize {
+    let topo = mesh.topology();
+    let p = mesh.positions();
+    let opposite_angle = |t: u32, [a, b]: [u32; 2]| {
+        let tri = mesh.triangles()[t as usize];
+        let c = tri.into_iter().find(|&v| v != a && v != b).unwrap_or(a);
+        let o = p[c as usize];
+        (p[a as usize] - o).angle(&(p[b as usize] - o))
+    };
+    (0..topo.edges().len())
+        .filter(|&e| !topo.is_boundary_edge(e))
+        .filter(|&e| {
+            let [t1, t2] = topo.edge_triangles()[e];
+            let edge = topo.edges()[e];
+            opposite_angle(t1, edge) + opposite_angle(t2, edge) > std::f64::consts::PI + 1e-9
+        })
+        .count()
 }
