@@ -14,6 +14,36 @@
 #include <stdint.h>
 
 /**
+ * `appg_graph_branch_parents` value of a branch without parent (a root).
+ */
+#define APPG_NO_PARENT UINT32_MAX
+
+/**
+ * `appg_heat_options.boundary`: no heat flux through the boundary.
+ */
+#define APPG_HEAT_BOUNDARY_NEUMANN 0
+
+/**
+ * `appg_heat_options.boundary`: every boundary loop held at 0.
+ */
+#define APPG_HEAT_BOUNDARY_DIRICHLET 1
+
+/**
+ * `appg_heat_options.boundary`: the mean of the Neumann and Dirichlet solutions.
+ */
+#define APPG_HEAT_BOUNDARY_AVERAGE 2
+
+/**
+ * `kind` of `appg_heat_solver_layer_field`: the geodesic distance from the source.
+ */
+#define APPG_FIELD_GEODESIC 0
+
+/**
+ * `kind` of `appg_heat_solver_layer_field`: every sink an isoline a whole number of layers up.
+ */
+#define APPG_FIELD_EQUALISED 1
+
+/**
  * `appg_prototype_options.resolution_kind`: `resolution` is the number of edges around the root tube.
  */
 #define APPG_RESOLUTION_SEGMENTS_AROUND_ROOT 0
@@ -106,10 +136,103 @@ typedef struct appg_ends appg_ends;
 typedef struct appg_error appg_error;
 
 /**
+ * The graph of curves (skeleton tree): nodes are curves, edges join curves bounding one band
+ * of mesh. Immutable; shareable between threads.
+ */
+typedef struct appg_graph appg_graph;
+
+/**
+ * A heat-method solver factorised for one mesh. Immutable: any number of threads may solve on
+ * one solver at once.
+ */
+typedef struct appg_heat_solver appg_heat_solver;
+
+/**
+ * A layer field: one value per vertex (mm, 0 on the source) with per-sink figures. Immutable.
+ */
+typedef struct appg_layer_field appg_layer_field;
+
+/**
+ * The printing layers: iso-curves of a field. Immutable; shareable between threads.
+ */
+typedef struct appg_layers appg_layers;
+
+/**
  * A validated, open, oriented triangle mesh. Immutable once made: every function taking a
  * `const appg_mesh *` may run on one mesh from several threads at once.
  */
 typedef struct appg_mesh appg_mesh;
+
+/**
+ * A printing order of the curves, with its jumps. Immutable; shareable between threads.
+ */
+typedef struct appg_order appg_order;
+
+/**
+ * Options of `appg_heat_solver_new`; start from `appg_heat_options_default()`.
+ */
+typedef struct appg_heat_options {
+  /**
+   * `m` in the heat time step `t = m h^2` (h: mean edge length); > 0.
+   */
+  double time_step_factor;
+  /**
+   * One of `APPG_HEAT_BOUNDARY_*`.
+   */
+  uint32_t boundary;
+} appg_heat_options;
+
+/**
+ * Options of `appg_layers_slice`; start from `appg_slice_options_default()`.
+ */
+typedef struct appg_slice_options {
+  /**
+   * Distance between levels in field units (mm for a distance field).
+   */
+  double layer_interval;
+  /**
+   * When > 0: this many levels spread evenly over the field instead of `layer_interval`.
+   */
+  uint32_t layer_count;
+  /**
+   * Closed loops shorter than this (mm) are dropped; <= 0: half the layer interval.
+   */
+  double min_loop_length;
+  /**
+   * Levels keep at least this fraction of the interval away from saddle values (0 .. 0.25].
+   */
+  double saddle_clearance;
+  /**
+   * More levels than this is refused as an absurd interval.
+   */
+  size_t max_layers;
+} appg_slice_options;
+
+/**
+ * One iso-curve of the layers.
+ */
+typedef struct appg_curve_info {
+  /**
+   * Area centroid of the loop (x, y, z).
+   */
+  double centre[3];
+  /**
+   * Field value of the curve's level.
+   */
+  double level;
+  /**
+   * Polyline length (mm), including the closing segment of a closed curve.
+   */
+  double length;
+  /**
+   * Index of the level (0 = nearest the source).
+   */
+  uint32_t level_index;
+  /**
+   * Whether the curve is closed (an open curve ends on the mesh boundary).
+   */
+  bool closed;
+} appg_curve_info;
 
 /**
  * One boundary loop (an open tube end) of a mesh.
@@ -171,6 +294,21 @@ typedef struct appg_prototype_options {
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus
+
+/**
+ * New layers with every curve's seam (`points[0]`) aligned to the curve beneath it and its
+ * orientation agreeing, visiting curves in `order` (paper Algorithm 3). The input layers are
+ * not changed. Fails with APPG_STATUS_TOPOLOGY when `order` is not a valid printing order.
+ *
+ * Nullability: no argument but `err` may be NULL; `graph` and `order` must come from `layers`.
+ * Ownership: on success `*out` is new layers the caller frees with `appg_layers_free`.
+ * Thread-safe.
+ */
+appg_status appg_layers_adjust(const struct appg_layers *layers,
+                               const struct appg_graph *graph,
+                               const struct appg_order *order,
+                               struct appg_layers **out,
+                               struct appg_error **err);
 
 /**
  * Chooses the source and sinks of `mesh`.
@@ -267,6 +405,293 @@ void appg_error_free(struct appg_error *error);
  * Ownership: `*err` (when `err` is not NULL) receives an error the caller frees. Thread-safe.
  */
 appg_status appg_debug_panic(struct appg_error **err);
+
+/**
+ * Builds the curve graph of `layers`, sliced from `field` (`n_field` values, one per vertex of
+ * `mesh`).
+ *
+ * Nullability: no argument but `err` may be NULL. Ownership: on success `*out` is new; free it
+ * with `appg_graph_free`. Thread-safe.
+ */
+appg_status appg_graph_build(const struct appg_mesh *mesh,
+                             const double *field,
+                             size_t n_field,
+                             const struct appg_layers *layers,
+                             struct appg_graph **out,
+                             struct appg_error **err);
+
+/**
+ * Frees a graph. NULL is a no-op; freeing twice is undefined.
+ */
+void appg_graph_free(struct appg_graph *graph);
+
+/**
+ * The number of curves (nodes). Thread-safe.
+ */
+appg_status appg_graph_n_curves(const struct appg_graph *graph,
+                                size_t *out,
+                                struct appg_error **err);
+
+/**
+ * The edges as `[lower, upper]` curve-index pairs, flat (2 per edge); `*len` receives
+ * `2 * n_edges`. Nullability: `pairs` may be NULL when `capacity` is 0. Thread-safe.
+ */
+appg_status appg_graph_edges(const struct appg_graph *graph,
+                             uint32_t *pairs,
+                             size_t capacity,
+                             size_t *len,
+                             struct appg_error **err);
+
+/**
+ * The joints: curves of degree >= 3, where branches split. Thread-safe.
+ */
+appg_status appg_graph_joints(const struct appg_graph *graph,
+                              uint32_t *curves,
+                              size_t capacity,
+                              size_t *len,
+                              struct appg_error **err);
+
+/**
+ * The branches as flat curve indices (bottom to top) plus offsets: branch `b` is
+ * `curves[offsets[b] .. offsets[b + 1]]`, layer `j` of it is DataTree path `{b; j}`. Both
+ * buffers are written, or neither. Thread-safe.
+ */
+appg_status appg_graph_branches(const struct appg_graph *graph,
+                                uint32_t *curves,
+                                size_t curves_capacity,
+                                size_t *curves_len,
+                                uint32_t *offsets,
+                                size_t offsets_capacity,
+                                size_t *offsets_len,
+                                struct appg_error **err);
+
+/**
+ * Each branch's parent branch, `APPG_NO_PARENT` for a root; `*len` receives the branch count.
+ * Thread-safe.
+ */
+appg_status appg_graph_branch_parents(const struct appg_graph *graph,
+                                      uint32_t *parents,
+                                      size_t capacity,
+                                      size_t *len,
+                                      struct appg_error **err);
+
+/**
+ * For each curve its DataTree path `{branch; layer}`, flat (2 per curve); `*len` receives
+ * `2 * n_curves`. Thread-safe.
+ */
+appg_status appg_graph_curve_paths(const struct appg_graph *graph,
+                                   uint32_t *paths,
+                                   size_t capacity,
+                                   size_t *len,
+                                   struct appg_error **err);
+
+/**
+ * The independent cycles (empty for a tree) as flat curve indices plus offsets. Both buffers are
+ * written, or neither. Thread-safe.
+ */
+appg_status appg_graph_cycles(const struct appg_graph *graph,
+                              uint32_t *curves,
+                              size_t curves_capacity,
+                              size_t *curves_len,
+                              uint32_t *offsets,
+                              size_t offsets_capacity,
+                              size_t *offsets_len,
+                              struct appg_error **err);
+
+/**
+ * The topology report (counts of curves, edges, branches, joints, leaves, roots, depth, class,
+ * cycles) as a NUL-terminated JSON object into `json`; `*len` receives its size including the
+ * NUL. Thread-safe.
+ */
+appg_status appg_graph_report_json(const struct appg_graph *graph,
+                                   char *json,
+                                   size_t capacity,
+                                   size_t *len,
+                                   struct appg_error **err);
+
+/**
+ * Findings of graph building, one per line, NUL-terminated, into `text`. Thread-safe.
+ */
+appg_status appg_graph_warnings(const struct appg_graph *graph,
+                                char *text,
+                                size_t capacity,
+                                size_t *len,
+                                struct appg_error **err);
+
+/**
+ * The default heat options. Thread-safe.
+ */
+struct appg_heat_options appg_heat_options_default(void);
+
+/**
+ * Builds the operators and factorises the heat and Poisson systems of `mesh` (the expensive
+ * step; every later solve reuses it).
+ *
+ * Nullability: `mesh`, `options` and `out` must not be NULL. Ownership: on success `*out` is a
+ * new solver (it keeps its own copy of what it needs: the mesh may be freed) that the caller
+ * frees with `appg_heat_solver_free`. Thread-safe.
+ */
+appg_status appg_heat_solver_new(const struct appg_mesh *mesh,
+                                 const struct appg_heat_options *options,
+                                 struct appg_heat_solver **out,
+                                 struct appg_error **err);
+
+/**
+ * Frees a heat solver. NULL is a no-op; freeing twice is undefined.
+ */
+void appg_heat_solver_free(struct appg_heat_solver *solver);
+
+/**
+ * The geodesic distance (mm) from the vertex set `sources` to every vertex, into `distance`, a
+ * caller buffer of at least `n_vertices` doubles (checked before solving); `*len` receives
+ * `n_vertices`. The distance is exactly 0 on the sources and on vertices no face uses.
+ *
+ * Nullability: `sources` must hold `n_sources >= 1` indices; `len` must not be NULL. Thread-safe:
+ * several threads may call this on one solver at once.
+ */
+appg_status appg_heat_solver_distance(const struct appg_heat_solver *solver,
+                                      const uint32_t *sources,
+                                      size_t n_sources,
+                                      double *distance,
+                                      size_t capacity,
+                                      size_t *len,
+                                      struct appg_error **err);
+
+/**
+ * The layer field of `kind` (`APPG_FIELD_GEODESIC` or `APPG_FIELD_EQUALISED`) from the source
+ * of `ends` towards its sinks, for slicing every `layer_interval` mm.
+ *
+ * Nullability: `solver`, `ends` and `out` must not be NULL; `ends` must come from the solver's
+ * mesh. Ownership: on success `*out` is a new field the caller frees with
+ * `appg_layer_field_free`. Thread-safe.
+ */
+appg_status appg_heat_solver_layer_field(const struct appg_heat_solver *solver,
+                                         const struct appg_ends *ends,
+                                         uint32_t kind,
+                                         double layer_interval,
+                                         struct appg_layer_field **out,
+                                         struct appg_error **err);
+
+/**
+ * Frees a layer field. NULL is a no-op; freeing twice is undefined.
+ */
+void appg_layer_field_free(struct appg_layer_field *field);
+
+/**
+ * The field's value per vertex (mm) into `values`; `*len` receives `n_vertices`. This array is
+ * what `appg_layers_slice` and `appg_graph_build` take (a host may edit it in between).
+ * Nullability: `values` may be NULL when `capacity` is 0. Thread-safe.
+ */
+appg_status appg_layer_field_values(const struct appg_layer_field *field,
+                                    double *values,
+                                    size_t capacity,
+                                    size_t *len,
+                                    struct appg_error **err);
+
+/**
+ * The field value on each sink (one per sink of the `ends` it was made from); `*len` receives
+ * the sink count. Nullability: `values` may be NULL when `capacity` is 0. Thread-safe.
+ */
+appg_status appg_layer_field_sink_values(const struct appg_layer_field *field,
+                                         double *values,
+                                         size_t capacity,
+                                         size_t *len,
+                                         struct appg_error **err);
+
+/**
+ * The number of layers from the source to each sink; `*len` receives the sink count.
+ * Nullability: `layers` may be NULL when `capacity` is 0. Thread-safe.
+ */
+appg_status appg_layer_field_sink_layers(const struct appg_layer_field *field,
+                                         uint32_t *layers,
+                                         size_t capacity,
+                                         size_t *len,
+                                         struct appg_error **err);
+
+/**
+ * Findings about the field (a branch too short to blend, ...), one per line, NUL-terminated,
+ * into `text`; `*len` receives the size including the NUL. Thread-safe.
+ */
+appg_status appg_layer_field_warnings(const struct appg_layer_field *field,
+                                      char *text,
+                                      size_t capacity,
+                                      size_t *len,
+                                      struct appg_error **err);
+
+/**
+ * The default slicing options (20 mm layers). Thread-safe.
+ */
+struct appg_slice_options appg_slice_options_default(void);
+
+/**
+ * Slices `field` (`n_field` values, one per vertex of `mesh`) into layers.
+ *
+ * Nullability: `mesh`, `field`, `options` and `out` must not be NULL. Ownership: on success
+ * `*out` is new; free it with `appg_layers_free`. Thread-safe.
+ */
+appg_status appg_layers_slice(const struct appg_mesh *mesh,
+                              const double *field,
+                              size_t n_field,
+                              const struct appg_slice_options *options,
+                              struct appg_layers **out,
+                              struct appg_error **err);
+
+/**
+ * Frees layers. NULL is a no-op; freeing twice is undefined.
+ */
+void appg_layers_free(struct appg_layers *layers);
+
+/**
+ * The number of curves. Thread-safe.
+ */
+appg_status appg_layers_n_curves(const struct appg_layers *layers,
+                                 size_t *out,
+                                 struct appg_error **err);
+
+/**
+ * The field values of the levels, ascending, into `levels`; `*len` receives the level count.
+ * Nullability: `levels` may be NULL when `capacity` is 0. Thread-safe.
+ */
+appg_status appg_layers_levels(const struct appg_layers *layers,
+                               double *levels,
+                               size_t capacity,
+                               size_t *len,
+                               struct appg_error **err);
+
+/**
+ * Every curve's points as flat `x, y, z` doubles plus offsets **in points**: curve `i` is points
+ * `offsets[i] .. offsets[i + 1]`, i.e. doubles `3 * offsets[i] .. 3 * offsets[i + 1]`.
+ * `points[0]` of a curve is its seam; a closed curve does not repeat it at the end. Both buffers
+ * are written, or neither. Nullability: a buffer may be NULL when its capacity is 0. Thread-safe.
+ */
+appg_status appg_layers_points(const struct appg_layers *layers,
+                               double *xyz,
+                               size_t xyz_capacity,
+                               size_t *xyz_len,
+                               uint32_t *offsets,
+                               size_t offsets_capacity,
+                               size_t *offsets_len,
+                               struct appg_error **err);
+
+/**
+ * Per-curve figures (centre, level, length, level index, closed) into `curves`; `*len`
+ * receives the curve count. Nullability: `curves` may be NULL when `capacity` is 0. Thread-safe.
+ */
+appg_status appg_layers_curves(const struct appg_layers *layers,
+                               struct appg_curve_info *curves,
+                               size_t capacity,
+                               size_t *len,
+                               struct appg_error **err);
+
+/**
+ * Findings of slicing (levels moved off saddles, open curves, dropped tiny loops, ...), one per
+ * line, NUL-terminated, into `text`; `*len` receives the size including the NUL. Thread-safe.
+ */
+appg_status appg_layers_warnings(const struct appg_layers *layers,
+                                 char *text,
+                                 size_t capacity,
+                                 size_t *len,
+                                 struct appg_error **err);
 
 /**
  * Builds a mesh from flat arrays: `xyz` holds `3 * n_vertices` coordinates, `indices` the
@@ -427,6 +852,85 @@ appg_status appg_mesh_warnings(const struct appg_mesh *mesh,
                                size_t capacity,
                                size_t *len,
                                struct appg_error **err);
+
+/**
+ * The depth-first printing order (paper Algorithm 2): each branch printed up as far as Criteria
+ * 1 and 2 allow before jumping.
+ *
+ * Nullability: no argument but `err` may be NULL; `graph` must come from `layers`. Ownership:
+ * on success `*out` is new; free it with `appg_order_free`. Thread-safe.
+ */
+appg_status appg_order_dfs(const struct appg_graph *graph,
+                           const struct appg_layers *layers,
+                           struct appg_order **out,
+                           struct appg_error **err);
+
+/**
+ * The layer-first printing order (every level before the next). As `appg_order_dfs`.
+ */
+appg_status appg_order_lfs(const struct appg_graph *graph,
+                           const struct appg_layers *layers,
+                           struct appg_order **out,
+                           struct appg_error **err);
+
+/**
+ * An order from a host-given curve sequence (e.g. edited in Grasshopper); jumps and their travel
+ * are measured, the order is not judged (see `appg_order_validate`).
+ *
+ * Nullability: `curves` must hold `n_curves` indices. Ownership: on success `*out` is new; free
+ * it with `appg_order_free`. Thread-safe.
+ */
+appg_status appg_order_new(const struct appg_graph *graph,
+                           const struct appg_layers *layers,
+                           const uint32_t *curves,
+                           size_t n_curves,
+                           struct appg_order **out,
+                           struct appg_error **err);
+
+/**
+ * Checks a printing order (`n_curves` curve indices) against the graph: every curve once,
+ * Criteria 2 (a curve after the curves beneath it) and Criteria 1 (jump only where the curve
+ * just printed cannot continue). Returns APPG_STATUS_OK for a valid order, else
+ * APPG_STATUS_TOPOLOGY with a message naming the position and curves at fault.
+ *
+ * Nullability: `graph` must not be NULL; `curves` may be NULL only when `n_curves` is 0.
+ * Thread-safe.
+ */
+appg_status appg_order_validate(const struct appg_graph *graph,
+                                const uint32_t *curves,
+                                size_t n_curves,
+                                struct appg_error **err);
+
+/**
+ * Frees an order. NULL is a no-op; freeing twice is undefined.
+ */
+void appg_order_free(struct appg_order *order);
+
+/**
+ * The curves in printing order; `*len` receives the curve count. Thread-safe.
+ */
+appg_status appg_order_curves(const struct appg_order *order,
+                              uint32_t *curves,
+                              size_t capacity,
+                              size_t *len,
+                              struct appg_error **err);
+
+/**
+ * The positions `i` in the order where curve `i` does not follow curve `i - 1` along a graph
+ * edge (the extruder travels); `*len` receives the jump count. Thread-safe.
+ */
+appg_status appg_order_jumps(const struct appg_order *order,
+                             uint32_t *positions,
+                             size_t capacity,
+                             size_t *len,
+                             struct appg_error **err);
+
+/**
+ * The travel the jumps cost: the sum of centre-to-centre distances (mm). Thread-safe.
+ */
+appg_status appg_order_jump_travel(const struct appg_order *order,
+                                   double *out,
+                                   struct appg_error **err);
 
 /**
  * The default prototype options (700 mm high). Thread-safe.

@@ -119,6 +119,12 @@ impl<'a, T: Copy> Buffer<'a, T> {
         })
     }
 
+    /// Fails early (BUFFER_TOO_SMALL, `*len = n`) when the result is known to need `n` elements,
+    /// before the work that computes it.
+    pub fn require(&mut self, n: usize) -> FfiResult {
+        too_small([self.reserve(n)])
+    }
+
     /// Records the needed length; a description of the shortfall if the buffer is too small.
     fn reserve(&mut self, n: usize) -> Option<String> {
         self.len.write(n);
@@ -188,4 +194,16 @@ pub(crate) fn fill_str(out: Buffer<c_char>, text: &str) -> FfiResult {
         .map(|b| b as c_char)
         .collect();
     fill(out, &bytes)
+}
+
+/// Copies `value` as a JSON document (NUL-terminated) into `out`.
+pub(crate) fn fill_json<T: serde::Serialize>(out: Buffer<c_char>, value: &T) -> FfiResult {
+    let text = serde_json::to_string(value)
+        .map_err(|e| Failure::new(appg_status::Panic, format!("internal error: cannot write JSON: {e}")))?;
+    fill_str(out, &text)
+}
+
+/// Points as a flat `x, y, z` array.
+pub(crate) fn xyz(points: &[nalgebra::Point3<f64>]) -> Vec<f64> {
+    points.iter().flat_map(|p| [p.x, p.y, p.z]).collect()
 }

@@ -226,8 +226,7 @@ pub unsafe extern "C" fn appg_mesh_positions(
     guard(err, || {
         let mesh = input(mesh, "mesh")?;
         let out = Buffer::new(xyz, capacity, len, "xyz")?;
-        let flat: Vec<f64> = mesh.mesh.positions().iter().flat_map(|p| [p.x, p.y, p.z]).collect();
-        fill(out, &flat)
+        fill(out, &args::xyz(mesh.mesh.positions()))
     })
 }
 

@@ -18,9 +18,14 @@
 #![allow(non_camel_case_types)]
 
 mod args;
+mod curve_adjust;
 mod ends;
 mod error;
+mod graph;
+mod heat;
+mod layers;
 mod mesh;
+mod order;
 mod prototype;
 mod status;
 mod version;

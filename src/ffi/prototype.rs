@@ -50,7 +50,7 @@ impl From<&PrototypeOptions> for appg_prototype_options {
 }
 
 impl appg_prototype_options {
-    fn to_core(&self) -> FfiResult<PrototypeOptions> {
+    fn checked(&self) -> FfiResult<PrototypeOptions> {
         let o = self;
         let resolution = match o.resolution_kind {
             APPG_RESOLUTION_SEGMENTS_AROUND_ROOT => {
@@ -94,7 +94,7 @@ unsafe fn preset(
     build: fn(&PrototypeOptions) -> crate::Result<Mesh>,
 ) -> appg_status {
     guard(err, || {
-        let options = input(options, "options")?.to_core()?;
+        let options = input(options, "options")?.checked()?;
         let out = output(out, "out")?;
         put_handle(out, appg_mesh { mesh: build(&options)? });
         Ok(())
@@ -156,7 +156,7 @@ pub unsafe extern "C" fn appg_prototype_from_skeleton(
         let xyz = slice(xyz, n_nodes.saturating_mul(3), "xyz")?;
         let radii = slice(radii, n_nodes, "radii")?;
         let parents = slice(parents, n_nodes, "parents")?;
-        let options = input(options, "options")?.to_core()?;
+        let options = input(options, "options")?.checked()?;
         let out = output(out, "out")?;
         if n_nodes < 2 {
             return Err(Failure::new(

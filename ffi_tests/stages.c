@@ -1,0 +1,300 @@
+/* Every stage alone through the ABI, on a coarse two-branch prototype: heat method (from several
+   threads), slicing, graph, orders (and the validator on host-edited orders), curve adjust. */
+#include "check.h"
+
+#include <threads.h>
+
+#define THREADS 4
+
+typedef struct {
+    const appg_heat_solver *solver;
+    const uint32_t *sources;
+    size_t n_sources;
+    double *out;
+    size_t n;
+} solve_job;
+
+static int solve(void *arg) {
+    solve_job *job = arg;
+    size_t len = 0;
+    OK(appg_heat_solver_distance(job->solver, job->sources, job->n_sources, job->out, job->n, &len, &err));
+    return len == job->n ? 0 : 1;
+}
+
+static double *grab_field(const appg_layer_field *f, size_t nv) {
+    double *values = malloc(nv * sizeof(double));
+    size_t len = 0;
+    CHECK(values);
+    OK(appg_layer_field_values(f, values, nv, &len, &err));
+    CHECK(len == nv);
+    return values;
+}
+
+/* Sum over consecutive layers of every branch of the distance between their seams. */
+static double seam_steps(const appg_layers *layers, const uint32_t *branch_curves, const uint32_t *branch_offsets,
+                         size_t n_branches) {
+    size_t n_xyz = 0, n_off = 0;
+    EXPECT(APPG_STATUS_BUFFER_TOO_SMALL, NULL, appg_layers_points(layers, NULL, 0, &n_xyz, NULL, 0, &n_off, &err));
+    double *xyz = malloc(n_xyz * sizeof(double));
+    uint32_t *off = malloc(n_off * sizeof(uint32_t));
+    CHECK(xyz && off);
+    OK(appg_layers_points(layers, xyz, n_xyz, &n_xyz, off, n_off, &n_off, &err));
+    double total = 0;
+    for (size_t b = 0; b < n_branches; b++) {
+        for (uint32_t k = branch_offsets[b] + 1; k < branch_offsets[b + 1]; k++) {
+            const double *p = xyz + 3 * off[branch_curves[k - 1]], *q = xyz + 3 * off[branch_curves[k]];
+            total += sqrt((p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]));
+        }
+    }
+    free(xyz);
+    free(off);
+    return total;
+}
+
+int main(void) {
+    appg_prototype_options po = appg_prototype_options_default();
+    po.resolution = 16;
+    po.smoothing_rounds = 2;
+    appg_mesh *mesh = NULL;
+    OK(appg_prototype_two_branch(&po, &mesh, &err));
+    size_t nv = 0, len = 0;
+    OK(appg_mesh_n_vertices(mesh, &nv, &err));
+    appg_ends *ends = NULL;
+    OK(appg_ends_select(mesh, -1, NULL, 0, NULL, 0, &ends, &err));
+    size_t n_source = 0;
+    EXPECT(APPG_STATUS_BUFFER_TOO_SMALL, NULL, appg_ends_source(ends, NULL, 0, &n_source, &err));
+    uint32_t *source = malloc(n_source * sizeof(uint32_t));
+    CHECK(source);
+    OK(appg_ends_source(ends, source, n_source, &len, &err));
+
+    /* --- heat method --- */
+    appg_heat_options ho = appg_heat_options_default();
+    CHECK(ho.time_step_factor > 0.0 && ho.boundary <= APPG_HEAT_BOUNDARY_AVERAGE);
+    appg_heat_solver *solver = NULL;
+    OK(appg_heat_solver_new(mesh, &ho, &solver, &err));
+    double *dist = malloc(nv * sizeof(double));
+    CHECK(dist);
+    EXPECT(APPG_STATUS_BUFFER_TOO_SMALL, "needs", appg_heat_solver_distance(solver, source, n_source, dist, nv - 1, &len, &err));
+    CHECK(len == nv);
+    OK(appg_heat_solver_distance(solver, source, n_source, dist, nv, &len, &err));
+    double far = 0;
+    for (size_t i = 0; i < n_source; i++) CHECK(dist[source[i]] == 0.0);
+    for (size_t v = 0; v < nv; v++) far = fmax(far, dist[v]);
+    CHECK(far > 650.0 && far < 900.0); /* 700 mm high, leaves leaning out */
+
+    /* the same solve from several threads on one solver: bit-identical */
+    thrd_t threads[THREADS];
+    solve_job jobs[THREADS];
+    for (int t = 0; t < THREADS; t++) {
+        jobs[t] = (solve_job){solver, source, n_source, malloc(nv * sizeof(double)), nv};
+        CHECK(jobs[t].out && thrd_create(&threads[t], solve, &jobs[t]) == thrd_success);
+    }
+    for (int t = 0; t < THREADS; t++) {
+        int rc = 1;
+        CHECK(thrd_join(threads[t], &rc) == thrd_success && rc == 0);
+        CHECK(memcmp(jobs[t].out, dist, nv * sizeof(double)) == 0);
+        free(jobs[t].out);
+    }
+
+    const uint32_t bad_source[] = {(uint32_t)nv + 5};
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "does not exist", appg_heat_solver_distance(solver, bad_source, 1, dist, nv, &len, &err));
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "empty", appg_heat_solver_distance(solver, source, 0, dist, nv, &len, &err));
+    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`solver`", appg_heat_solver_distance(NULL, source, n_source, dist, nv, &len, &err));
+    appg_heat_solver *no_solver = NULL;
+    appg_heat_options bad_ho = ho;
+    bad_ho.boundary = 3;
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "boundary 3", appg_heat_solver_new(mesh, &bad_ho, &no_solver, &err));
+    bad_ho = ho;
+    bad_ho.time_step_factor = -1;
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "time_step_factor", appg_heat_solver_new(mesh, &bad_ho, &no_solver, &err));
+    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`options`", appg_heat_solver_new(mesh, NULL, &no_solver, &err));
+    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`mesh`", appg_heat_solver_new(NULL, &ho, &no_solver, &err));
+    CHECK(no_solver == NULL);
+
+    appg_layer_field *field = NULL;
+    OK(appg_heat_solver_layer_field(solver, ends, APPG_FIELD_EQUALISED, 20.0, &field, &err));
+    double sink_values[2];
+    uint32_t sink_layers[2];
+    OK(appg_layer_field_sink_values(field, sink_values, 2, &len, &err));
+    CHECK(len == 2);
+    OK(appg_layer_field_sink_layers(field, sink_layers, 2, &len, &err));
+    CHECK(len == 2);
+    for (int s = 0; s < 2; s++) CHECK_NEAR(sink_values[s], 20.0 * sink_layers[s], 1e-6); /* sinks are isolines */
+    char text[4096];
+    OK(appg_layer_field_warnings(field, text, sizeof text, &len, &err));
+    CHECK(len == strlen(text) + 1);
+    double *values = grab_field(field, nv);
+    for (size_t i = 0; i < n_source; i++) CHECK_NEAR(values[source[i]], 0.0, 1e-9);
+    appg_layer_field *no_field = NULL;
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "kind 5", appg_heat_solver_layer_field(solver, ends, 5, 20.0, &no_field, &err));
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "layer_interval", appg_heat_solver_layer_field(solver, ends, APPG_FIELD_GEODESIC, 0.0, &no_field, &err));
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "layer_interval", appg_heat_solver_layer_field(solver, ends, APPG_FIELD_GEODESIC, NAN, &no_field, &err));
+    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`ends`", appg_heat_solver_layer_field(solver, NULL, APPG_FIELD_GEODESIC, 20.0, &no_field, &err));
+    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`field`", appg_layer_field_values(NULL, values, nv, &len, &err));
+    CHECK(no_field == NULL);
+
+    /* --- slicing --- */
+    appg_slice_options so = appg_slice_options_default();
+    CHECK(so.layer_interval == 20.0 && so.layer_count == 0);
+    appg_layers *layers = NULL;
+    OK(appg_layers_slice(mesh, values, nv, &so, &layers, &err));
+    size_t n_curves = 0, n_levels = 0;
+    OK(appg_layers_n_curves(layers, &n_curves, &err));
+    EXPECT(APPG_STATUS_BUFFER_TOO_SMALL, NULL, appg_layers_levels(layers, NULL, 0, &n_levels, &err));
+    CHECK(n_levels > 20 && n_curves > n_levels); /* ~700 mm in 20 mm layers, two branches */
+    double *levels = malloc(n_levels * sizeof(double));
+    appg_curve_info *info = malloc(n_curves * sizeof(appg_curve_info));
+    CHECK(levels && info);
+    OK(appg_layers_levels(layers, levels, n_levels, &len, &err));
+    for (size_t k = 1; k < n_levels; k++) CHECK(levels[k] > levels[k - 1]);
+    OK(appg_layers_curves(layers, info, n_curves, &len, &err));
+    CHECK(len == n_curves);
+    for (size_t c = 0; c < n_curves; c++) {
+        CHECK(info[c].level_index < n_levels && info[c].level == levels[info[c].level_index]);
+        CHECK(info[c].closed && info[c].length > 0);
+    }
+    OK(appg_layers_warnings(layers, text, sizeof text, &len, &err));
+    appg_layers *no_layers = NULL;
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "the field has", appg_layers_slice(mesh, values, nv - 1, &so, &no_layers, &err));
+    double saved = values[7];
+    values[7] = NAN;
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "vertex 7", appg_layers_slice(mesh, values, nv, &so, &no_layers, &err));
+    values[7] = saved;
+    appg_slice_options bad_so = so;
+    bad_so.layer_interval = -20;
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "layer interval", appg_layers_slice(mesh, values, nv, &bad_so, &no_layers, &err));
+    bad_so.layer_interval = 1e-9;
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, NULL, appg_layers_slice(mesh, values, nv, &bad_so, &no_layers, &err));
+    bad_so = so;
+    bad_so.saddle_clearance = 0.9;
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "saddle clearance", appg_layers_slice(mesh, values, nv, &bad_so, &no_layers, &err));
+    bad_so = so;
+    bad_so.min_loop_length = NAN;
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "min_loop_length", appg_layers_slice(mesh, values, nv, &bad_so, &no_layers, &err));
+    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`field` is NULL", appg_layers_slice(mesh, NULL, nv, &so, &no_layers, &err));
+    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`layers`", appg_layers_n_curves(NULL, &len, &err));
+    CHECK(no_layers == NULL);
+
+    /* --- graph --- */
+    appg_graph *graph = NULL;
+    OK(appg_graph_build(mesh, values, nv, layers, &graph, &err));
+    size_t graph_curves = 0, n_joints = 0, n_bc = 0, n_bo = 0;
+    OK(appg_graph_n_curves(graph, &graph_curves, &err));
+    CHECK(graph_curves == n_curves);
+    uint32_t joints[8];
+    OK(appg_graph_joints(graph, joints, 8, &n_joints, &err));
+    CHECK(n_joints == 1);
+    uint32_t *bc = malloc(n_curves * sizeof(uint32_t)), bo[8], parents[7], *paths = malloc(2 * n_curves * sizeof(uint32_t));
+    CHECK(bc && paths);
+    OK(appg_graph_branches(graph, bc, n_curves, &n_bc, bo, 8, &n_bo, &err));
+    CHECK(n_bo == 4 && bo[3] == n_bc && n_bc == n_curves); /* root + two children, every curve once */
+    OK(appg_graph_branch_parents(graph, parents, 7, &len, &err));
+    CHECK(len == 3);
+    int roots = 0;
+    for (int b = 0; b < 3; b++) roots += parents[b] == APPG_NO_PARENT;
+    CHECK(roots == 1);
+    OK(appg_graph_curve_paths(graph, paths, 2 * n_curves, &len, &err));
+    CHECK(len == 2 * n_curves);
+    for (uint32_t b = 0; b < 3; b++)
+        for (uint32_t k = bo[b]; k < bo[b + 1]; k++) CHECK(paths[2 * bc[k]] == b && paths[2 * bc[k] + 1] == k - bo[b]);
+    size_t n_pairs = 0;
+    EXPECT(APPG_STATUS_BUFFER_TOO_SMALL, NULL, appg_graph_edges(graph, NULL, 0, &n_pairs, &err));
+    uint32_t *pairs = malloc(n_pairs * sizeof(uint32_t));
+    CHECK(pairs);
+    OK(appg_graph_edges(graph, pairs, n_pairs, &len, &err));
+    CHECK(n_pairs == 2 * (n_curves - 1)); /* a tree */
+    for (size_t e = 0; e < n_pairs; e += 2) CHECK(info[pairs[e]].level_index < info[pairs[e + 1]].level_index);
+    size_t n_cc = 0, n_co = 0;
+    OK(appg_graph_cycles(graph, NULL, 0, &n_cc, bo, 1, &n_co, &err));
+    CHECK(n_cc == 0 && n_co == 1);
+    OK(appg_graph_report_json(graph, text, sizeof text, &len, &err));
+    CHECK(strstr(text, "\"n_branches\":3") != NULL && strstr(text, "\"n_joints\":1") != NULL);
+    OK(appg_graph_warnings(graph, text, sizeof text, &len, &err));
+    appg_graph *no_graph = NULL;
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "the field has", appg_graph_build(mesh, values, 3, layers, &no_graph, &err));
+    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`layers`", appg_graph_build(mesh, values, nv, NULL, &no_graph, &err));
+    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`graph`", appg_graph_joints(NULL, joints, 8, &len, &err));
+    CHECK(no_graph == NULL);
+
+    /* --- orders --- */
+    appg_order *order = NULL, *lfs = NULL;
+    OK(appg_order_dfs(graph, layers, &order, &err));
+    OK(appg_order_lfs(graph, layers, &lfs, &err));
+    uint32_t *seq = malloc(n_curves * sizeof(uint32_t));
+    CHECK(seq);
+    OK(appg_order_curves(order, seq, n_curves, &len, &err));
+    CHECK(len == n_curves);
+    OK(appg_order_validate(graph, seq, n_curves, &err));
+    size_t n_jumps = 0, n_lfs_jumps = 0;
+    uint32_t jumps[64];
+    OK(appg_order_jumps(order, jumps, 64, &n_jumps, &err));
+    EXPECT(APPG_STATUS_BUFFER_TOO_SMALL, NULL, appg_order_jumps(lfs, NULL, 0, &n_lfs_jumps, &err));
+    CHECK(n_jumps >= 1 && n_lfs_jumps > n_jumps); /* DFS prints whole branches; LFS alternates */
+    for (size_t j = 0; j < n_jumps; j++) CHECK(jumps[j] >= 1 && jumps[j] < n_curves);
+    double travel = -1;
+    OK(appg_order_jump_travel(order, &travel, &err));
+    CHECK(travel > 0);
+
+    /* host-edited orders: the validator names the fault */
+    uint32_t *edited = malloc(n_curves * sizeof(uint32_t));
+    CHECK(edited);
+    for (size_t i = 0; i < n_curves; i++) edited[i] = seq[n_curves - 1 - i];
+    EXPECT(APPG_STATUS_TOPOLOGY, "Criteria 2", appg_order_validate(graph, edited, n_curves, &err));
+    appg_order *reversed = NULL;
+    OK(appg_order_new(graph, layers, edited, n_curves, &reversed, &err));
+    memcpy(edited, seq, n_curves * sizeof(uint32_t));
+    edited[n_curves - 1] = edited[0];
+    EXPECT(APPG_STATUS_TOPOLOGY, "already printed", appg_order_validate(graph, edited, n_curves, &err));
+    EXPECT(APPG_STATUS_TOPOLOGY, "lists", appg_order_validate(graph, seq, n_curves - 1, &err));
+    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`curves`", appg_order_validate(graph, NULL, n_curves, &err));
+    appg_order *same = NULL;
+    OK(appg_order_new(graph, layers, seq, n_curves, &same, &err));
+    size_t n_same_jumps = 0;
+    OK(appg_order_jumps(same, jumps, 64, &n_same_jumps, &err));
+    CHECK(n_same_jumps == n_jumps);
+    appg_order_free(same);
+    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`graph`", appg_order_dfs(NULL, layers, &same, &err));
+    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`layers`", appg_order_lfs(graph, NULL, &same, &err));
+    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`order`", appg_order_curves(NULL, seq, n_curves, &len, &err));
+    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`out`", appg_order_jump_travel(order, NULL, &err));
+
+    /* --- curve adjust --- */
+    appg_layers *adjusted = NULL;
+    OK(appg_layers_adjust(layers, graph, order, &adjusted, &err));
+    size_t n_adj = 0;
+    OK(appg_layers_n_curves(adjusted, &n_adj, &err));
+    CHECK(n_adj == n_curves);
+    CHECK(seam_steps(adjusted, bc, bo, 3) <= seam_steps(layers, bc, bo, 3)); /* seams line up along branches */
+    appg_layers *no_adjusted = NULL;
+    EXPECT(APPG_STATUS_TOPOLOGY, "invalid printing order", appg_layers_adjust(layers, graph, reversed, &no_adjusted, &err));
+    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`order`", appg_layers_adjust(layers, graph, NULL, &no_adjusted, &err));
+    CHECK(no_adjusted == NULL);
+
+    appg_layers_free(adjusted);
+    appg_order_free(reversed);
+    appg_order_free(lfs);
+    appg_order_free(order);
+    appg_graph_free(graph);
+    appg_layers_free(layers);
+    appg_layer_field_free(field);
+    appg_heat_solver_free(solver);
+    appg_ends_free(ends);
+    appg_mesh_free(mesh);
+    appg_heat_solver_free(NULL);
+    appg_layer_field_free(NULL);
+    appg_layers_free(NULL);
+    appg_graph_free(NULL);
+    appg_order_free(NULL);
+    free(edited);
+    free(seq);
+    free(pairs);
+    free(paths);
+    free(bc);
+    free(info);
+    free(levels);
+    free(values);
+    free(dist);
+    free(source);
+    puts("stages: ok");
+    return 0;
+}

@@ -1,0 +1,211 @@
+//! Slicing through the ABI: a per-vertex field cut into the printing layers (iso-curves).
+
+use super::args::{self, fill, fill2, fill_str, flatten, input, output, put_handle, slice, Buffer};
+use super::error::{appg_error, free_handle, guard, guard_options, Failure, FfiResult};
+use super::mesh::appg_mesh;
+use super::status::appg_status;
+use crate::slicing::{self, Layers, SliceOptions};
+use std::ffi::c_char;
+
+/// Options of `appg_layers_slice`; start from `appg_slice_options_default()`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default)]
+pub struct appg_slice_options {
+    /// Distance between levels in field units (mm for a distance field).
+    pub layer_interval: f64,
+    /// When > 0: this many levels spread evenly over the field instead of `layer_interval`.
+    pub layer_count: u32,
+    /// Closed loops shorter than this (mm) are dropped; <= 0: half the layer interval.
+    pub min_loop_length: f64,
+    /// Levels keep at least this fraction of the interval away from saddle values (0 .. 0.25].
+    pub saddle_clearance: f64,
+    /// More levels than this is refused as an absurd interval.
+    pub max_layers: usize,
+}
+
+impl appg_slice_options {
+    fn checked(&self) -> FfiResult<SliceOptions> {
+        if self.min_loop_length.is_nan() {
+            return Err(Failure::new(appg_status::InvalidArgument, "min_loop_length is NaN"));
+        }
+        Ok(SliceOptions {
+            layer_interval: self.layer_interval,
+            layer_count: self.layer_count,
+            min_loop_length: (self.min_loop_length > 0.0).then_some(self.min_loop_length),
+            saddle_clearance: self.saddle_clearance,
+            max_layers: self.max_layers,
+        })
+    }
+}
+
+/// The default slicing options (20 mm layers). Thread-safe.
+#[no_mangle]
+pub extern "C" fn appg_slice_options_default() -> appg_slice_options {
+    guard_options(|| {
+        let o = SliceOptions::default();
+        appg_slice_options {
+            layer_interval: o.layer_interval,
+            layer_count: o.layer_count,
+            min_loop_length: o.min_loop_length.unwrap_or(0.0),
+            saddle_clearance: o.saddle_clearance,
+            max_layers: o.max_layers,
+        }
+    })
+}
+
+/// One iso-curve of the layers.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default)]
+pub struct appg_curve_info {
+    /// Area centroid of the loop (x, y, z).
+    pub centre: [f64; 3],
+    /// Field value of the curve's level.
+    pub level: f64,
+    /// Polyline length (mm), including the closing segment of a closed curve.
+    pub length: f64,
+    /// Index of the level (0 = nearest the source).
+    pub level_index: u32,
+    /// Whether the curve is closed (an open curve ends on the mesh boundary).
+    pub closed: bool,
+}
+
+/// The printing layers: iso-curves of a field. Immutable; shareable between threads.
+pub struct appg_layers {
+    pub(crate) layers: Layers,
+}
+
+/// Slices `field` (`n_field` values, one per vertex of `mesh`) into layers.
+///
+/// Nullability: `mesh`, `field`, `options` and `out` must not be NULL. Ownership: on success
+/// `*out` is new; free it with `appg_layers_free`. Thread-safe.
+#[no_mangle]
+pub unsafe extern "C" fn appg_layers_slice(
+    mesh: *const appg_mesh,
+    field: *const f64,
+    n_field: usize,
+    options: *const appg_slice_options,
+    out: *mut *mut appg_layers,
+    err: *mut *mut appg_error,
+) -> appg_status {
+    guard(err, || {
+        let mesh = input(mesh, "mesh")?;
+        let field = slice(field, n_field, "field")?;
+        let options = input(options, "options")?.checked()?;
+        let out = output(out, "out")?;
+        put_handle(
+            out,
+            appg_layers {
+                layers: slicing::slice(&mesh.mesh, field, &options)?,
+            },
+        );
+        Ok(())
+    })
+}
+
+/// Frees layers. NULL is a no-op; freeing twice is undefined.
+#[no_mangle]
+pub unsafe extern "C" fn appg_layers_free(layers: *mut appg_layers) {
+    free_handle(layers)
+}
+
+/// The number of curves. Thread-safe.
+#[no_mangle]
+pub unsafe extern "C" fn appg_layers_n_curves(
+    layers: *const appg_layers,
+    out: *mut usize,
+    err: *mut *mut appg_error,
+) -> appg_status {
+    guard(err, || {
+        let layers = input(layers, "layers")?;
+        output(out, "out")?.write(layers.layers.curves.len());
+        Ok(())
+    })
+}
+
+/// The field values of the levels, ascending, into `levels`; `*len` receives the level count.
+/// Nullability: `levels` may be NULL when `capacity` is 0. Thread-safe.
+#[no_mangle]
+pub unsafe extern "C" fn appg_layers_levels(
+    layers: *const appg_layers,
+    levels: *mut f64,
+    capacity: usize,
+    len: *mut usize,
+    err: *mut *mut appg_error,
+) -> appg_status {
+    guard(err, || {
+        let layers = input(layers, "layers")?;
+        fill(Buffer::new(levels, capacity, len, "levels")?, &layers.layers.levels)
+    })
+}
+
+/// Every curve's points as flat `x, y, z` doubles plus offsets **in points**: curve `i` is points
+/// `offsets[i] .. offsets[i + 1]`, i.e. doubles `3 * offsets[i] .. 3 * offsets[i + 1]`.
+/// `points[0]` of a curve is its seam; a closed curve does not repeat it at the end. Both buffers
+/// are written, or neither. Nullability: a buffer may be NULL when its capacity is 0. Thread-safe.
+#[no_mangle]
+pub unsafe extern "C" fn appg_layers_points(
+    layers: *const appg_layers,
+    xyz: *mut f64,
+    xyz_capacity: usize,
+    xyz_len: *mut usize,
+    offsets: *mut u32,
+    offsets_capacity: usize,
+    offsets_len: *mut usize,
+    err: *mut *mut appg_error,
+) -> appg_status {
+    guard(err, || {
+        let layers = input(layers, "layers")?;
+        let xyz = Buffer::new(xyz, xyz_capacity, xyz_len, "xyz")?;
+        let offsets = Buffer::new(offsets, offsets_capacity, offsets_len, "offsets")?;
+        let (points, starts) = flatten(layers.layers.curves.iter().map(|c| &c.points))?;
+        fill2(xyz, &args::xyz(&points), offsets, &starts)
+    })
+}
+
+/// Per-curve figures (centre, level, length, level index, closed) into `curves`; `*len`
+/// receives the curve count. Nullability: `curves` may be NULL when `capacity` is 0. Thread-safe.
+#[no_mangle]
+pub unsafe extern "C" fn appg_layers_curves(
+    layers: *const appg_layers,
+    curves: *mut appg_curve_info,
+    capacity: usize,
+    len: *mut usize,
+    err: *mut *mut appg_error,
+) -> appg_status {
+    guard(err, || {
+        let layers = input(layers, "layers")?;
+        let out = Buffer::new(curves, capacity, len, "curves")?;
+        let info: Vec<appg_curve_info> = layers
+            .layers
+            .curves
+            .iter()
+            .map(|c| appg_curve_info {
+                centre: c.centre.coords.into(),
+                level: c.level,
+                length: c.length,
+                level_index: c.level_index,
+                closed: c.closed,
+            })
+            .collect();
+        fill(out, &info)
+    })
+}
+
+/// Findings of slicing (levels moved off saddles, open curves, dropped tiny loops, ...), one per
+/// line, NUL-terminated, into `text`; `*len` receives the size including the NUL. Thread-safe.
+#[no_mangle]
+pub unsafe extern "C" fn appg_layers_warnings(
+    layers: *const appg_layers,
+    text: *mut c_char,
+    capacity: usize,
+    len: *mut usize,
+    err: *mut *mut appg_error,
+) -> appg_status {
+    guard(err, || {
+        let layers = input(layers, "layers")?;
+        fill_str(
+            Buffer::new(text, capacity, len, "text")?,
+            &layers.layers.warnings.join("\n"),
+        )
+    })
+}
