@@ -6,14 +6,18 @@
 pub mod curve_adjust;
 pub mod dfs;
 pub mod error;
+pub mod export;
 // The C ABI: the only module allowed to use unsafe code.
 #[allow(unsafe_code)]
 mod ffi;
 pub mod graph_gen;
 pub mod heat_method;
+pub mod lattice;
 pub mod mesh;
 pub mod path;
+pub mod pipeline;
 pub mod prototype;
+pub mod render;
 pub mod slicing;
 
 pub use error::{Error, Result};

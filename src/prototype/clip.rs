@@ -6,9 +6,11 @@ use super::skeleton::TubeEnd;
 use nalgebra::Point3;
 use std::collections::HashMap;
 
-/// Vertices closer to a cut plane than this fraction of the edge length are moved onto it, so
-/// the cut makes no sliver.
-const SNAP: f64 = 0.3;
+/// A vertex exactly on a cut plane is moved inward by this fraction of the edge length: with no
+/// vertex on the plane, the cut is the zero set of a piecewise linear function without zeros at
+/// vertices, a set of simple closed curves, so the cut mesh stays manifold. The slivers the cut
+/// makes next to vertices close to the plane are collapsed afterwards.
+const OFF_PLANE: f64 = 1e-3;
 
 /// The cut result: each vertex's end (when it lies on a cut plane) comes with the mesh.
 pub(crate) struct Cut {
@@ -42,26 +44,22 @@ pub(crate) fn cut_ends(
         let mut s: Vec<Option<f64>> = positions.iter().map(side).collect();
         for (v, sv) in s.iter_mut().enumerate() {
             if let Some(x) = sv {
-                if x.abs() < SNAP * edge {
-                    positions[v] -= end.direction * *x;
-                    *x = 0.0;
-                    on_plane[v] = Some(e);
+                if x.abs() <= 1e-9 * edge {
+                    positions[v] -= end.direction * (OFF_PLANE * edge + *x);
+                    *x = -OFF_PLANE * edge;
                 }
             }
         }
         let sign = |v: u32| match s[v as usize] {
             Some(x) if x > 0.0 => 1,
-            Some(0.0) => 0,
             _ => -1,
         };
         let mut split: HashMap<(u32, u32), u32> = HashMap::new();
         let mut kept = Vec::with_capacity(triangles.len());
         for tri in &triangles {
             let signs = tri.map(sign);
-            if signs.iter().all(|&x| x < 0) || !signs.contains(&1) {
-                if signs.contains(&-1) {
-                    kept.push(*tri);
-                }
+            if !signs.contains(&1) {
+                kept.push(*tri);
                 continue;
             }
             if !signs.contains(&-1) {
@@ -70,10 +68,10 @@ pub(crate) fn cut_ends(
             let mut polygon = Vec::with_capacity(4);
             for i in 0..3 {
                 let (a, b) = (tri[i], tri[(i + 1) % 3]);
-                if signs[i] <= 0 {
+                if signs[i] < 0 {
                     polygon.push(a);
                 }
-                if signs[i] * signs[(i + 1) % 3] < 0 {
+                if signs[i] != signs[(i + 1) % 3] {
                     let key = (a.min(b), a.max(b));
                     let v = *split.entry(key).or_insert_with(|| {
                         let (pa, pb) = (positions[a as usize], positions[b as usize]);
@@ -105,11 +103,54 @@ pub(crate) fn cut_ends(
             }
         }
         triangles = kept;
-        s.resize(positions.len(), Some(0.0));
     }
     Cut {
         positions,
         triangles,
         on_plane,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::Mesh;
+    use crate::prototype::contour::tests::column_surface;
+    use nalgebra::Vector3;
+
+    #[test]
+    fn cut_leaves_two_planar_openings() {
+        let (_, s) = column_surface(2.0);
+        let ends = [
+            TubeEnd {
+                node: 0,
+                center: Point3::origin(),
+                direction: -Vector3::z(),
+                radius: 20.0,
+            },
+            TubeEnd {
+                node: 1,
+                center: Point3::new(0.0, 0.0, 100.0),
+                direction: Vector3::z(),
+                radius: 20.0,
+            },
+        ];
+        let cut = cut_ends(s.positions, s.triangles, &ends, 2.0, 6.0, 10.0);
+        let (lo_z, hi_z) = cut
+            .triangles
+            .iter()
+            .flatten()
+            .fold((f64::MAX, f64::MIN), |(lo, hi), &v| {
+                let z = cut.positions[v as usize].z;
+                (lo.min(z), hi.max(z))
+            });
+        assert!(lo_z == 0.0 && hi_z == 100.0, "cut exactly at the planes: {lo_z} {hi_z}");
+        let m = Mesh::from_triangles(cut.positions.clone(), &cut.triangles).unwrap();
+        assert_eq!(m.boundary_loops().len(), 2);
+        for l in m.boundary_loops() {
+            assert!(l.max_plane_deviation < 1e-12);
+            assert!(l.vertices.iter().all(|&v| cut.on_plane[v as usize].is_some()));
+        }
+        assert_eq!(m.topology().genus(), 0);
     }
 }
