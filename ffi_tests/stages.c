@@ -51,6 +51,14 @@ static double seam_steps(const appg_layers *layers, const uint32_t *branch_curve
     return total;
 }
 
+static int progress_calls;
+
+static void on_progress(void *userdata, uint32_t stage, const char *name) {
+    int *calls = userdata;
+    CHECK(stage == (uint32_t)*calls && name != NULL && strlen(name) > 0); /* stages in order */
+    (*calls)++;
+}
+
 int main(void) {
     appg_prototype_options po = appg_prototype_options_default();
     po.resolution = 16;
@@ -270,6 +278,92 @@ int main(void) {
     EXPECT(APPG_STATUS_NULL_ARGUMENT, "`order`", appg_layers_adjust(layers, graph, NULL, &no_adjusted, &err));
     CHECK(no_adjusted == NULL);
 
+
+    /* --- lattice --- */
+    appg_lattice_options lo = appg_lattice_options_default();
+    CHECK(lo.offset == 30.0 && lo.offset_mode == APPG_OFFSET_CENTRE_VECTOR && lo.weave_pattern == 0);
+    appg_lattice *lattice = NULL;
+    OK(appg_lattice_build(NULL, adjusted, graph, order, &lo, &lattice, &err));
+    size_t n_xyz = 0, n_paths = 0, n_struts2 = 0, n_kinds = 0;
+    EXPECT(APPG_STATUS_BUFFER_TOO_SMALL, NULL, appg_lattice_nodes(lattice, NULL, 0, &n_xyz, &err));
+    EXPECT(APPG_STATUS_BUFFER_TOO_SMALL, NULL, appg_lattice_node_paths(lattice, NULL, 0, &n_paths, &err));
+    EXPECT(APPG_STATUS_BUFFER_TOO_SMALL, NULL, appg_lattice_struts(lattice, NULL, 0, &n_struts2, &err));
+    EXPECT(APPG_STATUS_BUFFER_TOO_SMALL, NULL, appg_lattice_strut_kinds(lattice, NULL, 0, &n_kinds, &err));
+    CHECK(n_xyz % 3 == 0 && n_paths == 4 * (n_xyz / 3) && n_struts2 == 2 * n_kinds && n_kinds > n_xyz / 3);
+    uint32_t *npaths = malloc(n_paths * sizeof(uint32_t)), *struts = malloc(n_struts2 * sizeof(uint32_t)),
+             *kinds = malloc(n_kinds * sizeof(uint32_t));
+    CHECK(npaths && struts && kinds);
+    OK(appg_lattice_node_paths(lattice, npaths, n_paths, &len, &err));
+    OK(appg_lattice_struts(lattice, struts, n_struts2, &len, &err));
+    OK(appg_lattice_strut_kinds(lattice, kinds, n_kinds, &len, &err));
+    for (size_t i = 0; i < n_paths; i += 4) CHECK(npaths[i] < 3 && npaths[i + 3] <= 1); /* {branch<3; layer; k}, external flag */
+    for (size_t i = 0; i < n_struts2; i++) CHECK(struts[i] < n_xyz / 3);
+    for (size_t i = 0; i < n_kinds; i++) CHECK(kinds[i] <= APPG_STRUT_INCLINED_ZIGZAG);
+    appg_lattice *no_lattice = NULL;
+    appg_lattice_options bad_lo = lo;
+    bad_lo.offset_mode = 2;
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "offset_mode 2", appg_lattice_build(NULL, adjusted, graph, order, &bad_lo, &no_lattice, &err));
+    bad_lo = lo;
+    bad_lo.node_interval = -1;
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "node_interval", appg_lattice_build(NULL, adjusted, graph, order, &bad_lo, &no_lattice, &err));
+    bad_lo = lo;
+    bad_lo.offset_mode = APPG_OFFSET_SURFACE_NORMAL;
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "needs the mesh", appg_lattice_build(NULL, adjusted, graph, order, &bad_lo, &no_lattice, &err));
+    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`order`", appg_lattice_build(NULL, adjusted, graph, NULL, &lo, &no_lattice, &err));
+    CHECK(no_lattice == NULL);
+
+    /* --- path --- */
+    appg_path_options pao = appg_path_options_default();
+    CHECK(pao.speed == 0.03 && pao.strut_min == 10.0 && pao.strut_max == 80.0);
+    appg_path *path = NULL;
+    OK(appg_path_build(lattice, graph, adjusted, &pao, &path, &err));
+    size_t n_v3 = 0, n_a3 = 0, n_vn = 0, n_vk = 0;
+    EXPECT(APPG_STATUS_BUFFER_TOO_SMALL, NULL, appg_path_visits_xyz(path, NULL, 0, &n_v3, &err));
+    EXPECT(APPG_STATUS_BUFFER_TOO_SMALL, NULL, appg_path_visit_axes(path, NULL, 0, &n_a3, &err));
+    EXPECT(APPG_STATUS_BUFFER_TOO_SMALL, NULL, appg_path_visits(path, NULL, 0, &n_vn, NULL, 0, &n_vk, &err));
+    CHECK(n_v3 == n_a3 && n_v3 == 3 * n_vn && n_vn == n_vk && n_vn > n_kinds); /* every strut once, plus travels */
+    double *axes = malloc(n_a3 * sizeof(double));
+    uint32_t *vk = malloc(n_vk * sizeof(uint32_t)), *vn = malloc(n_vn * sizeof(uint32_t));
+    CHECK(axes && vk && vn);
+    OK(appg_path_visit_axes(path, axes, n_a3, &len, &err));
+    OK(appg_path_visits(path, vn, n_vn, &len, vk, n_vk, &len, &err));
+    CHECK(vk[0] == APPG_STRUT_TRAVEL);
+    for (size_t i = 0; i < n_a3; i += 3) {
+        CHECK_NEAR(axes[i] * axes[i] + axes[i + 1] * axes[i + 1] + axes[i + 2] * axes[i + 2], 1.0, 1e-9);
+        CHECK(axes[i + 2] <= -cos(30.5 * 3.141592653589793 / 180.0)); /* at most 30 deg from straight down */
+    }
+    static char report[1 << 20];
+    OK(appg_path_report_json(path, report, sizeof report, &len, &err));
+    CHECK(strstr(report, "\"printability\"") && strstr(report, "\"figures\""));
+    appg_path *no_path = NULL;
+    appg_path_options bad_pao = pao;
+    bad_pao.strut_min = 90;
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "strut_min", appg_path_build(lattice, graph, adjusted, &bad_pao, &no_path, &err));
+    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`lattice`", appg_path_build(NULL, graph, adjusted, &pao, &no_path, &err));
+
+    /* --- the whole pipeline in one call, with progress --- */
+    progress_calls = 0;
+    OK(appg_pipeline_run(mesh, "{\"layer_interval\": 20}", on_progress, &progress_calls, &no_path, &err));
+    CHECK(progress_calls == 9);
+    size_t n_pipe = 0;
+    EXPECT(APPG_STATUS_BUFFER_TOO_SMALL, NULL, appg_path_visits_xyz(no_path, NULL, 0, &n_pipe, &err));
+    CHECK(n_pipe > 0);
+    appg_path_free(no_path);
+    no_path = NULL;
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "options_json", appg_pipeline_run(mesh, "{\"layer_interval\": ", NULL, NULL, &no_path, &err));
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "layer_interval", appg_pipeline_run(mesh, "{\"layer_interval\": -3}", NULL, NULL, &no_path, &err));
+    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`mesh`", appg_pipeline_run(NULL, NULL, NULL, NULL, &no_path, &err));
+    CHECK(no_path == NULL);
+    appg_path_free(path);
+    appg_lattice_free(lattice);
+    appg_path_free(NULL);
+    appg_lattice_free(NULL);
+    free(axes);
+    free(vk);
+    free(vn);
+    free(npaths);
+    free(struts);
+    free(kinds);
     appg_layers_free(adjusted);
     appg_order_free(reversed);
     appg_order_free(lfs);

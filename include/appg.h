@@ -44,6 +44,41 @@
 #define APPG_FIELD_EQUALISED 1
 
 /**
+ * `appg_lattice_options.offset_mode`: external nodes offset from the curve centre through the node.
+ */
+#define APPG_OFFSET_CENTRE_VECTOR 0
+
+/**
+ * `appg_lattice_options.offset_mode`: along the mesh normal (needs the mesh in `appg_lattice_build`).
+ */
+#define APPG_OFFSET_SURFACE_NORMAL 1
+
+/**
+ * Strut kinds (`appg_lattice_strut_kinds`, `appg_path_visit_kinds`): Fig. 8a zigzag in a layer.
+ */
+#define APPG_STRUT_HORIZONTAL_ZIGZAG 0
+
+/**
+ * Fig. 8b: along the layer.
+ */
+#define APPG_STRUT_HORIZONTAL 1
+
+/**
+ * Fig. 8c: zigzag between consecutive layers.
+ */
+#define APPG_STRUT_VERTICAL_ZIGZAG 2
+
+/**
+ * Fig. 8d: internal lower node to external upper node.
+ */
+#define APPG_STRUT_INCLINED_ZIGZAG 3
+
+/**
+ * Extruder off: a move between separate parts of the path.
+ */
+#define APPG_STRUT_TRAVEL 4
+
+/**
  * `appg_prototype_options.resolution_kind`: `resolution` is the number of edges around the root tube.
  */
 #define APPG_RESOLUTION_SEGMENTS_AROUND_ROOT 0
@@ -148,6 +183,11 @@ typedef struct appg_graph appg_graph;
 typedef struct appg_heat_solver appg_heat_solver;
 
 /**
+ * The woven lattice. Immutable; shareable between threads.
+ */
+typedef struct appg_lattice appg_lattice;
+
+/**
  * A layer field: one value per vertex (mm, 0 on the source) with per-sink figures. Immutable.
  */
 typedef struct appg_layer_field appg_layer_field;
@@ -169,6 +209,11 @@ typedef struct appg_mesh appg_mesh;
 typedef struct appg_order appg_order;
 
 /**
+ * The printing path with its printability report and figures. Immutable; shareable between threads.
+ */
+typedef struct appg_path appg_path;
+
+/**
  * Options of `appg_heat_solver_new`; start from `appg_heat_options_default()`.
  */
 typedef struct appg_heat_options {
@@ -181,6 +226,28 @@ typedef struct appg_heat_options {
    */
   uint32_t boundary;
 } appg_heat_options;
+
+/**
+ * Options of `appg_lattice_build`; start from `appg_lattice_options_default()`.
+ */
+typedef struct appg_lattice_options {
+  /**
+   * Target arc length between nodes of a layer (mm).
+   */
+  double node_interval;
+  /**
+   * Distance of the external nodes from the internal ones (mm; the paper: 30).
+   */
+  double offset;
+  /**
+   * `APPG_OFFSET_CENTRE_VECTOR` or `APPG_OFFSET_SURFACE_NORMAL`.
+   */
+  uint32_t offset_mode;
+  /**
+   * Weaving pattern: 0 = the paper's {0;1}, 1 = {1;0} (zigzags leaning the other way).
+   */
+  uint32_t weave_pattern;
+} appg_lattice_options;
 
 /**
  * Options of `appg_layers_slice`; start from `appg_slice_options_default()`.
@@ -260,6 +327,41 @@ typedef struct appg_boundary_loop {
    */
   size_t n_vertices;
 } appg_boundary_loop;
+
+/**
+ * Options of `appg_path_build`; start from `appg_path_options_default()`.
+ */
+typedef struct appg_path_options {
+  /**
+   * Tool speed while extruding (m/s; the paper: 0.03).
+   */
+  double speed;
+  /**
+   * Tool speed of travels (m/s).
+   */
+  double travel_speed;
+  /**
+   * Largest angle between the nozzle axis and gravity (degrees, (0, 90]).
+   */
+  double max_tilt_deg;
+  /**
+   * Dwell at each node after an extruded strut (s).
+   */
+  double dwell;
+  /**
+   * Printable strut length range (mm): `strut_min < strut_max`.
+   */
+  double strut_min;
+  double strut_max;
+} appg_path_options;
+
+/**
+ * Called as each pipeline stage starts: `userdata` as given, the stage index (0-based) and its
+ * NUL-terminated name (valid during the call only).
+ */
+typedef void (*appg_progress_fn)(void *userdata,
+                                 uint32_t stage,
+                                 const char *name);
 
 /**
  * Options of the prototype builders; start from `appg_prototype_options_default()`.
@@ -619,6 +721,70 @@ appg_status appg_layer_field_warnings(const struct appg_layer_field *field,
                                       struct appg_error **err);
 
 /**
+ * The default lattice options (30 mm nodes, 30 mm offset, centre vectors, pattern {0;1}). Thread-safe.
+ */
+struct appg_lattice_options appg_lattice_options_default(void);
+
+/**
+ * Builds the lattice over adjusted `layers` (from `appg_layers_adjust`) in `order`.
+ *
+ * Nullability: `mesh` may be NULL unless `offset_mode` is `APPG_OFFSET_SURFACE_NORMAL` (then it
+ * must be the mesh the layers were sliced from); the other pointers must not be NULL.
+ * Ownership: on success `*out` is new; free it with `appg_lattice_free`. Thread-safe.
+ */
+appg_status appg_lattice_build(const struct appg_mesh *mesh,
+                               const struct appg_layers *layers,
+                               const struct appg_graph *graph,
+                               const struct appg_order *order,
+                               const struct appg_lattice_options *options,
+                               struct appg_lattice **out,
+                               struct appg_error **err);
+
+/**
+ * Frees a lattice. NULL is a no-op; freeing twice is undefined.
+ */
+void appg_lattice_free(struct appg_lattice *lattice);
+
+/**
+ * Node positions as `x, y, z` doubles; `*len` receives `3 * n_nodes`. Thread-safe.
+ */
+appg_status appg_lattice_nodes(const struct appg_lattice *lattice,
+                               double *xyz,
+                               size_t capacity,
+                               size_t *len,
+                               struct appg_error **err);
+
+/**
+ * Node paths as `branch, layer, k, external` quadruples (the DataTree path `{branch; layer}`,
+ * the column `k` on the layer, 1 for an external node); `*len` receives `4 * n_nodes`.
+ * Thread-safe.
+ */
+appg_status appg_lattice_node_paths(const struct appg_lattice *lattice,
+                                    uint32_t *paths,
+                                    size_t capacity,
+                                    size_t *len,
+                                    struct appg_error **err);
+
+/**
+ * Struts as directed `a, b` node pairs in printing order; `*len` receives `2 * n_struts`.
+ * Thread-safe.
+ */
+appg_status appg_lattice_struts(const struct appg_lattice *lattice,
+                                uint32_t *pairs,
+                                size_t capacity,
+                                size_t *len,
+                                struct appg_error **err);
+
+/**
+ * Each strut's kind (`APPG_STRUT_*`); `*len` receives `n_struts`. Thread-safe.
+ */
+appg_status appg_lattice_strut_kinds(const struct appg_lattice *lattice,
+                                     uint32_t *kinds,
+                                     size_t capacity,
+                                     size_t *len,
+                                     struct appg_error **err);
+
+/**
  * The default slicing options (20 mm layers). Thread-safe.
  */
 struct appg_slice_options appg_slice_options_default(void);
@@ -931,6 +1097,90 @@ appg_status appg_order_jumps(const struct appg_order *order,
 appg_status appg_order_jump_travel(const struct appg_order *order,
                                    double *out,
                                    struct appg_error **err);
+
+/**
+ * The default path options (the paper's: 0.03 m/s, 30 deg, struts 10-80 mm). Thread-safe.
+ */
+struct appg_path_options appg_path_options_default(void);
+
+/**
+ * Sequences the lattice into node visits with tool axes, speeds and travels, and checks
+ * printability (strut lengths, tilts).
+ *
+ * Nullability: no argument but `err` may be NULL; the handles must belong together.
+ * Ownership: on success `*out` is new; free it with `appg_path_free`. Thread-safe.
+ */
+appg_status appg_path_build(const struct appg_lattice *lattice,
+                            const struct appg_graph *graph,
+                            const struct appg_layers *layers,
+                            const struct appg_path_options *options,
+                            struct appg_path **out,
+                            struct appg_error **err);
+
+/**
+ * Frees a path. NULL is a no-op; freeing twice is undefined.
+ */
+void appg_path_free(struct appg_path *path);
+
+/**
+ * Visit positions (nozzle tip, mm) as `x, y, z` doubles; `*len` receives `3 * n_visits`. Thread-safe.
+ */
+appg_status appg_path_visits_xyz(const struct appg_path *path,
+                                 double *xyz,
+                                 size_t capacity,
+                                 size_t *len,
+                                 struct appg_error **err);
+
+/**
+ * Visit tool axes (unit vectors the nozzle points along; straight down is 0, 0, -1) as
+ * `x, y, z` doubles; `*len` receives `3 * n_visits`. Thread-safe.
+ */
+appg_status appg_path_visit_axes(const struct appg_path *path,
+                                 double *xyz,
+                                 size_t capacity,
+                                 size_t *len,
+                                 struct appg_error **err);
+
+/**
+ * Per visit: the lattice node (`nodes`) and the kind of the move into it (`kinds`,
+ * `APPG_STRUT_*`; the first visit is a travel); `*len` of each receives `n_visits`. Both
+ * buffers are written, or neither. Thread-safe.
+ */
+appg_status appg_path_visits(const struct appg_path *path,
+                             uint32_t *nodes,
+                             size_t nodes_capacity,
+                             size_t *nodes_len,
+                             uint32_t *kinds,
+                             size_t kinds_capacity,
+                             size_t *kinds_len,
+                             struct appg_error **err);
+
+/**
+ * The printability report and the figures (Table 1 row) as a NUL-terminated JSON object
+ * `{"printability": ..., "figures": ...}` into `json`; `*len` receives its size including the
+ * NUL. Thread-safe.
+ */
+appg_status appg_path_report_json(const struct appg_path *path,
+                                  char *json,
+                                  size_t capacity,
+                                  size_t *len,
+                                  struct appg_error **err);
+
+/**
+ * Runs the whole pipeline on `mesh` (source/sinks, heat method, slicing, graph, order, curve
+ * adjust, lattice, path) for hosts that want one step. `options_json` is a JSON object of
+ * pipeline options (fields missing take their defaults; e.g. `{"layer_interval": 15}`), or NULL
+ * for all defaults. `progress` (may be NULL) is called on the calling thread as each stage starts.
+ *
+ * Ownership: on success `*out` is the path; free it with `appg_path_free`. Thread-safe: several
+ * threads may run pipelines on one mesh at once, with bit-identical results.
+ */
+appg_status appg_pipeline_run(const struct appg_mesh *mesh,
+                              const char *options_json,
+                              appg_progress_fn progress,
+                              void *userdata,
+                              struct appg_path **out,
+                              struct appg_error **err);
 
 /**
  * The default prototype options (700 mm high). Thread-safe.

@@ -1,0 +1,220 @@
+//! Path through the ABI: the lattice as one printable sequence of visits, with its report; and
+//! the whole pipeline in one call.
+
+use super::args::{self, fill, fill_json, input, output, put_handle, Buffer};
+use super::error::{appg_error, free_handle, guard, guard_options, Failure};
+use super::graph::appg_graph;
+use super::lattice::{appg_lattice, strut_kind};
+use super::layers::appg_layers;
+use super::mesh::appg_mesh;
+use super::status::appg_status;
+use crate::path::{Figures, Path, PathOptions};
+use crate::pipeline::{self, PipelineOptions};
+use std::ffi::{c_char, c_void, CString};
+
+/// Options of `appg_path_build`; start from `appg_path_options_default()`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default)]
+pub struct appg_path_options {
+    /// Tool speed while extruding (m/s; the paper: 0.03).
+    pub speed: f64,
+    /// Tool speed of travels (m/s).
+    pub travel_speed: f64,
+    /// Largest angle between the nozzle axis and gravity (degrees, (0, 90]).
+    pub max_tilt_deg: f64,
+    /// Dwell at each node after an extruded strut (s).
+    pub dwell: f64,
+    /// Printable strut length range (mm): `strut_min < strut_max`.
+    pub strut_min: f64,
+    pub strut_max: f64,
+}
+
+impl appg_path_options {
+    fn core(&self) -> PathOptions {
+        PathOptions {
+            speed: self.speed,
+            travel_speed: self.travel_speed,
+            max_tilt_deg: self.max_tilt_deg,
+            dwell: self.dwell,
+            strut_min: self.strut_min,
+            strut_max: self.strut_max,
+        }
+    }
+}
+
+/// The default path options (the paper's: 0.03 m/s, 30 deg, struts 10-80 mm). Thread-safe.
+#[no_mangle]
+pub extern "C" fn appg_path_options_default() -> appg_path_options {
+    guard_options(|| {
+        let o = PathOptions::default();
+        appg_path_options {
+            speed: o.speed,
+            travel_speed: o.travel_speed,
+            max_tilt_deg: o.max_tilt_deg,
+            dwell: o.dwell,
+            strut_min: o.strut_min,
+            strut_max: o.strut_max,
+        }
+    })
+}
+
+/// The printing path with its printability report and figures. Immutable; shareable between threads.
+pub struct appg_path {
+    path: Path,
+    figures: Figures,
+}
+
+/// Sequences the lattice into node visits with tool axes, speeds and travels, and checks
+/// printability (strut lengths, tilts).
+///
+/// Nullability: no argument but `err` may be NULL; the handles must belong together.
+/// Ownership: on success `*out` is new; free it with `appg_path_free`. Thread-safe.
+#[no_mangle]
+pub unsafe extern "C" fn appg_path_build(
+    lattice: *const appg_lattice,
+    graph: *const appg_graph,
+    layers: *const appg_layers,
+    options: *const appg_path_options,
+    out: *mut *mut appg_path,
+    err: *mut *mut appg_error,
+) -> appg_status {
+    guard(err, || {
+        let (lattice, graph, layers) = (
+            input(lattice, "lattice")?,
+            input(graph, "graph")?,
+            input(layers, "layers")?,
+        );
+        let options = input(options, "options")?.core();
+        let out = output(out, "out")?;
+        let path = Path::build(&lattice.lattice, &graph.graph, &layers.layers, &options)?;
+        let figures = Figures::compute(&lattice.lattice, &path, &layers.layers);
+        put_handle(out, appg_path { path, figures });
+        Ok(())
+    })
+}
+
+/// Frees a path. NULL is a no-op; freeing twice is undefined.
+#[no_mangle]
+pub unsafe extern "C" fn appg_path_free(path: *mut appg_path) {
+    free_handle(path)
+}
+
+/// Visit positions (nozzle tip, mm) as `x, y, z` doubles; `*len` receives `3 * n_visits`. Thread-safe.
+#[no_mangle]
+pub unsafe extern "C" fn appg_path_visits_xyz(
+    path: *const appg_path,
+    xyz: *mut f64,
+    capacity: usize,
+    len: *mut usize,
+    err: *mut *mut appg_error,
+) -> appg_status {
+    guard(err, || {
+        let path = input(path, "path")?;
+        fill(Buffer::new(xyz, capacity, len, "xyz")?, &path.path.visit_xyz())
+    })
+}
+
+/// Visit tool axes (unit vectors the nozzle points along; straight down is 0, 0, -1) as
+/// `x, y, z` doubles; `*len` receives `3 * n_visits`. Thread-safe.
+#[no_mangle]
+pub unsafe extern "C" fn appg_path_visit_axes(
+    path: *const appg_path,
+    xyz: *mut f64,
+    capacity: usize,
+    len: *mut usize,
+    err: *mut *mut appg_error,
+) -> appg_status {
+    guard(err, || {
+        let path = input(path, "path")?;
+        fill(Buffer::new(xyz, capacity, len, "xyz")?, &path.path.visit_axes())
+    })
+}
+
+/// Per visit: the lattice node (`nodes`) and the kind of the move into it (`kinds`,
+/// `APPG_STRUT_*`; the first visit is a travel); `*len` of each receives `n_visits`. Both
+/// buffers are written, or neither. Thread-safe.
+#[no_mangle]
+pub unsafe extern "C" fn appg_path_visits(
+    path: *const appg_path,
+    nodes: *mut u32,
+    nodes_capacity: usize,
+    nodes_len: *mut usize,
+    kinds: *mut u32,
+    kinds_capacity: usize,
+    kinds_len: *mut usize,
+    err: *mut *mut appg_error,
+) -> appg_status {
+    guard(err, || {
+        let path = input(path, "path")?;
+        let nodes = Buffer::new(nodes, nodes_capacity, nodes_len, "nodes")?;
+        let kinds = Buffer::new(kinds, kinds_capacity, kinds_len, "kinds")?;
+        let n: Vec<u32> = path.path.visits.iter().map(|v| v.node).collect();
+        let k: Vec<u32> = path.path.visits.iter().map(|v| strut_kind(v.kind)).collect();
+        args::fill2(nodes, &n, kinds, &k)
+    })
+}
+
+/// The printability report and the figures (Table 1 row) as a NUL-terminated JSON object
+/// `{"printability": ..., "figures": ...}` into `json`; `*len` receives its size including the
+/// NUL. Thread-safe.
+#[no_mangle]
+pub unsafe extern "C" fn appg_path_report_json(
+    path: *const appg_path,
+    json: *mut c_char,
+    capacity: usize,
+    len: *mut usize,
+    err: *mut *mut appg_error,
+) -> appg_status {
+    guard(err, || {
+        let path = input(path, "path")?;
+        let doc = serde_json::json!({"printability": &path.path.report, "figures": &path.figures});
+        fill_json(Buffer::new(json, capacity, len, "json")?, &doc)
+    })
+}
+
+/// Called as each pipeline stage starts: `userdata` as given, the stage index (0-based) and its
+/// NUL-terminated name (valid during the call only).
+pub type appg_progress_fn = Option<unsafe extern "C" fn(userdata: *mut c_void, stage: u32, name: *const c_char)>;
+
+/// Runs the whole pipeline on `mesh` (source/sinks, heat method, slicing, graph, order, curve
+/// adjust, lattice, path) for hosts that want one step. `options_json` is a JSON object of
+/// pipeline options (fields missing take their defaults; e.g. `{"layer_interval": 15}`), or NULL
+/// for all defaults. `progress` (may be NULL) is called on the calling thread as each stage starts.
+///
+/// Ownership: on success `*out` is the path; free it with `appg_path_free`. Thread-safe: several
+/// threads may run pipelines on one mesh at once, with bit-identical results.
+#[no_mangle]
+pub unsafe extern "C" fn appg_pipeline_run(
+    mesh: *const appg_mesh,
+    options_json: *const c_char,
+    progress: appg_progress_fn,
+    userdata: *mut c_void,
+    out: *mut *mut appg_path,
+    err: *mut *mut appg_error,
+) -> appg_status {
+    guard(err, || {
+        let mesh = input(mesh, "mesh")?;
+        let options: PipelineOptions = if options_json.is_null() {
+            PipelineOptions::default()
+        } else {
+            serde_json::from_str(args::string(options_json, "options_json")?)
+                .map_err(|e| Failure::new(appg_status::InvalidArgument, format!("options_json: {e}")))?
+        };
+        let out = output(out, "out")?;
+        let mut report = |stage: usize, name: &str| {
+            if let Some(f) = progress {
+                let name = CString::new(name).unwrap_or_default();
+                f(userdata, stage as u32, name.as_ptr());
+            }
+        };
+        let result = pipeline::run_with_progress(&mesh.mesh, &options, &mut report)?;
+        put_handle(
+            out,
+            appg_path {
+                path: result.path,
+                figures: result.figures,
+            },
+        );
+        Ok(())
+    })
+}
