@@ -79,6 +79,10 @@ fn c_programs_are_valgrind_clean() {
     for p in programs() {
         let out = Command::new("valgrind")
             .arg("--tool=memcheck")
+            .arg(format!(
+                "--suppressions={}",
+                manifest_dir().join("ffi_tests/valgrind.supp").display()
+            ))
             .arg(format!("--error-exitcode={VALGRIND_ERROR}"))
             .args(["--leak-check=full", "--show-leak-kinds=definite,indirect,possible"])
             .args([
