@@ -54,6 +54,11 @@
 #define APPG_OFFSET_SURFACE_NORMAL 1
 
 /**
+ * `appg_lattice_options.offset_mode`: the ring's outward normal in the curve plane (for waisted curves).
+ */
+#define APPG_OFFSET_CURVE_NORMAL 2
+
+/**
  * Strut kinds (`appg_lattice_strut_kinds`, `appg_path_visit_kinds`): Fig. 8a zigzag in a layer.
  */
 #define APPG_STRUT_HORIZONTAL_ZIGZAG 0
@@ -240,13 +245,19 @@ typedef struct appg_lattice_options {
    */
   double offset;
   /**
-   * `APPG_OFFSET_CENTRE_VECTOR` or `APPG_OFFSET_SURFACE_NORMAL`.
+   * `APPG_OFFSET_CENTRE_VECTOR`, `APPG_OFFSET_SURFACE_NORMAL` or `APPG_OFFSET_CURVE_NORMAL`.
    */
   uint32_t offset_mode;
   /**
    * Weaving pattern: 0 = the paper's {0;1}, 1 = {1;0} (zigzags leaning the other way).
    */
   uint32_t weave_pattern;
+  /**
+   * Printable strut length range (mm; the paper: 10-80): node counts keep struts inside it.
+   * Keep equal to the path options' range.
+   */
+  double strut_min;
+  double strut_max;
 } appg_lattice_options;
 
 /**

@@ -14,6 +14,8 @@ use crate::path::StrutKind;
 pub const APPG_OFFSET_CENTRE_VECTOR: u32 = 0;
 /// `appg_lattice_options.offset_mode`: along the mesh normal (needs the mesh in `appg_lattice_build`).
 pub const APPG_OFFSET_SURFACE_NORMAL: u32 = 1;
+/// `appg_lattice_options.offset_mode`: the ring's outward normal in the curve plane (for waisted curves).
+pub const APPG_OFFSET_CURVE_NORMAL: u32 = 2;
 
 /// Strut kinds (`appg_lattice_strut_kinds`, `appg_path_visit_kinds`): Fig. 8a zigzag in a layer.
 pub const APPG_STRUT_HORIZONTAL_ZIGZAG: u32 = 0;
@@ -44,21 +46,31 @@ pub struct appg_lattice_options {
     pub node_interval: f64,
     /// Distance of the external nodes from the internal ones (mm; the paper: 30).
     pub offset: f64,
-    /// `APPG_OFFSET_CENTRE_VECTOR` or `APPG_OFFSET_SURFACE_NORMAL`.
+    /// `APPG_OFFSET_CENTRE_VECTOR`, `APPG_OFFSET_SURFACE_NORMAL` or `APPG_OFFSET_CURVE_NORMAL`.
     pub offset_mode: u32,
     /// Weaving pattern: 0 = the paper's {0;1}, 1 = {1;0} (zigzags leaning the other way).
     pub weave_pattern: u32,
+    /// Printable strut length range (mm; the paper: 10-80): node counts keep struts inside it.
+    /// Keep equal to the path options' range.
+    pub strut_min: f64,
+    pub strut_max: f64,
 }
 
 impl appg_lattice_options {
     fn checked(&self) -> FfiResult<LatticeOptions> {
-        let bad = |what: &str, v: u32| Failure::new(appg_status::InvalidArgument, format!("{what} {v} is not 0 or 1"));
+        let bad = |what: &str, v: u32| {
+            Failure::new(
+                appg_status::InvalidArgument,
+                format!("{what} {v} is not one of the documented values"),
+            )
+        };
         Ok(LatticeOptions {
             node_interval: self.node_interval,
             offset: self.offset,
             offset_mode: match self.offset_mode {
                 APPG_OFFSET_CENTRE_VECTOR => OffsetMode::CentreVector,
                 APPG_OFFSET_SURFACE_NORMAL => OffsetMode::SurfaceNormal,
+                APPG_OFFSET_CURVE_NORMAL => OffsetMode::CurveNormal,
                 m => return Err(bad("offset_mode", m)),
             },
             weave_pattern: match self.weave_pattern {
@@ -66,6 +78,8 @@ impl appg_lattice_options {
                 1 => [1, 0],
                 w => return Err(bad("weave_pattern", w)),
             },
+            strut_min: self.strut_min,
+            strut_max: self.strut_max,
         })
     }
 }
@@ -81,8 +95,11 @@ pub extern "C" fn appg_lattice_options_default() -> appg_lattice_options {
             offset_mode: match o.offset_mode {
                 OffsetMode::CentreVector => APPG_OFFSET_CENTRE_VECTOR,
                 OffsetMode::SurfaceNormal => APPG_OFFSET_SURFACE_NORMAL,
+                OffsetMode::CurveNormal => APPG_OFFSET_CURVE_NORMAL,
             },
             weave_pattern: u32::from(o.weave_pattern != [0, 1]),
+            strut_min: o.strut_min,
+            strut_max: o.strut_max,
         }
     })
 }
