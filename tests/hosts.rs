@@ -111,7 +111,8 @@ fn reference() -> &'static Path {
     })
 }
 
-fn csharp_program() -> PathBuf {
+/// Compiles the C# binding and its tests into `<scratch>/<name>/AppgTests.exe`.
+fn csharp_program(name: &str) -> PathBuf {
     let root = manifest_dir().join("bindings/csharp");
     let sources = ["src", "tests"].into_iter().flat_map(|d| {
         let mut files: Vec<PathBuf> = std::fs::read_dir(root.join(d))
@@ -122,7 +123,9 @@ fn csharp_program() -> PathBuf {
         files.sort();
         files
     });
-    let exe = scratch().join("AppgTests.exe");
+    let dir = scratch().join(name);
+    std::fs::create_dir_all(&dir).expect("create C# output dir");
+    let exe = dir.join("AppgTests.exe");
     let out = Command::new("mcs")
         .args(["-warnaserror", "-debug", "-r:System.Core.dll"])
         .arg(format!("-out:{}", exe.display()))
@@ -134,8 +137,13 @@ fn csharp_program() -> PathBuf {
 }
 
 /// Runs `cmd` with the library reachable only through the binding's own locating code.
+/// Without RUST_BACKTRACE: the panic test would fill std's symbolisation cache, a global that
+/// valgrind counts as lost once mono has unloaded the library.
 fn isolated(mut cmd: Command) -> Output {
-    cmd.env_remove("LD_LIBRARY_PATH").output().expect("run host test")
+    cmd.env_remove("LD_LIBRARY_PATH")
+        .env("RUST_BACKTRACE", "0")
+        .output()
+        .expect("run host test")
 }
 
 #[test]
@@ -143,7 +151,7 @@ fn csharp_binding_under_mono() {
     if !have("mcs", "--version") || !have("mono", "--version") {
         return;
     }
-    let exe = csharp_program();
+    let exe = csharp_program("plain");
     let mut cmd = Command::new("mono");
     cmd.arg("--debug").arg(&exe).arg(reference()).arg(lib_dir());
     let out = isolated(cmd);
@@ -208,4 +216,75 @@ fn python_binding_is_valgrind_clean() {
     assert_ok(&out, "valgrind bindings/python/test_appg.py");
     assert!(log.contains("ERROR SUMMARY: 0 errors"), "valgrind python:\n{log}");
     assert!(log.contains("\nOK"), "the Python tests did not all run:\n{log}");
+}
+
+/// The C# tests under memcheck. Mono itself reports leaks (its runtime is never torn down) and,
+/// at times, reads of its own uninitialised memory; so only the records whose stack passes through
+/// appg count: there must be none (no leak of a handle or error object, no bad access by appg).
+#[test]
+fn csharp_binding_under_mono_is_valgrind_clean_in_appg() {
+    if !have("mcs", "--version") || !have("mono", "--version") || !have("valgrind", "--version") {
+        return;
+    }
+    let exe = csharp_program("valgrind");
+    let mut cmd = Command::new("valgrind");
+    // --keep-debuginfo: mono unloads libappg before the leak check; its frames must stay named.
+    cmd.args([
+        "--tool=memcheck",
+        "--smc-check=all-non-file",
+        "--num-callers=64",
+        "--keep-debuginfo=yes",
+    ])
+    .args(["--leak-check=full", "--show-leak-kinds=definite,indirect,possible"])
+    .arg("mono")
+    .arg(&exe)
+    .arg(reference())
+    .arg(lib_dir());
+    let out = isolated(cmd);
+    assert_ok(&out, "valgrind mono bindings/csharp tests");
+    let log = String::from_utf8_lossy(&out.stderr);
+    let records = valgrind_records(&log);
+    let in_appg: Vec<&str> = records
+        .iter()
+        .map(String::as_str)
+        .filter(|r| r.contains("appg::") || r.contains("appg_") || r.contains("libappg"))
+        .collect();
+    for line in log
+        .lines()
+        .filter(|l| l.contains("ERROR SUMMARY") || l.contains("definitely lost:"))
+    {
+        println!(
+            "valgrind mono (all of mono): {}",
+            line.split("== ").nth(1).unwrap_or(line)
+        );
+    }
+    println!(
+        "valgrind mono: {} records, {} with appg on the stack",
+        records.len(),
+        in_appg.len()
+    );
+    assert!(
+        in_appg.is_empty(),
+        "valgrind records through appg:\n{}",
+        in_appg.join("\n")
+    );
+}
+
+/// The error and leak records of a valgrind log: the blocks between empty `==pid==` lines that
+/// carry a stack, except the heap and leak summaries.
+fn valgrind_records(log: &str) -> Vec<String> {
+    let mut records = Vec::new();
+    let mut current = String::new();
+    for line in log.lines().filter(|l| l.starts_with("==")) {
+        let body = line.split_once("== ").map_or("", |(_, b)| b);
+        if body.trim().is_empty() {
+            records.push(std::mem::take(&mut current));
+        } else {
+            current.push_str(body);
+            current.push('\n');
+        }
+    }
+    records.push(current);
+    records.retain(|r| r.contains("\n   ") && !r.starts_with("HEAP SUMMARY") && !r.starts_with("LEAK SUMMARY"));
+    records
 }
