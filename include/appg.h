@@ -14,6 +14,16 @@
 #include <stdint.h>
 
 /**
+ * `appg_prototype_options.resolution_kind`: `resolution` is the number of edges around the root tube.
+ */
+#define APPG_RESOLUTION_SEGMENTS_AROUND_ROOT 0
+
+/**
+ * `appg_prototype_options.resolution_kind`: `resolution` is the target edge length in mm.
+ */
+#define APPG_RESOLUTION_EDGE_LENGTH 1
+
+/**
  * The ABI generation of this header. It grows whenever a function signature, a status number or
  * a `#[repr(C)]` struct changes (structs only gain fields at the end); a host compares it with
  * `appg_abi_version()` at load time and refuses a library of another generation.
@@ -84,6 +94,11 @@ typedef int32_t appg_status;
 #endif // __cplusplus
 
 /**
+ * The chosen source and sinks as vertex sets. Immutable; shareable between threads.
+ */
+typedef struct appg_ends appg_ends;
+
+/**
  * An error returned through an `appg_error **err` parameter: a status and a message naming what
  * was wrong and where. Opaque; read with `appg_error_status` / `appg_error_message`, release
  * with `appg_error_free`.
@@ -123,9 +138,107 @@ typedef struct appg_boundary_loop {
   size_t n_vertices;
 } appg_boundary_loop;
 
+/**
+ * Options of the prototype builders; start from `appg_prototype_options_default()`.
+ */
+typedef struct appg_prototype_options {
+  /**
+   * Height of the presets in mm (the paper's prototype: 700); ignored by `from_skeleton`.
+   */
+  double height;
+  /**
+   * `APPG_RESOLUTION_SEGMENTS_AROUND_ROOT` or `APPG_RESOLUTION_EDGE_LENGTH`.
+   */
+  uint32_t resolution_kind;
+  /**
+   * Edges around the root tube, or the edge length in mm, by `resolution_kind`.
+   */
+  double resolution;
+  /**
+   * Branch count of `multi_branch` (2..=6).
+   */
+  uint32_t branch_count;
+  /**
+   * Blend width of the joints as a fraction of the thinnest radius (0 = sharp crease).
+   */
+  double blend;
+  /**
+   * Clean-up rounds on the surface.
+   */
+  uint32_t smoothing_rounds;
+} appg_prototype_options;
+
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus
+
+/**
+ * Chooses the source and sinks of `mesh`.
+ *
+ * Source: the explicit vertex set `source_vertices` when `n_source_vertices > 0` (compas_slicer's
+ * `boundaryLOW.json`; `source_loop` must then be -1), else boundary loop `source_loop`, else
+ * (`source_loop == -1`) the loop with the lowest mean z. Sinks: the vertex set `sink_vertices`
+ * (split by boundary loop) when `n_sink_vertices > 0`, else every other boundary loop.
+ *
+ * Nullability: arrays may be NULL when their length is 0; `mesh` and `out` must not be NULL.
+ * Ownership: on success `*out` is new; free it with `appg_ends_free`. Thread-safe.
+ */
+appg_status appg_ends_select(const struct appg_mesh *mesh,
+                             int64_t source_loop,
+                             const uint32_t *source_vertices,
+                             size_t n_source_vertices,
+                             const uint32_t *sink_vertices,
+                             size_t n_sink_vertices,
+                             struct appg_ends **out,
+                             struct appg_error **err);
+
+/**
+ * Frees a source/sinks selection. NULL is a no-op; freeing twice is undefined.
+ */
+void appg_ends_free(struct appg_ends *ends);
+
+/**
+ * The source vertices into `vertices`; `*len` receives their count.
+ * Nullability: `vertices` may be NULL when `capacity` is 0. Thread-safe.
+ */
+appg_status appg_ends_source(const struct appg_ends *ends,
+                             uint32_t *vertices,
+                             size_t capacity,
+                             size_t *len,
+                             struct appg_error **err);
+
+/**
+ * The boundary loop the source is, or -1 when it is an explicit vertex set on no single loop.
+ * Thread-safe.
+ */
+appg_status appg_ends_source_loop(const struct appg_ends *ends,
+                                  int64_t *out,
+                                  struct appg_error **err);
+
+/**
+ * The sinks as flat vertex indices plus offsets: sink `i` is `vertices[offsets[i] .. offsets[i + 1]]`.
+ * Both buffers are written, or neither. Nullability: a buffer may be NULL when its capacity is 0.
+ * Thread-safe.
+ */
+appg_status appg_ends_sinks(const struct appg_ends *ends,
+                            uint32_t *vertices,
+                            size_t vertices_capacity,
+                            size_t *vertices_len,
+                            uint32_t *offsets,
+                            size_t offsets_capacity,
+                            size_t *offsets_len,
+                            struct appg_error **err);
+
+/**
+ * Findings about the chosen ends (a source not facing down, a loop far from planar), one per
+ * line, as a NUL-terminated string into `text`; `*len` receives its size including the NUL.
+ * Thread-safe.
+ */
+appg_status appg_ends_warnings(const struct appg_ends *ends,
+                               char *text,
+                               size_t capacity,
+                               size_t *len,
+                               struct appg_error **err);
 
 /**
  * The status of an error; `APPG_STATUS_OK` for NULL (no error).
@@ -176,6 +289,32 @@ appg_status appg_mesh_new(const double *xyz,
                           size_t n_faces,
                           struct appg_mesh **out,
                           struct appg_error **err);
+
+/**
+ * Reads a mesh file: `.obj` (polygons, `v/vt/vn` forms, negative indices), `.ply` (ascii or
+ * binary) or `.stl` (ascii or binary; vertices welded by exact position), by extension.
+ *
+ * Fails with APPG_STATUS_IO (cannot read), APPG_STATUS_PARSE (malformed content; the message
+ * gives the file and the line or byte offset), APPG_STATUS_INVALID_MESH (the file's mesh is
+ * invalid) or APPG_STATUS_INVALID_ARGUMENT (unknown extension, `path` not UTF-8).
+ *
+ * Nullability: `path` (NUL-terminated UTF-8) and `out` must not be NULL. Ownership: on success
+ * `*out` is a new mesh the caller frees with `appg_mesh_free`. Thread-safe.
+ */
+appg_status appg_mesh_load(const char *path,
+                           struct appg_mesh **out,
+                           struct appg_error **err);
+
+/**
+ * Writes the mesh to `path` as `.obj`, `.ply` or `.stl`, by extension. Fails with APPG_STATUS_IO when the file cannot be written and
+ * APPG_STATUS_INVALID_ARGUMENT for another extension.
+ *
+ * Nullability: `mesh` and `path` (NUL-terminated UTF-8) must not be NULL. Thread-safe (two
+ * calls must not write the same file at once).
+ */
+appg_status appg_mesh_save(const struct appg_mesh *mesh,
+                           const char *path,
+                           struct appg_error **err);
 
 /**
  * Frees a mesh. NULL is a no-op; freeing twice is undefined. Handles made from the mesh (heat
@@ -288,6 +427,53 @@ appg_status appg_mesh_warnings(const struct appg_mesh *mesh,
                                size_t capacity,
                                size_t *len,
                                struct appg_error **err);
+
+/**
+ * The default prototype options (700 mm high). Thread-safe.
+ */
+struct appg_prototype_options appg_prototype_options_default(void);
+
+/**
+ * The two-branch prototype (a root tube splitting into two; paper Fig. 1a), root opening at z = 0.
+ *
+ * Nullability: `options` and `out` must not be NULL. Ownership: on success `*out` is a new mesh
+ * the caller frees with `appg_mesh_free`. Thread-safe. Deterministic.
+ */
+appg_status appg_prototype_two_branch(const struct appg_prototype_options *options,
+                                      struct appg_mesh **out,
+                                      struct appg_error **err);
+
+/**
+ * The multi-branch prototype (a root splitting into `options->branch_count` tubes; Fig. 1b).
+ * Nullability, ownership, threads: as `appg_prototype_two_branch`.
+ */
+appg_status appg_prototype_multi_branch(const struct appg_prototype_options *options,
+                                        struct appg_mesh **out,
+                                        struct appg_error **err);
+
+/**
+ * The multi-level-branch prototype (root -> 2, one child splitting again into 2; Fig. 1c).
+ * Nullability, ownership, threads: as `appg_prototype_two_branch`.
+ */
+appg_status appg_prototype_multi_level(const struct appg_prototype_options *options,
+                                       struct appg_mesh **out,
+                                       struct appg_error **err);
+
+/**
+ * A tube mesh around a skeleton tree of `n_nodes` nodes: node `i` sits at `xyz[3i..3i+3]` with
+ * tube radius `radii[i]`; `parents[i]` is its parent node, which must come before it
+ * (`parents[i] < i`); node 0 is the root (its `parents[0]` is ignored). `options->height` is ignored.
+ *
+ * Nullability: arrays must hold `n_nodes` entries (`n_nodes >= 2`); `options`, `out` not NULL.
+ * Ownership: on success `*out` is a new mesh the caller frees with `appg_mesh_free`. Thread-safe.
+ */
+appg_status appg_prototype_from_skeleton(const double *xyz,
+                                         const double *radii,
+                                         const uint32_t *parents,
+                                         size_t n_nodes,
+                                         const struct appg_prototype_options *options,
+                                         struct appg_mesh **out,
+                                         struct appg_error **err);
 
 /**
  * The name of a status code (`"APPG_STATUS_TOPOLOGY"`), or `"APPG_STATUS_UNKNOWN"` for a number

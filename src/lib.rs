@@ -6,6 +6,7 @@
 pub mod curve_adjust;
 pub mod dfs;
 pub mod error;
+pub mod export;
 // The C ABI: the only module allowed to use unsafe code.
 #[allow(unsafe_code)]
 mod ffi;
@@ -14,7 +15,9 @@ pub mod heat_method;
 pub mod lattice;
 pub mod mesh;
 pub mod path;
+pub mod pipeline;
 pub mod prototype;
+pub mod render;
 pub mod slicing;
 
 pub use error::{Error, Result};

@@ -18,7 +18,9 @@
 #![allow(non_camel_case_types)]
 
 mod args;
+mod ends;
 mod error;
 mod mesh;
+mod prototype;
 mod status;
 mod version;
