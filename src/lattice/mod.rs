@@ -315,6 +315,48 @@ fn build(
             ext,
         });
     }
+    // What each step weaves onto: the plate, the layer below, or an articulated base at a joint.
+    let mut beneath = vec![Beneath::Plate; curves.len()];
+    let mut joints = Vec::new();
+    for (b, branch) in graph.branches.iter().enumerate() {
+        for w in branch.curves.windows(2) {
+            beneath[w[1] as usize] = Beneath::Curve {
+                curve: w[0],
+                columns: None,
+            };
+        }
+        if branch.children.is_empty() {
+            continue;
+        }
+        let top = *branch.curves.last().unwrap_or(&0);
+        let firsts: Vec<u32> = branch
+            .children
+            .iter()
+            .map(|&ch| graph.branches[ch as usize].curves[0])
+            .collect();
+        let child_pos: Vec<RingPositions> = firsts.iter().map(|&f| positions_of[f as usize].clone()).collect();
+        let bases = articulation::articulate(&positions_of[top as usize], &child_pos);
+        for (&f, base) in firsts.iter().zip(&bases) {
+            let parent = positions_of[top as usize].clone();
+            offset::blend_base_offsets(&mut positions_of[f as usize], &parent, &base.columns, options.offset);
+            beneath[f as usize] = Beneath::Curve {
+                curve: top,
+                columns: Some(base.columns.clone()),
+            };
+        }
+        debug_assert!(
+            counts[b]
+                == firsts
+                    .iter()
+                    .map(|&f| positions_of[f as usize].int.len())
+                    .sum::<usize>()
+        );
+        joints.push(Joint {
+            parent_curve: top,
+            children: firsts.into_iter().zip(bases).collect(),
+        });
+    }
+
     let mut nodes = Vec::new();
     let mut rings = vec![
         CurveRing {
@@ -342,46 +384,6 @@ fn build(
                 }
             }
         }
-    }
-
-    // What each step weaves onto: the plate, the layer below, or an articulated base at a joint.
-    let mut beneath = vec![Beneath::Plate; curves.len()];
-    let mut joints = Vec::new();
-    for (b, branch) in graph.branches.iter().enumerate() {
-        for w in branch.curves.windows(2) {
-            beneath[w[1] as usize] = Beneath::Curve {
-                curve: w[0],
-                columns: None,
-            };
-        }
-        if branch.children.is_empty() {
-            continue;
-        }
-        let top = *branch.curves.last().unwrap_or(&0);
-        let firsts: Vec<u32> = branch
-            .children
-            .iter()
-            .map(|&ch| graph.branches[ch as usize].curves[0])
-            .collect();
-        let child_pos: Vec<RingPositions> = firsts.iter().map(|&f| positions_of[f as usize].clone()).collect();
-        let bases = articulation::articulate(&positions_of[top as usize], &child_pos);
-        for (&f, base) in firsts.iter().zip(&bases) {
-            beneath[f as usize] = Beneath::Curve {
-                curve: top,
-                columns: Some(base.columns.clone()),
-            };
-        }
-        debug_assert!(
-            counts[b]
-                == firsts
-                    .iter()
-                    .map(|&f| positions_of[f as usize].int.len())
-                    .sum::<usize>()
-        );
-        joints.push(Joint {
-            parent_curve: top,
-            children: firsts.into_iter().zip(bases).collect(),
-        });
     }
 
     let positions: Vec<Point3<f64>> = nodes.iter().map(|n| n.position).collect();

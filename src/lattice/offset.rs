@@ -1,7 +1,7 @@
 //! External nodes (paper 3.5): each internal node moved outward by the printable distance, along the
 //! vector from its curve's centre (the paper) or along the surface normal (option).
 
-use super::articulation::newell_normal;
+use super::articulation::{newell_normal, RingPositions};
 use super::node_division::CurveParam;
 use crate::error::{Error, Result};
 use crate::mesh::Mesh;
@@ -62,6 +62,28 @@ pub fn offset_nodes(
             })
         })
         .collect()
+}
+
+/// External nodes of a child's articulated base layer offset along the mean of their own and their
+/// parent node's direction: at the crotch the child's own direction points into the other child
+/// while the parent's points sideways, and either alone makes one of the external struts (down to
+/// the parent, or up the child) span both offsets.
+pub fn blend_base_offsets(child: &mut RingPositions, parent: &RingPositions, columns: &[u32], distance: f64) {
+    for (k, &c) in columns.iter().enumerate() {
+        let (Some(&int), Some(&ext), Some(&p_int), Some(&p_ext)) = (
+            child.int.get(k),
+            child.ext.get(k),
+            parent.int.get(c as usize),
+            parent.ext.get(c as usize),
+        ) else {
+            continue;
+        };
+        let own = (ext - int) / distance;
+        let theirs = (p_ext - p_int) / distance;
+        if let Some(dir) = (own + theirs).try_normalize(1e-6) {
+            child.ext[k] = int + dir * distance;
+        }
+    }
 }
 
 /// The mesh normal at each point of `curve`: the area-weighted normal of the triangles of the
