@@ -141,14 +141,14 @@ fn two_branch_prototype_is_printable() {
 }
 
 #[test]
-#[ignore = "known: 4 struts out of range at the 3-way joint (external correspondences up to 98 mm)"]
+#[ignore = "known: 2 horizontal zigzags of 9.6-9.7 mm on the parent top layer at the 3-way joint"]
 fn multi_branch_prototype_is_printable() {
     let mesh = prototype::multi_branch(&PrototypeOptions::default()).unwrap();
     check(&pipeline(&mesh), "multi-branch");
 }
 
 #[test]
-#[ignore = "known: 3 struts under 10 mm where centre-vector offsets cross on the waisted top layer"]
+#[ignore = "known: 4 struts on the waisted joint layer (1.6-2.7 mm where centre vectors cross, 87-90 mm down)"]
 fn multi_level_prototype_is_printable() {
     let mesh = prototype::multi_level(&PrototypeOptions::default()).unwrap();
     let built = pipeline(&mesh);
@@ -157,7 +157,7 @@ fn multi_level_prototype_is_printable() {
 }
 
 #[test]
-#[ignore = "known: depth-3 trees need more node-count range than equal counts per branch allow"]
+#[ignore = "known: 9 of 12 trees fail (1..705 violations): equal counts per branch squeeze the count range"]
 fn random_trees_are_printable() {
     let failing: Vec<String> = (0..12u64)
         .filter_map(|seed| {

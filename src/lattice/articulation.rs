@@ -88,54 +88,29 @@ pub fn articulate(parent_ring: &RingPositions, children_rings: &[RingPositions])
             })
             .sum()
     };
-    let by_angle = (0..np)
+    let offset = (0..np)
         .min_by(|&a, &b| arc_cost(a).total_cmp(&arc_cost(b)))
         .unwrap_or(0);
-    // The angle fit ignores the crotch, where the rings part: refine the rotation near it by the
-    // matched correspondences themselves, least worst strut first (that decides printability),
-    // then least total squared distance.
-    let bases_at = |offset: usize| -> (Vec<ChildBase>, f64, f64) {
-        let mut bases = vec![
-            ChildBase {
-                columns: vec![],
-                max_distance: 0.0
-            };
-            children.len()
-        ];
-        let (mut worst, mut total) = (0.0f64, 0.0);
-        let mut start = offset;
-        for &c in &ring_order {
-            let arc: Vec<usize> = (0..children[c].len()).map(|j| (start + j) % np).collect();
-            start += arc.len();
-            let same_sense = newell_normal(children[c]).dot(&normal) >= 0.0;
-            let (base, cost) = match_to_arc(&children_rings[c], parent_ring, &arc, same_sense);
-            worst = worst.max(base.max_distance);
-            total += cost;
-            bases[c] = base;
-        }
-        (bases, worst, total)
-    };
-    let window = REFINE_WINDOW.min(np / 2);
-    let mut best = bases_at(by_angle);
-    for d in 1..=window {
-        for offset in [(by_angle + d) % np, (by_angle + np - d) % np] {
-            let trial = bases_at(offset);
-            if (trial.1, trial.2) < (best.1, best.2) {
-                best = trial;
-            }
-        }
+    let mut bases = vec![
+        ChildBase {
+            columns: vec![],
+            max_distance: 0.0
+        };
+        children.len()
+    ];
+    let mut start = offset;
+    for &c in &ring_order {
+        let arc: Vec<usize> = (0..children[c].len()).map(|j| (start + j) % np).collect();
+        start += arc.len();
+        let same_sense = newell_normal(children[c]).dot(&normal) >= 0.0;
+        bases[c] = match_to_arc(&children_rings[c], parent_ring, &arc, same_sense);
     }
-    best.0
+    bases
 }
-
-/// Rotations of the arcs tried either side of the angle fit: a few nodes decide the crotch, and
-/// each trial costs a full matching.
-const REFINE_WINDOW: usize = 8;
 
 /// Order-preserving cyclic match of `child` onto `arc`: the child node at `(s +- j) mod n` gets
 /// `arc[j]`, with the sign following the child's turning sense and `s` of least squared distance.
-/// Returns the base and its total squared distance.
-fn match_to_arc(child: &RingPositions, parent: &RingPositions, arc: &[usize], same_sense: bool) -> (ChildBase, f64) {
+fn match_to_arc(child: &RingPositions, parent: &RingPositions, arc: &[usize], same_sense: bool) -> ChildBase {
     let n = child.int.len();
     let index = |s: usize, j: usize| if same_sense { (s + j) % n } else { (s + n - j % n) % n };
     let pair = |k: usize, a: usize| {
@@ -151,7 +126,7 @@ fn match_to_arc(child: &RingPositions, parent: &RingPositions, arc: &[usize], sa
         let ext = (child.ext[k] - parent.ext[a]).norm();
         max_distance = max_distance.max((child.int[k] - parent.int[a]).norm()).max(ext);
     }
-    (ChildBase { columns, max_distance }, cost(shift))
+    ChildBase { columns, max_distance }
 }
 
 #[cfg(test)]
