@@ -301,8 +301,8 @@ int main(void) {
     for (size_t i = 0; i < n_kinds; i++) CHECK(kinds[i] <= APPG_STRUT_INCLINED_ZIGZAG);
     appg_lattice *no_lattice = NULL;
     appg_lattice_options bad_lo = lo;
-    bad_lo.offset_mode = 2;
-    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "offset_mode 2", appg_lattice_build(NULL, adjusted, graph, order, &bad_lo, &no_lattice, &err));
+    bad_lo.offset_mode = 7;
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "offset_mode 7", appg_lattice_build(NULL, adjusted, graph, order, &bad_lo, &no_lattice, &err));
     bad_lo = lo;
     bad_lo.node_interval = -1;
     EXPECT(APPG_STATUS_INVALID_ARGUMENT, "node_interval", appg_lattice_build(NULL, adjusted, graph, order, &bad_lo, &no_lattice, &err));

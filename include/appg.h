@@ -14,6 +14,31 @@
 #include <stdint.h>
 
 /**
+ * `appg_path_export` format: ABB RAPID module (MoveL, quaternions w-first, SetDO).
+ */
+#define APPG_EXPORT_RAPID 0
+
+/**
+ * `appg_path_export` format: G-code for 5-axis printers (tool axis as A/B, RTCP assumed).
+ */
+#define APPG_EXPORT_GCODE 1
+
+/**
+ * `appg_path_export` format: CSV of the path visits, one per line.
+ */
+#define APPG_EXPORT_CSV 2
+
+/**
+ * `appg_path_export` format: OBJ polylines of the struts, grouped by strut type.
+ */
+#define APPG_EXPORT_OBJ 3
+
+/**
+ * `appg_path_export` format: ascii PLY of the struts as edges.
+ */
+#define APPG_EXPORT_PLY 4
+
+/**
  * `appg_graph_branch_parents` value of a branch without parent (a root).
  */
 #define APPG_NO_PARENT UINT32_MAX
@@ -518,6 +543,28 @@ void appg_error_free(struct appg_error *error);
  * Ownership: `*err` (when `err` is not NULL) receives an error the caller frees. Thread-safe.
  */
 appg_status appg_debug_panic(struct appg_error **err);
+
+/**
+ * Writes `path` in `format` (`APPG_EXPORT_*`, default options) as NUL-terminated text into
+ * `text`; `*len` receives the size needed including the NUL (BUFFER_TOO_SMALL leaves `text`
+ * untouched, so `NULL, 0` asks for the size). Nullability: `text` may be NULL when `capacity` is 0.
+ * Thread-safe.
+ */
+appg_status appg_path_export(const struct appg_path *path,
+                             uint32_t format,
+                             char *text,
+                             size_t capacity,
+                             size_t *len,
+                             struct appg_error **err);
+
+/**
+ * Writes `path` as a KUKA KRL program (`appg_print.src` + `.dat`, split into numbered parts
+ * called from the main one when large; default options) into the existing directory `dir`.
+ * Nullability: no pointer may be NULL. Thread-safe (distinct directories).
+ */
+appg_status appg_path_export_krl(const struct appg_path *path,
+                                 const char *dir,
+                                 struct appg_error **err);
 
 /**
  * Builds the curve graph of `layers`, sliced from `field` (`n_field` values, one per vertex of

@@ -21,6 +21,7 @@ mod args;
 mod curve_adjust;
 mod ends;
 mod error;
+mod export;
 mod graph;
 mod heat;
 mod lattice;

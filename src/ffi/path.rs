@@ -60,7 +60,7 @@ pub extern "C" fn appg_path_options_default() -> appg_path_options {
 
 /// The printing path with its printability report and figures. Immutable; shareable between threads.
 pub struct appg_path {
-    path: Path,
+    pub(crate) path: Path,
     figures: Figures,
 }
 
