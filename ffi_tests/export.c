@@ -26,6 +26,14 @@ static int file_contains(const char *name, const char *needle) {
     return strstr(buf, needle) != NULL;
 }
 
+/* Progress callback that cancels the run as stage 3 (slicing) starts. */
+static void cancel_at_slicing(void *userdata, uint32_t stage, const char *name) {
+    (void)name;
+    if (stage == 3) {
+        OK(appg_cancel_token_cancel((const appg_cancel_token *)userdata, &err));
+    }
+}
+
 int main(int argc, char **argv) {
     CHECK(argc == 2);
     appg_prototype_options po = appg_prototype_options_default();
@@ -70,6 +78,21 @@ int main(int argc, char **argv) {
     CHECK(file_contains(name, "DEFDAT appg_print"));
     EXPECT(APPG_STATUS_IO, NULL, appg_path_export_krl(path, "/nonexistent/appg-dir", &err));
     EXPECT(APPG_STATUS_NULL_ARGUMENT, "`dir`", appg_path_export_krl(path, NULL, &err));
+
+    /* Cancellation: CANCELLED at the next stage, `*out` untouched, nothing leaked (valgrind run). */
+    appg_cancel_token *token = NULL;
+    OK(appg_cancel_token_new(&token, &err));
+    appg_path *cancelled = NULL;
+    EXPECT(APPG_STATUS_CANCELLED, "cancelled",
+           appg_pipeline_run_cancellable(mesh, NULL, cancel_at_slicing, token, token, &cancelled, &err));
+    CHECK(cancelled == NULL);
+    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`token`", appg_cancel_token_cancel(NULL, &err));
+    appg_cancel_token_free(token);
+    appg_cancel_token_free(NULL);
+    OK(appg_pipeline_run_cancellable(mesh, "{\"layer_interval\": 25}", NULL, NULL, NULL, &cancelled, &err));
+    CHECK(cancelled != NULL);
+    appg_path_free(cancelled);
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "unknown field", appg_pipeline_run(mesh, "{\"layer_intervl\": 25}", NULL, NULL, &cancelled, &err));
 
     free(small);
     free(rapid);

@@ -189,6 +189,13 @@ typedef int32_t appg_status;
 #endif // __cplusplus
 
 /**
+ * A flag that stops a running `appg_pipeline_run_cancellable`. Shareable between threads:
+ * `appg_cancel_token_cancel` may be called from any thread (or from the progress callback)
+ * while a pipeline runs with it.
+ */
+typedef struct appg_cancel_token appg_cancel_token;
+
+/**
  * The chosen source and sinks as vertex sets. Immutable; shareable between threads.
  */
 typedef struct appg_ends appg_ends;
@@ -1239,6 +1246,38 @@ appg_status appg_pipeline_run(const struct appg_mesh *mesh,
                               void *userdata,
                               struct appg_path **out,
                               struct appg_error **err);
+
+/**
+ * A new, unset cancel token. Ownership: free it with `appg_cancel_token_free`, after every run
+ * that uses it has returned. Thread-safe.
+ */
+appg_status appg_cancel_token_new(struct appg_cancel_token **out,
+                                  struct appg_error **err);
+
+/**
+ * Sets the token: runs using it return CANCELLED as their next stage starts. Thread-safe.
+ */
+appg_status appg_cancel_token_cancel(const struct appg_cancel_token *token,
+                                     struct appg_error **err);
+
+/**
+ * Frees a cancel token; NULL is a no-op. Not thread-safe with runs still using it.
+ */
+void appg_cancel_token_free(struct appg_cancel_token *token);
+
+/**
+ * `appg_pipeline_run` that also polls `cancel` (may be NULL) as each stage starts and then
+ * returns CANCELLED, freeing everything it had computed and leaving `*out` untouched.
+ * Cancellation takes effect between stages (the longest, the heat method's factorisation, takes
+ * about 2 s at 300k vertices). Thread-safe.
+ */
+appg_status appg_pipeline_run_cancellable(const struct appg_mesh *mesh,
+                                          const char *options_json,
+                                          appg_progress_fn progress,
+                                          void *userdata,
+                                          const struct appg_cancel_token *cancel,
+                                          struct appg_path **out,
+                                          struct appg_error **err);
 
 /**
  * The default prototype options (700 mm high). Thread-safe.

@@ -32,7 +32,7 @@ pub enum OrderKind {
 /// The user's parameters. Defaults are the paper's: 30 mm offset, 30 deg tilt, 0.03 m/s,
 /// struts 10-80 mm, DFS order; the layer and node intervals default to the stages' own.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct PipelineOptions {
     pub source: SourceSelection,
     /// Explicit sink vertices (split into loops); `None`: every other boundary loop.
@@ -155,8 +155,23 @@ pub const STAGES: [&str; 9] = [
 ];
 
 /// Announces, runs and times the stages in [`STAGES`] order.
+/// A flag another thread sets to stop a run; the run checks it as each stage starts and then
+/// returns [`Error::Cancelled`](crate::Error::Cancelled), dropping what it had computed.
+#[derive(Debug, Default)]
+pub struct CancelToken(std::sync::atomic::AtomicBool);
+
+impl CancelToken {
+    pub fn cancel(&self) {
+        self.0.store(true, std::sync::atomic::Ordering::Relaxed);
+    }
+    pub fn is_cancelled(&self) -> bool {
+        self.0.load(std::sync::atomic::Ordering::Relaxed)
+    }
+}
+
 struct Stages<'p> {
     progress: &'p mut dyn FnMut(usize, &str),
+    cancel: Option<&'p CancelToken>,
     next: usize,
     timings: Vec<StageTiming>,
 }
@@ -165,6 +180,9 @@ impl Stages<'_> {
     fn run<T>(&mut self, stage: impl FnOnce() -> Result<T>) -> Result<T> {
         let name = STAGES[self.next.min(STAGES.len() - 1)];
         (self.progress)(self.next, name);
+        if self.cancel.is_some_and(CancelToken::is_cancelled) {
+            return Err(crate::Error::Cancelled);
+        }
         self.next += 1;
         let t = Instant::now();
         let value = stage();
@@ -204,6 +222,7 @@ pub fn topology(mesh: &Mesh, options: &PipelineOptions) -> Result<(Layers, Curve
     options.validate()?;
     let mut st = Stages {
         progress: &mut |_, _| {},
+        cancel: None,
         next: 0,
         timings: Vec::new(),
     };
@@ -223,10 +242,22 @@ pub fn run_with_progress(
     options: &PipelineOptions,
     progress: &mut dyn FnMut(usize, &str),
 ) -> Result<PipelineResult> {
+    run_cancellable(mesh, options, progress, None)
+}
+
+/// [`run_with_progress`] that also stops with [`Error::Cancelled`](crate::Error::Cancelled) at
+/// the next stage once `cancel` is set (from the progress callback or another thread).
+pub fn run_cancellable(
+    mesh: &Mesh,
+    options: &PipelineOptions,
+    progress: &mut dyn FnMut(usize, &str),
+    cancel: Option<&CancelToken>,
+) -> Result<PipelineResult> {
     options.validate()?;
     let start = Instant::now();
     let mut st = Stages {
         progress,
+        cancel,
         next: 0,
         timings: Vec::new(),
     };
@@ -385,5 +416,25 @@ mod tests {
         assert_eq!(doc["mesh"]["n_vertices"], mesh.n_vertices());
         assert_eq!(doc["visits"].as_array().unwrap().len(), r.path.visits.len());
         assert_eq!(doc["options"]["offset"], 30.0);
+    }
+
+    #[test]
+    fn a_cancelled_run_stops_at_the_next_stage() {
+        let mesh = crate::prototype::two_branch(&crate::prototype::PrototypeOptions::default()).unwrap();
+        let token = CancelToken::default();
+        let mut seen = Vec::new();
+        let r = run_cancellable(
+            &mesh,
+            &PipelineOptions::default(),
+            &mut |i, _| {
+                seen.push(i);
+                if i == 3 {
+                    token.cancel();
+                }
+            },
+            Some(&token),
+        );
+        assert_eq!(r.unwrap_err(), crate::Error::Cancelled);
+        assert_eq!(seen, vec![0, 1, 2, 3]);
     }
 }

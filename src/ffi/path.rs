@@ -192,6 +192,79 @@ pub unsafe extern "C" fn appg_pipeline_run(
     out: *mut *mut appg_path,
     err: *mut *mut appg_error,
 ) -> appg_status {
+    pipeline_run(mesh, options_json, progress, userdata, std::ptr::null(), out, err)
+}
+
+/// A flag that stops a running `appg_pipeline_run_cancellable`. Shareable between threads:
+/// `appg_cancel_token_cancel` may be called from any thread (or from the progress callback)
+/// while a pipeline runs with it.
+pub struct appg_cancel_token {
+    token: pipeline::CancelToken,
+}
+
+/// A new, unset cancel token. Ownership: free it with `appg_cancel_token_free`, after every run
+/// that uses it has returned. Thread-safe.
+#[no_mangle]
+pub unsafe extern "C" fn appg_cancel_token_new(
+    out: *mut *mut appg_cancel_token,
+    err: *mut *mut appg_error,
+) -> appg_status {
+    guard(err, || {
+        let out = output(out, "out")?;
+        put_handle(
+            out,
+            appg_cancel_token {
+                token: pipeline::CancelToken::default(),
+            },
+        );
+        Ok(())
+    })
+}
+
+/// Sets the token: runs using it return CANCELLED as their next stage starts. Thread-safe.
+#[no_mangle]
+pub unsafe extern "C" fn appg_cancel_token_cancel(
+    token: *const appg_cancel_token,
+    err: *mut *mut appg_error,
+) -> appg_status {
+    guard(err, || {
+        input(token, "token")?.token.cancel();
+        Ok(())
+    })
+}
+
+/// Frees a cancel token; NULL is a no-op. Not thread-safe with runs still using it.
+#[no_mangle]
+pub unsafe extern "C" fn appg_cancel_token_free(token: *mut appg_cancel_token) {
+    free_handle(token);
+}
+
+/// `appg_pipeline_run` that also polls `cancel` (may be NULL) as each stage starts and then
+/// returns CANCELLED, freeing everything it had computed and leaving `*out` untouched.
+/// Cancellation takes effect between stages (the longest, the heat method's factorisation, takes
+/// about 2 s at 300k vertices). Thread-safe.
+#[no_mangle]
+pub unsafe extern "C" fn appg_pipeline_run_cancellable(
+    mesh: *const appg_mesh,
+    options_json: *const c_char,
+    progress: appg_progress_fn,
+    userdata: *mut c_void,
+    cancel: *const appg_cancel_token,
+    out: *mut *mut appg_path,
+    err: *mut *mut appg_error,
+) -> appg_status {
+    pipeline_run(mesh, options_json, progress, userdata, cancel, out, err)
+}
+
+unsafe fn pipeline_run(
+    mesh: *const appg_mesh,
+    options_json: *const c_char,
+    progress: appg_progress_fn,
+    userdata: *mut c_void,
+    cancel: *const appg_cancel_token,
+    out: *mut *mut appg_path,
+    err: *mut *mut appg_error,
+) -> appg_status {
     guard(err, || {
         let mesh = input(mesh, "mesh")?;
         let options: PipelineOptions = if options_json.is_null() {
@@ -207,7 +280,12 @@ pub unsafe extern "C" fn appg_pipeline_run(
                 f(userdata, stage as u32, name.as_ptr());
             }
         };
-        let result = pipeline::run_with_progress(&mesh.mesh, &options, &mut report)?;
+        let cancel = if cancel.is_null() {
+            None
+        } else {
+            Some(&input(cancel, "cancel")?.token)
+        };
+        let result = pipeline::run_cancellable(&mesh.mesh, &options, &mut report, cancel)?;
         put_handle(
             out,
             appg_path {
