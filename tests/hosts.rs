@@ -7,6 +7,8 @@
 //! `APPG_REQUIRE_HOSTS=1` (set by `.ci/run`), where it fails.
 
 use appg::mesh::Mesh;
+use appg::pipeline::{self, PipelineOptions};
+use appg::prototype::{self, PrototypeOptions, Resolution};
 use std::fmt::Write as _;
 #[path = "support/native.rs"]
 mod native;
@@ -105,10 +107,40 @@ fn reference() -> &'static Path {
             })),
         );
         r.put("mesh.loop_perimeters", loops.iter().map(|l| l.perimeter));
+        chain_reference(&mut r);
         let path = scratch().join("reference.txt");
         std::fs::write(&path, r.0).expect("write reference");
         path
     })
+}
+
+/// Edges around the root of the chain's two-branch prototype: coarse, so that the whole chain
+/// stays quick under valgrind.
+const CHAIN_SEGMENTS: u32 = 16;
+
+/// What every stage computes on the two-branch prototype with default options, via the pipeline.
+fn chain_reference(r: &mut Reference) {
+    let options = PrototypeOptions {
+        resolution: Resolution::SegmentsAroundRoot(CHAIN_SEGMENTS),
+        ..PrototypeOptions::default()
+    };
+    let mesh = prototype::two_branch(&options).expect("two-branch prototype");
+    let result = pipeline::run(&mesh, &PipelineOptions::default()).expect("pipeline on the prototype");
+    r.put("chain.segments", [CHAIN_SEGMENTS]);
+    r.put("chain.n_vertices", [mesh.n_vertices()]);
+    r.put("chain.n_triangles", [mesh.n_triangles()]);
+    r.put("chain.source", &result.source_sinks.source);
+    r.put("chain.n_sinks", [result.source_sinks.sinks.len()]);
+    r.put("chain.n_levels", [result.raw_layers.levels.len()]);
+    r.put("chain.n_curves", [result.raw_layers.curves.len()]);
+    r.put("chain.n_edges", [result.graph.edges.len()]);
+    r.put("chain.n_branches", [result.graph.branches.len()]);
+    r.put("chain.joints", &result.graph.joints);
+    r.put("chain.order", &result.order.curves);
+    r.put("chain.jumps", &result.order.jumps);
+    r.put("chain.n_nodes", [result.lattice.nodes.len()]);
+    r.put("chain.n_struts", [result.lattice.struts.len()]);
+    r.put("chain.n_visits", [result.path.visits.len()]);
 }
 
 /// Compiles the C# binding and its tests into `<scratch>/<name>/AppgTests.exe`.

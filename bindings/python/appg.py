@@ -14,6 +14,7 @@ this file, else the system's search (LD_LIBRARY_PATH / PATH / DYLD_LIBRARY_PATH)
 import array
 import ctypes
 import enum
+import json
 import os
 import sys
 from ctypes import POINTER, byref, c_char, c_char_p, c_double, c_int32, c_int64, c_size_t, c_uint32, c_void_p
@@ -67,10 +68,113 @@ class BoundaryLoop(ctypes.Structure):
     ]
 
 
+class _Options(ctypes.Structure):
+    _default = None  # name of the appg_*_options_default function
+
+    @classmethod
+    def default(cls):
+        return getattr(load(), cls._default)()
+
+
+class HeatOptions(_Options):
+    """appg_heat_options; start from HeatOptions.default()."""
+
+    _default = "appg_heat_options_default"
+    _fields_ = [("time_step_factor", c_double), ("boundary", c_uint32)]
+
+
+class SliceOptions(_Options):
+    """appg_slice_options; start from SliceOptions.default()."""
+
+    _default = "appg_slice_options_default"
+    _fields_ = [
+        ("layer_interval", c_double),
+        ("layer_count", c_uint32),
+        ("min_loop_length", c_double),
+        ("saddle_clearance", c_double),
+        ("max_layers", c_size_t),
+    ]
+
+
+class LatticeOptions(_Options):
+    """appg_lattice_options; start from LatticeOptions.default()."""
+
+    _default = "appg_lattice_options_default"
+    _fields_ = [
+        ("node_interval", c_double),
+        ("offset", c_double),
+        ("offset_mode", c_uint32),
+        ("weave_pattern", c_uint32),
+        ("strut_min", c_double),
+        ("strut_max", c_double),
+    ]
+
+
+class PathOptions(_Options):
+    """appg_path_options; start from PathOptions.default()."""
+
+    _default = "appg_path_options_default"
+    _fields_ = [
+        ("speed", c_double),
+        ("travel_speed", c_double),
+        ("max_tilt_deg", c_double),
+        ("dwell", c_double),
+        ("strut_min", c_double),
+        ("strut_max", c_double),
+    ]
+
+
+class PrototypeOptions(_Options):
+    """appg_prototype_options; start from PrototypeOptions.default()."""
+
+    _default = "appg_prototype_options_default"
+    _fields_ = [
+        ("height", c_double),
+        ("resolution_kind", c_uint32),
+        ("resolution", c_double),
+        ("branch_count", c_uint32),
+        ("blend", c_double),
+        ("smoothing_rounds", c_uint32),
+    ]
+
+
+class CurveInfo(ctypes.Structure):
+    """appg_curve_info: the figures of one iso-curve."""
+
+    _fields_ = [
+        ("centre", c_double * 3),
+        ("level", c_double),
+        ("length", c_double),
+        ("level_index", c_uint32),
+        ("closed", ctypes.c_bool),
+    ]
+
+
+FIELD_GEODESIC, FIELD_EQUALISED = 0, 1
+RESOLUTION_SEGMENTS_AROUND_ROOT, RESOLUTION_EDGE_LENGTH = 0, 1
+NO_PARENT = 0xFFFFFFFF
+
+
+class StrutKind(enum.IntEnum):
+    HORIZONTAL_ZIGZAG = 0
+    HORIZONTAL = 1
+    VERTICAL_ZIGZAG = 2
+    INCLINED_ZIGZAG = 3
+    TRAVEL = 4
+
+
+class _Opaque(ctypes.Structure):
+    pass
+
+
 _ERR = POINTER(POINTER(_Error))
 _MESH = POINTER(_Mesh)
 _D, _U = POINTER(c_double), POINTER(c_uint32)
 _SZ = POINTER(c_size_t)
+_H = POINTER(_Opaque)  # every other handle type: the binding's classes keep them apart
+_OUT = POINTER(_H)
+_TEXT = POINTER(c_char)
+PROGRESS_FN = ctypes.CFUNCTYPE(None, c_void_p, c_uint32, c_char_p)
 
 # name: (restype, argtypes) for every function the binding calls.
 _SIGNATURES = {
@@ -94,6 +198,69 @@ _SIGNATURES = {
     "appg_mesh_boundary_loops": (c_int32, [_MESH, _U, c_size_t, _SZ, _U, c_size_t, _SZ, _ERR]),
     "appg_mesh_boundary_loop": (c_int32, [_MESH, c_size_t, POINTER(BoundaryLoop), _ERR]),
     "appg_mesh_warnings": (c_int32, [_MESH, POINTER(c_char), c_size_t, _SZ, _ERR]),
+    "appg_prototype_options_default": (PrototypeOptions, []),
+    "appg_prototype_two_branch": (c_int32, [POINTER(PrototypeOptions), POINTER(_MESH), _ERR]),
+    "appg_prototype_multi_branch": (c_int32, [POINTER(PrototypeOptions), POINTER(_MESH), _ERR]),
+    "appg_prototype_multi_level": (c_int32, [POINTER(PrototypeOptions), POINTER(_MESH), _ERR]),
+    "appg_ends_select": (c_int32, [_MESH, c_int64, _U, c_size_t, _U, c_size_t, _OUT, _ERR]),
+    "appg_ends_free": (None, [_H]),
+    "appg_ends_source": (c_int32, [_H, _U, c_size_t, _SZ, _ERR]),
+    "appg_ends_source_loop": (c_int32, [_H, POINTER(c_int64), _ERR]),
+    "appg_ends_sinks": (c_int32, [_H, _U, c_size_t, _SZ, _U, c_size_t, _SZ, _ERR]),
+    "appg_ends_warnings": (c_int32, [_H, _TEXT, c_size_t, _SZ, _ERR]),
+    "appg_heat_options_default": (HeatOptions, []),
+    "appg_heat_solver_new": (c_int32, [_MESH, POINTER(HeatOptions), _OUT, _ERR]),
+    "appg_heat_solver_free": (None, [_H]),
+    "appg_heat_solver_distance": (c_int32, [_H, _U, c_size_t, _D, c_size_t, _SZ, _ERR]),
+    "appg_heat_solver_layer_field": (c_int32, [_H, _H, c_uint32, c_double, _OUT, _ERR]),
+    "appg_layer_field_free": (None, [_H]),
+    "appg_layer_field_values": (c_int32, [_H, _D, c_size_t, _SZ, _ERR]),
+    "appg_layer_field_sink_values": (c_int32, [_H, _D, c_size_t, _SZ, _ERR]),
+    "appg_layer_field_sink_layers": (c_int32, [_H, _U, c_size_t, _SZ, _ERR]),
+    "appg_layer_field_warnings": (c_int32, [_H, _TEXT, c_size_t, _SZ, _ERR]),
+    "appg_slice_options_default": (SliceOptions, []),
+    "appg_layers_slice": (c_int32, [_MESH, _D, c_size_t, POINTER(SliceOptions), _OUT, _ERR]),
+    "appg_layers_free": (None, [_H]),
+    "appg_layers_n_curves": (c_int32, [_H, _SZ, _ERR]),
+    "appg_layers_levels": (c_int32, [_H, _D, c_size_t, _SZ, _ERR]),
+    "appg_layers_points": (c_int32, [_H, _D, c_size_t, _SZ, _U, c_size_t, _SZ, _ERR]),
+    "appg_layers_curves": (c_int32, [_H, POINTER(CurveInfo), c_size_t, _SZ, _ERR]),
+    "appg_layers_warnings": (c_int32, [_H, _TEXT, c_size_t, _SZ, _ERR]),
+    "appg_layers_adjust": (c_int32, [_H, _H, _H, _OUT, _ERR]),
+    "appg_graph_build": (c_int32, [_MESH, _D, c_size_t, _H, _OUT, _ERR]),
+    "appg_graph_free": (None, [_H]),
+    "appg_graph_n_curves": (c_int32, [_H, _SZ, _ERR]),
+    "appg_graph_edges": (c_int32, [_H, _U, c_size_t, _SZ, _ERR]),
+    "appg_graph_joints": (c_int32, [_H, _U, c_size_t, _SZ, _ERR]),
+    "appg_graph_branches": (c_int32, [_H, _U, c_size_t, _SZ, _U, c_size_t, _SZ, _ERR]),
+    "appg_graph_branch_parents": (c_int32, [_H, _U, c_size_t, _SZ, _ERR]),
+    "appg_graph_curve_paths": (c_int32, [_H, _U, c_size_t, _SZ, _ERR]),
+    "appg_graph_cycles": (c_int32, [_H, _U, c_size_t, _SZ, _U, c_size_t, _SZ, _ERR]),
+    "appg_graph_report_json": (c_int32, [_H, _TEXT, c_size_t, _SZ, _ERR]),
+    "appg_graph_warnings": (c_int32, [_H, _TEXT, c_size_t, _SZ, _ERR]),
+    "appg_order_dfs": (c_int32, [_H, _H, _OUT, _ERR]),
+    "appg_order_lfs": (c_int32, [_H, _H, _OUT, _ERR]),
+    "appg_order_new": (c_int32, [_H, _H, _U, c_size_t, _OUT, _ERR]),
+    "appg_order_validate": (c_int32, [_H, _U, c_size_t, _ERR]),
+    "appg_order_free": (None, [_H]),
+    "appg_order_curves": (c_int32, [_H, _U, c_size_t, _SZ, _ERR]),
+    "appg_order_jumps": (c_int32, [_H, _U, c_size_t, _SZ, _ERR]),
+    "appg_order_jump_travel": (c_int32, [_H, POINTER(c_double), _ERR]),
+    "appg_lattice_options_default": (LatticeOptions, []),
+    "appg_lattice_build": (c_int32, [_MESH, _H, _H, _H, POINTER(LatticeOptions), _OUT, _ERR]),
+    "appg_lattice_free": (None, [_H]),
+    "appg_lattice_nodes": (c_int32, [_H, _D, c_size_t, _SZ, _ERR]),
+    "appg_lattice_node_paths": (c_int32, [_H, _U, c_size_t, _SZ, _ERR]),
+    "appg_lattice_struts": (c_int32, [_H, _U, c_size_t, _SZ, _ERR]),
+    "appg_lattice_strut_kinds": (c_int32, [_H, _U, c_size_t, _SZ, _ERR]),
+    "appg_path_options_default": (PathOptions, []),
+    "appg_path_build": (c_int32, [_H, _H, _H, POINTER(PathOptions), _OUT, _ERR]),
+    "appg_path_free": (None, [_H]),
+    "appg_path_visits_xyz": (c_int32, [_H, _D, c_size_t, _SZ, _ERR]),
+    "appg_path_visit_axes": (c_int32, [_H, _D, c_size_t, _SZ, _ERR]),
+    "appg_path_visits": (c_int32, [_H, _U, c_size_t, _SZ, _U, c_size_t, _SZ, _ERR]),
+    "appg_path_report_json": (c_int32, [_H, _TEXT, c_size_t, _SZ, _ERR]),
+    "appg_pipeline_run": (c_int32, [_MESH, c_char_p, PROGRESS_FN, c_void_p, _OUT, _ERR]),
 }
 
 _lib = None
@@ -206,6 +373,12 @@ def _read(name, handle, typecode, ctype):
 
 def _read_groups(name, handle, typecode, ctype):
     """A values + offsets result as a list of arrays (group i = values[offsets[i]:offsets[i + 1]])."""
+    values, offsets = _read_pair(name, handle, typecode, ctype, _UINT32, c_uint32)
+    return [values[offsets[i] : offsets[i + 1]] for i in range(len(offsets) - 1)]
+
+
+def _read_pair(name, handle, typecode, ctype, typecode2, ctype2):
+    """A result in two buffers written together (values + offsets, or two parallel arrays)."""
     lib = load()
     nv, no = c_size_t(), c_size_t()
     err = POINTER(_Error)()
@@ -214,9 +387,14 @@ def _read_groups(name, handle, typecode, ctype):
         raise _take(status, err)
     lib.appg_error_free(err)
     values, vbuf = _out(typecode, ctype, nv.value)
-    offsets, obuf = _out(_UINT32, c_uint32, no.value)
-    _call(name, handle, vbuf, nv.value, byref(nv), obuf, no.value, byref(no))
-    return [values[offsets[i] : offsets[i + 1]] for i in range(len(offsets) - 1)]
+    second, sbuf = _out(typecode2, ctype2, no.value)
+    _call(name, handle, vbuf, nv.value, byref(nv), sbuf, no.value, byref(no))
+    return values, second
+
+
+def _text(name, handle):
+    """A NUL-terminated UTF-8 result as str."""
+    return _read(name, handle, "b", c_char).tobytes().rstrip(b"\0").decode("utf-8")
 
 
 def points(xyz):
@@ -319,5 +497,311 @@ class Mesh(_Handle):
         return info
 
     def warnings(self):
-        text = _read("appg_mesh_warnings", self, "b", c_char)
-        return text.tobytes().rstrip(b"\0").decode("utf-8")
+        return _text("appg_mesh_warnings", self)
+
+    @classmethod
+    def two_branch(cls, options=None):
+        """The two-branch prototype (paper Fig. 1a); `options` a PrototypeOptions (None: defaults)."""
+        return cls._prototype("appg_prototype_two_branch", options)
+
+    @classmethod
+    def multi_branch(cls, options=None):
+        return cls._prototype("appg_prototype_multi_branch", options)
+
+    @classmethod
+    def multi_level(cls, options=None):
+        return cls._prototype("appg_prototype_multi_level", options)
+
+    @classmethod
+    def _prototype(cls, name, options):
+        options = options or PrototypeOptions.default()
+        return _make(cls, _MESH, name, byref(options))
+
+
+
+def _make(cls, ptr_type, name, *args, keep=()):
+    """Calls `name(*args, &out, &err)` and wraps `out` in a `cls`; `keep`: handles it depends on."""
+    out = ptr_type()
+    _call(name, *args, byref(out))
+    obj = cls.__new__(cls)
+    _Handle.__init__(obj, out)
+    obj._keep = keep
+    return obj
+
+
+class Ends(_Handle):
+    """The chosen source and sinks (appg_ends). Source: `source_vertices` if given, else boundary loop
+    `source_loop`, else (-1) the lowest loop; sinks: `sink_vertices` if given, else the other loops."""
+
+    _free = "appg_ends_free"
+
+    def __init__(self, mesh, source_loop=-1, source_vertices=None, sink_vertices=None):
+        sv, nsv = _uints(source_vertices)
+        kv, nkv = _uints(sink_vertices)
+        out = _H()
+        _call("appg_ends_select", mesh, source_loop, sv, nsv, kv, nkv, byref(out))
+        super().__init__(out)
+
+    def source(self):
+        return _read("appg_ends_source", self, _UINT32, c_uint32)
+
+    @property
+    def source_loop(self):
+        n = c_int64()
+        _call("appg_ends_source_loop", self, byref(n))
+        return n.value
+
+    def sinks(self):
+        return _read_groups("appg_ends_sinks", self, _UINT32, c_uint32)
+
+    def warnings(self):
+        return _text("appg_ends_warnings", self)
+
+
+class HeatSolver(_Handle):
+    """The heat method factorised once for a mesh (appg_heat_solver); solve any number of times."""
+
+    _free = "appg_heat_solver_free"
+
+    def __init__(self, mesh, options=None):
+        options = options or HeatOptions.default()
+        out = _H()
+        _call("appg_heat_solver_new", mesh, byref(options), byref(out))
+        super().__init__(out)
+        self._n = mesh.n_vertices
+
+    def distance(self, sources):
+        s, ns = _uints(sources)
+        data, buf = _out("d", c_double, self._n)
+        n = c_size_t()
+        _call("appg_heat_solver_distance", self, s, ns, buf, self._n, byref(n))
+        return data[: n.value]
+
+    def layer_field(self, ends, kind=FIELD_EQUALISED, layer_interval=None):
+        """The field from `ends`' source to its sinks (default: equalised, as the pipeline);
+        `layer_interval` None: the slicing default."""
+        interval = SliceOptions.default().layer_interval if layer_interval is None else layer_interval
+        return _make(LayerField, _H, "appg_heat_solver_layer_field", self, ends, kind, interval, keep=(ends,))
+
+
+class LayerField(_Handle):
+    """One value per vertex (mm, 0 on the source) with per-sink figures (appg_layer_field)."""
+
+    _free = "appg_layer_field_free"
+
+    def values(self):
+        return _read("appg_layer_field_values", self, "d", c_double)
+
+    def sink_values(self):
+        return _read("appg_layer_field_sink_values", self, "d", c_double)
+
+    def sink_layers(self):
+        return _read("appg_layer_field_sink_layers", self, _UINT32, c_uint32)
+
+    def warnings(self):
+        return _text("appg_layer_field_warnings", self)
+
+
+class Layers(_Handle):
+    """Printing layers, iso-curves of a field (appg_layers). Layers.slice(mesh, field) makes them."""
+
+    _free = "appg_layers_free"
+
+    @classmethod
+    def slice(cls, mesh, field, options=None):
+        """`field`: one value per vertex (a LayerField's values(), possibly edited)."""
+        options = options or SliceOptions.default()
+        f, nf = _doubles(field)
+        return _make(cls, _H, "appg_layers_slice", mesh, f, nf, byref(options), keep=(mesh,))
+
+    @property
+    def n_curves(self):
+        n = c_size_t()
+        _call("appg_layers_n_curves", self, byref(n))
+        return n.value
+
+    def levels(self):
+        return _read("appg_layers_levels", self, "d", c_double)
+
+    def points(self):
+        """Per curve, its (x, y, z) points; points[0] is the seam."""
+        xyz, offsets = _read_pair("appg_layers_points", self, "d", c_double, _UINT32, c_uint32)
+        return [points(xyz[3 * offsets[i] : 3 * offsets[i + 1]]) for i in range(len(offsets) - 1)]
+
+    def curves(self):
+        n = self.n_curves
+        infos = (CurveInfo * n)()
+        got = c_size_t()
+        _call("appg_layers_curves", self, infos, n, byref(got))
+        return list(infos[: got.value])
+
+    def warnings(self):
+        return _text("appg_layers_warnings", self)
+
+    def adjust(self, graph, order):
+        """New layers with seams aligned and orientations agreed along `order` (Algorithm 3)."""
+        return _make(Layers, _H, "appg_layers_adjust", self, graph, order, keep=(self, graph, order))
+
+
+class Graph(_Handle):
+    """The graph of curves (appg_graph) of layers sliced from `field` on `mesh`."""
+
+    _free = "appg_graph_free"
+
+    def __init__(self, mesh, field, layers):
+        f, nf = _doubles(field)
+        out = _H()
+        _call("appg_graph_build", mesh, f, nf, layers, byref(out))
+        super().__init__(out)
+        self._keep = (layers,)
+
+    @property
+    def n_curves(self):
+        n = c_size_t()
+        _call("appg_graph_n_curves", self, byref(n))
+        return n.value
+
+    def edges(self):
+        flat = _read("appg_graph_edges", self, _UINT32, c_uint32)
+        return [tuple(flat[i : i + 2]) for i in range(0, len(flat), 2)]
+
+    def joints(self):
+        return _read("appg_graph_joints", self, _UINT32, c_uint32)
+
+    def branches(self):
+        return _read_groups("appg_graph_branches", self, _UINT32, c_uint32)
+
+    def branch_parents(self):
+        return _read("appg_graph_branch_parents", self, _UINT32, c_uint32)
+
+    def curve_paths(self):
+        """For each curve its DataTree path (branch, layer)."""
+        flat = _read("appg_graph_curve_paths", self, _UINT32, c_uint32)
+        return [tuple(flat[i : i + 2]) for i in range(0, len(flat), 2)]
+
+    def cycles(self):
+        return _read_groups("appg_graph_cycles", self, _UINT32, c_uint32)
+
+    def report(self):
+        return json.loads(_text("appg_graph_report_json", self))
+
+    def warnings(self):
+        return _text("appg_graph_warnings", self)
+
+
+class Order(_Handle):
+    """A printing order of the curves (appg_order): Order.dfs / Order.lfs, or Order(graph, layers,
+    curves) from an edited sequence (check it with Order.validate)."""
+
+    _free = "appg_order_free"
+
+    def __init__(self, graph, layers, curves):
+        c, nc = _uints(curves)
+        out = _H()
+        _call("appg_order_new", graph, layers, c, nc, byref(out))
+        super().__init__(out)
+        self._keep = (graph, layers)
+
+    @classmethod
+    def dfs(cls, graph, layers):
+        return _make(cls, _H, "appg_order_dfs", graph, layers, keep=(graph, layers))
+
+    @classmethod
+    def lfs(cls, graph, layers):
+        return _make(cls, _H, "appg_order_lfs", graph, layers, keep=(graph, layers))
+
+    @staticmethod
+    def validate(graph, curves):
+        """Raises AppgError (TOPOLOGY) naming the position at fault unless `curves` is a valid order."""
+        c, nc = _uints(curves)
+        _call("appg_order_validate", graph, c, nc)
+
+    def curves(self):
+        return _read("appg_order_curves", self, _UINT32, c_uint32)
+
+    def jumps(self):
+        return _read("appg_order_jumps", self, _UINT32, c_uint32)
+
+    @property
+    def jump_travel(self):
+        v = c_double()
+        _call("appg_order_jump_travel", self, byref(v))
+        return v.value
+
+
+class Lattice(_Handle):
+    """The woven lattice (appg_lattice) over adjusted layers; `mesh` only for the surface-normal offset."""
+
+    _free = "appg_lattice_free"
+
+    def __init__(self, layers, graph, order, options=None, mesh=None):
+        options = options or LatticeOptions.default()
+        out = _H()
+        _call("appg_lattice_build", mesh, layers, graph, order, byref(options), byref(out))
+        super().__init__(out)
+        self._keep = (layers, graph, order)
+
+    def nodes(self):
+        return points(_read("appg_lattice_nodes", self, "d", c_double))
+
+    def node_paths(self):
+        """Per node (branch, layer, k, external)."""
+        flat = _read("appg_lattice_node_paths", self, _UINT32, c_uint32)
+        return [tuple(flat[i : i + 4]) for i in range(0, len(flat), 4)]
+
+    def struts(self):
+        flat = _read("appg_lattice_struts", self, _UINT32, c_uint32)
+        return [tuple(flat[i : i + 2]) for i in range(0, len(flat), 2)]
+
+    def strut_kinds(self):
+        return [StrutKind(k) for k in _read("appg_lattice_strut_kinds", self, _UINT32, c_uint32)]
+
+
+class Path(_Handle):
+    """The printing path (appg_path): node visits with tool axes, and its printability report."""
+
+    _free = "appg_path_free"
+
+    def __init__(self, lattice, graph, layers, options=None):
+        options = options or PathOptions.default()
+        out = _H()
+        _call("appg_path_build", lattice, graph, layers, byref(options), byref(out))
+        super().__init__(out)
+        self._keep = (lattice, graph, layers)
+
+    @classmethod
+    def pipeline(cls, mesh, options=None, progress=None):
+        """The whole pipeline in one call. `options`: a dict of pipeline options (missing: defaults);
+        `progress(stage, name)` is called as each stage starts. An exception it raises is re-raised
+        once the run is over."""
+        raised = []
+
+        def report(_userdata, stage, name):
+            if progress is not None and not raised:
+                try:
+                    progress(stage, name.decode("utf-8"))
+                except BaseException as e:  # noqa: B036 -- must not unwind through the library
+                    raised.append(e)
+
+        callback = PROGRESS_FN(report)
+        text = None if options is None else json.dumps(options).encode("utf-8")
+        path = _make(cls, _H, "appg_pipeline_run", mesh, text, callback, None)
+        if raised:
+            path.close()
+            raise raised[0]
+        return path
+
+    def visits_xyz(self):
+        return points(_read("appg_path_visits_xyz", self, "d", c_double))
+
+    def visit_axes(self):
+        return points(_read("appg_path_visit_axes", self, "d", c_double))
+
+    def visits(self):
+        """(nodes, kinds): per visit the lattice node and the StrutKind of the move into it."""
+        nodes, kinds = _read_pair("appg_path_visits", self, _UINT32, c_uint32, _UINT32, c_uint32)
+        return nodes, [StrutKind(k) for k in kinds]
+
+    def report(self):
+        """{"printability": ..., "figures": ...}"""
+        return json.loads(_text("appg_path_report_json", self))

@@ -12,7 +12,7 @@ import unittest
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import appg  # noqa: E402
-from appg import AppgError, Mesh, Status  # noqa: E402
+from appg import AppgError, Ends, Graph, HeatSolver, Lattice, Layers, Mesh, Order, Path, Status, StrutKind  # noqa: E402
 
 
 def read_reference(path):
@@ -118,6 +118,126 @@ class MeshTest(BindingTest):
         m.close()
         m.close()  # idempotent
         self.assertRaisesAppg(Status.NULL_ARGUMENT, "`mesh` is NULL", lambda: m.n_vertices)
+
+
+def chain_prototype():
+    options = appg.PrototypeOptions.default()
+    options.resolution_kind = appg.RESOLUTION_SEGMENTS_AROUND_ROOT
+    options.resolution = one("chain.segments")
+    return Mesh.two_branch(options)
+
+
+class ChainTest(BindingTest):
+    """Every stage called one by one from Python agrees with the Rust pipeline on the same prototype."""
+
+    @classmethod
+    def setUpClass(cls):
+        if REF is None:
+            return
+        cls.mesh = chain_prototype()
+        cls.ends = Ends(cls.mesh)
+        cls.solver = HeatSolver(cls.mesh)
+        cls.field = cls.solver.layer_field(cls.ends).values()
+        cls.layers = Layers.slice(cls.mesh, cls.field)
+        cls.graph = Graph(cls.mesh, cls.field, cls.layers)
+        cls.order = Order.dfs(cls.graph, cls.layers)
+
+    def test_prototype_and_ends(self):
+        self.assertEqual(self.mesh.n_vertices, one("chain.n_vertices"))
+        self.assertEqual(self.mesh.n_triangles, one("chain.n_triangles"))
+        self.assertEqual(self.mesh.n_boundary_loops, 3)
+        self.assertEqual(list(self.ends.source()), ints("chain.source"))
+        self.assertEqual(len(self.ends.sinks()), one("chain.n_sinks"))
+        self.assertGreaterEqual(self.ends.source_loop, 0)
+
+    def test_heat_field(self):
+        self.assertEqual(len(self.field), self.mesh.n_vertices)
+        self.assertTrue(all(self.field[v] == 0.0 for v in ints("chain.source")))
+        source_distance = self.solver.distance(ints("chain.source"))
+        self.assertEqual(len(source_distance), self.mesh.n_vertices)
+        self.assertGreater(max(source_distance), 0.5 * self.mesh_height())
+        with self.solver.layer_field(self.ends, appg.FIELD_EQUALISED) as f:
+            self.assertEqual(len(f.sink_layers()), one("chain.n_sinks"))
+            self.assertEqual(len(f.sink_values()), one("chain.n_sinks"))
+
+    def mesh_height(self):
+        return max(self.mesh.positions()[2::3]) - min(self.mesh.positions()[2::3])
+
+    def test_layers_and_graph(self):
+        self.assertEqual(len(self.layers.levels()), one("chain.n_levels"))
+        self.assertEqual(self.layers.n_curves, one("chain.n_curves"))
+        curves = self.layers.curves()
+        self.assertEqual(len(curves), one("chain.n_curves"))
+        self.assertEqual(len(self.layers.points()), one("chain.n_curves"))
+        self.assertTrue(all(c.closed for c in curves))
+        self.assertEqual(self.graph.n_curves, one("chain.n_curves"))
+        self.assertEqual(len(self.graph.edges()), one("chain.n_edges"))
+        self.assertEqual(list(self.graph.joints()), ints("chain.joints"))
+        branches = self.graph.branches()
+        self.assertEqual(len(branches), one("chain.n_branches"))
+        self.assertEqual(sorted(c for b in branches for c in b), list(range(self.graph.n_curves)))
+        self.assertEqual(list(self.graph.branch_parents()).count(appg.NO_PARENT), 1)
+        self.assertEqual(self.graph.cycles(), [])
+        report = self.graph.report()
+        self.assertEqual(report["n_curves"], one("chain.n_curves"))
+        self.assertEqual(report["class"], "TwoBranch")
+
+    def test_order_and_validation(self):
+        curves = list(self.order.curves())
+        self.assertEqual(curves, ints("chain.order"))
+        self.assertEqual(list(self.order.jumps()), ints("chain.jumps"))
+        self.assertGreater(self.order.jump_travel, 0.0)
+        Order.validate(self.graph, curves)  # the DFS order passes
+        edited = list(curves)
+        edited[0], edited[1] = edited[1], edited[0]
+        self.assertRaisesAppg(Status.TOPOLOGY, f"Criteria 2, position 0: curve {curves[1]} is printed before curve {curves[0]}", Order.validate, self.graph, edited)
+        with Order(self.graph, self.layers, edited) as o:  # measured, not judged
+            self.assertEqual(list(o.curves()), edited)
+        self.assertRaisesAppg(Status.TOPOLOGY, "invalid printing order", self.layers.adjust, self.graph, Order(self.graph, self.layers, edited))
+
+    def test_adjust_lattice_path(self):
+        with self.layers.adjust(self.graph, self.order) as adjusted:
+            self.assertEqual(adjusted.n_curves, one("chain.n_curves"))
+            with Lattice(adjusted, self.graph, self.order) as lattice:
+                self.assertEqual(len(lattice.nodes()), one("chain.n_nodes"))
+                self.assertEqual(len(lattice.node_paths()), one("chain.n_nodes"))
+                self.assertEqual(len(lattice.struts()), one("chain.n_struts"))
+                self.assertEqual(len(lattice.strut_kinds()), one("chain.n_struts"))
+                with Path(lattice, self.graph, adjusted) as path:
+                    nodes, kinds = path.visits()
+                    self.assertEqual(len(nodes), one("chain.n_visits"))
+                    self.assertEqual(kinds[0], StrutKind.TRAVEL)
+                    self.assertEqual(len(path.visits_xyz()), one("chain.n_visits"))
+                    self.assertTrue(all(abs(math.hypot(*a) - 1.0) < 1e-9 for a in path.visit_axes()))
+                    figures = path.report()["figures"]
+                    self.assertEqual(figures["n_node"], one("chain.n_nodes"))
+                    self.assertEqual(figures["n_strut"], one("chain.n_struts"))
+
+    def test_pipeline_with_progress(self):
+        stages = []
+        with Path.pipeline(self.mesh, progress=lambda i, name: stages.append((i, name))) as path:
+            self.assertEqual(len(path.visits()[0]), one("chain.n_visits"))
+        self.assertEqual([i for i, _ in stages], list(range(len(stages))))
+        self.assertEqual(stages[0][1], "source/sinks")
+        self.assertEqual(stages[-1][1], "path")
+
+        def cancel(i, name):
+            raise KeyboardInterrupt(name)
+
+        with self.assertRaises(KeyboardInterrupt):  # the callback's exception comes back to the caller
+            Path.pipeline(self.mesh, progress=cancel)
+        self.assertRaisesAppg(Status.INVALID_ARGUMENT, "layer_interval must be a finite number > 0, got -1", Path.pipeline, self.mesh, {"layer_interval": -1})
+
+    def test_bad_input_raises_with_the_native_message(self):
+        n = self.mesh.n_vertices
+        self.assertRaisesAppg(Status.INVALID_ARGUMENT, "source loop 99 does not exist: the mesh has 3 boundary loops", Ends, self.mesh, 99)
+        self.assertRaisesAppg(Status.INVALID_ARGUMENT, f"source vertex {n} does not exist: the mesh has {n} vertices", self.solver.distance, [n])
+        short = self.field[:-1]
+        self.assertRaisesAppg(Status.INVALID_ARGUMENT, f"the field has {n - 1} values, but the mesh has {n} vertices", Layers.slice, self.mesh, short)
+        self.assertRaisesAppg(Status.INVALID_ARGUMENT, f"the field has {n - 1} values, but the mesh has {n} vertices", Graph, self.mesh, short, self.layers)
+        closed = Layers.slice(self.mesh, self.field)
+        closed.close()
+        self.assertRaisesAppg(Status.NULL_ARGUMENT, "is NULL", Graph, self.mesh, self.field, closed)
 
 
 if __name__ == "__main__":
