@@ -280,6 +280,7 @@ fn csharp_binding_under_mono_is_valgrind_clean_in_appg() {
         .iter()
         .map(String::as_str)
         .filter(|r| r.contains("appg::") || r.contains("appg_") || r.contains("libappg"))
+        .filter(|r| !is_std_current_thread(r))
         .collect();
     for line in log
         .lines()
@@ -300,6 +301,13 @@ fn csharp_binding_under_mono_is_valgrind_clean_in_appg() {
         "valgrind records through appg:\n{}",
         in_appg.join("\n")
     );
+}
+
+/// std's handle of the current thread, made the first time appg (the heat solver's scoped threads)
+/// asks for it on mono's main thread and freed only when that thread exits, after valgrind's leak
+/// check: "possibly lost" by design of std, not a leak of appg's.
+fn is_std_current_thread(record: &str) -> bool {
+    record.contains("possibly lost") && record.contains("std::thread::current::init_current")
 }
 
 /// The error and leak records of a valgrind log: the blocks between empty `==pid==` lines that

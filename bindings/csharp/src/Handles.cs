@@ -20,4 +20,76 @@ namespace Appg
             return true;
         }
     }
+
+    public sealed class EndsHandle : AppgHandle
+    {
+        protected override bool ReleaseHandle()
+        {
+            Native.appg_ends_free(handle);
+            return true;
+        }
+    }
+
+    public sealed class HeatSolverHandle : AppgHandle
+    {
+        protected override bool ReleaseHandle()
+        {
+            Native.appg_heat_solver_free(handle);
+            return true;
+        }
+    }
+
+    public sealed class LayerFieldHandle : AppgHandle
+    {
+        protected override bool ReleaseHandle()
+        {
+            Native.appg_layer_field_free(handle);
+            return true;
+        }
+    }
+
+    public sealed class LayersHandle : AppgHandle
+    {
+        protected override bool ReleaseHandle()
+        {
+            Native.appg_layers_free(handle);
+            return true;
+        }
+    }
+
+    public sealed class GraphHandle : AppgHandle
+    {
+        protected override bool ReleaseHandle()
+        {
+            Native.appg_graph_free(handle);
+            return true;
+        }
+    }
+
+    public sealed class OrderHandle : AppgHandle
+    {
+        protected override bool ReleaseHandle()
+        {
+            Native.appg_order_free(handle);
+            return true;
+        }
+    }
+
+    public sealed class LatticeHandle : AppgHandle
+    {
+        protected override bool ReleaseHandle()
+        {
+            Native.appg_lattice_free(handle);
+            return true;
+        }
+    }
+
+    public sealed class PathHandle : AppgHandle
+    {
+        protected override bool ReleaseHandle()
+        {
+            Native.appg_path_free(handle);
+            return true;
+        }
+    }
 }

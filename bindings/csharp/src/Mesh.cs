@@ -21,6 +21,17 @@ namespace Appg
             Errors.Check(status, err);
         }
 
+        private Mesh(MeshHandle handle) { Handle = handle; }
+
+        /// <summary>The two-branch prototype (paper Fig. 1a), root opening at z = 0.</summary>
+        public static Mesh TwoBranch(PrototypeOptions options)
+        {
+            MeshHandle h;
+            IntPtr err;
+            Errors.Check(Native.appg_prototype_two_branch(ref options, out h, out err), err);
+            return new Mesh(h);
+        }
+
         /// <summary>A triangle mesh: 3 indices per triangle.</summary>
         public static Mesh FromTriangles(double[] xyz, uint[] triangles)
         {

@@ -24,7 +24,7 @@ namespace Appg
         public Point3 Normal => new Point3(NormalX, NormalY, NormalZ);
     }
 
-    internal static class Native
+    internal static partial class Native
     {
         internal const string Lib = "appg";
         private const CallingConvention Cdecl = CallingConvention.Cdecl;

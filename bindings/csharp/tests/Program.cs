@@ -42,6 +42,7 @@ namespace Appg.Tests
             Check.Equal("APPG_STATUS_TOPOLOGY", Library.StatusName(Status.Topology), "status name");
             Check.Throws(Status.Panic, "panic", Library.DebugPanic, "a panic behind the ABI");
             MeshTests.Run(r);
+            ChainTests.Run(r);
         }
     }
 }

@@ -1,0 +1,148 @@
+// P/Invoke declarations and option structs of the stages after the mesh (include/appg.h), in pipeline order.
+using System;
+using System.Runtime.InteropServices;
+
+namespace Appg
+{
+    [StructLayout(LayoutKind.Sequential)]
+    public struct PrototypeOptions
+    {
+        public double Height;
+        public uint ResolutionKind;
+        public double Resolution;
+        public uint BranchCount;
+        public double Blend;
+        public uint SmoothingRounds;
+
+        public static PrototypeOptions Default => Native.appg_prototype_options_default();
+    }
+
+    [StructLayout(LayoutKind.Sequential)]
+    public struct HeatOptions
+    {
+        public double TimeStepFactor;
+        public uint Boundary;
+
+        public static HeatOptions Default => Native.appg_heat_options_default();
+    }
+
+    [StructLayout(LayoutKind.Sequential)]
+    public struct SliceOptions
+    {
+        public double LayerInterval;
+        public uint LayerCount;
+        public double MinLoopLength;
+        public double SaddleClearance;
+        public UIntPtr MaxLayers;
+
+        public static SliceOptions Default => Native.appg_slice_options_default();
+    }
+
+    [StructLayout(LayoutKind.Sequential)]
+    public struct LatticeOptions
+    {
+        public double NodeInterval;
+        public double Offset;
+        public uint OffsetMode;
+        public uint WeavePattern;
+        public double StrutMin;
+        public double StrutMax;
+
+        public static LatticeOptions Default => Native.appg_lattice_options_default();
+    }
+
+    [StructLayout(LayoutKind.Sequential)]
+    public struct PathOptions
+    {
+        public double Speed;
+        public double TravelSpeed;
+        public double MaxTiltDeg;
+        public double Dwell;
+        public double StrutMin;
+        public double StrutMax;
+
+        public static PathOptions Default => Native.appg_path_options_default();
+    }
+
+    /// <summary>appg_progress_fn: called as each pipeline stage starts; `name` is NUL-terminated UTF-8.</summary>
+    [UnmanagedFunctionPointer(CallingConvention.Cdecl)]
+    internal delegate void ProgressFn(IntPtr userdata, uint stage, IntPtr name);
+
+    internal static partial class Native
+    {
+        [DllImport(Lib, CallingConvention = Cdecl)] internal static extern PrototypeOptions appg_prototype_options_default();
+        [DllImport(Lib, CallingConvention = Cdecl)]
+        internal static extern int appg_prototype_two_branch(ref PrototypeOptions options, out MeshHandle mesh, out IntPtr err);
+
+        [DllImport(Lib, CallingConvention = Cdecl)]
+        internal static extern int appg_ends_select(MeshHandle mesh, long sourceLoop, uint[] sourceVertices, UIntPtr nSource,
+            uint[] sinkVertices, UIntPtr nSink, out EndsHandle ends, out IntPtr err);
+        [DllImport(Lib, CallingConvention = Cdecl)] internal static extern void appg_ends_free(IntPtr ends);
+        [DllImport(Lib, CallingConvention = Cdecl)]
+        internal static extern int appg_ends_source(EndsHandle ends, uint[] v, UIntPtr capacity, out UIntPtr len, out IntPtr err);
+        [DllImport(Lib, CallingConvention = Cdecl)]
+        internal static extern int appg_ends_sinks(EndsHandle ends, uint[] v, UIntPtr vc, out UIntPtr vl, uint[] o, UIntPtr oc,
+            out UIntPtr ol, out IntPtr err);
+
+        [DllImport(Lib, CallingConvention = Cdecl)] internal static extern HeatOptions appg_heat_options_default();
+        [DllImport(Lib, CallingConvention = Cdecl)]
+        internal static extern int appg_heat_solver_new(MeshHandle mesh, ref HeatOptions options, out HeatSolverHandle solver, out IntPtr err);
+        [DllImport(Lib, CallingConvention = Cdecl)] internal static extern void appg_heat_solver_free(IntPtr solver);
+        [DllImport(Lib, CallingConvention = Cdecl)]
+        internal static extern int appg_heat_solver_layer_field(HeatSolverHandle solver, EndsHandle ends, uint kind, double layerInterval,
+            out LayerFieldHandle field, out IntPtr err);
+        [DllImport(Lib, CallingConvention = Cdecl)] internal static extern void appg_layer_field_free(IntPtr field);
+        [DllImport(Lib, CallingConvention = Cdecl)]
+        internal static extern int appg_layer_field_values(LayerFieldHandle field, double[] v, UIntPtr capacity, out UIntPtr len, out IntPtr err);
+
+        [DllImport(Lib, CallingConvention = Cdecl)] internal static extern SliceOptions appg_slice_options_default();
+        [DllImport(Lib, CallingConvention = Cdecl)]
+        internal static extern int appg_layers_slice(MeshHandle mesh, double[] field, UIntPtr nField, ref SliceOptions options,
+            out LayersHandle layers, out IntPtr err);
+        [DllImport(Lib, CallingConvention = Cdecl)] internal static extern void appg_layers_free(IntPtr layers);
+        [DllImport(Lib, CallingConvention = Cdecl)] internal static extern int appg_layers_n_curves(LayersHandle layers, out UIntPtr n, out IntPtr err);
+        [DllImport(Lib, CallingConvention = Cdecl)]
+        internal static extern int appg_layers_adjust(LayersHandle layers, GraphHandle graph, OrderHandle order, out LayersHandle adjusted,
+            out IntPtr err);
+
+        [DllImport(Lib, CallingConvention = Cdecl)]
+        internal static extern int appg_graph_build(MeshHandle mesh, double[] field, UIntPtr nField, LayersHandle layers, out GraphHandle graph,
+            out IntPtr err);
+        [DllImport(Lib, CallingConvention = Cdecl)] internal static extern void appg_graph_free(IntPtr graph);
+        [DllImport(Lib, CallingConvention = Cdecl)]
+        internal static extern int appg_graph_edges(GraphHandle graph, uint[] pairs, UIntPtr capacity, out UIntPtr len, out IntPtr err);
+        [DllImport(Lib, CallingConvention = Cdecl)]
+        internal static extern int appg_graph_joints(GraphHandle graph, uint[] curves, UIntPtr capacity, out UIntPtr len, out IntPtr err);
+
+        [DllImport(Lib, CallingConvention = Cdecl)]
+        internal static extern int appg_order_dfs(GraphHandle graph, LayersHandle layers, out OrderHandle order, out IntPtr err);
+        [DllImport(Lib, CallingConvention = Cdecl)]
+        internal static extern int appg_order_validate(GraphHandle graph, uint[] curves, UIntPtr nCurves, out IntPtr err);
+        [DllImport(Lib, CallingConvention = Cdecl)] internal static extern void appg_order_free(IntPtr order);
+        [DllImport(Lib, CallingConvention = Cdecl)]
+        internal static extern int appg_order_curves(OrderHandle order, uint[] curves, UIntPtr capacity, out UIntPtr len, out IntPtr err);
+
+        [DllImport(Lib, CallingConvention = Cdecl)] internal static extern LatticeOptions appg_lattice_options_default();
+        [DllImport(Lib, CallingConvention = Cdecl)]
+        internal static extern int appg_lattice_build(MeshHandle mesh, LayersHandle layers, GraphHandle graph, OrderHandle order,
+            ref LatticeOptions options, out LatticeHandle lattice, out IntPtr err);
+        [DllImport(Lib, CallingConvention = Cdecl)] internal static extern void appg_lattice_free(IntPtr lattice);
+        [DllImport(Lib, CallingConvention = Cdecl)]
+        internal static extern int appg_lattice_nodes(LatticeHandle lattice, double[] xyz, UIntPtr capacity, out UIntPtr len, out IntPtr err);
+        [DllImport(Lib, CallingConvention = Cdecl)]
+        internal static extern int appg_lattice_struts(LatticeHandle lattice, uint[] pairs, UIntPtr capacity, out UIntPtr len, out IntPtr err);
+
+        [DllImport(Lib, CallingConvention = Cdecl)] internal static extern PathOptions appg_path_options_default();
+        [DllImport(Lib, CallingConvention = Cdecl)]
+        internal static extern int appg_path_build(LatticeHandle lattice, GraphHandle graph, LayersHandle layers, ref PathOptions options,
+            out PathHandle path, out IntPtr err);
+        [DllImport(Lib, CallingConvention = Cdecl)] internal static extern void appg_path_free(IntPtr path);
+        [DllImport(Lib, CallingConvention = Cdecl)]
+        internal static extern int appg_path_visits_xyz(PathHandle path, double[] xyz, UIntPtr capacity, out UIntPtr len, out IntPtr err);
+        [DllImport(Lib, CallingConvention = Cdecl)]
+        internal static extern int appg_path_report_json(PathHandle path, byte[] json, UIntPtr capacity, out UIntPtr len, out IntPtr err);
+        [DllImport(Lib, CallingConvention = Cdecl)]
+        internal static extern int appg_pipeline_run(MeshHandle mesh, byte[] optionsJson, ProgressFn progress, IntPtr userdata,
+            out PathHandle path, out IntPtr err);
+    }
+}
