@@ -163,16 +163,19 @@ class StrutKind(enum.IntEnum):
     TRAVEL = 4
 
 
-class _Opaque(ctypes.Structure):
-    pass
-
-
 _ERR = POINTER(POINTER(_Error))
 _MESH = POINTER(_Mesh)
 _D, _U = POINTER(c_double), POINTER(c_uint32)
 _SZ = POINTER(c_size_t)
-_H = POINTER(_Opaque)  # every other handle type: the binding's classes keep them apart
-_OUT = POINTER(_H)
+
+
+def _handle_type(name):
+    """A distinct pointer type per handle type: ctypes refuses a handle passed where another belongs."""
+    return POINTER(type(name, (ctypes.Structure,), {}))
+
+
+_ENDS, _SOLVER, _FIELD, _LAYERS = (_handle_type(n) for n in ("_Ends", "_Solver", "_Field", "_Layers"))
+_GRAPH, _ORDER, _LATTICE, _PATH = (_handle_type(n) for n in ("_Graph", "_Order", "_Lattice", "_Path"))
 _TEXT = POINTER(c_char)
 PROGRESS_FN = ctypes.CFUNCTYPE(None, c_void_p, c_uint32, c_char_p)
 
@@ -202,65 +205,65 @@ _SIGNATURES = {
     "appg_prototype_two_branch": (c_int32, [POINTER(PrototypeOptions), POINTER(_MESH), _ERR]),
     "appg_prototype_multi_branch": (c_int32, [POINTER(PrototypeOptions), POINTER(_MESH), _ERR]),
     "appg_prototype_multi_level": (c_int32, [POINTER(PrototypeOptions), POINTER(_MESH), _ERR]),
-    "appg_ends_select": (c_int32, [_MESH, c_int64, _U, c_size_t, _U, c_size_t, _OUT, _ERR]),
-    "appg_ends_free": (None, [_H]),
-    "appg_ends_source": (c_int32, [_H, _U, c_size_t, _SZ, _ERR]),
-    "appg_ends_source_loop": (c_int32, [_H, POINTER(c_int64), _ERR]),
-    "appg_ends_sinks": (c_int32, [_H, _U, c_size_t, _SZ, _U, c_size_t, _SZ, _ERR]),
-    "appg_ends_warnings": (c_int32, [_H, _TEXT, c_size_t, _SZ, _ERR]),
+    "appg_ends_select": (c_int32, [_MESH, c_int64, _U, c_size_t, _U, c_size_t, POINTER(_ENDS), _ERR]),
+    "appg_ends_free": (None, [_ENDS]),
+    "appg_ends_source": (c_int32, [_ENDS, _U, c_size_t, _SZ, _ERR]),
+    "appg_ends_source_loop": (c_int32, [_ENDS, POINTER(c_int64), _ERR]),
+    "appg_ends_sinks": (c_int32, [_ENDS, _U, c_size_t, _SZ, _U, c_size_t, _SZ, _ERR]),
+    "appg_ends_warnings": (c_int32, [_ENDS, _TEXT, c_size_t, _SZ, _ERR]),
     "appg_heat_options_default": (HeatOptions, []),
-    "appg_heat_solver_new": (c_int32, [_MESH, POINTER(HeatOptions), _OUT, _ERR]),
-    "appg_heat_solver_free": (None, [_H]),
-    "appg_heat_solver_distance": (c_int32, [_H, _U, c_size_t, _D, c_size_t, _SZ, _ERR]),
-    "appg_heat_solver_layer_field": (c_int32, [_H, _H, c_uint32, c_double, _OUT, _ERR]),
-    "appg_layer_field_free": (None, [_H]),
-    "appg_layer_field_values": (c_int32, [_H, _D, c_size_t, _SZ, _ERR]),
-    "appg_layer_field_sink_values": (c_int32, [_H, _D, c_size_t, _SZ, _ERR]),
-    "appg_layer_field_sink_layers": (c_int32, [_H, _U, c_size_t, _SZ, _ERR]),
-    "appg_layer_field_warnings": (c_int32, [_H, _TEXT, c_size_t, _SZ, _ERR]),
+    "appg_heat_solver_new": (c_int32, [_MESH, POINTER(HeatOptions), POINTER(_SOLVER), _ERR]),
+    "appg_heat_solver_free": (None, [_SOLVER]),
+    "appg_heat_solver_distance": (c_int32, [_SOLVER, _U, c_size_t, _D, c_size_t, _SZ, _ERR]),
+    "appg_heat_solver_layer_field": (c_int32, [_SOLVER, _ENDS, c_uint32, c_double, POINTER(_FIELD), _ERR]),
+    "appg_layer_field_free": (None, [_FIELD]),
+    "appg_layer_field_values": (c_int32, [_FIELD, _D, c_size_t, _SZ, _ERR]),
+    "appg_layer_field_sink_values": (c_int32, [_FIELD, _D, c_size_t, _SZ, _ERR]),
+    "appg_layer_field_sink_layers": (c_int32, [_FIELD, _U, c_size_t, _SZ, _ERR]),
+    "appg_layer_field_warnings": (c_int32, [_FIELD, _TEXT, c_size_t, _SZ, _ERR]),
     "appg_slice_options_default": (SliceOptions, []),
-    "appg_layers_slice": (c_int32, [_MESH, _D, c_size_t, POINTER(SliceOptions), _OUT, _ERR]),
-    "appg_layers_free": (None, [_H]),
-    "appg_layers_n_curves": (c_int32, [_H, _SZ, _ERR]),
-    "appg_layers_levels": (c_int32, [_H, _D, c_size_t, _SZ, _ERR]),
-    "appg_layers_points": (c_int32, [_H, _D, c_size_t, _SZ, _U, c_size_t, _SZ, _ERR]),
-    "appg_layers_curves": (c_int32, [_H, POINTER(CurveInfo), c_size_t, _SZ, _ERR]),
-    "appg_layers_warnings": (c_int32, [_H, _TEXT, c_size_t, _SZ, _ERR]),
-    "appg_layers_adjust": (c_int32, [_H, _H, _H, _OUT, _ERR]),
-    "appg_graph_build": (c_int32, [_MESH, _D, c_size_t, _H, _OUT, _ERR]),
-    "appg_graph_free": (None, [_H]),
-    "appg_graph_n_curves": (c_int32, [_H, _SZ, _ERR]),
-    "appg_graph_edges": (c_int32, [_H, _U, c_size_t, _SZ, _ERR]),
-    "appg_graph_joints": (c_int32, [_H, _U, c_size_t, _SZ, _ERR]),
-    "appg_graph_branches": (c_int32, [_H, _U, c_size_t, _SZ, _U, c_size_t, _SZ, _ERR]),
-    "appg_graph_branch_parents": (c_int32, [_H, _U, c_size_t, _SZ, _ERR]),
-    "appg_graph_curve_paths": (c_int32, [_H, _U, c_size_t, _SZ, _ERR]),
-    "appg_graph_cycles": (c_int32, [_H, _U, c_size_t, _SZ, _U, c_size_t, _SZ, _ERR]),
-    "appg_graph_report_json": (c_int32, [_H, _TEXT, c_size_t, _SZ, _ERR]),
-    "appg_graph_warnings": (c_int32, [_H, _TEXT, c_size_t, _SZ, _ERR]),
-    "appg_order_dfs": (c_int32, [_H, _H, _OUT, _ERR]),
-    "appg_order_lfs": (c_int32, [_H, _H, _OUT, _ERR]),
-    "appg_order_new": (c_int32, [_H, _H, _U, c_size_t, _OUT, _ERR]),
-    "appg_order_validate": (c_int32, [_H, _U, c_size_t, _ERR]),
-    "appg_order_free": (None, [_H]),
-    "appg_order_curves": (c_int32, [_H, _U, c_size_t, _SZ, _ERR]),
-    "appg_order_jumps": (c_int32, [_H, _U, c_size_t, _SZ, _ERR]),
-    "appg_order_jump_travel": (c_int32, [_H, POINTER(c_double), _ERR]),
+    "appg_layers_slice": (c_int32, [_MESH, _D, c_size_t, POINTER(SliceOptions), POINTER(_LAYERS), _ERR]),
+    "appg_layers_free": (None, [_LAYERS]),
+    "appg_layers_n_curves": (c_int32, [_LAYERS, _SZ, _ERR]),
+    "appg_layers_levels": (c_int32, [_LAYERS, _D, c_size_t, _SZ, _ERR]),
+    "appg_layers_points": (c_int32, [_LAYERS, _D, c_size_t, _SZ, _U, c_size_t, _SZ, _ERR]),
+    "appg_layers_curves": (c_int32, [_LAYERS, POINTER(CurveInfo), c_size_t, _SZ, _ERR]),
+    "appg_layers_warnings": (c_int32, [_LAYERS, _TEXT, c_size_t, _SZ, _ERR]),
+    "appg_layers_adjust": (c_int32, [_LAYERS, _GRAPH, _ORDER, POINTER(_LAYERS), _ERR]),
+    "appg_graph_build": (c_int32, [_MESH, _D, c_size_t, _LAYERS, POINTER(_GRAPH), _ERR]),
+    "appg_graph_free": (None, [_GRAPH]),
+    "appg_graph_n_curves": (c_int32, [_GRAPH, _SZ, _ERR]),
+    "appg_graph_edges": (c_int32, [_GRAPH, _U, c_size_t, _SZ, _ERR]),
+    "appg_graph_joints": (c_int32, [_GRAPH, _U, c_size_t, _SZ, _ERR]),
+    "appg_graph_branches": (c_int32, [_GRAPH, _U, c_size_t, _SZ, _U, c_size_t, _SZ, _ERR]),
+    "appg_graph_branch_parents": (c_int32, [_GRAPH, _U, c_size_t, _SZ, _ERR]),
+    "appg_graph_curve_paths": (c_int32, [_GRAPH, _U, c_size_t, _SZ, _ERR]),
+    "appg_graph_cycles": (c_int32, [_GRAPH, _U, c_size_t, _SZ, _U, c_size_t, _SZ, _ERR]),
+    "appg_graph_report_json": (c_int32, [_GRAPH, _TEXT, c_size_t, _SZ, _ERR]),
+    "appg_graph_warnings": (c_int32, [_GRAPH, _TEXT, c_size_t, _SZ, _ERR]),
+    "appg_order_dfs": (c_int32, [_GRAPH, _LAYERS, POINTER(_ORDER), _ERR]),
+    "appg_order_lfs": (c_int32, [_GRAPH, _LAYERS, POINTER(_ORDER), _ERR]),
+    "appg_order_new": (c_int32, [_GRAPH, _LAYERS, _U, c_size_t, POINTER(_ORDER), _ERR]),
+    "appg_order_validate": (c_int32, [_GRAPH, _U, c_size_t, _ERR]),
+    "appg_order_free": (None, [_ORDER]),
+    "appg_order_curves": (c_int32, [_ORDER, _U, c_size_t, _SZ, _ERR]),
+    "appg_order_jumps": (c_int32, [_ORDER, _U, c_size_t, _SZ, _ERR]),
+    "appg_order_jump_travel": (c_int32, [_ORDER, POINTER(c_double), _ERR]),
     "appg_lattice_options_default": (LatticeOptions, []),
-    "appg_lattice_build": (c_int32, [_MESH, _H, _H, _H, POINTER(LatticeOptions), _OUT, _ERR]),
-    "appg_lattice_free": (None, [_H]),
-    "appg_lattice_nodes": (c_int32, [_H, _D, c_size_t, _SZ, _ERR]),
-    "appg_lattice_node_paths": (c_int32, [_H, _U, c_size_t, _SZ, _ERR]),
-    "appg_lattice_struts": (c_int32, [_H, _U, c_size_t, _SZ, _ERR]),
-    "appg_lattice_strut_kinds": (c_int32, [_H, _U, c_size_t, _SZ, _ERR]),
+    "appg_lattice_build": (c_int32, [_MESH, _LAYERS, _GRAPH, _ORDER, POINTER(LatticeOptions), POINTER(_LATTICE), _ERR]),
+    "appg_lattice_free": (None, [_LATTICE]),
+    "appg_lattice_nodes": (c_int32, [_LATTICE, _D, c_size_t, _SZ, _ERR]),
+    "appg_lattice_node_paths": (c_int32, [_LATTICE, _U, c_size_t, _SZ, _ERR]),
+    "appg_lattice_struts": (c_int32, [_LATTICE, _U, c_size_t, _SZ, _ERR]),
+    "appg_lattice_strut_kinds": (c_int32, [_LATTICE, _U, c_size_t, _SZ, _ERR]),
     "appg_path_options_default": (PathOptions, []),
-    "appg_path_build": (c_int32, [_H, _H, _H, POINTER(PathOptions), _OUT, _ERR]),
-    "appg_path_free": (None, [_H]),
-    "appg_path_visits_xyz": (c_int32, [_H, _D, c_size_t, _SZ, _ERR]),
-    "appg_path_visit_axes": (c_int32, [_H, _D, c_size_t, _SZ, _ERR]),
-    "appg_path_visits": (c_int32, [_H, _U, c_size_t, _SZ, _U, c_size_t, _SZ, _ERR]),
-    "appg_path_report_json": (c_int32, [_H, _TEXT, c_size_t, _SZ, _ERR]),
-    "appg_pipeline_run": (c_int32, [_MESH, c_char_p, PROGRESS_FN, c_void_p, _OUT, _ERR]),
+    "appg_path_build": (c_int32, [_LATTICE, _GRAPH, _LAYERS, POINTER(PathOptions), POINTER(_PATH), _ERR]),
+    "appg_path_free": (None, [_PATH]),
+    "appg_path_visits_xyz": (c_int32, [_PATH, _D, c_size_t, _SZ, _ERR]),
+    "appg_path_visit_axes": (c_int32, [_PATH, _D, c_size_t, _SZ, _ERR]),
+    "appg_path_visits": (c_int32, [_PATH, _U, c_size_t, _SZ, _U, c_size_t, _SZ, _ERR]),
+    "appg_path_report_json": (c_int32, [_PATH, _TEXT, c_size_t, _SZ, _ERR]),
+    "appg_pipeline_run": (c_int32, [_MESH, c_char_p, PROGRESS_FN, c_void_p, POINTER(_PATH), _ERR]),
 }
 
 _lib = None
@@ -538,7 +541,7 @@ class Ends(_Handle):
     def __init__(self, mesh, source_loop=-1, source_vertices=None, sink_vertices=None):
         sv, nsv = _uints(source_vertices)
         kv, nkv = _uints(sink_vertices)
-        out = _H()
+        out = _ENDS()
         _call("appg_ends_select", mesh, source_loop, sv, nsv, kv, nkv, byref(out))
         super().__init__(out)
 
@@ -565,7 +568,7 @@ class HeatSolver(_Handle):
 
     def __init__(self, mesh, options=None):
         options = options or HeatOptions.default()
-        out = _H()
+        out = _SOLVER()
         _call("appg_heat_solver_new", mesh, byref(options), byref(out))
         super().__init__(out)
         self._n = mesh.n_vertices
@@ -581,7 +584,7 @@ class HeatSolver(_Handle):
         """The field from `ends`' source to its sinks (default: equalised, as the pipeline);
         `layer_interval` None: the slicing default."""
         interval = SliceOptions.default().layer_interval if layer_interval is None else layer_interval
-        return _make(LayerField, _H, "appg_heat_solver_layer_field", self, ends, kind, interval, keep=(ends,))
+        return _make(LayerField, _FIELD, "appg_heat_solver_layer_field", self, ends, kind, interval, keep=(ends,))
 
 
 class LayerField(_Handle):
@@ -612,7 +615,7 @@ class Layers(_Handle):
         """`field`: one value per vertex (a LayerField's values(), possibly edited)."""
         options = options or SliceOptions.default()
         f, nf = _doubles(field)
-        return _make(cls, _H, "appg_layers_slice", mesh, f, nf, byref(options), keep=(mesh,))
+        return _make(cls, _LAYERS, "appg_layers_slice", mesh, f, nf, byref(options), keep=(mesh,))
 
     @property
     def n_curves(self):
@@ -640,7 +643,7 @@ class Layers(_Handle):
 
     def adjust(self, graph, order):
         """New layers with seams aligned and orientations agreed along `order` (Algorithm 3)."""
-        return _make(Layers, _H, "appg_layers_adjust", self, graph, order, keep=(self, graph, order))
+        return _make(Layers, _LAYERS, "appg_layers_adjust", self, graph, order, keep=(self, graph, order))
 
 
 class Graph(_Handle):
@@ -650,7 +653,7 @@ class Graph(_Handle):
 
     def __init__(self, mesh, field, layers):
         f, nf = _doubles(field)
-        out = _H()
+        out = _GRAPH()
         _call("appg_graph_build", mesh, f, nf, layers, byref(out))
         super().__init__(out)
         self._keep = (layers,)
@@ -697,18 +700,18 @@ class Order(_Handle):
 
     def __init__(self, graph, layers, curves):
         c, nc = _uints(curves)
-        out = _H()
+        out = _ORDER()
         _call("appg_order_new", graph, layers, c, nc, byref(out))
         super().__init__(out)
         self._keep = (graph, layers)
 
     @classmethod
     def dfs(cls, graph, layers):
-        return _make(cls, _H, "appg_order_dfs", graph, layers, keep=(graph, layers))
+        return _make(cls, _ORDER, "appg_order_dfs", graph, layers, keep=(graph, layers))
 
     @classmethod
     def lfs(cls, graph, layers):
-        return _make(cls, _H, "appg_order_lfs", graph, layers, keep=(graph, layers))
+        return _make(cls, _ORDER, "appg_order_lfs", graph, layers, keep=(graph, layers))
 
     @staticmethod
     def validate(graph, curves):
@@ -736,7 +739,7 @@ class Lattice(_Handle):
 
     def __init__(self, layers, graph, order, options=None, mesh=None):
         options = options or LatticeOptions.default()
-        out = _H()
+        out = _LATTICE()
         _call("appg_lattice_build", mesh, layers, graph, order, byref(options), byref(out))
         super().__init__(out)
         self._keep = (layers, graph, order)
@@ -764,7 +767,7 @@ class Path(_Handle):
 
     def __init__(self, lattice, graph, layers, options=None):
         options = options or PathOptions.default()
-        out = _H()
+        out = _PATH()
         _call("appg_path_build", lattice, graph, layers, byref(options), byref(out))
         super().__init__(out)
         self._keep = (lattice, graph, layers)
@@ -785,7 +788,7 @@ class Path(_Handle):
 
         callback = PROGRESS_FN(report)
         text = None if options is None else json.dumps(options).encode("utf-8")
-        path = _make(cls, _H, "appg_pipeline_run", mesh, text, callback, None)
+        path = _make(cls, _PATH, "appg_pipeline_run", mesh, text, callback, None)
         if raised:
             path.close()
             raise raised[0]

@@ -5,6 +5,7 @@ what the Rust library computes on the same input).
 (or pytest). Without APPG_REFERENCE the tests are skipped: run them through `cargo test --test hosts`.
 """
 
+import ctypes
 import math
 import os
 import sys
@@ -235,6 +236,8 @@ class ChainTest(BindingTest):
         short = self.field[:-1]
         self.assertRaisesAppg(Status.INVALID_ARGUMENT, f"the field has {n - 1} values, but the mesh has {n} vertices", Layers.slice, self.mesh, short)
         self.assertRaisesAppg(Status.INVALID_ARGUMENT, f"the field has {n - 1} values, but the mesh has {n} vertices", Graph, self.mesh, short, self.layers)
+        with self.assertRaises(ctypes.ArgumentError):  # a Layers where a Graph belongs never reaches the library
+            Order.validate(self.layers, list(self.order.curves()))
         closed = Layers.slice(self.mesh, self.field)
         closed.close()
         self.assertRaisesAppg(Status.NULL_ARGUMENT, "is NULL", Graph, self.mesh, self.field, closed)
