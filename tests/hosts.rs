@@ -7,6 +7,8 @@
 //! `APPG_REQUIRE_HOSTS=1` (set by `.ci/run`), where it fails.
 
 use appg::mesh::Mesh;
+use appg::pipeline::{self, PipelineOptions};
+use appg::prototype::{self, PrototypeOptions, Resolution};
 use std::fmt::Write as _;
 #[path = "support/native.rs"]
 mod native;
@@ -105,10 +107,40 @@ fn reference() -> &'static Path {
             })),
         );
         r.put("mesh.loop_perimeters", loops.iter().map(|l| l.perimeter));
+        chain_reference(&mut r);
         let path = scratch().join("reference.txt");
         std::fs::write(&path, r.0).expect("write reference");
         path
     })
+}
+
+/// Edges around the root of the chain's two-branch prototype: coarse, so that the whole chain
+/// stays quick under valgrind.
+const CHAIN_SEGMENTS: u32 = 16;
+
+/// What every stage computes on the two-branch prototype with default options, via the pipeline.
+fn chain_reference(r: &mut Reference) {
+    let options = PrototypeOptions {
+        resolution: Resolution::SegmentsAroundRoot(CHAIN_SEGMENTS),
+        ..PrototypeOptions::default()
+    };
+    let mesh = prototype::two_branch(&options).expect("two-branch prototype");
+    let result = pipeline::run(&mesh, &PipelineOptions::default()).expect("pipeline on the prototype");
+    r.put("chain.segments", [CHAIN_SEGMENTS]);
+    r.put("chain.n_vertices", [mesh.n_vertices()]);
+    r.put("chain.n_triangles", [mesh.n_triangles()]);
+    r.put("chain.source", &result.source_sinks.source);
+    r.put("chain.n_sinks", [result.source_sinks.sinks.len()]);
+    r.put("chain.n_levels", [result.raw_layers.levels.len()]);
+    r.put("chain.n_curves", [result.raw_layers.curves.len()]);
+    r.put("chain.n_edges", [result.graph.edges.len()]);
+    r.put("chain.n_branches", [result.graph.branches.len()]);
+    r.put("chain.joints", &result.graph.joints);
+    r.put("chain.order", &result.order.curves);
+    r.put("chain.jumps", &result.order.jumps);
+    r.put("chain.n_nodes", [result.lattice.nodes.len()]);
+    r.put("chain.n_struts", [result.lattice.struts.len()]);
+    r.put("chain.n_visits", [result.path.visits.len()]);
 }
 
 /// Compiles the C# binding and its tests into `<scratch>/<name>/AppgTests.exe`.
@@ -248,6 +280,7 @@ fn csharp_binding_under_mono_is_valgrind_clean_in_appg() {
         .iter()
         .map(String::as_str)
         .filter(|r| r.contains("appg::") || r.contains("appg_") || r.contains("libappg"))
+        .filter(|r| !is_std_current_thread(r))
         .collect();
     for line in log
         .lines()
@@ -268,6 +301,13 @@ fn csharp_binding_under_mono_is_valgrind_clean_in_appg() {
         "valgrind records through appg:\n{}",
         in_appg.join("\n")
     );
+}
+
+/// std's handle of the current thread, made the first time appg (the heat solver's scoped threads)
+/// asks for it on mono's main thread and freed only when that thread exits, after valgrind's leak
+/// check: "possibly lost" by design of std, not a leak of appg's.
+fn is_std_current_thread(record: &str) -> bool {
+    record.contains("possibly lost") && record.contains("std::thread::current::init_current")
 }
 
 /// The error and leak records of a valgrind log: the blocks between empty `==pid==` lines that
