@@ -117,6 +117,11 @@ fn flat_array_catalog() {
             invalid("vertex 16 has a non-finite coordinate (1, 0, -inf)"),
         ),
         (
+            "coordinate so large that lengths overflow",
+            with(&|m| m.xyz[3 * 2] = -1e300),
+            invalid("vertex 2 has coordinate -1e300, beyond ±1e100; its geometry would overflow"),
+        ),
+        (
             "degenerate face (collinear corners)",
             Mesh::from_flat(&[0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 2.0, 0.0, 0.0], &[0, 1, 2], &[3]),
             invalid("face 0 has zero area (vertices 0, 1, 2 are collinear or coincide)"),
@@ -211,8 +216,8 @@ fn unreferenced_vertices_are_a_warning_not_an_error() {
 }
 
 #[test]
-fn huge_but_finite_coordinates_are_not_called_degenerate() {
-    let s = 1e200;
+fn huge_coordinates_up_to_the_limit_are_not_called_degenerate() {
+    let s = 1e100;
     let mesh = Mesh::from_flat(
         &[0.0, 0.0, 0.0, s, 0.0, 0.0, s, s, 0.0, 0.0, s, 0.0],
         &[0, 1, 2, 3],

@@ -89,13 +89,15 @@ fn check_mesh(mesh: Result<Mesh>, indices: &[u32], sizes: &[u32]) {
     assert!(!mesh.boundary_loops().is_empty());
     for l in mesh.boundary_loops() {
         assert!(
-            l.vertices.len() >= 3 && l.normal.iter().all(|c| c.is_finite()),
+            l.vertices.len() >= 3
+                && l.normal.iter().chain(l.centroid.iter()).all(|c| c.is_finite())
+                && l.perimeter.is_finite(),
             "bad loop {l:?}"
         );
     }
-    // No degenerate face passes validation; near f64's limit the area may overflow to NaN.
+    // No degenerate face and no coordinate near f64's limit passes validation.
     let area = mesh.area();
-    assert!(area > 0.0 || area.is_nan(), "area {area}");
+    assert!(area > 0.0 && area.is_finite(), "area {area}");
     assert!(mesh.mean_edge_length() > 0.0);
     let _ = SourceSinks::select(&mesh, &SourceSelection::Auto, None);
 }

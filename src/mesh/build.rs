@@ -8,6 +8,10 @@ use nalgebra::Point3;
 /// Triangles whose area is below this fraction of the squared longest edge count as degenerate.
 const DEGENERATE_RELATIVE_AREA: f64 = 1e-12;
 
+/// Largest accepted coordinate magnitude. Far beyond any physical mesh, and small enough that
+/// products of up to three coordinates (areas, cotangents, heat-step times) stay finite in f64.
+const MAX_COORDINATE: f64 = 1e100;
+
 impl Mesh {
     /// Builds a mesh from positions and faces given as flat indices plus one size per face.
     ///
@@ -25,6 +29,11 @@ impl Mesh {
                 return Err(Error::InvalidMesh(format!(
                     "vertex {v} has a non-finite coordinate ({}, {}, {})",
                     p.x, p.y, p.z
+                )));
+            }
+            if let Some(c) = p.iter().find(|c| c.abs() > MAX_COORDINATE) {
+                return Err(Error::InvalidMesh(format!(
+                    "vertex {v} has coordinate {c:e}, beyond ±{MAX_COORDINATE:e}; its geometry would overflow"
                 )));
             }
         }
