@@ -3,21 +3,127 @@
 
 use nalgebra::{Point3, Vector3};
 
-/// The geometry the operators need: positions and consistently oriented triangles.
-#[derive(Debug, Clone, Copy)]
-pub struct Surface<'a> {
-    pub positions: &'a [Point3<f64>],
-    pub triangles: &'a [[u32; 3]],
+/// Faces per chunk of the divergence sum: chunks are summed in a fixed order, so the result is
+/// bit-identical whatever the number of threads.
+const CHUNK: usize = 16 * 1024;
+
+/// Per-face data of the gradient and divergence, precomputed once per mesh (the "precompute" half
+/// of the heat method): for face `[i, j, k]` with doubled area vector `c = (p_j - p_i) x (p_k - p_i)`,
+/// the corner vectors `c x e_c` (`e_c` the opposite edge, counter-clockwise), so that
+/// `grad f = sum_c f_c (c x e_c) / |c|^2`, and `0.5 / |c|`.
+#[derive(Debug, Clone)]
+pub struct FaceFrames {
+    triangles: Vec<[u32; 3]>,
+    rotated: Vec<[Vector3<f64>; 3]>,
+    half_inverse_norm: Vec<f64>,
+    n_vertices: usize,
 }
 
-/// For face `[i, j, k]`: the doubled area vector `(p_j - p_i) x (p_k - p_i)` and, per corner, the
-/// doubled-area-scaled hat gradient `cross x e_c` (e_c the opposite edge, counter-clockwise), so that
-/// `grad f = sum_c f_c (cross x e_c) / |cross|^2`.
-fn face_frame(s: Surface, t: usize) -> (Vector3<f64>, [Vector3<f64>; 3]) {
-    let [a, b, c] = s.triangles[t].map(|v| s.positions[v as usize]);
-    let cross = (b - a).cross(&(c - a));
-    let rotated = [cross.cross(&(c - b)), cross.cross(&(a - c)), cross.cross(&(b - a))];
-    (cross, rotated)
+impl FaceFrames {
+    pub fn new(positions: &[Point3<f64>], triangles: &[[u32; 3]]) -> Self {
+        let (rotated, half_inverse_norm) = triangles
+            .iter()
+            .map(|tri| {
+                let [a, b, c] = tri.map(|v| positions[v as usize]);
+                let cross = (b - a).cross(&(c - a));
+                let rotated = [cross.cross(&(c - b)), cross.cross(&(a - c)), cross.cross(&(b - a))];
+                (rotated, 0.5 / cross.norm())
+            })
+            .unzip();
+        FaceFrames {
+            triangles: triangles.to_vec(),
+            rotated,
+            half_inverse_norm,
+            n_vertices: positions.len(),
+        }
+    }
+
+    /// The unit negative gradient of `u` on face `t` (zero where `u` is constant on the face).
+    ///
+    /// Heat values far from the source are tiny (1e-300 on fine meshes), so the face first divides
+    /// its three values by their largest magnitude: the direction only needs their ratios, which stay
+    /// well resolved long after `u^2` has underflowed to 0.
+    pub fn unit_descent(&self, t: usize, u: &[f64]) -> Vector3<f64> {
+        let vals = self.triangles[t].map(|v| u[v as usize]);
+        let top = vals.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        if !top.is_finite() || top <= 0.0 {
+            return Vector3::zeros();
+        }
+        let r = &self.rotated[t];
+        let g = r[0] * (vals[0] / top) + r[1] * (vals[1] / top) + r[2] * (vals[2] / top);
+        scaled_unit(-g).unwrap_or_else(Vector3::zeros)
+    }
+
+    /// Integrated divergence `b_i = sum_f area_f X_f . grad(phi_i)` of the per-face field
+    /// `field(t)`: the right-hand side of `L phi = b` for the positive semi-definite cotan Laplacian
+    /// `L`, i.e. the least-squares fit `grad phi ~ X`. Taking the field as a function avoids storing
+    /// it; chunks of faces run on parallel threads.
+    pub fn integrated_divergence(&self, field: impl Fn(usize) -> Vector3<f64> + Sync) -> Vec<f64> {
+        let n_faces = self.triangles.len();
+        let chunk_sum = |chunk: usize| {
+            let mut b = vec![0.0; self.n_vertices];
+            for t in chunk * CHUNK..((chunk + 1) * CHUNK).min(n_faces) {
+                let x = field(t);
+                // area * grad(phi_c) = |c|/2 * rotated_c / |c|^2.
+                let scale = self.half_inverse_norm[t];
+                for (c, &v) in self.triangles[t].iter().enumerate() {
+                    b[v as usize] += scale * x.dot(&self.rotated[t][c]);
+                }
+            }
+            b
+        };
+        let n_chunks = n_faces.div_ceil(CHUNK).max(1);
+        let threads = std::thread::available_parallelism()
+            .map_or(1, |n| n.get())
+            .min(n_chunks);
+        let mut partial: Vec<Vec<f64>> = if threads <= 1 {
+            (0..n_chunks).map(chunk_sum).collect()
+        } else {
+            let mut slots: Vec<Option<Vec<f64>>> = vec![None; n_chunks];
+            std::thread::scope(|s| {
+                let handles: Vec<_> = (0..threads)
+                    .map(|k| {
+                        let chunk_sum = &chunk_sum;
+                        s.spawn(move || {
+                            (k..n_chunks)
+                                .step_by(threads)
+                                .map(|c| (c, chunk_sum(c)))
+                                .collect::<Vec<_>>()
+                        })
+                    })
+                    .collect();
+                for h in handles {
+                    // A thread here only panics on a bug; recompute its chunks on this thread then.
+                    for (c, b) in h.join().unwrap_or_default() {
+                        slots[c] = Some(b);
+                    }
+                }
+            });
+            slots
+                .into_iter()
+                .enumerate()
+                .map(|(c, b)| b.unwrap_or_else(|| chunk_sum(c)))
+                .collect()
+        };
+        let mut total = partial.remove(0);
+        for b in partial {
+            total.iter_mut().zip(b).for_each(|(x, y)| *x += y);
+        }
+        total
+    }
+
+    /// The gradient of the piecewise-linear function `f` on every face.
+    pub fn gradients(&self, f: &[f64]) -> Vec<Vector3<f64>> {
+        (0..self.triangles.len())
+            .map(|t| {
+                let r = &self.rotated[t];
+                let vals = self.triangles[t].map(|v| f[v as usize]);
+                // 1 / |c|^2 = (2 * half_inverse_norm)^2.
+                let inv = (2.0 * self.half_inverse_norm[t]).powi(2);
+                (r[0] * vals[0] + r[1] * vals[1] + r[2] * vals[2]) * inv
+            })
+            .collect()
+    }
 }
 
 /// Unit vector of `v`, scaling by the largest component first so that neither tiny nor huge
@@ -31,60 +137,13 @@ pub fn scaled_unit(v: Vector3<f64>) -> Option<Vector3<f64>> {
     Some(w / w.norm())
 }
 
-/// The unit negative gradient of `u` on face `t` (zero where `u` is constant on the face).
-///
-/// Heat values far from the source are tiny (1e-300 on fine meshes), so the face first divides its
-/// three values by their largest magnitude: the direction only needs their ratios, which stay well
-/// resolved long after `u^2` has underflowed to 0.
-pub fn unit_descent(s: Surface, t: usize, u: &[f64]) -> Vector3<f64> {
-    let vals = s.triangles[t].map(|v| u[v as usize]);
-    let top = vals.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    if !top.is_finite() || top <= 0.0 {
-        return Vector3::zeros();
-    }
-    let (_, rotated) = face_frame(s, t);
-    let g = rotated[0] * (vals[0] / top) + rotated[1] * (vals[1] / top) + rotated[2] * (vals[2] / top);
-    scaled_unit(-g).unwrap_or_else(Vector3::zeros)
-}
-
-/// Integrated divergence `b_i = sum_f area_f X_f . grad(phi_i)` of the per-face field `field(t)`:
-/// the right-hand side of `L phi = b` for the positive semi-definite cotan Laplacian `L`, i.e. the
-/// least-squares fit `grad phi ~ X`. Taking the field as a function avoids storing it.
-pub fn integrated_divergence(s: Surface, field: impl Fn(usize) -> Vector3<f64>) -> Vec<f64> {
-    let mut b = vec![0.0; s.positions.len()];
-    for t in 0..s.triangles.len() {
-        let x = field(t);
-        let (cross, rotated) = face_frame(s, t);
-        // area * grad(phi_c) = |cross|/2 * rotated_c / |cross|^2.
-        let scale = 0.5 / cross.norm();
-        for (c, &v) in s.triangles[t].iter().enumerate() {
-            b[v as usize] += scale * x.dot(&rotated[c]);
-        }
-    }
-    b
-}
-
-/// The gradient of the piecewise-linear function `f` on every face.
-pub fn face_gradients(s: Surface, f: &[f64]) -> Vec<Vector3<f64>> {
-    (0..s.triangles.len())
-        .map(|t| {
-            let (cross, rotated) = face_frame(s, t);
-            let vals = s.triangles[t].map(|v| f[v as usize]);
-            (rotated[0] * vals[0] + rotated[1] * vals[1] + rotated[2] * vals[2]) / cross.norm_squared()
-        })
-        .collect()
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::mesh::Mesh;
 
-    fn surface(mesh: &Mesh) -> Surface<'_> {
-        Surface {
-            positions: mesh.positions(),
-            triangles: mesh.triangles(),
-        }
+    fn frames(mesh: &Mesh) -> FaceFrames {
+        FaceFrames::new(mesh.positions(), mesh.triangles())
     }
 
     fn tilted_pair() -> Mesh {
@@ -102,7 +161,7 @@ mod tests {
         let mesh = tilted_pair();
         let a = Vector3::new(0.7, -1.3, 2.0);
         let f: Vec<f64> = mesh.positions().iter().map(|p| a.dot(&p.coords)).collect();
-        for (t, g) in face_gradients(surface(&mesh), &f).iter().enumerate() {
+        for (t, g) in frames(&mesh).gradients(&f).iter().enumerate() {
             let n = mesh.triangle_cross(t).normalize();
             let tangential = a - n * n.dot(&a);
             assert!((g - tangential).norm() < 1e-12, "face {t}: {g:?} vs {tangential:?}");
@@ -114,11 +173,11 @@ mod tests {
         let mesh = tilted_pair();
         let a = Vector3::new(0.7, -1.3, 2.0);
         let f: Vec<f64> = mesh.positions().iter().map(|p| a.dot(&p.coords) + 10.0).collect();
-        let unit = |u: &[f64]| (0..2).map(|t| unit_descent(surface(&mesh), t, u)).collect::<Vec<_>>();
+        let unit = |u: &[f64]| (0..2).map(|t| frames(&mesh).unit_descent(t, u)).collect::<Vec<_>>();
         let reference = unit(&f);
         // The same field scaled to 1e-305: the squared norm of the raw gradient underflows to 0.
         let tiny: Vec<f64> = f.iter().map(|x| x * 1e-306).collect();
-        let raw = face_gradients(surface(&mesh), &tiny)[0];
+        let raw = frames(&mesh).gradients(&tiny)[0];
         assert_eq!(raw.norm_squared(), 0.0, "the test must exercise underflow");
         for (t, (r, x)) in reference.iter().zip(unit(&tiny)).enumerate() {
             let n = mesh.triangle_cross(t).normalize();
@@ -132,15 +191,38 @@ mod tests {
     fn divergence_is_the_adjoint_of_the_gradient_and_sums_to_zero() {
         let mesh = tilted_pair();
         let x = [Vector3::new(0.3, 0.9, -0.1), Vector3::new(-0.5, 0.2, 0.8)];
-        let b = integrated_divergence(surface(&mesh), |t| x[t]);
+        let b = frames(&mesh).integrated_divergence(|t| x[t]);
         assert!(b.iter().sum::<f64>().abs() < 1e-12);
         // <b, f> = sum_f area_f X_f . grad f for any f.
         let f = [0.3, -1.0, 2.5, 0.7];
-        let grads = face_gradients(surface(&mesh), &f);
+        let grads = frames(&mesh).gradients(&f);
         let lhs: f64 = b.iter().zip(f).map(|(bi, fi)| bi * fi).sum();
         let rhs: f64 = (0..2)
             .map(|t| 0.5 * mesh.triangle_cross(t).norm() * x[t].dot(&grads[t]))
             .sum();
         assert!((lhs - rhs).abs() < 1e-12, "{lhs} vs {rhs}");
+    }
+
+    #[test]
+    fn chunked_parallel_divergence_equals_one_pass_and_is_reproducible() {
+        let a = crate::heat_method::analytic::cylinder(1.0, 2.0, 0.02).unwrap();
+        let f = frames(&a.mesh);
+        assert!(a.mesh.n_triangles() > 2 * CHUNK, "the test needs several chunks");
+        let field = |t: usize| Vector3::new((t % 5) as f64 - 2.0, 1.0, (t % 3) as f64);
+        let mut one_pass = vec![0.0; a.mesh.n_vertices()];
+        for t in 0..a.mesh.n_triangles() {
+            for (c, &v) in a.mesh.triangles()[t].iter().enumerate() {
+                one_pass[v as usize] += f.half_inverse_norm[t] * field(t).dot(&f.rotated[t][c]);
+            }
+        }
+        let b = f.integrated_divergence(field);
+        for (x, y) in b.iter().zip(&one_pass) {
+            assert!((x - y).abs() <= 1e-12 * (1.0 + y.abs()), "{x} vs {y}");
+        }
+        assert_eq!(
+            b,
+            f.integrated_divergence(field),
+            "the sum order must not depend on the threads"
+        );
     }
 }

@@ -23,7 +23,6 @@
 //!    smallest excess gap seen on a sink so that every sink keeps weight exactly 1 (hence its
 //!    value `V_i` exactly).
 
-use super::gradient::face_gradients;
 use super::HeatSolver;
 use crate::error::{require_positive, Error, Result};
 use crate::mesh::SourceSinks;
@@ -121,7 +120,7 @@ impl HeatSolver {
             .map(|v| (v / layer_interval).round().clamp(0.0, u32::MAX as f64) as u32)
             .collect();
         Ok(LayerField {
-            face_gradients: face_gradients(self.surface(), &values),
+            face_gradients: self.frames().gradients(&values),
             values,
             kind,
             sink_values,

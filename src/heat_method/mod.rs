@@ -6,6 +6,7 @@
 //! for the choice of `t`, `layer_field.rs` for the equalised field's construction.
 
 pub mod analytic;
+mod cholesky;
 mod gradient;
 mod layer_field;
 mod operators;

@@ -5,15 +5,13 @@
 //! the sources. All systems share one sparsity pattern, so one symbolic Cholesky analysis serves the
 //! heat matrices and the Poisson matrix; the numeric factorisations run in parallel.
 
-use super::gradient::{integrated_divergence, unit_descent, Surface};
+use super::cholesky::{Factor, Symbolic};
+use super::gradient::FaceFrames;
 use super::operators::{edge_lengths, Operators, Pattern};
 use super::time_step::time_step;
 use super::{HeatBoundary, HeatOptions};
 use crate::error::{require_positive, Error, Result};
 use crate::mesh::Mesh;
-use faer::linalg::solvers::Solve;
-use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
-use faer::{MatMut, Side};
 use nalgebra::Point3;
 
 /// Heat below this on a vertex that is not held at 0 means the step underflowed there.
@@ -24,7 +22,7 @@ const UNDERFLOW: f64 = 1e-280;
 #[derive(Debug)]
 pub struct HeatSolver {
     positions: Vec<Point3<f64>>,
-    triangles: Vec<[u32; 3]>,
+    frames: FaceFrames,
     edges: Vec<[u32; 2]>,
     cotan_weights: Vec<f64>,
     referenced: Vec<bool>,
@@ -35,14 +33,14 @@ pub struct HeatSolver {
     options: HeatOptions,
     heat_neumann: Option<HeatSystem>,
     heat_dirichlet: Option<HeatSystem>,
-    poisson: Llt<usize, f64>,
+    poisson: Factor,
     pinned: usize,
 }
 
 /// A factorised heat matrix.
 #[derive(Debug)]
 struct HeatSystem {
-    llt: Llt<usize, f64>,
+    llt: Factor,
 }
 
 impl HeatSolver {
@@ -65,8 +63,8 @@ impl HeatSolver {
         }
         let t = time_step(mesh, options.time_step_factor, &lengths);
         let pattern = Pattern::new(n, &edges);
-        let symbolic = SymbolicLlt::try_new(pattern.symbolic.as_ref(), Side::Lower)
-            .map_err(|e| Error::SolverFailed(format!("symbolic Cholesky analysis failed: {e:?}")))?;
+        let symbolic = Symbolic::new(pattern.symbolic.as_ref())
+            .map_err(|e| Error::SolverFailed(format!("symbolic Cholesky analysis failed: {e}")))?;
         let unreferenced: Vec<bool> = referenced.iter().map(|r| !r).collect();
 
         let heat_values = |dirichlet: bool| {
@@ -86,7 +84,7 @@ impl HeatSolver {
         pattern.fix_vertices(&mut poisson_values, &poisson_fixed, &edges);
 
         let factorise = |values: &[f64], what: &str| {
-            Llt::try_new_with_symbolic(symbolic.clone(), pattern.matrix(values), Side::Lower)
+            Factor::new(&symbolic, pattern.matrix(values))
                 .map_err(|e| Error::SolverFailed(format!("Cholesky factorisation of the {what} failed: {e:?}")))
         };
         let heat_system = |dirichlet: bool| -> Result<HeatSystem> {
@@ -114,7 +112,7 @@ impl HeatSolver {
         });
         Ok(HeatSolver {
             positions: mesh.positions().to_vec(),
-            triangles: mesh.triangles().to_vec(),
+            frames: FaceFrames::new(mesh.positions(), mesh.triangles()),
             edges,
             cotan_weights: ops.cotan_weights,
             referenced,
@@ -156,11 +154,8 @@ impl HeatSolver {
         &self.positions
     }
 
-    pub(super) fn surface(&self) -> Surface<'_> {
-        Surface {
-            positions: &self.positions,
-            triangles: &self.triangles,
-        }
+    pub(super) fn frames(&self) -> &FaceFrames {
+        &self.frames
     }
 
     /// Geodesic distance (mm) from the vertex set `sources` to every vertex; exactly 0 on the
@@ -168,14 +163,14 @@ impl HeatSolver {
     pub fn distance(&self, sources: &[u32]) -> Result<Vec<f64>> {
         let is_source = self.source_mask(sources)?;
         let u = self.heat(&is_source)?;
-        let mut b = integrated_divergence(self.surface(), |t| unit_descent(self.surface(), t, &u));
+        let mut b = self.frames.integrated_divergence(|t| self.frames.unit_descent(t, &u));
         b[self.pinned] = 0.0;
         for (v, bv) in b.iter_mut().enumerate() {
             if !self.referenced[v] {
                 *bv = 0.0;
             }
         }
-        self.poisson.solve_in_place(column(&mut b));
+        self.poisson.solve_in_place(&mut b);
         let phi = b;
         let (sum, count) = sources
             .iter()
@@ -314,7 +309,7 @@ impl HeatSolver {
     /// Neumann (natural) boundary: heat leaves through no boundary, isolines meet it at right angles.
     fn heat_neumann_step(&self, h: &HeatSystem, u0: &[f64]) -> Vec<f64> {
         let mut u = u0.to_vec();
-        h.llt.solve_in_place(column(&mut u));
+        h.llt.solve_in_place(&mut u);
         u
     }
 
@@ -339,14 +334,9 @@ impl HeatSolver {
                 }
             }
         }
-        h.llt.solve_in_place(column(&mut rhs));
+        h.llt.solve_in_place(&mut rhs);
         rhs
     }
-}
-
-fn column(v: &mut [f64]) -> MatMut<'_, f64> {
-    let n = v.len();
-    MatMut::from_column_major_slice_mut(v, n, 1)
 }
 
 fn peak(u: &[f64]) -> f64 {
