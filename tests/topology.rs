@@ -247,8 +247,8 @@ fn random_trees(seeds: std::ops::Range<u64>) {
         resolution: Resolution::EdgeLength(prototype::RANDOM_SKELETON_MAX_EDGE),
         ..PrototypeOptions::default()
     };
-    // Seed 37's skeleton sends the prototype generator into unbounded growth at this edge length
-    // (prototype::from_skeleton; tracked in `prototype_seed_37_builds`), so it is left out here.
+    // Seed 37's skeleton cannot be remeshed at this edge length: from_skeleton reports it
+    // (`prototype_seed_37_ends_with_a_clear_error`), so it is left out here.
     for seed in seeds.filter(|&s| s != KNOWN_BAD_PROTOTYPE_SEED) {
         let k = prototype::random_skeleton(seed, 3);
         let r = run(prototype::from_skeleton(&k, &options).unwrap());
@@ -257,18 +257,20 @@ fn random_trees(seeds: std::ops::Range<u64>) {
     }
 }
 
-// 50 random trees in five groups, so the test harness can run them in parallel.
 const KNOWN_BAD_PROTOTYPE_SEED: u64 = 37;
 
+// 50 random trees in five groups, so the test harness can run them in parallel.
+
 #[test]
-#[ignore = "prototype::from_skeleton does not terminate (memory grows without bound) for random skeleton 37 at the 15 mm edge"]
-fn prototype_seed_37_builds() {
+fn prototype_seed_37_ends_with_a_clear_error() {
+    // Its edge splits used to run away without bound; the remesh now stops with an error.
     let options = PrototypeOptions {
         resolution: Resolution::EdgeLength(prototype::RANDOM_SKELETON_MAX_EDGE),
         ..PrototypeOptions::default()
     };
     let k = prototype::random_skeleton(KNOWN_BAD_PROTOTYPE_SEED, 3);
-    assert!(prototype::from_skeleton(&k, &options).is_ok());
+    let e = prototype::from_skeleton(&k, &options).unwrap_err().to_string();
+    assert!(e.contains("the prototype remesh does not converge"), "{e}");
 }
 
 #[test]

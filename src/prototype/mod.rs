@@ -184,6 +184,8 @@ pub fn from_skeleton(skeleton: &Skeleton, options: &PrototypeOptions) -> Result<
              {MAX_VERTICES:.0})"
         )));
     }
+    // About two triangles per vertex; far more means the remesh is running away.
+    let max_triangles = (16.0 * estimate) as usize + 100_000;
     let (blend, clearance) = options.blend_and_clearance(skeleton);
     let reach = 3.0 * len;
     let field = TubeField::new(skeleton, blend.max(1e-9 * thinnest), reach, clearance);
@@ -192,7 +194,7 @@ pub fn from_skeleton(skeleton: &Skeleton, options: &PrototypeOptions) -> Result<
     let surface = contour::marching_tetrahedra(&field, lo, hi, GRID_FRACTION * len);
     let mut closed = EditMesh::new(surface.positions, surface.triangles);
     for _ in 0..options.smoothing_rounds {
-        closed.split_long_edges(&field, len, &[]);
+        closed.split_long_edges(&field, len, &[], max_triangles)?;
         closed.collapse_short_edges(len);
         closed.flip_edges();
         closed.relax(&field, len, &[]);
@@ -205,7 +207,7 @@ pub fn from_skeleton(skeleton: &Skeleton, options: &PrototypeOptions) -> Result<
     open.pin_boundary(&cut.on_plane);
     let normals: Vec<Vector3<f64>> = ends.iter().map(|e| e.direction).collect();
     for _ in 0..CUT_ROUNDS {
-        open.split_long_edges(&field, len, &normals);
+        open.split_long_edges(&field, len, &normals, max_triangles)?;
         open.collapse_short_edges(len);
         open.flip_edges();
         open.relax(&field, len, &normals);

@@ -4,12 +4,15 @@
 //! near-equilateral at the target edge length.
 
 use super::implicit::TubeField;
+use crate::error::{Error, Result};
 use nalgebra::{Point3, Vector3};
 
 /// Collapse edges shorter than this fraction of the target length (Botsch & Kobbelt 2004)...
 const SHORT: f64 = 0.8;
 /// ... unless an edge of the result would be longer than this fraction; split longer edges.
 const LONG: f64 = 4.0 / 3.0;
+/// A split must leave both halves shorter than this fraction of the edge.
+const SPLIT_PROGRESS: f64 = 0.9;
 /// Triangles with a corner below this (degrees) lose their shortest edge in the final clean-up.
 const NEEDLE_DEG: f64 = 20.0;
 /// Moved triangles may turn at most this far (cosine) in a collapse or flip.
@@ -188,37 +191,65 @@ impl EditMesh {
     }
 
     /// Splits every edge longer than `LONG * len` at its midpoint, projected onto the surface.
-    pub fn split_long_edges(&mut self, field: &TubeField, len: f64, plane_normals: &[Vector3<f64>]) -> usize {
+    /// Fails when the mesh would grow past `max_triangles` (splits that do not converge).
+    pub fn split_long_edges(
+        &mut self,
+        field: &TubeField,
+        len: f64,
+        plane_normals: &[Vector3<f64>],
+        max_triangles: usize,
+    ) -> Result<usize> {
         let mut count = 0;
         let mut t = 0;
         while t < self.triangles.len() {
+            if self.triangles.len() > max_triangles {
+                return Err(Error::SolverFailed(format!(
+                    "the prototype remesh does not converge: splitting long edges grew the mesh past \
+                     {max_triangles} triangles (edge length {len} mm); try another resolution"
+                )));
+            }
             for k in 0..3 {
                 if !self.alive[t] {
                     break;
                 }
                 let (a, b) = (self.triangles[t][k], self.triangles[t][(k + 1) % 3]);
                 let (pa, pb) = (self.positions[a as usize], self.positions[b as usize]);
-                if (pa - pb).norm() > LONG * len {
-                    self.split(a, b, field, len, plane_normals);
-                    count += 1;
+                let length = (pa - pb).norm();
+                if length > LONG * len {
+                    let m = self.split_point(a, b, field, len, plane_normals);
+                    // Where the surface projection throws the midpoint off, splitting would not
+                    // shorten the edge and the pass could go on forever: leave the edge.
+                    if (m - pa).norm().max((m - pb).norm()) < SPLIT_PROGRESS * length {
+                        self.split(a, b, m);
+                        count += 1;
+                    }
                 }
             }
             t += 1;
         }
-        count
+        Ok(count)
     }
 
-    fn split(&mut self, a: u32, b: u32, field: &TubeField, len: f64, plane_normals: &[Vector3<f64>]) {
-        let shared = self.edge_triangles(a, b);
+    /// The midpoint of edge `ab` projected onto the surface (a split boundary edge stays on its
+    /// cut plane).
+    fn split_point(&self, a: u32, b: u32, field: &TubeField, len: f64, plane_normals: &[Vector3<f64>]) -> Point3<f64> {
         let mid = Point3::from((self.positions[a as usize].coords + self.positions[b as usize].coords) * 0.5);
-        // A split boundary edge stays on its cut plane.
-        let end = match (self.pinned[a as usize], self.pinned[b as usize]) {
-            (Some(x), Some(y)) if x == y && shared.len() == 1 => Some(x),
+        field.project(mid, len, self.split_end(a, b).map(|e| &plane_normals[e]))
+    }
+
+    /// The cut plane a split of `ab` stays on: both ends pinned to it and `ab` on the boundary.
+    fn split_end(&self, a: u32, b: u32) -> Option<usize> {
+        match (self.pinned[a as usize], self.pinned[b as usize]) {
+            (Some(x), Some(y)) if x == y && self.edge_triangles(a, b).len() == 1 => Some(x),
             _ => None,
-        };
+        }
+    }
+
+    fn split(&mut self, a: u32, b: u32, point: Point3<f64>) {
+        let shared = self.edge_triangles(a, b);
+        let end = self.split_end(a, b);
         let m = self.positions.len() as u32;
-        self.positions
-            .push(field.project(mid, len, end.map(|e| &plane_normals[e])));
+        self.positions.push(point);
         self.pinned.push(end);
         self.around.push(Vec::new());
         for &t in shared.iter() {
@@ -538,7 +569,7 @@ mod tests {
         let mut m = EditMesh::new(s.positions, s.triangles);
         let before = worst_angle(&m);
         for _ in 0..5 {
-            m.split_long_edges(&field, 3.0, &[]);
+            m.split_long_edges(&field, 3.0, &[], usize::MAX).unwrap();
             m.collapse_short_edges(3.0);
             m.flip_edges();
             m.relax(&field, 3.0, &[]);
