@@ -14,6 +14,7 @@ pub mod graph_gen;
 pub mod heat_method;
 pub mod lattice;
 pub mod mesh;
+pub mod monitor;
 pub mod path;
 pub mod pipeline;
 pub mod prototype;

@@ -13,6 +13,7 @@ use crate::graph_gen::{self, CurveGraph, TopologyReport};
 use crate::heat_method::{FieldKind, HeatOptions, HeatSolver, LayerField};
 use crate::lattice::{Lattice, LatticeOptions};
 use crate::mesh::{Mesh, SourceSelection, SourceSinks};
+use crate::monitor::Monitor;
 use crate::path::{Figures, Path, PathOptions};
 use crate::slicing::{self, Layers, SliceOptions};
 use serde::{Deserialize, Serialize};
@@ -154,38 +155,49 @@ pub const STAGES: [&str; 9] = [
     "path",
 ];
 
-/// Announces, runs and times the stages in [`STAGES`] order.
-/// A flag another thread sets to stop a run; the run checks it as each stage starts and then
-/// returns [`Error::Cancelled`](crate::Error::Cancelled), dropping what it had computed.
-#[derive(Debug, Default)]
-pub struct CancelToken(std::sync::atomic::AtomicBool);
+pub use crate::monitor::CancelToken;
 
-impl CancelToken {
-    pub fn cancel(&self) {
-        self.0.store(true, std::sync::atomic::Ordering::Relaxed);
-    }
-    pub fn is_cancelled(&self) -> bool {
-        self.0.load(std::sync::atomic::Ordering::Relaxed)
-    }
+/// A progress report of a run: stage `stage` ([`STAGES`]`[stage]`, `name`) has completed
+/// `fraction` of its work; 0 as it starts.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Progress {
+    pub stage: usize,
+    pub name: &'static str,
+    pub fraction: f64,
 }
 
+/// Announces, runs and times the stages in [`STAGES`] order, each with a [`Monitor`] that
+/// forwards its within-stage reports and polls the cancel token.
 struct Stages<'p> {
-    progress: &'p mut dyn FnMut(usize, &str),
+    progress: &'p mut dyn FnMut(Progress),
     cancel: Option<&'p CancelToken>,
     next: usize,
     timings: Vec<StageTiming>,
 }
 
 impl Stages<'_> {
-    fn run<T>(&mut self, stage: impl FnOnce() -> Result<T>) -> Result<T> {
-        let name = STAGES[self.next.min(STAGES.len() - 1)];
-        (self.progress)(self.next, name);
+    fn run<T>(&mut self, stage: impl FnOnce(&Monitor) -> Result<T>) -> Result<T> {
+        let index = self.next.min(STAGES.len() - 1);
+        let name = STAGES[index];
+        let progress = &mut *self.progress;
+        progress(Progress {
+            stage: index,
+            name,
+            fraction: 0.0,
+        });
         if self.cancel.is_some_and(CancelToken::is_cancelled) {
             return Err(crate::Error::Cancelled);
         }
         self.next += 1;
         let t = Instant::now();
-        let value = stage();
+        let mut report = |fraction| {
+            progress(Progress {
+                stage: index,
+                name,
+                fraction,
+            })
+        };
+        let value = stage(&Monitor::new(&mut report, self.cancel));
         self.timings.push(StageTiming {
             stage: name.to_string(),
             seconds: t.elapsed().as_secs_f64(),
@@ -203,11 +215,11 @@ struct Skeleton {
 }
 
 fn skeleton(mesh: &Mesh, options: &PipelineOptions, st: &mut Stages) -> Result<Skeleton> {
-    let source_sinks = st.run(|| SourceSinks::select(mesh, &options.source, options.sinks.as_deref()))?;
-    let solver = st.run(|| HeatSolver::new(mesh, &HeatOptions::default()))?;
-    let field = st.run(|| solver.layer_field(&source_sinks, options.field, options.layer_interval))?;
-    let layers = st.run(|| slicing::slice(mesh, &field.values, &options.slice_options()))?;
-    let graph = st.run(|| graph_gen::build(mesh, &field.values, &layers))?;
+    let source_sinks = st.run(|_| SourceSinks::select(mesh, &options.source, options.sinks.as_deref()))?;
+    let solver = st.run(|m| HeatSolver::new_monitored(mesh, &HeatOptions::default(), m))?;
+    let field = st.run(|m| solver.layer_field_monitored(&source_sinks, options.field, options.layer_interval, m))?;
+    let layers = st.run(|m| slicing::slice_monitored(mesh, &field.values, &options.slice_options(), m))?;
+    let graph = st.run(|_| graph_gen::build(mesh, &field.values, &layers))?;
     Ok(Skeleton {
         source_sinks,
         field,
@@ -221,7 +233,7 @@ fn skeleton(mesh: &Mesh, options: &PipelineOptions, st: &mut Stages) -> Result<S
 pub fn topology(mesh: &Mesh, options: &PipelineOptions) -> Result<(Layers, CurveGraph, TopologyReport)> {
     options.validate()?;
     let mut st = Stages {
-        progress: &mut |_, _| {},
+        progress: &mut |_| {},
         cancel: None,
         next: 0,
         timings: Vec::new(),
@@ -245,12 +257,29 @@ pub fn run_with_progress(
     run_cancellable(mesh, options, progress, None)
 }
 
-/// [`run_with_progress`] that also stops with [`Error::Cancelled`](crate::Error::Cancelled) at
-/// the next stage once `cancel` is set (from the progress callback or another thread).
+/// [`run_with_progress`] that also stops with [`Error::Cancelled`](crate::Error::Cancelled) once
+/// `cancel` is set (from the progress callback or another thread), at the next checkpoint of the
+/// running stage or as the next stage starts.
 pub fn run_cancellable(
     mesh: &Mesh,
     options: &PipelineOptions,
     progress: &mut dyn FnMut(usize, &str),
+    cancel: Option<&CancelToken>,
+) -> Result<PipelineResult> {
+    let mut starts = |p: Progress| {
+        if p.fraction == 0.0 {
+            progress(p.stage, p.name)
+        }
+    };
+    run_monitored(mesh, options, &mut starts, cancel)
+}
+
+/// [`run_cancellable`] whose `progress` also receives the within-stage fractions (at most every 1%)
+/// of the long stages: heat method, slicing, lattice and path.
+pub fn run_monitored(
+    mesh: &Mesh,
+    options: &PipelineOptions,
+    progress: &mut dyn FnMut(Progress),
     cancel: Option<&CancelToken>,
 ) -> Result<PipelineResult> {
     options.validate()?;
@@ -267,13 +296,13 @@ pub fn run_cancellable(
         layers: raw_layers,
         graph,
     } = skeleton(mesh, options, &mut st)?;
-    let order = st.run(|| match options.order {
+    let order = st.run(|_| match options.order {
         OrderKind::Dfs => dfs::dfs(&graph, &raw_layers),
         OrderKind::Lfs => dfs::lfs(&graph, &raw_layers),
     })?;
-    let layers = st.run(|| curve_adjust::adjust(&raw_layers, &graph, &order))?;
-    let lattice = st.run(|| Lattice::build(&layers, &graph, &order, &options.lattice_options()))?;
-    let path = st.run(|| Path::build(&lattice, &graph, &layers, &options.path_options()))?;
+    let layers = st.run(|_| curve_adjust::adjust(&raw_layers, &graph, &order))?;
+    let lattice = st.run(|m| Lattice::build_monitored(&layers, &graph, &order, &options.lattice_options(), m))?;
+    let path = st.run(|m| Path::build_monitored(&lattice, &graph, &layers, &options.path_options(), m))?;
     let timings = st.timings;
     let topology = TopologyReport::new(&graph);
     let mut figures = Figures::compute(&lattice, &path, &layers);
@@ -436,5 +465,35 @@ mod tests {
         );
         assert_eq!(r.unwrap_err(), crate::Error::Cancelled);
         assert_eq!(seen, vec![0, 1, 2, 3]);
+    }
+
+    #[test]
+    fn a_cancel_from_a_within_stage_report_stops_that_stage() {
+        let mesh = crate::prototype::two_branch(&crate::prototype::PrototypeOptions::default()).unwrap();
+        // heat method: precompute, heat method: layer field, slicing, lattice, path
+        for stage in [1, 2, 3, 7, 8] {
+            let token = CancelToken::default();
+            let mut seen = Vec::new();
+            let r = run_monitored(
+                &mesh,
+                &PipelineOptions::default(),
+                &mut |p| {
+                    seen.push(p);
+                    if p.stage == stage && p.fraction > 0.0 {
+                        token.cancel();
+                    }
+                },
+                Some(&token),
+            );
+            assert_eq!(r.unwrap_err(), crate::Error::Cancelled, "stage {stage}");
+            let last = seen.last().unwrap();
+            assert!(
+                last.stage == stage && last.fraction > 0.0 && last.fraction < 1.0,
+                "{last:?}"
+            );
+            assert!(seen
+                .windows(2)
+                .all(|w| (w[0].stage, w[0].fraction) < (w[1].stage, w[1].fraction)));
+        }
     }
 }

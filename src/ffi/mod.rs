@@ -29,6 +29,7 @@ mod layers;
 mod mesh;
 mod order;
 mod path;
+mod pipeline;
 mod prototype;
 mod status;
 mod version;

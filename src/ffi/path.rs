@@ -2,15 +2,13 @@
 //! the whole pipeline in one call.
 
 use super::args::{self, fill, fill_json, input, output, put_handle, Buffer};
-use super::error::{appg_error, free_handle, guard, guard_options, Failure};
+use super::error::{appg_error, free_handle, guard, guard_options};
 use super::graph::appg_graph;
 use super::lattice::{appg_lattice, strut_kind};
 use super::layers::appg_layers;
-use super::mesh::appg_mesh;
 use super::status::appg_status;
 use crate::path::{Figures, Path, PathOptions};
-use crate::pipeline::{self, PipelineOptions};
-use std::ffi::{c_char, c_void, CString};
+use std::ffi::c_char;
 
 /// Options of `appg_path_build`; start from `appg_path_options_default()`.
 #[repr(C)]
@@ -61,7 +59,7 @@ pub extern "C" fn appg_path_options_default() -> appg_path_options {
 /// The printing path with its printability report and figures. Immutable; shareable between threads.
 pub struct appg_path {
     pub(crate) path: Path,
-    figures: Figures,
+    pub(crate) figures: Figures,
 }
 
 /// Sequences the lattice into node visits with tool axes, speeds and travels, and checks
@@ -169,130 +167,5 @@ pub unsafe extern "C" fn appg_path_report_json(
         let path = input(path, "path")?;
         let doc = serde_json::json!({"printability": &path.path.report, "figures": &path.figures});
         fill_json(Buffer::new(json, capacity, len, "json")?, &doc)
-    })
-}
-
-/// Called as each pipeline stage starts: `userdata` as given, the stage index (0-based) and its
-/// NUL-terminated name (valid during the call only).
-pub type appg_progress_fn = Option<unsafe extern "C" fn(userdata: *mut c_void, stage: u32, name: *const c_char)>;
-
-/// Runs the whole pipeline on `mesh` (source/sinks, heat method, slicing, graph, order, curve
-/// adjust, lattice, path) for hosts that want one step. `options_json` is a JSON object of
-/// pipeline options (fields missing take their defaults; e.g. `{"layer_interval": 15}`), or NULL
-/// for all defaults. `progress` (may be NULL) is called on the calling thread as each stage starts.
-///
-/// Ownership: on success `*out` is the path; free it with `appg_path_free`. Thread-safe: several
-/// threads may run pipelines on one mesh at once, with bit-identical results.
-#[no_mangle]
-pub unsafe extern "C" fn appg_pipeline_run(
-    mesh: *const appg_mesh,
-    options_json: *const c_char,
-    progress: appg_progress_fn,
-    userdata: *mut c_void,
-    out: *mut *mut appg_path,
-    err: *mut *mut appg_error,
-) -> appg_status {
-    pipeline_run(mesh, options_json, progress, userdata, std::ptr::null(), out, err)
-}
-
-/// A flag that stops a running `appg_pipeline_run_cancellable`. Shareable between threads:
-/// `appg_cancel_token_cancel` may be called from any thread (or from the progress callback)
-/// while a pipeline runs with it.
-pub struct appg_cancel_token {
-    token: pipeline::CancelToken,
-}
-
-/// A new, unset cancel token. Ownership: free it with `appg_cancel_token_free`, after every run
-/// that uses it has returned. Thread-safe.
-#[no_mangle]
-pub unsafe extern "C" fn appg_cancel_token_new(
-    out: *mut *mut appg_cancel_token,
-    err: *mut *mut appg_error,
-) -> appg_status {
-    guard(err, || {
-        let out = output(out, "out")?;
-        put_handle(
-            out,
-            appg_cancel_token {
-                token: pipeline::CancelToken::default(),
-            },
-        );
-        Ok(())
-    })
-}
-
-/// Sets the token: runs using it return CANCELLED as their next stage starts. Thread-safe.
-#[no_mangle]
-pub unsafe extern "C" fn appg_cancel_token_cancel(
-    token: *const appg_cancel_token,
-    err: *mut *mut appg_error,
-) -> appg_status {
-    guard(err, || {
-        input(token, "token")?.token.cancel();
-        Ok(())
-    })
-}
-
-/// Frees a cancel token; NULL is a no-op. Not thread-safe with runs still using it.
-#[no_mangle]
-pub unsafe extern "C" fn appg_cancel_token_free(token: *mut appg_cancel_token) {
-    free_handle(token);
-}
-
-/// `appg_pipeline_run` that also polls `cancel` (may be NULL) as each stage starts and then
-/// returns CANCELLED, freeing everything it had computed and leaving `*out` untouched.
-/// Cancellation takes effect between stages (the longest, the heat method's factorisation, takes
-/// about 2 s at 300k vertices). Thread-safe.
-#[no_mangle]
-pub unsafe extern "C" fn appg_pipeline_run_cancellable(
-    mesh: *const appg_mesh,
-    options_json: *const c_char,
-    progress: appg_progress_fn,
-    userdata: *mut c_void,
-    cancel: *const appg_cancel_token,
-    out: *mut *mut appg_path,
-    err: *mut *mut appg_error,
-) -> appg_status {
-    pipeline_run(mesh, options_json, progress, userdata, cancel, out, err)
-}
-
-unsafe fn pipeline_run(
-    mesh: *const appg_mesh,
-    options_json: *const c_char,
-    progress: appg_progress_fn,
-    userdata: *mut c_void,
-    cancel: *const appg_cancel_token,
-    out: *mut *mut appg_path,
-    err: *mut *mut appg_error,
-) -> appg_status {
-    guard(err, || {
-        let mesh = input(mesh, "mesh")?;
-        let options: PipelineOptions = if options_json.is_null() {
-            PipelineOptions::default()
-        } else {
-            serde_json::from_str(args::string(options_json, "options_json")?)
-                .map_err(|e| Failure::new(appg_status::InvalidArgument, format!("options_json: {e}")))?
-        };
-        let out = output(out, "out")?;
-        let mut report = |stage: usize, name: &str| {
-            if let Some(f) = progress {
-                let name = CString::new(name).unwrap_or_default();
-                f(userdata, stage as u32, name.as_ptr());
-            }
-        };
-        let cancel = if cancel.is_null() {
-            None
-        } else {
-            Some(&input(cancel, "cancel")?.token)
-        };
-        let result = pipeline::run_cancellable(&mesh.mesh, &options, &mut report, cancel)?;
-        put_handle(
-            out,
-            appg_path {
-                path: result.path,
-                figures: result.figures,
-            },
-        );
-        Ok(())
     })
 }

@@ -27,6 +27,7 @@ use super::gradient::face_gradients;
 use super::HeatSolver;
 use crate::error::{require_positive, Error, Result};
 use crate::mesh::SourceSinks;
+use crate::monitor::Monitor;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
@@ -69,6 +70,18 @@ impl HeatSolver {
     /// The layer field of `kind` from `ends.source` towards `ends.sinks`, for slicing every
     /// `layer_interval` mm.
     pub fn layer_field(&self, ends: &SourceSinks, kind: FieldKind, layer_interval: f64) -> Result<LayerField> {
+        self.layer_field_monitored(ends, kind, layer_interval, &Monitor::none())
+    }
+
+    /// [`HeatSolver::layer_field`] reporting to and cancelled through `monitor` (polled before
+    /// each distance solve).
+    pub fn layer_field_monitored(
+        &self,
+        ends: &SourceSinks,
+        kind: FieldKind,
+        layer_interval: f64,
+        monitor: &Monitor,
+    ) -> Result<LayerField> {
         require_positive("layer_interval", layer_interval)?;
         if ends.sinks.is_empty() {
             return Err(Error::Topology("no sink to print towards".into()));
@@ -88,7 +101,8 @@ impl HeatSolver {
         if kind == FieldKind::Equalised {
             sets.extend(ends.sinks.iter().map(|s| s.as_slice()));
         }
-        let mut solved = self.distances(&sets)?.into_iter();
+        let mut solved = self.distances_cancellable(&sets, monitor.cancel_token())?.into_iter();
+        monitor.checkpoint(1, 2)?;
         let d0 = solved
             .next()
             .ok_or_else(|| Error::SolverFailed("no source distance".into()))?;

@@ -11,6 +11,7 @@ use super::time_step::time_step;
 use super::{HeatBoundary, HeatOptions};
 use crate::error::{require_positive, Error, Result};
 use crate::mesh::Mesh;
+use crate::monitor::{CancelToken, Monitor};
 use faer::linalg::solvers::Solve;
 use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
 use faer::{MatMut, Side};
@@ -48,11 +49,18 @@ struct HeatSystem {
 impl HeatSolver {
     /// Builds the operators, chooses the time step and factorises the heat and Poisson systems.
     pub fn new(mesh: &Mesh, options: &HeatOptions) -> Result<HeatSolver> {
+        Self::new_monitored(mesh, options, &Monitor::none())
+    }
+
+    /// [`HeatSolver::new`] reporting to and cancelled through `monitor` between its steps (the
+    /// factorisations themselves cannot be interrupted).
+    pub fn new_monitored(mesh: &Mesh, options: &HeatOptions, monitor: &Monitor) -> Result<HeatSolver> {
         require_positive("time_step_factor", options.time_step_factor)?;
         let n = mesh.n_vertices();
         let edges = mesh.topology().edges().to_vec();
         let lengths = edge_lengths(mesh);
         let ops = Operators::new(mesh)?;
+        monitor.checkpoint(1, 3)?;
         let mut referenced = vec![false; n];
         for &v in mesh.triangles().iter().flatten() {
             referenced[v as usize] = true;
@@ -67,6 +75,7 @@ impl HeatSolver {
         let pattern = Pattern::new(n, &edges);
         let symbolic = SymbolicLlt::try_new(pattern.symbolic.as_ref(), Side::Lower)
             .map_err(|e| Error::SolverFailed(format!("symbolic Cholesky analysis failed: {e:?}")))?;
+        monitor.checkpoint(2, 3)?;
         let unreferenced: Vec<bool> = referenced.iter().map(|r| !r).collect();
 
         let heat_values = |dirichlet: bool| {
@@ -197,6 +206,11 @@ impl HeatSolver {
 
     /// [`HeatSolver::distance`] for several source sets, solved on parallel threads.
     pub fn distances(&self, source_sets: &[&[u32]]) -> Result<Vec<Vec<f64>>> {
+        self.distances_cancellable(source_sets, None)
+    }
+
+    /// [`HeatSolver::distances`] that checks `cancel` before each solve.
+    pub fn distances_cancellable(&self, source_sets: &[&[u32]], cancel: Option<&CancelToken>) -> Result<Vec<Vec<f64>>> {
         let threads = std::thread::available_parallelism()
             .map_or(1, |n| n.get())
             .clamp(1, source_sets.len().max(1));
@@ -207,7 +221,10 @@ impl HeatSolver {
                     s.spawn(move || {
                         (k..source_sets.len())
                             .step_by(threads)
-                            .map(|i| (i, self.distance(source_sets[i])))
+                            .map(|i| match cancel.is_some_and(CancelToken::is_cancelled) {
+                                true => (i, Err(Error::Cancelled)),
+                                false => (i, self.distance(source_sets[i])),
+                            })
                             .collect::<Vec<_>>()
                     })
                 })

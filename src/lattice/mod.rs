@@ -20,6 +20,7 @@ use crate::dfs::Order;
 use crate::error::{invalid_arg, require_positive, Error, Result};
 use crate::graph_gen::CurveGraph;
 use crate::mesh::Mesh;
+use crate::monitor::Monitor;
 use crate::slicing::Layers;
 use nalgebra::Point3;
 use serde::Serialize;
@@ -109,10 +110,21 @@ impl Lattice {
     /// Builds the lattice with centre-vector offsets. For [`OffsetMode::SurfaceNormal`] use
     /// [`Lattice::build_on_mesh`], which has the mesh the normals come from.
     pub fn build(layers: &Layers, graph: &CurveGraph, order: &Order, options: &LatticeOptions) -> Result<Lattice> {
+        Self::build_monitored(layers, graph, order, options, &Monitor::none())
+    }
+
+    /// [`Lattice::build`] reporting to and cancelled through `monitor` after each curve's nodes.
+    pub fn build_monitored(
+        layers: &Layers,
+        graph: &CurveGraph,
+        order: &Order,
+        options: &LatticeOptions,
+        monitor: &Monitor,
+    ) -> Result<Lattice> {
         if options.offset_mode == OffsetMode::SurfaceNormal {
             return invalid_arg!("offset mode SurfaceNormal needs the mesh: call Lattice::build_on_mesh");
         }
-        build(layers, graph, order, options, None)
+        build(layers, graph, order, options, None, monitor)
     }
 
     /// Builds the lattice; with [`OffsetMode::SurfaceNormal`] the offsets follow the normals of the
@@ -124,7 +136,7 @@ impl Lattice {
         order: &Order,
         options: &LatticeOptions,
     ) -> Result<Lattice> {
-        build(layers, graph, order, options, Some(mesh))
+        build(layers, graph, order, options, Some(mesh), &Monitor::none())
     }
 
     /// Node positions as `x, y, z` triples.
@@ -280,6 +292,7 @@ fn build(
     order: &Order,
     options: &LatticeOptions,
     mesh: Option<&Mesh>,
+    monitor: &Monitor,
 ) -> Result<Lattice> {
     validate_options(options)?;
     let place = validate_inputs(layers, graph, order)?;
@@ -297,6 +310,7 @@ fn build(
     // Internal positions per curve, then the external ones.
     let mut positions_of = Vec::with_capacity(curves.len());
     for (c, curve) in curves.iter().enumerate() {
+        monitor.checkpoint(c, curves.len())?;
         let divided = node_division::divide(curve, counts[place[c].0]);
         let normals = match (options.offset_mode, mesh) {
             (OffsetMode::SurfaceNormal, Some(m)) => Some(offset::curve_normals(m, c, curve)?),

@@ -13,6 +13,7 @@ pub use printability::{PrintabilityReport, Violation, ViolationKind};
 use crate::error::{invalid_arg, require_positive, Result};
 use crate::graph_gen::CurveGraph;
 use crate::lattice::Lattice;
+use crate::monitor::Monitor;
 use crate::slicing::Layers;
 use nalgebra::{Point3, Vector3};
 use serde::Serialize;
@@ -117,6 +118,17 @@ pub struct Path {
 
 impl Path {
     pub fn build(lattice: &Lattice, graph: &CurveGraph, layers: &Layers, options: &PathOptions) -> Result<Path> {
+        Self::build_monitored(lattice, graph, layers, options, &Monitor::none())
+    }
+
+    /// [`Path::build`] reporting to and cancelled through `monitor` between its steps.
+    pub fn build_monitored(
+        lattice: &Lattice,
+        graph: &CurveGraph,
+        layers: &Layers,
+        options: &PathOptions,
+        monitor: &Monitor,
+    ) -> Result<Path> {
         options.validate()?;
         let n = layers.curves.len();
         if lattice.rings.len() != n || graph.n_curves != n {
@@ -127,7 +139,9 @@ impl Path {
             );
         }
         let curve_axes = tool_orientation::curve_axes(graph, layers, options.max_tilt_deg);
+        monitor.checkpoint(1, 3)?;
         let (visits, visit_strut) = sequence::sequence(lattice, &curve_axes, options);
+        monitor.checkpoint(2, 3)?;
         let report = PrintabilityReport::check(lattice, &visits, &visit_strut, options);
         Ok(Path {
             visits,

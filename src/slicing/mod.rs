@@ -24,6 +24,7 @@ pub(crate) mod marching;
 
 use crate::error::{Error, Result};
 use crate::mesh::Mesh;
+use crate::monitor::Monitor;
 use nalgebra::Point3;
 use serde::Serialize;
 
@@ -104,6 +105,11 @@ pub(crate) fn check_field(mesh: &Mesh, field: &[f64]) -> Result<()> {
 
 /// Slices `field` (one value per vertex) into the printing layers.
 pub fn slice(mesh: &Mesh, field: &[f64], options: &SliceOptions) -> Result<Layers> {
+    slice_monitored(mesh, field, options, &Monitor::none())
+}
+
+/// [`slice`] reporting to and cancelled through `monitor` after each level.
+pub fn slice_monitored(mesh: &Mesh, field: &[f64], options: &SliceOptions, monitor: &Monitor) -> Result<Layers> {
     check_field(mesh, field)?;
     let mut warnings = Vec::new();
     let plan = levels::plan(mesh, field, options, &mut warnings)?;
@@ -113,6 +119,7 @@ pub fn slice(mesh: &Mesh, field: &[f64], options: &SliceOptions) -> Result<Layer
     let (mut dropped, mut dropped_longest, mut open) = (0usize, 0.0f64, Vec::new());
     let mut stamp = set.new_stamp();
     for k in 0..plan.levels.len() {
+        monitor.checkpoint(k, plan.levels.len())?;
         for chain in set.chains(k, &mut stamp)? {
             let Some(curve) = curve_geometry::build(&set, &chain) else {
                 dropped += 1;
