@@ -407,6 +407,17 @@ typedef void (*appg_progress_fn)(void *userdata,
                                  const char *name);
 
 /**
+ * Called as each pipeline stage starts (`fraction` 0) and, inside the long stages (heat method,
+ * slicing, lattice, path), each time another 1% or more of the stage is done (`fraction` up to 1):
+ * `userdata` as given, the stage index (0-based), its NUL-terminated name (valid during the call
+ * only) and the completed fraction of that stage.
+ */
+typedef void (*appg_stage_progress_fn)(void *userdata,
+                                       uint32_t stage,
+                                       const char *name,
+                                       double fraction);
+
+/**
  * Options of the prototype builders; start from `appg_prototype_options_default()`.
  */
 typedef struct appg_prototype_options {
@@ -1255,7 +1266,8 @@ appg_status appg_cancel_token_new(struct appg_cancel_token **out,
                                   struct appg_error **err);
 
 /**
- * Sets the token: runs using it return CANCELLED as their next stage starts. Thread-safe.
+ * Sets the token: runs using it return CANCELLED at their next checkpoint (see
+ * `appg_pipeline_run_monitored`). Thread-safe.
  */
 appg_status appg_cancel_token_cancel(const struct appg_cancel_token *token,
                                      struct appg_error **err);
@@ -1266,10 +1278,11 @@ appg_status appg_cancel_token_cancel(const struct appg_cancel_token *token,
 void appg_cancel_token_free(struct appg_cancel_token *token);
 
 /**
- * `appg_pipeline_run` that also polls `cancel` (may be NULL) as each stage starts and then
- * returns CANCELLED, freeing everything it had computed and leaving `*out` untouched.
- * Cancellation takes effect between stages (the longest, the heat method's factorisation, takes
- * about 2 s at 300k vertices). Thread-safe.
+ * `appg_pipeline_run` that also polls `cancel` (may be NULL) and then returns CANCELLED, freeing
+ * everything it had computed and leaving `*out` untouched. The token is polled as each stage
+ * starts and at the checkpoints inside the long stages (`appg_pipeline_run_monitored`); the
+ * longest uninterruptible step, a Cholesky factorisation, takes about 1 s at 300k vertices.
+ * Thread-safe.
  */
 appg_status appg_pipeline_run_cancellable(const struct appg_mesh *mesh,
                                           const char *options_json,
@@ -1278,6 +1291,21 @@ appg_status appg_pipeline_run_cancellable(const struct appg_mesh *mesh,
                                           const struct appg_cancel_token *cancel,
                                           struct appg_path **out,
                                           struct appg_error **err);
+
+/**
+ * `appg_pipeline_run_cancellable` with within-stage progress: `progress` (may be NULL) receives
+ * the stage starts and the fractions of the long stages, on the calling thread. `cancel` (may be
+ * NULL) is polled at each of those reports, so a cancel from the callback or from another thread
+ * returns CANCELLED within the running stage, freeing everything and leaving `*out` untouched.
+ * Thread-safe.
+ */
+appg_status appg_pipeline_run_monitored(const struct appg_mesh *mesh,
+                                        const char *options_json,
+                                        appg_stage_progress_fn progress,
+                                        void *userdata,
+                                        const struct appg_cancel_token *cancel,
+                                        struct appg_path **out,
+                                        struct appg_error **err);
 
 /**
  * The default prototype options (700 mm high). Thread-safe.
