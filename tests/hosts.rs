@@ -78,6 +78,11 @@ impl Reference {
         }
         self.0.push('\n');
     }
+
+    /// Doubles as their IEEE bits, for the hosts to compare bit for bit.
+    fn put_bits(&mut self, key: &str, values: impl IntoIterator<Item = impl std::borrow::Borrow<f64>>) {
+        self.put(key, values.into_iter().map(|v| v.borrow().to_bits()));
+    }
 }
 
 /// Writes the reference file once per test binary and returns its path.
@@ -141,6 +146,36 @@ fn chain_reference(r: &mut Reference) {
     r.put("chain.n_nodes", [result.lattice.nodes.len()]);
     r.put("chain.n_struts", [result.lattice.struts.len()]);
     r.put("chain.n_visits", [result.path.visits.len()]);
+    r.put_bits("chain.sink_values", &result.field.sink_values);
+    r.put("chain.sink_layers", &result.field.sink_layers);
+    r.put_bits("chain.levels", &result.raw_layers.levels);
+    r.put("chain.branch_parents", result.graph.branches.iter().map(branch_parent));
+    r.put("chain.n_cycles", [result.topology.cycles.len()]);
+    r.put_bits("chain.jump_travel", [result.order.jump_travel]);
+    r.put("chain.strut_kinds", result.lattice.struts.iter().map(|s| strut_code(s.kind)));
+    r.put("chain.visit_kinds", result.path.visits.iter().map(|v| strut_code(v.kind)));
+    r.put_bits("chain.visit_xyz", result.path.visit_xyz());
+    r.put_bits("chain.visit_axes", result.path.visit_axes());
+    let mut csv = Vec::new();
+    appg::export::csv::write(&result.path.visits, &mut csv).expect("CSV export");
+    r.put("chain.csv_bytes", [csv.len()]);
+}
+
+/// The ABI's `APPG_STRUT_*` number of a strut kind.
+fn strut_code(k: appg::path::StrutKind) -> u32 {
+    use appg::path::StrutKind::*;
+    match k {
+        HorizontalZigzag => 0,
+        Horizontal => 1,
+        VerticalZigzag => 2,
+        InclinedZigzag => 3,
+        Travel => 4,
+    }
+}
+
+/// The ABI's `APPG_NO_PARENT` for a root branch.
+fn branch_parent(b: &appg::graph_gen::Branch) -> u32 {
+    b.parent.unwrap_or(u32::MAX)
 }
 
 /// Compiles the C# binding and its tests into `<scratch>/<name>/AppgTests.exe`.

@@ -92,4 +92,13 @@ namespace Appg
             return true;
         }
     }
+
+    public sealed class CancelTokenHandle : AppgHandle
+    {
+        protected override bool ReleaseHandle()
+        {
+            Native.appg_cancel_token_free(handle);
+            return true;
+        }
+    }
 }

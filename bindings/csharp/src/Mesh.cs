@@ -24,11 +24,39 @@ namespace Appg
         private Mesh(MeshHandle handle) { Handle = handle; }
 
         /// <summary>The two-branch prototype (paper Fig. 1a), root opening at z = 0.</summary>
-        public static Mesh TwoBranch(PrototypeOptions options)
+        public static Mesh TwoBranch(PrototypeOptions options) => Prototype(Native.appg_prototype_two_branch, options);
+
+        /// <summary>The multi-branch prototype (paper Fig. 1b; options.BranchCount branches).</summary>
+        public static Mesh MultiBranch(PrototypeOptions options) => Prototype(Native.appg_prototype_multi_branch, options);
+
+        /// <summary>The multi-level prototype (paper Fig. 1c).</summary>
+        public static Mesh MultiLevel(PrototypeOptions options) => Prototype(Native.appg_prototype_multi_level, options);
+
+        /// <summary>A mesh read from an .obj, .ply or .stl file.</summary>
+        public static Mesh Load(string path)
+        {
+            if (path == null) throw new ArgumentNullException(nameof(path));
+            MeshHandle h;
+            IntPtr err;
+            Errors.Check(Native.appg_mesh_load(Utf8.ToNative(path), out h, out err), err);
+            return new Mesh(h);
+        }
+
+        /// <summary>Writes the mesh as .obj, .ply or .stl, by the extension of `path`.</summary>
+        public void Save(string path)
+        {
+            if (path == null) throw new ArgumentNullException(nameof(path));
+            IntPtr err;
+            Errors.Check(Native.appg_mesh_save(Handle, Utf8.ToNative(path), out err), err);
+        }
+
+        private delegate int PrototypeFn(ref PrototypeOptions options, out MeshHandle mesh, out IntPtr err);
+
+        private static Mesh Prototype(PrototypeFn fn, PrototypeOptions options)
         {
             MeshHandle h;
             IntPtr err;
-            Errors.Check(Native.appg_prototype_two_branch(ref options, out h, out err), err);
+            Errors.Check(fn(ref options, out h, out err), err);
             return new Mesh(h);
         }
 

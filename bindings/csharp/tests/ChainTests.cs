@@ -19,9 +19,20 @@ namespace Appg.Tests
                 Check.Equal(r.Int("chain.n_vertices"), mesh.VertexCount, "prototype vertex count");
                 Check.Sequence(r.UInts("chain.source"), ends.Source(), "source vertices");
                 Check.Equal(r.Int("chain.n_sinks"), ends.Sinks().Length, "sink count");
+                Check.That(ends.SourceLoop >= 0, "the source is a boundary loop");
+                Check.Equal("", ends.Warnings(), "no findings about the ends");
                 SliceOptions slice = SliceOptions.Default;
                 double[] field = solver.LayerField(ends, 1, slice.LayerInterval);
                 Check.Equal(mesh.VertexCount, field.Length, "one field value per vertex");
+                using (LayerField f = solver.Field(ends, 1, slice.LayerInterval))
+                {
+                    Check.Sequence(field, f.Values(), "field values");
+                    Check.Sequence(r.Exact("chain.sink_values"), f.SinkValues(), "sink values");
+                    Check.Sequence(r.UInts("chain.sink_layers"), f.SinkLayers(), "sink layers");
+                    f.Warnings();
+                }
+                double[] distance = solver.Distance(ends.Source());
+                Check.That(distance.Length == mesh.VertexCount && distance.Max() > 500.0, "geodesic distance up the prototype");
                 using (Layers layers = Layers.Slice(mesh, field, slice))
                 using (var graph = new Graph(mesh, field, layers))
                 using (Order order = Order.Dfs(graph, layers))
@@ -30,21 +41,55 @@ namespace Appg.Tests
                 using (var path = new PrintPath(lattice, graph, adjusted, PathOptions.Default))
                 {
                     Check.Equal(r.Int("chain.n_curves"), layers.CurveCount, "curve count");
+                    Check.Sequence(r.Exact("chain.levels"), layers.Levels(), "levels");
+                    Check.Equal(r.Int("chain.n_curves"), layers.Points().Length, "points per curve");
+                    CurveInfo[] infos = layers.Curves();
+                    Check.That(infos.Length == layers.CurveCount && infos.All(c => c.IsClosed && c.Length > 0), "curve figures");
+                    layers.Warnings();
+                    Check.Equal(r.Int("chain.n_curves"), graph.CurveCount, "graph curves");
                     Check.Equal(r.Int("chain.n_edges") * 2, graph.Edges().Length, "graph edges");
                     Check.Sequence(r.UInts("chain.joints"), graph.Joints(), "joints");
+                    Check.Equal(r.Int("chain.n_branches"), graph.Branches().Length, "branches");
+                    Check.Sequence(r.UInts("chain.branch_parents"), graph.BranchParents(), "branch parents");
+                    Check.Equal(r.Int("chain.n_cycles"), graph.Cycles().Length, "cycles");
+                    Check.That(graph.ReportJson().Contains("\"n_branches\":" + r.Int("chain.n_branches")), "topology report JSON");
+                    graph.Warnings();
+                    TreeBranch<Point3>[] tree = layers.PointTree(graph);
+                    Check.Equal(r.Int("chain.n_curves"), tree.Length, "one DataTree branch per curve");
+                    Check.Equal("{0;0}", tree[0].PathText, "the tree starts at the root's first layer");
                     uint[] curves = order.Curves();
                     Check.Sequence(r.UInts("chain.order"), curves, "DFS order");
+                    Check.Sequence(r.UInts("chain.jumps"), order.Jumps(), "jumps");
+                    Check.Equal(r.Exact("chain.jump_travel").Single(), order.JumpTravel, "jump travel");
+                    using (Order lfs = Order.Lfs(graph, layers))
+                        Check.That(lfs.Jumps().Length > order.Jumps().Length, "layer-first jumps more than depth-first");
                     graph.Validate(curves);
                     uint[] edited = (uint[])curves.Clone();
                     edited[0] = curves[1];
                     edited[1] = curves[0];
                     Check.Throws(Status.Topology, "Criteria 2, position 0: curve " + curves[1] + " is printed before curve " + curves[0],
                         () => graph.Validate(edited), "an edited order");
+                    using (Order measured = Order.FromCurves(graph, layers, edited))
+                    {
+                        Check.Sequence(edited, measured.Curves(), "an edited order is measured as given");
+                        Check.Throws(Status.Topology, "invalid printing order", () => layers.Adjust(graph, measured).Dispose(), "adjusting along it");
+                    }
                     Check.Equal(r.Int("chain.n_curves"), adjusted.CurveCount, "adjusted curve count");
                     Check.Equal(r.Int("chain.n_nodes"), lattice.Nodes().Length, "lattice nodes");
+                    Check.Equal(r.Int("chain.n_nodes") * 4, lattice.NodePaths().Length, "node paths");
+                    Check.Equal(r.Int("chain.n_nodes"), lattice.NodeTree().Sum(b => b.Items.Length), "every node in the node tree");
                     Check.Equal(r.Int("chain.n_struts") * 2, lattice.Struts().Length, "lattice struts");
+                    Check.Sequence(r.UInts("chain.strut_kinds"), lattice.StrutKinds().Select(k => (uint)k), "strut kinds");
                     Check.Equal(r.Int("chain.n_visits"), path.Visits().Length, "path visits");
+                    Check.Sequence(r.Exact("chain.visit_xyz"), Point3.ToXyz(path.Visits()), "visit positions, bit for bit");
+                    Check.Sequence(r.Exact("chain.visit_axes"), Point3.ToXyz(path.VisitAxes()), "tool axes, bit for bit");
+                    uint[] visitNodes;
+                    StrutKind[] visitKinds;
+                    path.VisitNodes(out visitNodes, out visitKinds);
+                    Check.Sequence(r.UInts("chain.visit_kinds"), visitKinds.Select(k => (uint)k), "visit kinds");
+                    Check.Equal(r.Int("chain.n_visits"), visitNodes.Length, "visit nodes");
                     Check.That(path.ReportJson().Contains("\"n_strut\":" + r.Int("chain.n_struts")), "report JSON figures");
+                    Exports(r, path);
                 }
                 int n = mesh.VertexCount;
                 Check.Throws(Status.InvalidArgument, "source loop 99 does not exist: the mesh has 3 boundary loops",
@@ -53,6 +98,29 @@ namespace Appg.Tests
                     () => Layers.Slice(mesh, field.Take(n - 1).ToArray(), SliceOptions.Default), "a short field");
                 Pipeline(r, mesh);
             }
+        }
+
+        private static void Exports(Reference r, PrintPath path)
+        {
+            string csv = path.Export(ExportFormat.Csv);
+            Check.Equal(r.Int("chain.csv_bytes"), System.Text.Encoding.UTF8.GetByteCount(csv), "CSV export size");
+            Check.That(path.Export(ExportFormat.Rapid).Contains("MoveL"), "RAPID export");
+            Check.That(path.Export(ExportFormat.Gcode).Contains("G1"), "G-code export");
+            Check.That(path.Export(ExportFormat.Obj).Contains("v "), "OBJ export");
+            Check.That(path.Export(ExportFormat.Ply).StartsWith("ply"), "PLY export");
+            Check.Throws(Status.InvalidArgument, "export format 9", () => path.Export((ExportFormat)9), "an unknown export format");
+            string dir = System.IO.Path.Combine(System.IO.Path.GetTempPath(), "appg-krl-" + System.Diagnostics.Process.GetCurrentProcess().Id);
+            System.IO.Directory.CreateDirectory(dir);
+            try
+            {
+                path.ExportKrl(dir);
+                Check.That(System.IO.File.Exists(System.IO.Path.Combine(dir, "appg_print.src")), "KRL program written");
+            }
+            finally
+            {
+                System.IO.Directory.Delete(dir, true);
+            }
+            Check.Throws(Status.Io, "", () => path.ExportKrl(dir), "KRL into a missing directory");
         }
 
         private static void Pipeline(Reference r, Mesh mesh)
@@ -75,6 +143,52 @@ namespace Appg.Tests
             Check.That(threw, "the callback's exception comes back to the caller");
             Check.Throws(Status.InvalidArgument, "layer_interval must be a finite number > 0, got -1",
                 () => PrintPath.Pipeline(mesh, "{\"layer_interval\": -1}", null), "bad pipeline options");
+            Cancellation(r, mesh);
+        }
+
+        private static void Cancellation(Reference r, Mesh mesh)
+        {
+            var reports = new List<KeyValuePair<uint, double>>();
+            using (PrintPath path = PrintPath.Pipeline(mesh, "{\"layer_interval\": 20}", (i, name, f) => reports.Add(new KeyValuePair<uint, double>(i, f)), null))
+                Check.Equal(r.Int("chain.n_visits"), path.Visits().Length, "monitored pipeline visits");
+            Check.That(reports.Count(p => p.Value > 0 && p.Value < 1) >= 10, "within-stage fractions");
+            Check.That(reports.Zip(reports.Skip(1), (a, b) => a.Key < b.Key || (a.Key == b.Key && a.Value < b.Value)).All(x => x), "reports in order");
+
+            // cancelled from the callback at the first report inside slicing (stage 3)
+            using (var token = new CancelToken())
+            {
+                KeyValuePair<uint, double> last = default(KeyValuePair<uint, double>);
+                Check.Throws(Status.Cancelled, "cancelled", () => PrintPath.Pipeline(mesh, null, (i, name, f) =>
+                {
+                    last = new KeyValuePair<uint, double>(i, f);
+                    if (i == 3 && f > 0) token.Cancel();
+                }, token), "a cancel inside a stage");
+                Check.That(last.Key == 3 && last.Value > 0 && last.Value < 1, "the run stopped inside slicing");
+            }
+
+            // cancelled from another thread as the heat method starts
+            using (var token = new CancelToken())
+            using (var started = new System.Threading.ManualResetEventSlim())
+            using (var cancelled = new System.Threading.ManualResetEventSlim())
+            {
+                var canceller = new System.Threading.Thread(() =>
+                {
+                    started.Wait();
+                    token.Cancel();
+                    cancelled.Set();
+                });
+                canceller.Start();
+                uint lastStage = 0;
+                Check.Throws(Status.Cancelled, "cancelled", () => PrintPath.Pipeline(mesh, null, (i, name, f) =>
+                {
+                    lastStage = i;
+                    if (i != 1 || f != 0) return;
+                    started.Set();
+                    cancelled.Wait();
+                }, token), "a cancel from another thread");
+                canceller.Join();
+                Check.Equal(1u, lastStage, "the run stopped in the heat method");
+            }
         }
     }
 }

@@ -50,7 +50,7 @@ namespace Appg.Tests
 
     internal sealed class Reference
     {
-        private readonly Dictionary<string, double[]> values = new Dictionary<string, double[]>();
+        private readonly Dictionary<string, string[]> values = new Dictionary<string, string[]>();
 
         internal Reference(string path)
         {
@@ -58,18 +58,24 @@ namespace Appg.Tests
             {
                 string[] parts = line.Split(new[] { ' ' }, StringSplitOptions.RemoveEmptyEntries);
                 if (parts.Length == 0) continue;
-                values[parts[0]] = parts.Skip(1).Select(s => double.Parse(s, CultureInfo.InvariantCulture)).ToArray();
+                values[parts[0]] = parts.Skip(1).ToArray();
             }
         }
 
         internal bool Has(string key) => values.ContainsKey(key);
 
-        internal double[] Doubles(string key)
+        private string[] Words(string key)
         {
-            double[] v;
+            string[] v;
             if (!values.TryGetValue(key, out v)) throw new Exception("reference lacks " + key);
             return v;
         }
+
+        internal double[] Doubles(string key) => Words(key).Select(s => double.Parse(s, CultureInfo.InvariantCulture)).ToArray();
+
+        /// <summary>Doubles written as their IEEE bits (u64), since Mono's double.Parse is not always correctly rounded.</summary>
+        internal double[] Exact(string key) =>
+            Words(key).Select(s => BitConverter.Int64BitsToDouble(unchecked((long)ulong.Parse(s, CultureInfo.InvariantCulture)))).ToArray();
 
         internal uint[] UInts(string key) => Doubles(key).Select(d => checked((uint)d)).ToArray();
 

@@ -1,0 +1,72 @@
+// The heat method: a solver factorised once per mesh (appg_heat_solver) and the layer fields it
+// solves (appg_layer_field).
+using System;
+
+namespace Appg
+{
+    /// <summary>The heat method factorised once for a mesh (appg_heat_solver). Safe to share between threads.</summary>
+    public sealed class HeatSolver : IDisposable
+    {
+        internal readonly HeatSolverHandle Handle;
+        private readonly int vertexCount;
+
+        public HeatSolver(Mesh mesh, HeatOptions options)
+        {
+            IntPtr err;
+            Errors.Check(Native.appg_heat_solver_new(mesh.Handle, ref options, out Handle, out err), err);
+            vertexCount = mesh.VertexCount;
+        }
+
+        /// <summary>Geodesic distance (mm) from the vertex set `sources` to every vertex.</summary>
+        public double[] Distance(uint[] sources)
+        {
+            var d = new double[vertexCount];
+            UIntPtr len;
+            IntPtr err;
+            Errors.Check(Native.appg_heat_solver_distance(Handle, sources, Buffers.Size(sources), d, Buffers.Size(d), out len, out err), err);
+            return d;
+        }
+
+        /// <summary>The layer field from `ends`; kind 0 = geodesic, 1 = equalised (the pipeline's).</summary>
+        public LayerField Field(Ends ends, uint kind, double layerInterval)
+        {
+            LayerFieldHandle field;
+            IntPtr err;
+            Errors.Check(Native.appg_heat_solver_layer_field(Handle, ends.Handle, kind, layerInterval, out field, out err), err);
+            return new LayerField(field);
+        }
+
+        /// <summary>The values of <see cref="Field"/>: one per vertex (mm).</summary>
+        public double[] LayerField(Ends ends, uint kind, double layerInterval)
+        {
+            using (LayerField f = Field(ends, kind, layerInterval))
+                return f.Values();
+        }
+
+        public void Dispose() => Handle.Dispose();
+    }
+
+    /// <summary>A layer field (appg_layer_field): one value per vertex (mm, 0 on the source) and per-sink figures.</summary>
+    public sealed class LayerField : IDisposable
+    {
+        internal readonly LayerFieldHandle Handle;
+
+        internal LayerField(LayerFieldHandle handle) { Handle = handle; }
+
+        public double[] Values() =>
+            Buffers.Read((double[] b, UIntPtr c, out UIntPtr l, out IntPtr e) => Native.appg_layer_field_values(Handle, b, c, out l, out e));
+
+        /// <summary>The field value each sink's isoline takes (mm).</summary>
+        public double[] SinkValues() =>
+            Buffers.Read((double[] b, UIntPtr c, out UIntPtr l, out IntPtr e) => Native.appg_layer_field_sink_values(Handle, b, c, out l, out e));
+
+        /// <summary>The layer count up to each sink.</summary>
+        public uint[] SinkLayers() =>
+            Buffers.Read((uint[] b, UIntPtr c, out UIntPtr l, out IntPtr e) => Native.appg_layer_field_sink_layers(Handle, b, c, out l, out e));
+
+        public string Warnings() =>
+            Utf8.FromBuffer(Buffers.Read((byte[] b, UIntPtr c, out UIntPtr l, out IntPtr e) => Native.appg_layer_field_warnings(Handle, b, c, out l, out e)));
+
+        public void Dispose() => Handle.Dispose();
+    }
+}

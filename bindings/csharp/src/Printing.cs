@@ -1,0 +1,192 @@
+// The lattice (appg_lattice), the printing path (appg_path) with its reports and exports, and the
+// whole pipeline in one call with progress and a cancel token (appg_cancel_token).
+using System;
+using System.Linq;
+
+namespace Appg
+{
+    /// <summary>The ABI's APPG_STRUT_* values: what a strut (or the move into a visit) is.</summary>
+    public enum StrutKind : uint
+    {
+        HorizontalZigzag = 0,
+        Horizontal = 1,
+        VerticalZigzag = 2,
+        InclinedZigzag = 3,
+        Travel = 4,
+    }
+
+    /// <summary>The ABI's APPG_EXPORT_* formats of PrintPath.Export.</summary>
+    public enum ExportFormat : uint
+    {
+        Rapid = 0,
+        Gcode = 1,
+        Csv = 2,
+        Obj = 3,
+        Ply = 4,
+    }
+
+    /// <summary>The woven lattice (appg_lattice).</summary>
+    public sealed class Lattice : IDisposable
+    {
+        internal readonly LatticeHandle Handle;
+        private readonly Layers layers;
+
+        /// <summary>`mesh` is needed only for the surface-normal offset mode (null otherwise).</summary>
+        public Lattice(Layers adjusted, Graph graph, Order order, LatticeOptions options, Mesh mesh = null)
+        {
+            IntPtr err;
+            Errors.Check(Native.appg_lattice_build(mesh == null ? new MeshHandle() : mesh.Handle, adjusted.Handle, graph.Handle,
+                order.Handle, ref options, out Handle, out err), err);
+            layers = adjusted;
+        }
+
+        public Point3[] Nodes() =>
+            Point3.FromXyz(Buffers.Read((double[] b, UIntPtr c, out UIntPtr l, out IntPtr e) => Native.appg_lattice_nodes(Handle, b, c, out l, out e)));
+
+        /// <summary>Per node (branch, layer, k, external) as flat quadruples.</summary>
+        public uint[] NodePaths() =>
+            Buffers.Read((uint[] b, UIntPtr c, out UIntPtr l, out IntPtr e) => Native.appg_lattice_node_paths(Handle, b, c, out l, out e));
+
+        /// <summary>The nodes as a DataTree {branch;layer}: internal nodes first, then external, each by k.</summary>
+        public TreeBranch<Point3>[] NodeTree()
+        {
+            Point3[] nodes = Nodes();
+            uint[] paths = NodePaths();
+            return Enumerable.Range(0, nodes.Length)
+                .GroupBy(i => new { B = paths[4 * i], L = paths[4 * i + 1] })
+                .OrderBy(g => g.Key.B).ThenBy(g => g.Key.L)
+                .Select(g => new TreeBranch<Point3>(new[] { (int)g.Key.B, (int)g.Key.L },
+                    g.OrderBy(i => paths[4 * i + 3]).ThenBy(i => paths[4 * i + 2]).Select(i => nodes[i]).ToArray()))
+                .ToArray();
+        }
+
+        /// <summary>Struts as flat directed node pairs, in printing order.</summary>
+        public uint[] Struts() =>
+            Buffers.Read((uint[] b, UIntPtr c, out UIntPtr l, out IntPtr e) => Native.appg_lattice_struts(Handle, b, c, out l, out e));
+
+        public StrutKind[] StrutKinds() =>
+            Buffers.Read((uint[] b, UIntPtr c, out UIntPtr l, out IntPtr e) => Native.appg_lattice_strut_kinds(Handle, b, c, out l, out e))
+                .Select(k => (StrutKind)k).ToArray();
+
+        public void Dispose() => Handle.Dispose();
+
+        internal Layers Layers => layers;
+    }
+
+    /// <summary>A flag that stops a running PrintPath.Pipeline; Cancel() may be called from any thread.</summary>
+    public sealed class CancelToken : IDisposable
+    {
+        internal readonly CancelTokenHandle Handle;
+
+        public CancelToken()
+        {
+            IntPtr err;
+            Errors.Check(Native.appg_cancel_token_new(out Handle, out err), err);
+        }
+
+        public void Cancel()
+        {
+            IntPtr err;
+            Errors.Check(Native.appg_cancel_token_cancel(Handle, out err), err);
+        }
+
+        public void Dispose() => Handle.Dispose();
+    }
+
+    /// <summary>The printing path (appg_path).</summary>
+    public sealed class PrintPath : IDisposable
+    {
+        internal readonly PathHandle Handle;
+        private readonly Lattice lattice;
+
+        public PrintPath(Lattice lattice, Graph graph, Layers adjusted, PathOptions options)
+        {
+            IntPtr err;
+            Errors.Check(Native.appg_path_build(lattice.Handle, graph.Handle, adjusted.Handle, ref options, out Handle, out err), err);
+            this.lattice = lattice;
+        }
+
+        private PrintPath(PathHandle handle) { Handle = handle; }
+
+        /// <summary>The whole pipeline; `optionsJson` null for defaults; `progress(stage, name)` as each stage starts.</summary>
+        public static PrintPath Pipeline(Mesh mesh, string optionsJson, Action<uint, string> progress) =>
+            Pipeline(mesh, optionsJson, progress == null ? (Action<uint, string, double>)null : (i, name, f) =>
+            {
+                if (f == 0.0) progress(i, name);
+            }, null);
+
+        /// <summary>
+        /// The whole pipeline with within-stage progress `progress(stage, name, fraction)` (fraction 0 as a stage
+        /// starts, up to 1 inside the long stages) and an optional cancel token, polled at each report: a cancel
+        /// from the callback or another thread throws AppgException (Cancelled) within the running stage.
+        /// An exception the callback throws cancels the run and is rethrown here.
+        /// </summary>
+        public static PrintPath Pipeline(Mesh mesh, string optionsJson, Action<uint, string, double> progress, CancelToken cancel)
+        {
+            Exception raised = null;
+            using (var own = cancel == null ? new CancelToken() : null)
+            {
+                CancelToken token = cancel ?? own;
+                StageProgressFn fn = (user, stage, name, fraction) =>
+                {
+                    if (progress == null || raised != null) return;
+                    try { progress(stage, Utf8.FromNative(name), fraction); }
+                    catch (Exception e)
+                    {
+                        raised = e; // must not unwind through the library; stop the run instead
+                        token.Cancel();
+                    }
+                };
+                byte[] json = optionsJson == null ? null : Utf8.ToNative(optionsJson);
+                PathHandle h;
+                IntPtr err;
+                int status = Native.appg_pipeline_run_monitored(mesh.Handle, json, fn, IntPtr.Zero, token.Handle, out h, out err);
+                GC.KeepAlive(fn);
+                if (raised != null)
+                {
+                    Native.appg_error_free(err);
+                    h.Dispose();
+                    throw raised;
+                }
+                Errors.Check(status, err);
+                return new PrintPath(h);
+            }
+        }
+
+        public Point3[] Visits() =>
+            Point3.FromXyz(Buffers.Read((double[] b, UIntPtr c, out UIntPtr l, out IntPtr e) => Native.appg_path_visits_xyz(Handle, b, c, out l, out e)));
+
+        /// <summary>Per visit the unit tool axis (straight down is 0, 0, -1).</summary>
+        public Point3[] VisitAxes() =>
+            Point3.FromXyz(Buffers.Read((double[] b, UIntPtr c, out UIntPtr l, out IntPtr e) => Native.appg_path_visit_axes(Handle, b, c, out l, out e)));
+
+        /// <summary>Per visit its lattice node and the kind of the move into it.</summary>
+        public void VisitNodes(out uint[] nodes, out StrutKind[] kinds)
+        {
+            uint[] k;
+            Buffers.Read((uint[] a, UIntPtr ac, out UIntPtr al, uint[] b, UIntPtr bc, out UIntPtr bl, out IntPtr e) =>
+                Native.appg_path_visits(Handle, a, ac, out al, b, bc, out bl, out e), out nodes, out k);
+            kinds = k.Select(x => (StrutKind)x).ToArray();
+        }
+
+        /// <summary>{"printability": ..., "figures": ...} as JSON text.</summary>
+        public string ReportJson() =>
+            Utf8.FromBuffer(Buffers.Read((byte[] b, UIntPtr c, out UIntPtr l, out IntPtr e) => Native.appg_path_report_json(Handle, b, c, out l, out e)));
+
+        /// <summary>The path as a robot program or file (default options) in `format`.</summary>
+        public string Export(ExportFormat format) =>
+            Utf8.FromBuffer(Buffers.Read((byte[] b, UIntPtr c, out UIntPtr l, out IntPtr e) => Native.appg_path_export(Handle, (uint)format, b, c, out l, out e)));
+
+        /// <summary>Writes a KUKA KRL program (appg_print.src + .dat, split into parts when large) into the existing `directory`.</summary>
+        public void ExportKrl(string directory)
+        {
+            if (directory == null) throw new ArgumentNullException(nameof(directory));
+            IntPtr err;
+            Errors.Check(Native.appg_path_export_krl(Handle, Utf8.ToNative(directory), out err), err);
+        }
+
+        public void Dispose() => Handle.Dispose();
+
+        internal Lattice Lattice => lattice;
+    }
+}
