@@ -133,6 +133,7 @@ typedef struct {
     double last_fraction;
     int reports, within_reports;
     atomic_int started, cancelled; /* the cross-thread handshake */
+    double cancelled_ms;           /* when the other thread cancelled */
 } watch;
 
 static void cancel_within(void *userdata, uint32_t stage, const char *name, double fraction) {
@@ -159,11 +160,14 @@ static void cancel_from_afar(void *userdata, uint32_t stage, const char *name, d
     }
 }
 
+static double now_ms(void);
+
 static int canceller(void *arg) {
     watch *w = arg;
     while (!atomic_load(&w->started)) thrd_yield();
     appg_error *err = NULL;
     int32_t status = appg_cancel_token_cancel(w->token, &err);
+    w->cancelled_ms = now_ms();
     appg_error_free(err);
     atomic_store(&w->cancelled, 1);
     return status;
@@ -207,14 +211,13 @@ static void cancellation(const appg_mesh *mesh) {
     far.token = token;
     thrd_t t;
     CHECK(thrd_create(&t, canceller, &far) == thrd_success);
-    double start = now_ms();
     EXPECT(APPG_STATUS_CANCELLED, "cancelled",
            appg_pipeline_run_monitored(mesh, NULL, cancel_from_afar, &far, token, &untouched, &err));
-    double took = now_ms() - start;
+    double took = now_ms() - far.cancelled_ms;
     int rc = -1;
     CHECK(thrd_join(t, &rc) == thrd_success && rc == APPG_STATUS_OK);
     CHECK(untouched == (appg_path *)&w && far.last_stage == 1);
-    printf("threads: cross-thread cancel returned CANCELLED in stage 1 after %.1f ms\n", took);
+    printf("threads: cross-thread cancel returned CANCELLED in stage 1, %.2f ms after the cancel\n", took);
     appg_cancel_token_free(token);
     appg_cancel_token_free(NULL);
 }

@@ -1,0 +1,389 @@
+/* The bad-input catalog: every case calls the ABI with one malformed input, checks the status
+   and that the message names the fault, and becomes a row of <scratch>/bad-input-catalog.md,
+   which tests/c_harness.rs compares with docs/bad-input-catalog.md. Nothing may abort. */
+#define _POSIX_C_SOURCE 200809L
+#include "check.h"
+
+#include <unistd.h>
+
+#define MAX_CASES 96
+
+static FILE *doc;
+static int n_cases;
+static int32_t statuses[MAX_CASES];
+static char *messages[MAX_CASES];
+
+/* Checks one case like EXPECT, refuses a (status, message) pair already listed, writes its row. */
+static void row(const char *what, int32_t got, appg_error *err, int32_t want, const char *needle, const char *call,
+                int line) {
+    const char *message = appg_error_message(err);
+    if (got != want || appg_error_status(err) != want || strlen(message) == 0 ||
+        strstr(message, needle) == NULL) {
+        fprintf(stderr, "catalog.c:%d: %s\n  returned %s, expected %s; message \"%s\" should contain \"%s\"\n", line,
+                call, appg_status_str(got), appg_status_str(want), message, needle);
+        exit(1);
+    }
+    CHECK(n_cases < MAX_CASES);
+    for (int i = 0; i < n_cases; i++) {
+        if (statuses[i] == got && strcmp(messages[i], message) == 0) {
+            fprintf(stderr, "catalog.c:%d: %s repeats case %d's status and message\n", line, what, i + 1);
+            exit(1);
+        }
+    }
+    statuses[n_cases] = got;
+    messages[n_cases] = strdup(message);
+    CHECK(messages[n_cases]);
+    n_cases++;
+    fprintf(doc, "| %d | %s | `%s` | ", n_cases, what, appg_status_str(got));
+    for (const char *c = message; *c; c++) {
+        if (*c == '|') fputs("\\|", doc);
+        else if (*c == '\n') fputs("<br>", doc);
+        else fputc(*c, doc);
+    }
+    fputs(" |\n", doc);
+    appg_error_free(err);
+}
+
+#define CASE(what, want, needle, call)                                                               \
+    do {                                                                                             \
+        appg_error *err = NULL;                                                                      \
+        int32_t status_ = (call);                                                                    \
+        row((what), status_, err, (want), (needle), #call, __LINE__);                                \
+    } while (0)
+
+/* A copy of `n` elements of `p`. */
+static void *dup_array(const void *p, size_t n, size_t size) {
+    void *q = malloc(n * size);
+    CHECK(q);
+    memcpy(q, p, n * size);
+    return q;
+}
+
+static void mesh_cases(void) {
+    double *xyz;
+    uint32_t *idx, *sizes;
+    size_t nv, ni, nf;
+    cylinder(16, 4, &xyz, &nv, &idx, &ni, &sizes, &nf);
+    appg_mesh *m = (appg_mesh *)&m, *const sentinel = m;
+
+    CASE("mesh: NULL coordinates with a length", APPG_STATUS_NULL_ARGUMENT, "`xyz` is NULL but its length is 240",
+         appg_mesh_new(NULL, nv, idx, ni, sizes, nf, &m, &err));
+    CASE("mesh: NULL output pointer", APPG_STATUS_NULL_ARGUMENT, "`out` is NULL",
+         appg_mesh_new(xyz, nv, idx, ni, sizes, nf, NULL, &err));
+    CASE("mesh: face sizes do not add up to the index count", APPG_STATUS_INVALID_MESH, "add up to",
+         appg_mesh_new(xyz, nv, idx, ni - 1, sizes, nf, &m, &err));
+    CASE("mesh: no vertices", APPG_STATUS_INVALID_MESH, "no vertices", appg_mesh_new(xyz, 0, idx, ni, sizes, nf, &m, &err));
+
+    double *bad = dup_array(xyz, 3 * nv, sizeof(double));
+    bad[3 * 5 + 1] = NAN;
+    CASE("mesh: NaN coordinate", APPG_STATUS_INVALID_MESH, "vertex 5", appg_mesh_new(bad, nv, idx, ni, sizes, nf, &m, &err));
+    bad[3 * 5 + 1] = 1e300;
+    CASE("mesh: huge coordinate (1e300)", APPG_STATUS_INVALID_MESH, "vertex 5",
+         appg_mesh_new(bad, nv, idx, ni, sizes, nf, &m, &err));
+    free(bad);
+
+    uint32_t *bad_idx = dup_array(idx, ni, sizeof(uint32_t));
+    bad_idx[6] = 9001;
+    CASE("mesh: vertex index out of range", APPG_STATUS_INVALID_MESH, "9001",
+         appg_mesh_new(xyz, nv, bad_idx, ni, sizes, nf, &m, &err));
+    bad_idx[6] = bad_idx[5];
+    CASE("mesh: a face repeats a vertex", APPG_STATUS_INVALID_MESH, "face 1",
+         appg_mesh_new(xyz, nv, bad_idx, ni, sizes, nf, &m, &err));
+    free(bad_idx);
+    uint32_t *bad_sizes = dup_array(sizes, nf, sizeof(uint32_t));
+    bad_sizes[0] = 2;
+    bad_sizes[1] = 6;
+    CASE("mesh: a face of two vertices", APPG_STATUS_INVALID_MESH, "face 0",
+         appg_mesh_new(xyz, nv, idx, ni, bad_sizes, nf, &m, &err));
+    free(bad_sizes);
+
+    const double tet[] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
+    const uint32_t tet_tris[] = {0, 2, 1, 0, 1, 3, 1, 2, 3, 0, 3, 2}, threes[] = {3, 3, 3, 3};
+    CASE("mesh: closed (no boundary to print from)", APPG_STATUS_INVALID_MESH, "closed",
+         appg_mesh_new(tet, 4, tet_tris, 12, threes, 4, &m, &err));
+    const double fan[] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 1};
+    const uint32_t fan_tris[] = {0, 1, 2, 1, 0, 3, 0, 1, 4};
+    CASE("mesh: non-manifold edge", APPG_STATUS_INVALID_MESH, "non-manifold edge (0, 1)",
+         appg_mesh_new(fan, 5, fan_tris, 9, threes, 3, &m, &err));
+    const uint32_t flipped[] = {0, 1, 2, 0, 1, 3};
+    const double quad[] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0};
+    CASE("mesh: inconsistent face orientation", APPG_STATUS_INVALID_MESH, "orient",
+         appg_mesh_new(quad, 4, flipped, 6, threes, 2, &m, &err));
+
+    /* two cylinders side by side: several components */
+    double *two_xyz = malloc(6 * nv * sizeof(double));
+    uint32_t *two_idx = malloc(2 * ni * sizeof(uint32_t)), *two_sizes = malloc(2 * nf * sizeof(uint32_t));
+    CHECK(two_xyz && two_idx && two_sizes);
+    for (size_t i = 0; i < 3 * nv; i++) two_xyz[i] = two_xyz[3 * nv + i] = xyz[i];
+    for (size_t v = 0; v < nv; v++) two_xyz[3 * (nv + v)] += 5.0;
+    for (size_t i = 0; i < ni; i++) two_idx[i] = idx[i], two_idx[ni + i] = idx[i] + (uint32_t)nv;
+    for (size_t f = 0; f < nf; f++) two_sizes[f] = two_sizes[nf + f] = sizes[f];
+    CASE("mesh: several components", APPG_STATUS_INVALID_MESH, "2 connected components",
+         appg_mesh_new(two_xyz, 2 * nv, two_idx, 2 * ni, two_sizes, 2 * nf, &m, &err));
+    free(two_xyz);
+    free(two_idx);
+    free(two_sizes);
+
+    CASE("mesh file: missing", APPG_STATUS_IO, "missing.obj", appg_mesh_load("missing.obj", &m, &err));
+    FILE *f = fopen("broken.obj", "w");
+    CHECK(f);
+    fputs("v 0 0 0\nv 1 0 0\nf 1 2 7\n", f);
+    fclose(f);
+    CASE("mesh file: face index beyond the vertices", APPG_STATUS_PARSE, "broken.obj", appg_mesh_load("broken.obj", &m, &err));
+    CASE("mesh file: unknown extension", APPG_STATUS_INVALID_ARGUMENT, ".xyz", appg_mesh_load("mesh.xyz", &m, &err));
+    CASE("mesh file: path not UTF-8", APPG_STATUS_INVALID_ARGUMENT, "not valid UTF-8", appg_mesh_load("\xff.obj", &m, &err));
+    CHECK(m == sentinel); /* no failed call wrote its output */
+
+    /* a disk: one boundary loop, nothing to print towards */
+    const double tri_xyz[] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+    const uint32_t tri[] = {0, 1, 2};
+    appg_mesh *disk = NULL;
+    OK(appg_mesh_new(tri_xyz, 3, tri, 3, threes, 1, &disk, &err));
+    appg_ends *e = NULL;
+    CASE("ends: a single boundary loop (no sink)", APPG_STATUS_TOPOLOGY, "no sink",
+         appg_ends_select(disk, -1, NULL, 0, NULL, 0, &e, &err));
+    appg_mesh_free(disk);
+    free(xyz);
+    free(idx);
+    free(sizes);
+}
+
+typedef struct {
+    appg_mesh *mesh;
+    appg_ends *ends;
+    appg_heat_solver *solver;
+    appg_layer_field *field;
+    double *values;
+    size_t nv;
+    appg_layers *layers, *adjusted;
+    appg_graph *graph;
+    appg_order *order;
+    appg_lattice *lattice;
+    appg_path *path;
+} chain;
+
+static chain build_chain(void) {
+    chain c = {0};
+    appg_prototype_options po = appg_prototype_options_default();
+    po.resolution = 16;
+    po.smoothing_rounds = 2;
+    OK(appg_prototype_two_branch(&po, &c.mesh, &err));
+    OK(appg_mesh_n_vertices(c.mesh, &c.nv, &err));
+    OK(appg_ends_select(c.mesh, -1, NULL, 0, NULL, 0, &c.ends, &err));
+    appg_heat_options ho = appg_heat_options_default();
+    OK(appg_heat_solver_new(c.mesh, &ho, &c.solver, &err));
+    OK(appg_heat_solver_layer_field(c.solver, c.ends, APPG_FIELD_EQUALISED, 20.0, &c.field, &err));
+    c.values = malloc(c.nv * sizeof(double));
+    CHECK(c.values);
+    size_t len = 0;
+    OK(appg_layer_field_values(c.field, c.values, c.nv, &len, &err));
+    appg_slice_options so = appg_slice_options_default();
+    OK(appg_layers_slice(c.mesh, c.values, c.nv, &so, &c.layers, &err));
+    OK(appg_graph_build(c.mesh, c.values, c.nv, c.layers, &c.graph, &err));
+    OK(appg_order_dfs(c.graph, c.layers, &c.order, &err));
+    OK(appg_layers_adjust(c.layers, c.graph, c.order, &c.adjusted, &err));
+    appg_lattice_options lo = appg_lattice_options_default();
+    OK(appg_lattice_build(NULL, c.adjusted, c.graph, c.order, &lo, &c.lattice, &err));
+    appg_path_options pao = appg_path_options_default();
+    OK(appg_path_build(c.lattice, c.graph, c.adjusted, &pao, &c.path, &err));
+    return c;
+}
+
+static void free_chain(chain *c) {
+    appg_path_free(c->path);
+    appg_lattice_free(c->lattice);
+    appg_layers_free(c->adjusted);
+    appg_order_free(c->order);
+    appg_graph_free(c->graph);
+    appg_layers_free(c->layers);
+    free(c->values);
+    appg_layer_field_free(c->field);
+    appg_heat_solver_free(c->solver);
+    appg_ends_free(c->ends);
+    appg_mesh_free(c->mesh);
+}
+
+static void stage_cases(const chain *c) {
+    size_t len = 0;
+    appg_ends *e = NULL;
+    CASE("ends: source loop out of range", APPG_STATUS_INVALID_ARGUMENT, "source loop 7 does not exist",
+         appg_ends_select(c->mesh, 7, NULL, 0, NULL, 0, &e, &err));
+    const uint32_t far[] = {99999};
+    CASE("ends: source vertex out of range", APPG_STATUS_INVALID_ARGUMENT, "source vertex 99999 does not exist",
+         appg_ends_select(c->mesh, -1, far, 1, NULL, 0, &e, &err));
+
+    double *d = malloc(c->nv * sizeof(double));
+    CHECK(d);
+    uint32_t source[1] = {0};
+    CASE("heat: no source vertex", APPG_STATUS_INVALID_ARGUMENT, "source vertex set is empty",
+         appg_heat_solver_distance(c->solver, source, 0, d, c->nv, &len, &err));
+    appg_heat_options ho = appg_heat_options_default();
+    ho.time_step_factor = -1;
+    appg_heat_solver *s = NULL;
+    CASE("heat: negative time step factor", APPG_STATUS_INVALID_ARGUMENT, "time_step_factor",
+         appg_heat_solver_new(c->mesh, &ho, &s, &err));
+    ho = appg_heat_options_default();
+    ho.boundary = 3;
+    CASE("heat: unknown boundary condition", APPG_STATUS_INVALID_ARGUMENT, "boundary 3", appg_heat_solver_new(c->mesh, &ho, &s, &err));
+    appg_layer_field *f = NULL;
+    CASE("heat: zero layer interval", APPG_STATUS_INVALID_ARGUMENT, "layer_interval must be a finite number > 0, got 0",
+         appg_heat_solver_layer_field(c->solver, c->ends, APPG_FIELD_GEODESIC, 0.0, &f, &err));
+    CASE("heat: NaN layer interval", APPG_STATUS_INVALID_ARGUMENT, "layer_interval must be a finite number > 0, got NaN",
+         appg_heat_solver_layer_field(c->solver, c->ends, APPG_FIELD_GEODESIC, NAN, &f, &err));
+    CASE("heat: unknown field kind", APPG_STATUS_INVALID_ARGUMENT, "kind 5",
+         appg_heat_solver_layer_field(c->solver, c->ends, 5, 20.0, &f, &err));
+    CASE("heat: output buffer too small", APPG_STATUS_BUFFER_TOO_SMALL, "needs",
+         appg_heat_solver_distance(c->solver, source, 1, d, 3, &len, &err));
+    CHECK(len == c->nv); /* the needed size comes back */
+    free(d);
+
+    appg_slice_options so = appg_slice_options_default();
+    appg_layers *l = NULL;
+    CASE("slicing: field shorter than the mesh", APPG_STATUS_INVALID_ARGUMENT, "the field has",
+         appg_layers_slice(c->mesh, c->values, c->nv - 1, &so, &l, &err));
+    double saved = c->values[7];
+    c->values[7] = NAN;
+    CASE("slicing: NaN in the field", APPG_STATUS_INVALID_ARGUMENT, "vertex 7", appg_layers_slice(c->mesh, c->values, c->nv, &so, &l, &err));
+    c->values[7] = saved;
+    so.layer_interval = -20;
+    CASE("slicing: negative layer interval", APPG_STATUS_INVALID_ARGUMENT, "layer interval",
+         appg_layers_slice(c->mesh, c->values, c->nv, &so, &l, &err));
+    so.layer_interval = 1e-9;
+    CASE("slicing: layer interval so small the layers would be countless", APPG_STATUS_INVALID_ARGUMENT, "layers",
+         appg_layers_slice(c->mesh, c->values, c->nv, &so, &l, &err));
+    so.layer_interval = 1e9;
+    CASE("slicing: layer interval larger than the whole field", APPG_STATUS_EMPTY_RESULT, "",
+         appg_layers_slice(c->mesh, c->values, c->nv, &so, &l, &err));
+    so = appg_slice_options_default();
+    so.saddle_clearance = 0.9;
+    CASE("slicing: saddle clearance out of range", APPG_STATUS_INVALID_ARGUMENT, "saddle clearance",
+         appg_layers_slice(c->mesh, c->values, c->nv, &so, &l, &err));
+
+    appg_graph *g = NULL;
+    CASE("graph: NULL layers", APPG_STATUS_NULL_ARGUMENT, "`layers` is NULL", appg_graph_build(c->mesh, c->values, c->nv, NULL, &g, &err));
+
+    size_t n = 0;
+    OK(appg_layers_n_curves(c->layers, &n, &err));
+    uint32_t *seq = malloc(n * sizeof(uint32_t)), *edited = malloc(n * sizeof(uint32_t));
+    CHECK(seq && edited);
+    OK(appg_order_curves(c->order, seq, n, &len, &err));
+    for (size_t i = 0; i < n; i++) edited[i] = seq[n - 1 - i];
+    CASE("order: a curve before the one beneath it", APPG_STATUS_TOPOLOGY, "Criteria 2", appg_order_validate(c->graph, edited, n, &err));
+    memcpy(edited, seq, n * sizeof(uint32_t));
+    edited[n - 1] = edited[0];
+    CASE("order: a curve printed twice", APPG_STATUS_TOPOLOGY, "already printed", appg_order_validate(c->graph, edited, n, &err));
+    CASE("order: a curve left out", APPG_STATUS_TOPOLOGY, "lists", appg_order_validate(c->graph, seq, n - 1, &err));
+    edited[n - 1] = 5000;
+    CASE("order: curve index out of range", APPG_STATUS_TOPOLOGY, "curve 5000 does not exist", appg_order_validate(c->graph, edited, n, &err));
+    appg_order *o = NULL;
+    memcpy(edited, seq, n * sizeof(uint32_t));
+    edited[0] = seq[1];
+    edited[1] = seq[0];
+    OK(appg_order_new(c->graph, c->layers, edited, n, &o, &err));
+    appg_layers *a = NULL;
+    CASE("curve adjust: along an invalid order", APPG_STATUS_TOPOLOGY, "invalid printing order",
+         appg_layers_adjust(c->layers, c->graph, o, &a, &err));
+    appg_order_free(o);
+    free(seq);
+    free(edited);
+
+    appg_lattice_options lo = appg_lattice_options_default();
+    appg_lattice *lat = NULL;
+    lo.offset = 5000;
+    CASE("lattice: offset larger than the branch", APPG_STATUS_INVALID_ARGUMENT, "more than 10 times the mean radius",
+         appg_lattice_build(NULL, c->adjusted, c->graph, c->order, &lo, &lat, &err));
+    lo = appg_lattice_options_default();
+    lo.node_interval = -1;
+    CASE("lattice: negative node interval", APPG_STATUS_INVALID_ARGUMENT, "node_interval",
+         appg_lattice_build(NULL, c->adjusted, c->graph, c->order, &lo, &lat, &err));
+    lo = appg_lattice_options_default();
+    lo.strut_min = 50;
+    lo.strut_max = 40;
+    CASE("lattice: min strut length above the max", APPG_STATUS_INVALID_ARGUMENT, "strut_min 50 mm must be below strut_max 40 mm",
+         appg_lattice_build(NULL, c->adjusted, c->graph, c->order, &lo, &lat, &err));
+    lo = appg_lattice_options_default();
+    lo.offset_mode = 7;
+    CASE("lattice: unknown offset mode", APPG_STATUS_INVALID_ARGUMENT, "offset_mode 7",
+         appg_lattice_build(NULL, c->adjusted, c->graph, c->order, &lo, &lat, &err));
+    lo.offset_mode = APPG_OFFSET_SURFACE_NORMAL;
+    CASE("lattice: surface-normal offsets without the mesh", APPG_STATUS_INVALID_ARGUMENT, "needs the mesh",
+         appg_lattice_build(NULL, c->adjusted, c->graph, c->order, &lo, &lat, &err));
+    appg_lattice_free(lat);
+
+    appg_path_options pao = appg_path_options_default();
+    appg_path *p = NULL;
+    pao.strut_min = 90;
+    CASE("path: min strut length above the max", APPG_STATUS_INVALID_ARGUMENT, "strut_min 90 mm must be below strut_max 80 mm",
+         appg_path_build(c->lattice, c->graph, c->adjusted, &pao, &p, &err));
+    pao = appg_path_options_default();
+    pao.max_tilt_deg = 120;
+    CASE("path: tilt limit beyond 90 degrees", APPG_STATUS_INVALID_ARGUMENT, "max_tilt_deg",
+         appg_path_build(c->lattice, c->graph, c->adjusted, &pao, &p, &err));
+    pao = appg_path_options_default();
+    pao.speed = NAN;
+    CASE("path: NaN speed", APPG_STATUS_INVALID_ARGUMENT, "speed", appg_path_build(c->lattice, c->graph, c->adjusted, &pao, &p, &err));
+    CASE("path: NULL lattice", APPG_STATUS_NULL_ARGUMENT, "`lattice` is NULL",
+         appg_path_build(NULL, c->graph, c->adjusted, &pao, &p, &err));
+
+    CASE("export: unknown format", APPG_STATUS_INVALID_ARGUMENT, "export format 9", appg_path_export(c->path, 9, NULL, 0, &len, &err));
+    double small[8];
+    CASE("mesh: positions buffer too small", APPG_STATUS_BUFFER_TOO_SMALL, "`xyz` needs",
+         appg_mesh_positions(c->mesh, small, 8, &len, &err));
+    CHECK(len == 3 * c->nv); /* the needed size comes back */
+    CASE("export: KRL into a missing directory", APPG_STATUS_IO, "no/such/dir", appg_path_export_krl(c->path, "no/such/dir", &err));
+
+    CASE("pipeline: malformed JSON options", APPG_STATUS_INVALID_ARGUMENT, "options_json",
+         appg_pipeline_run(c->mesh, "{\"layer_interval\": ", NULL, NULL, &p, &err));
+    CASE("pipeline: unknown option", APPG_STATUS_INVALID_ARGUMENT, "unknown field `layer_spacing`",
+         appg_pipeline_run(c->mesh, "{\"layer_spacing\": 20}", NULL, NULL, &p, &err));
+    CASE("pipeline: huge layer count", APPG_STATUS_INVALID_ARGUMENT, "layer",
+         appg_pipeline_run(c->mesh, "{\"layer_count\": 4000000000}", NULL, NULL, &p, &err));
+    appg_cancel_token *token = NULL;
+    OK(appg_cancel_token_new(&token, &err));
+    OK(appg_cancel_token_cancel(token, &err));
+    CASE("pipeline: cancelled", APPG_STATUS_CANCELLED, "cancelled",
+         appg_pipeline_run_cancellable(c->mesh, NULL, NULL, NULL, token, &p, &err));
+    appg_cancel_token_free(token);
+    CHECK(p == NULL);
+
+    CASE("any call: a bug inside the library (forced panic)", APPG_STATUS_PANIC, "appg_debug_panic was called", appg_debug_panic(&err));
+}
+
+int main(int argc, char **argv) {
+    CHECK(argc == 2 && chdir(argv[1]) == 0); /* relative file names: messages do not depend on the machine */
+    doc = fopen("bad-input-catalog.md", "w");
+    CHECK(doc);
+    fputs("# Bad-input catalog of the C ABI\n\n"
+          "Generated by `ffi_tests/catalog.c` (run by `cargo test --test c_harness`, also under valgrind), which\n"
+          "checks every row: the call returns the status, its error carries the message, nothing aborts, and no\n"
+          "two rows share a status and message. Regenerate with `APPG_UPDATE_CATALOG=1 cargo test --release --test\n"
+          "c_harness`.\n\n"
+          "| # | Case | Status | Message |\n|---|---|---|---|\n",
+          doc);
+    mesh_cases();
+    chain c = build_chain();
+    stage_cases(&c);
+    free_chain(&c);
+
+    /* Calls that cannot fail: releasing NULL is a no-op (freeing a handle twice is undefined). */
+    appg_mesh_free(NULL);
+    appg_ends_free(NULL);
+    appg_heat_solver_free(NULL);
+    appg_layer_field_free(NULL);
+    appg_layers_free(NULL);
+    appg_graph_free(NULL);
+    appg_order_free(NULL);
+    appg_lattice_free(NULL);
+    appg_path_free(NULL);
+    appg_cancel_token_free(NULL);
+    appg_error_free(NULL);
+    CHECK(appg_debug_panic(NULL) == APPG_STATUS_PANIC);
+    fprintf(doc, "\nEvery `appg_*_free(NULL)` is a no-op (checked for all %d handle types and the error object); freeing a\n"
+                 "handle twice is undefined. A NULL `err` is allowed everywhere: the status is still returned.\n",
+            10);
+    CHECK(fclose(doc) == 0);
+    for (int i = 0; i < n_cases; i++) free(messages[i]);
+    CHECK(n_cases >= 30);
+    printf("catalog: %d bad inputs, each its own status and message\n", n_cases);
+    return 0;
+}
