@@ -97,15 +97,16 @@ mod tests {
     fn reports_each_percent_once_and_stops_when_cancelled() {
         let token = CancelToken::default();
         let mut seen = Vec::new();
-        let mut sink = |f: f64| seen.push(f);
-        let m = Monitor::new(&mut sink, Some(&token));
-        for i in 0..1000 {
-            m.checkpoint(i, 1000).unwrap();
+        {
+            let mut sink = |f: f64| seen.push(f);
+            let m = Monitor::new(&mut sink, Some(&token));
+            for i in 0..1000 {
+                m.checkpoint(i, 1000).unwrap();
+            }
+            m.checkpoint(1000, 1000).unwrap();
+            token.cancel();
+            assert_eq!(m.checkpoint(1000, 1000), Err(Error::Cancelled));
         }
-        m.checkpoint(1000, 1000).unwrap();
-        token.cancel();
-        assert_eq!(m.checkpoint(1000, 1000), Err(Error::Cancelled));
-        drop(m);
         assert_eq!(seen.len(), 100);
         assert!(seen.windows(2).all(|w| w[0] < w[1]));
         assert_eq!((seen[0], seen[99]), (0.01, 1.0));

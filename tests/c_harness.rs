@@ -109,11 +109,17 @@ fn c_programs_are_valgrind_clean() {
 /// be that output (`APPG_UPDATE_CATALOG=1` rewrites it).
 #[test]
 fn bad_input_catalog_is_current() {
-    let p = programs().iter().find(|p| p.name == "catalog").expect("ffi_tests/catalog.c");
+    let p = programs()
+        .iter()
+        .find(|p| p.name == "catalog")
+        .expect("ffi_tests/catalog.c");
     let out = Command::new(&p.exe).arg(&p.scratch).output().expect("run the catalog");
     assert_ok(&out, "ffi_tests/catalog.c");
     let fresh = std::fs::read_to_string(p.scratch.join("bad-input-catalog.md")).expect("the catalog it wrote");
-    let rows = fresh.lines().filter(|l| l.starts_with("| ") && l.contains("`APPG_STATUS_")).count();
+    let rows = fresh
+        .lines()
+        .filter(|l| l.starts_with("| ") && l.contains("`APPG_STATUS_"))
+        .count();
     assert!(rows >= 30, "the catalog has {rows} cases, fewer than 30");
     let doc = manifest_dir().join("docs/bad-input-catalog.md");
     if std::env::var_os("APPG_UPDATE_CATALOG").is_some_and(|v| v == "1") {

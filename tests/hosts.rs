@@ -152,8 +152,14 @@ fn chain_reference(r: &mut Reference) {
     r.put("chain.branch_parents", result.graph.branches.iter().map(branch_parent));
     r.put("chain.n_cycles", [result.topology.cycles.len()]);
     r.put_bits("chain.jump_travel", [result.order.jump_travel]);
-    r.put("chain.strut_kinds", result.lattice.struts.iter().map(|s| strut_code(s.kind)));
-    r.put("chain.visit_kinds", result.path.visits.iter().map(|v| strut_code(v.kind)));
+    r.put(
+        "chain.strut_kinds",
+        result.lattice.struts.iter().map(|s| strut_code(s.kind)),
+    );
+    r.put(
+        "chain.visit_kinds",
+        result.path.visits.iter().map(|v| strut_code(v.kind)),
+    );
     r.put_bits("chain.visit_xyz", result.path.visit_xyz());
     r.put_bits("chain.visit_axes", result.path.visit_axes());
     let mut csv = Vec::new();

@@ -176,8 +176,13 @@ def _handle_type(name):
 
 _ENDS, _SOLVER, _FIELD, _LAYERS = (_handle_type(n) for n in ("_Ends", "_Solver", "_Field", "_Layers"))
 _GRAPH, _ORDER, _LATTICE, _PATH = (_handle_type(n) for n in ("_Graph", "_Order", "_Lattice", "_Path"))
+_TOKEN = _handle_type("_CancelToken")
 _TEXT = POINTER(c_char)
 PROGRESS_FN = ctypes.CFUNCTYPE(None, c_void_p, c_uint32, c_char_p)
+STAGE_PROGRESS_FN = ctypes.CFUNCTYPE(None, c_void_p, c_uint32, c_char_p, c_double)
+
+# APPG_EXPORT_*: the formats of Path.export.
+EXPORT_RAPID, EXPORT_GCODE, EXPORT_CSV, EXPORT_OBJ, EXPORT_PLY = range(5)
 
 # name: (restype, argtypes) for every function the binding calls.
 _SIGNATURES = {
@@ -201,6 +206,8 @@ _SIGNATURES = {
     "appg_mesh_boundary_loops": (c_int32, [_MESH, _U, c_size_t, _SZ, _U, c_size_t, _SZ, _ERR]),
     "appg_mesh_boundary_loop": (c_int32, [_MESH, c_size_t, POINTER(BoundaryLoop), _ERR]),
     "appg_mesh_warnings": (c_int32, [_MESH, POINTER(c_char), c_size_t, _SZ, _ERR]),
+    "appg_mesh_load": (c_int32, [c_char_p, POINTER(_MESH), _ERR]),
+    "appg_mesh_save": (c_int32, [_MESH, c_char_p, _ERR]),
     "appg_prototype_options_default": (PrototypeOptions, []),
     "appg_prototype_two_branch": (c_int32, [POINTER(PrototypeOptions), POINTER(_MESH), _ERR]),
     "appg_prototype_multi_branch": (c_int32, [POINTER(PrototypeOptions), POINTER(_MESH), _ERR]),
@@ -263,7 +270,13 @@ _SIGNATURES = {
     "appg_path_visit_axes": (c_int32, [_PATH, _D, c_size_t, _SZ, _ERR]),
     "appg_path_visits": (c_int32, [_PATH, _U, c_size_t, _SZ, _U, c_size_t, _SZ, _ERR]),
     "appg_path_report_json": (c_int32, [_PATH, _TEXT, c_size_t, _SZ, _ERR]),
+    "appg_path_export": (c_int32, [_PATH, c_uint32, _TEXT, c_size_t, _SZ, _ERR]),
+    "appg_path_export_krl": (c_int32, [_PATH, c_char_p, _ERR]),
     "appg_pipeline_run": (c_int32, [_MESH, c_char_p, PROGRESS_FN, c_void_p, POINTER(_PATH), _ERR]),
+    "appg_cancel_token_new": (c_int32, [POINTER(_TOKEN), _ERR]),
+    "appg_cancel_token_cancel": (c_int32, [_TOKEN, _ERR]),
+    "appg_cancel_token_free": (None, [_TOKEN]),
+    "appg_pipeline_run_monitored": (c_int32, [_MESH, c_char_p, STAGE_PROGRESS_FN, c_void_p, _TOKEN, POINTER(_PATH), _ERR]),
 }
 
 _lib = None
@@ -360,17 +373,18 @@ def _out(typecode, ctype, n):
     return data, ((ctype * n).from_buffer(data) if n else None)
 
 
-def _read(name, handle, typecode, ctype):
-    """The two-call buffer pattern: ask for the length, then fill an array of exactly that length."""
+def _read(name, handle, typecode, ctype, *inputs):
+    """The two-call buffer pattern: ask for the length, then fill an array of exactly that length.
+    `inputs`: arguments between the handle and the buffer."""
     lib = load()
     n = c_size_t()
     err = POINTER(_Error)()
-    status = getattr(lib, name)(handle, None, 0, byref(n), byref(err))
+    status = getattr(lib, name)(handle, *inputs, None, 0, byref(n), byref(err))
     if status not in (Status.OK, Status.BUFFER_TOO_SMALL):
         raise _take(status, err)
     lib.appg_error_free(err)
     data, buf = _out(typecode, ctype, n.value)
-    _call(name, handle, buf, n.value, byref(n))
+    _call(name, handle, *inputs, buf, n.value, byref(n))
     return data
 
 
@@ -395,9 +409,9 @@ def _read_pair(name, handle, typecode, ctype, typecode2, ctype2):
     return values, second
 
 
-def _text(name, handle):
+def _text(name, handle, *inputs):
     """A NUL-terminated UTF-8 result as str."""
-    return _read(name, handle, "b", c_char).tobytes().rstrip(b"\0").decode("utf-8")
+    return _read(name, handle, "b", c_char, *inputs).tobytes().rstrip(b"\0").decode("utf-8")
 
 
 def points(xyz):
@@ -514,6 +528,15 @@ class Mesh(_Handle):
     @classmethod
     def multi_level(cls, options=None):
         return cls._prototype("appg_prototype_multi_level", options)
+
+    @classmethod
+    def load(cls, path):
+        """A mesh read from an .obj, .ply or .stl file."""
+        return _make(cls, _MESH, "appg_mesh_load", os.fsencode(path))
+
+    def save(self, path):
+        """Writes the mesh as .obj, .ply or .stl, by the extension of `path`."""
+        _call("appg_mesh_save", self, os.fsencode(path))
 
     @classmethod
     def _prototype(cls, name, options):
@@ -773,26 +796,48 @@ class Path(_Handle):
         self._keep = (lattice, graph, layers)
 
     @classmethod
-    def pipeline(cls, mesh, options=None, progress=None):
+    def pipeline(cls, mesh, options=None, progress=None, cancel=None, fractions=False):
         """The whole pipeline in one call. `options`: a dict of pipeline options (missing: defaults);
-        `progress(stage, name)` is called as each stage starts. An exception it raises is re-raised
-        once the run is over."""
+        `progress(stage, name)` is called as each stage starts, or with `fractions=True`
+        `progress(stage, name, fraction)` also inside the long stages (fraction up to 1). `cancel`
+        (a CancelToken) is polled at each report: once set, from the callback or another thread,
+        the run raises AppgError(CANCELLED) within the running stage. An exception the callback
+        raises stops the run the same way and is re-raised."""
         raised = []
+        token = cancel if cancel is not None else CancelToken()
 
-        def report(_userdata, stage, name):
-            if progress is not None and not raised:
-                try:
-                    progress(stage, name.decode("utf-8"))
-                except BaseException as e:  # noqa: B036 -- must not unwind through the library
-                    raised.append(e)
+        def report(_userdata, stage, name, fraction):
+            if progress is None or raised or not (fractions or fraction == 0.0):
+                return
+            try:
+                progress(stage, name.decode("utf-8"), *((fraction,) if fractions else ()))
+            except BaseException as e:  # noqa: B036 -- must not unwind through the library
+                raised.append(e)
+                token.cancel()
 
-        callback = PROGRESS_FN(report)
+        callback = STAGE_PROGRESS_FN(report)
         text = None if options is None else json.dumps(options).encode("utf-8")
-        path = _make(cls, _PATH, "appg_pipeline_run", mesh, text, callback, None)
+        try:
+            path = _make(cls, _PATH, "appg_pipeline_run_monitored", mesh, text, callback, None, token)
+        except AppgError:
+            if raised:
+                raise raised[0] from None
+            raise
+        finally:
+            if cancel is None:
+                token.close()
         if raised:
             path.close()
             raise raised[0]
         return path
+
+    def export(self, fmt):
+        """The path as text in an EXPORT_* format (RAPID, G-code, CSV, OBJ, PLY; default options)."""
+        return _text("appg_path_export", self, fmt)
+
+    def export_krl(self, directory):
+        """Writes a KUKA KRL program (appg_print.src + .dat, split into parts when large) into the existing `directory`."""
+        _call("appg_path_export_krl", self, os.fsencode(directory))
 
     def visits_xyz(self):
         return points(_read("appg_path_visits_xyz", self, "d", c_double))
@@ -808,3 +853,17 @@ class Path(_Handle):
     def report(self):
         """{"printability": ..., "figures": ...}"""
         return json.loads(_text("appg_path_report_json", self))
+
+
+class CancelToken(_Handle):
+    """A flag that stops a Path.pipeline run (appg_cancel_token); cancel() may be called from any thread."""
+
+    _free = "appg_cancel_token_free"
+
+    def __init__(self):
+        out = _TOKEN()
+        _call("appg_cancel_token_new", byref(out))
+        super().__init__(out)
+
+    def cancel(self):
+        _call("appg_cancel_token_cancel", self)

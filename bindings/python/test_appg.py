@@ -8,7 +8,10 @@ what the Rust library computes on the same input).
 import ctypes
 import math
 import os
+import struct
 import sys
+import tempfile
+import threading
 import unittest
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -21,11 +24,17 @@ def read_reference(path):
     with open(path) as f:
         for line in f:
             key, *values = line.split()
-            ref[key] = [float(v) for v in values]
+            ref[key] = values
     return ref
 
 
-REF = read_reference(os.environ["APPG_REFERENCE"]) if "APPG_REFERENCE" in os.environ else None
+RAW = read_reference(os.environ["APPG_REFERENCE"]) if "APPG_REFERENCE" in os.environ else None
+REF = None if RAW is None else {k: [float(v) for v in vs] for k, vs in RAW.items()}
+
+
+def exact(key):
+    """Doubles the reference wrote as their IEEE bits."""
+    return [struct.unpack("<d", struct.pack("<Q", int(v)))[0] for v in RAW[key]]
 
 
 def ints(key):
@@ -228,6 +237,69 @@ class ChainTest(BindingTest):
         with self.assertRaises(KeyboardInterrupt):  # the callback's exception comes back to the caller
             Path.pipeline(self.mesh, progress=cancel)
         self.assertRaisesAppg(Status.INVALID_ARGUMENT, "layer_interval must be a finite number > 0, got -1", Path.pipeline, self.mesh, {"layer_interval": -1})
+
+    def test_visits_and_exports_match_rust(self):
+        with self.layers.adjust(self.graph, self.order) as adjusted, Lattice(adjusted, self.graph, self.order) as lattice:
+            with Path(lattice, self.graph, adjusted) as path:
+                self.assertEqual([c for p in path.visits_xyz() for c in p], exact("chain.visit_xyz"))
+                self.assertEqual([c for p in path.visit_axes() for c in p], exact("chain.visit_axes"))
+                self.assertEqual(len(path.export(appg.EXPORT_CSV).encode("utf-8")), one("chain.csv_bytes"))
+                self.assertIn("MoveL", path.export(appg.EXPORT_RAPID))
+                self.assertIn("G1", path.export(appg.EXPORT_GCODE))
+                self.assertTrue(path.export(appg.EXPORT_PLY).startswith("ply"))
+                self.assertIn("v ", path.export(appg.EXPORT_OBJ))
+                self.assertRaisesAppg(Status.INVALID_ARGUMENT, "export format 9", path.export, 9)
+                with tempfile.TemporaryDirectory() as d:
+                    path.export_krl(d)
+                    self.assertTrue(os.path.isfile(os.path.join(d, "appg_print.src")))
+                    missing = os.path.join(d, "missing")
+                self.assertRaisesAppg(Status.IO, "missing", path.export_krl, missing)
+
+    def test_mesh_file_round_trip(self):
+        with tempfile.TemporaryDirectory() as d:
+            name = os.path.join(d, "prototype.obj")
+            self.mesh.save(name)
+            with Mesh.load(name) as back:
+                self.assertEqual((back.n_vertices, back.n_triangles), (self.mesh.n_vertices, self.mesh.n_triangles))
+            self.assertRaisesAppg(Status.IO, "nothing.obj", Mesh.load, os.path.join(d, "nothing.obj"))
+
+    def test_cancellation_inside_a_stage(self):
+        reports = []
+        with Path.pipeline(self.mesh, progress=lambda *r: reports.append(r), fractions=True) as path:
+            self.assertEqual(len(path.visits()[0]), one("chain.n_visits"))
+        self.assertGreaterEqual(sum(1 for _, _, f in reports if 0 < f < 1), 10)
+        self.assertEqual(reports, sorted(reports, key=lambda r: (r[0], r[2])))
+        with appg.CancelToken() as token:
+            seen = []
+
+            def cancel_in_slicing(stage, name, fraction):
+                seen.append((stage, fraction))
+                if stage == 3 and fraction > 0:
+                    token.cancel()
+
+            self.assertRaisesAppg(Status.CANCELLED, "cancelled", Path.pipeline, self.mesh, None, cancel_in_slicing, token, True)
+            stage, fraction = seen[-1]
+            self.assertEqual(stage, 3)
+            self.assertTrue(0 < fraction < 1)
+
+    def test_cancellation_from_another_thread(self):
+        started, cancelled = threading.Event(), threading.Event()
+        with appg.CancelToken() as token:
+
+            def canceller():
+                started.wait()
+                token.cancel()
+                cancelled.set()
+
+            def wait_in_heat_method(stage, name):
+                if stage == 1:
+                    started.set()
+                    cancelled.wait()
+
+            t = threading.Thread(target=canceller)
+            t.start()
+            self.assertRaisesAppg(Status.CANCELLED, "cancelled", Path.pipeline, self.mesh, None, wait_in_heat_method, token)
+            t.join()
 
     def test_bad_input_raises_with_the_native_message(self):
         n = self.mesh.n_vertices
