@@ -197,7 +197,8 @@ typedef int32_t appg_status;
 #endif // __cplusplus
 
 /**
- * A flag that stops a running `appg_pipeline_run_cancellable`. Shareable between threads:
+ * A flag that stops a running `appg_pipeline_run_cancellable` or `appg_pipeline_run_monitored`
+ * within its current stage. Shareable between threads:
  * `appg_cancel_token_cancel` may be called from any thread (or from the progress callback)
  * while a pipeline runs with it.
  */

@@ -32,7 +32,8 @@ pub unsafe extern "C" fn appg_pipeline_run(
     appg_pipeline_run_cancellable(mesh, options_json, progress, userdata, std::ptr::null(), out, err)
 }
 
-/// A flag that stops a running `appg_pipeline_run_cancellable`. Shareable between threads:
+/// A flag that stops a running `appg_pipeline_run_cancellable` or `appg_pipeline_run_monitored`
+/// within its current stage. Shareable between threads:
 /// `appg_cancel_token_cancel` may be called from any thread (or from the progress callback)
 /// while a pipeline runs with it.
 pub struct appg_cancel_token {
