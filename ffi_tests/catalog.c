@@ -252,7 +252,7 @@ static void stage_cases(const chain *c) {
     CASE("slicing: layer interval so small the layers would be countless", APPG_STATUS_INVALID_ARGUMENT, "layers",
          appg_layers_slice(c->mesh, c->values, c->nv, &so, &l, &err));
     so.layer_interval = 1e9;
-    CASE("slicing: layer interval larger than the whole field", APPG_STATUS_EMPTY_RESULT, "",
+    CASE("slicing: layer interval larger than the whole field", APPG_STATUS_INVALID_ARGUMENT, "whole field range",
          appg_layers_slice(c->mesh, c->values, c->nv, &so, &l, &err));
     so = appg_slice_options_default();
     so.saddle_clearance = 0.9;

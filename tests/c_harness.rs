@@ -15,6 +15,14 @@ fn out_dir() -> PathBuf {
     target_profile_dir().join("ffi_tests")
 }
 
+/// A command for a C program (or valgrind running one). Cargo puts its target directories on
+/// LD_LIBRARY_PATH, which outranks the programs' rpath and could load a stale libappg.so from there.
+fn c_program(exe: impl AsRef<std::ffi::OsStr>) -> Command {
+    let mut cmd = Command::new(exe);
+    cmd.env_remove("LD_LIBRARY_PATH");
+    cmd
+}
+
 struct Program {
     name: String,
     exe: PathBuf,
@@ -65,7 +73,7 @@ fn programs() -> &'static [Program] {
 #[test]
 fn c_programs_pass() {
     for p in programs() {
-        let out = Command::new(&p.exe).arg(&p.scratch).output().expect("run C program");
+        let out = c_program(&p.exe).arg(&p.scratch).output().expect("run C program");
         assert_ok(&out, &format!("ffi_tests/{}.c", p.name));
         print!("{}", String::from_utf8_lossy(&out.stdout));
     }
@@ -77,7 +85,7 @@ const VALGRIND_ERROR: i32 = 97;
 #[test]
 fn c_programs_are_valgrind_clean() {
     for p in programs() {
-        let out = Command::new("valgrind")
+        let out = c_program("valgrind")
             .arg("--tool=memcheck")
             .arg(format!(
                 "--suppressions={}",
@@ -113,7 +121,7 @@ fn bad_input_catalog_is_current() {
         .iter()
         .find(|p| p.name == "catalog")
         .expect("ffi_tests/catalog.c");
-    let out = Command::new(&p.exe).arg(&p.scratch).output().expect("run the catalog");
+    let out = c_program(&p.exe).arg(&p.scratch).output().expect("run the catalog");
     assert_ok(&out, "ffi_tests/catalog.c");
     let fresh = std::fs::read_to_string(p.scratch.join("bad-input-catalog.md")).expect("the catalog it wrote");
     let rows = fresh

@@ -77,6 +77,12 @@ fn even_levels(lo: f64, hi: f64, interval: f64, options: &SliceOptions) -> Resul
     if options.layer_count == 1 || hi == lo {
         return Ok(vec![lo]);
     }
+    if options.layer_count == 0 && interval >= hi - lo {
+        return Err(Error::InvalidArgument(format!(
+            "layer interval {interval} is not shorter than the whole field range {lo} .. {hi}: no layer would lie \
+             above the source"
+        )));
+    }
     let steps = ((hi - lo) / interval + TOP_SNAP).floor();
     if !steps.is_finite() || steps + 1.0 > options.max_layers as f64 {
         return Err(Error::InvalidArgument(format!(

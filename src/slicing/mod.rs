@@ -275,6 +275,8 @@ mod tests {
             slice(&mesh, &field[1..], &options(10.0)),
             Err(Error::InvalidArgument(_))
         ));
+        let err = slice(&mesh, &field, &options(1e9)).unwrap_err().to_string();
+        assert!(err.contains("not shorter than the whole field range 0 .. 100"), "{err}");
         for bad in [0.0, -1.0, f64::NAN, 1e-9] {
             let err = slice(&mesh, &field, &options(bad)).unwrap_err();
             assert!(matches!(err, Error::InvalidArgument(_)), "{bad}: {err}");
