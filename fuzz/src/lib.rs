@@ -3,17 +3,21 @@
 
 use appg::mesh::io::{self, PolygonSoup};
 use appg::mesh::{SourceSelection, SourceSinks};
+use appg::pipeline::{self, OrderKind, PipelineOptions};
+use appg::prototype::{self, PrototypeOptions, Resolution};
 use appg::{Mesh, Result};
+use std::sync::OnceLock;
 
 /// A fuzz target's body.
 pub type Target = fn(&[u8]);
 
 /// Every fuzz target by name, as the regression replay runs them.
-pub const TARGETS: [(&str, Target); 4] = [
+pub const TARGETS: [(&str, Target); 5] = [
     ("parse_obj", parse_obj),
     ("parse_ply", parse_ply),
     ("parse_stl", parse_stl),
     ("mesh_from_flat", mesh_from_flat),
+    ("pipeline", pipeline),
 ];
 
 pub fn parse_obj(data: &[u8]) {
@@ -100,4 +104,101 @@ fn check_mesh(mesh: Result<Mesh>, indices: &[u32], sizes: &[u32]) {
     assert!(area > 0.0 && area.is_finite(), "area {area}");
     assert!(mesh.mean_edge_length() > 0.0);
     let _ = SourceSinks::select(&mesh, &SourceSelection::Auto, None);
+}
+
+/// The whole pipeline on a fuzzed mesh with fuzzed parameters: byte 0 picks the mesh (a coarse
+/// two-branch prototype, or a jittered, bent tube shaped by the next bytes, or raw flat arrays),
+/// the next bytes pick each parameter from values that include the absurd. Ok or Err, never a
+/// panic; a path that comes back is finite.
+pub fn pipeline(data: &[u8]) {
+    let Some((&mode, rest)) = data.split_first() else {
+        return;
+    };
+    let (params, shape) = rest.split_at(rest.len().min(12));
+    let byte = |k: usize| params.get(k).copied().unwrap_or(0);
+    let mesh = match mode % 3 {
+        0 => Ok(two_branch().clone()),
+        1 => jittered_tube(shape),
+        _ => {
+            let (xyz, indices, sizes) = flat_arrays(shape);
+            Mesh::from_flat(&xyz, &indices, &sizes)
+        }
+    };
+    let Ok(mesh) = mesh else { return };
+    let pick = |k: usize, values: &[f64]| values[byte(k) as usize % values.len()];
+    let lengths = [20.0, 35.0, 50.0, 8.0, 120.0, 0.0, -5.0, f64::NAN, f64::INFINITY, 1e-3, 1e9];
+    let options = PipelineOptions {
+        layer_interval: pick(0, &lengths),
+        node_interval: pick(1, &lengths),
+        offset: pick(2, &[30.0, 10.0, 0.5, 200.0, 0.0, -1.0, f64::NAN, 1e12]),
+        max_tilt_deg: pick(3, &[30.0, 0.0, 60.0, 90.0, 180.0, -10.0, f64::NAN]),
+        speed: pick(4, &[0.03, 1.0, 0.0, -1.0, f64::NAN, 1e9]),
+        dwell: pick(5, &[0.0, 0.5, -1.0, f64::NAN, 1e12]),
+        strut_min: pick(6, &[10.0, 0.0, 1.0, 100.0, -1.0, f64::NAN]),
+        strut_max: pick(7, &[80.0, 5.0, 1000.0, 0.0, f64::NAN, f64::INFINITY]),
+        layer_count: [None, None, Some(0), Some(1), Some(2), Some(7), Some(1_000_000)][byte(8) as usize % 7],
+        field: if byte(9) % 2 == 0 {
+            appg::heat_method::FieldKind::Geodesic
+        } else {
+            appg::heat_method::FieldKind::Equalised
+        },
+        order: if byte(10) % 2 == 0 { OrderKind::Dfs } else { OrderKind::Lfs },
+        source: match byte(11) % 4 {
+            0 | 1 => SourceSelection::Auto,
+            2 => SourceSelection::Loop(byte(11) as usize / 4 % 5),
+            _ => SourceSelection::Vertices(vec![byte(11) as u32, 0, 1]),
+        },
+        ..PipelineOptions::default()
+    };
+    let Ok(result) = pipeline::run(&mesh, &options) else {
+        return;
+    };
+    for v in &result.path.visits {
+        assert!(
+            v.position.iter().chain(v.tool_axis.iter()).all(|c| c.is_finite()),
+            "non-finite visit {v:?}"
+        );
+    }
+    assert!(result.figures.l_path_mm.is_finite(), "L_path {}", result.figures.l_path_mm);
+}
+
+/// A coarse two-branch prototype, made once.
+fn two_branch() -> &'static Mesh {
+    static MESH: OnceLock<Mesh> = OnceLock::new();
+    MESH.get_or_init(|| {
+        let options = PrototypeOptions {
+            height: 300.0,
+            resolution: Resolution::EdgeLength(15.0),
+            ..PrototypeOptions::default()
+        };
+        prototype::two_branch(&options).expect("the coarse two-branch prototype builds")
+    })
+}
+
+/// An open tube of `3..=16` segments and `2..=13` rings, its radius, height, taper and bend from
+/// the first bytes, each vertex jittered by a later byte.
+fn jittered_tube(shape: &[u8]) -> Result<Mesh> {
+    let byte = |k: usize| shape.get(k).copied().unwrap_or(0) as f64;
+    let (segments, rings) = (3 + byte(0) as usize % 14, 2 + byte(1) as usize % 12);
+    let (radius, height) = (1.0 + byte(2), 1.0 + 4.0 * byte(3));
+    let (taper, bend) = (byte(4) / 300.0, (byte(5) - 128.0) / 64.0);
+    let mut xyz = Vec::with_capacity(3 * segments * rings);
+    for r in 0..rings {
+        let t = r as f64 / (rings - 1) as f64;
+        let rr = radius * (1.0 - taper * t);
+        for s in 0..segments {
+            let a = std::f64::consts::TAU * s as f64 / segments as f64;
+            let jitter = (byte(6 + r * segments + s) - 128.0) / 512.0 * rr;
+            xyz.extend([rr * a.cos() + bend * height * t * t + jitter, rr * a.sin(), height * t + jitter]);
+        }
+    }
+    let mut indices = Vec::new();
+    for r in 0..rings - 1 {
+        for s in 0..segments {
+            let (a, b) = ((r * segments + s) as u32, (r * segments + (s + 1) % segments) as u32);
+            indices.extend([a, b, b + segments as u32, a + segments as u32]);
+        }
+    }
+    let sizes = vec![4; indices.len() / 4];
+    Mesh::from_flat(&xyz, &indices, &sizes)
 }
