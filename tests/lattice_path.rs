@@ -3,7 +3,7 @@
 use appg::dfs::Order;
 use appg::graph_gen::CurveGraph;
 use appg::heat_method::{FieldKind, HeatOptions, HeatSolver};
-use appg::lattice::{Lattice, LatticeOptions};
+use appg::lattice::{node_division, Lattice, LatticeOptions};
 use appg::mesh::{SourceSelection, SourceSinks};
 use appg::path::{Figures, Path, PathOptions, StrutKind};
 use appg::prototype::{self, PrototypeOptions};
@@ -90,16 +90,18 @@ fn check(b: &Built, what: &str) {
             "{what}: {kind:?} missing"
         );
     }
-    // Node counts equal per branch; at each joint, children add up and every child base node has
-    // its own parent node.
+    // Node counts change gradually within a branch; at each joint, children add up and every child
+    // base node has its own parent node.
     for (i, branch) in b.graph.branches.iter().enumerate() {
-        let n = b.lattice.branch_nodes[i] as usize;
+        let counts: Vec<usize> = branch
+            .curves
+            .iter()
+            .map(|&c| b.lattice.rings[c as usize].int.len())
+            .collect();
+        assert_eq!(counts[0], b.lattice.branch_nodes[i] as usize, "{what}: branch {i}");
         assert!(
-            branch
-                .curves
-                .iter()
-                .all(|&c| b.lattice.rings[c as usize].int.len() == n),
-            "{what}: branch {i}"
+            counts.windows(2).all(|w| node_division::transition_allowed(w[0], w[1])),
+            "{what}: branch {i} counts {counts:?}"
         );
     }
     for joint in &b.lattice.joints {
@@ -141,14 +143,12 @@ fn two_branch_prototype_is_printable() {
 }
 
 #[test]
-#[ignore = "known: 2 horizontal zigzags of 9.6-9.7 mm on the parent top layer at the 3-way joint"]
 fn multi_branch_prototype_is_printable() {
     let mesh = prototype::multi_branch(&PrototypeOptions::default()).unwrap();
     check(&pipeline(&mesh), "multi-branch");
 }
 
 #[test]
-#[ignore = "known: 4 struts on the waisted joint layer (1.6-2.7 mm where centre vectors cross, 87-90 mm down)"]
 fn multi_level_prototype_is_printable() {
     let mesh = prototype::multi_level(&PrototypeOptions::default()).unwrap();
     let built = pipeline(&mesh);
@@ -157,7 +157,7 @@ fn multi_level_prototype_is_printable() {
 }
 
 #[test]
-#[ignore = "known: 9 of 12 trees fail (1..705 violations): equal counts per branch squeeze the count range"]
+#[ignore = "known: 8 of 12 trees fail (1..17 violations): short or long struts where a child starts at a crotch"]
 fn random_trees_are_printable() {
     let failing: Vec<String> = (0..12u64)
         .filter_map(|seed| {

@@ -27,8 +27,8 @@ use serde::Serialize;
 /// Parameters of the lattice.
 #[derive(Debug, Clone, Serialize, serde::Deserialize)]
 pub struct LatticeOptions {
-    /// Target arc length between consecutive nodes of a layer (mm). Node counts are equal on the
-    /// layers of a branch and add up at joints, so actual spacings vary around this target.
+    /// Target arc length between consecutive nodes of a layer (mm). Node counts change only
+    /// gradually within a branch and add up at joints, so actual spacings vary around this target.
     pub node_interval: f64,
     /// Printable distance of the external nodes from the internal ones (mm); the paper uses 30.
     pub offset: f64,
@@ -99,7 +99,8 @@ pub struct Lattice {
     pub rings: Vec<CurveRing>,
     /// Per curve, the layer its step is woven onto.
     pub beneath: Vec<Beneath>,
-    /// Node count of each branch's layers.
+    /// Node count of each branch's first layer; later layers of the branch may change it gradually
+    /// (see [`node_division::transition_allowed`]), each curve's count is its ring's length.
     pub branch_nodes: Vec<u32>,
     pub joints: Vec<Joint>,
     pub options: LatticeOptions,
@@ -292,12 +293,12 @@ fn build(
         max_ext: LatticeOptions::EXT_SPACING_SHARE * options.strut_max,
         offset: options.offset,
     };
-    let counts = node_division::branch_counts(graph, curves, spacing)?;
+    let counts = node_division::layer_counts(graph, curves, spacing)?;
 
     // Internal positions per curve, then the external ones.
     let mut positions_of = Vec::with_capacity(curves.len());
     for (c, curve) in curves.iter().enumerate() {
-        let divided = node_division::divide(curve, counts[place[c].0]);
+        let divided = node_division::divide(curve, counts[c]);
         let normals = match (options.offset_mode, mesh) {
             (OffsetMode::SurfaceNormal, Some(m)) => Some(offset::curve_normals(m, c, curve)?),
             _ => None,
@@ -318,7 +319,7 @@ fn build(
     // What each step weaves onto: the plate, the layer below, or an articulated base at a joint.
     let mut beneath = vec![Beneath::Plate; curves.len()];
     let mut joints = Vec::new();
-    for (b, branch) in graph.branches.iter().enumerate() {
+    for branch in &graph.branches {
         for w in branch.curves.windows(2) {
             beneath[w[1] as usize] = Beneath::Curve {
                 curve: w[0],
@@ -345,7 +346,7 @@ fn build(
             };
         }
         debug_assert!(
-            counts[b]
+            counts[top as usize]
                 == firsts
                     .iter()
                     .map(|&f| positions_of[f as usize].int.len())
@@ -402,7 +403,11 @@ fn build(
         struts,
         rings,
         beneath,
-        branch_nodes: counts.iter().map(|&n| n as u32).collect(),
+        branch_nodes: graph
+            .branches
+            .iter()
+            .map(|b| counts[b.curves[0] as usize] as u32)
+            .collect(),
         joints,
         options: options.clone(),
     })
@@ -488,6 +493,44 @@ mod tests {
     }
 
     #[test]
+    fn count_transitions_in_a_cone_keep_one_walk_without_repeat_both_ways() {
+        // A cone widening from 30 to 90 mm radius: the count must change within the branch.
+        let (mut layers, graph, order) = synthetic::tube(8, 30.0, 20.0, 96);
+        for (j, curve) in layers.curves.iter_mut().enumerate() {
+            let scale = 1.0 + 0.3 * j as f64;
+            let centre = curve.centre;
+            for p in &mut curve.points {
+                *p = centre + (*p - centre) * scale;
+            }
+            curve.length *= scale;
+        }
+        for pattern in [[0, 1], [1, 0]] {
+            let options = LatticeOptions {
+                weave_pattern: pattern,
+                ..Default::default()
+            };
+            let l = Lattice::build(&layers, &graph, &order, &options).unwrap();
+            let counts: Vec<usize> = l.rings.iter().map(|r| r.int.len()).collect();
+            assert!(counts.windows(2).any(|w| w[0] != w[1]), "{counts:?}");
+            assert!(counts.windows(2).all(|w| node_division::transition_allowed(w[0], w[1])));
+            assert_eq!(undirected(&l).len(), l.struts.len(), "no strut twice");
+            assert_eq!(breaks(&l), 0, "one continuous walk");
+            let touched: HashSet<u32> = l.struts.iter().flat_map(|s| [s.a, s.b]).collect();
+            assert_eq!(touched.len(), l.nodes.len(), "every node reached");
+            for s in &l.struts {
+                let len = l.strut_length(s);
+                assert!((10.0..=80.0).contains(&len), "{:?} of {len} mm", s.kind);
+            }
+            // Every upper node of a step stands on a rung or between two rung nodes of its ring.
+            for s in l.struts.iter().filter(|s| s.kind == StrutKind::InclinedZigzag) {
+                let (a, b) = (&l.nodes[s.a as usize], &l.nodes[s.b as usize]);
+                let (lower, upper) = if a.path[1] < b.path[1] { (a, b) } else { (b, a) };
+                assert!(!lower.external && upper.external && upper.path[1] == lower.path[1] + 1);
+            }
+        }
+    }
+
+    #[test]
     fn pattern_one_zero_mirrors_the_zigzag_diagonals() {
         let (layers, graph, order) = synthetic::tube(2, 50.0, 20.0, 64);
         let lean = |pattern| {
@@ -521,7 +564,12 @@ mod tests {
         };
         let l = Lattice::build(&layers, &graph, &order, &options).unwrap();
         let nb = &l.branch_nodes;
-        assert_eq!(nb[1] + nb[2], nb[0], "children's counts add up to the parent's");
+        let top = *graph.branches[0].curves.last().unwrap() as usize;
+        assert_eq!(
+            nb[1] as usize + nb[2] as usize,
+            l.rings[top].int.len(),
+            "children's counts add up to the parent's"
+        );
         assert_eq!(l.joints.len(), 1);
         let mut used: Vec<u32> = l.joints[0]
             .children
@@ -531,7 +579,7 @@ mod tests {
         used.sort();
         assert_eq!(
             used,
-            (0..nb[0]).collect::<Vec<_>>(),
+            (0..l.rings[top].int.len() as u32).collect::<Vec<_>>(),
             "every parent top node bases one child node"
         );
         assert_eq!(undirected(&l).len(), l.struts.len(), "no strut twice");

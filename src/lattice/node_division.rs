@@ -1,5 +1,7 @@
-//! Node division (paper 3.5): each curve divided into nodes at equal arc length from its seam, with
-//! one node count per branch and children's counts adding up to their parent's (Fig. 9).
+//! Node division (paper 3.5): each curve divided into nodes at equal arc length from its seam. The
+//! children's first-layer counts add up to their parent's top layer (Fig. 9); within a branch the
+//! count may change gradually from layer to layer (the paper keeps it equal, which deep in a tree
+//! leaves no count printable on both a narrow trunk and the wide joint carrying all its leaves).
 
 use crate::error::{Error, Result};
 use crate::graph_gen::CurveGraph;
@@ -95,110 +97,154 @@ pub struct Spacing {
     pub offset: f64,
 }
 
-/// Weight of a spacing outside its printable bounds against the log-deviation from the target.
-const OUT_OF_BOUNDS_WEIGHT: f64 = 1e4;
-
-/// Node count of every branch: equal on the layers of a branch, children's counts summing to the
-/// parent's (shared by the perimeter of their first layers). Each root's count is the one whose
-/// spacings over all layers of its tree are, in the least-squares log sense, closest to the
-/// target, with spacings outside the printable bounds weighted heavily.
-pub fn branch_counts(graph: &CurveGraph, curves: &[Curve], spacing: Spacing) -> Result<Vec<usize>> {
-    let nb = graph.branches.len();
-    let order = top_down_order(graph)?;
-    let ext_extra = std::f64::consts::TAU * spacing.offset;
-    // Printable count range of each branch alone, then of its subtree (bottom-up): a parent's count
-    // is its children's sum, so it must also lie within the sum of their ranges.
-    let mut range: Vec<(usize, usize)> = (0..nb)
-        .map(|b| {
-            let lens = graph.branches[b].curves.iter().map(|&c| curves[c as usize].length);
-            let longest = lens.clone().fold(0.0, f64::max);
-            let shortest = lens.fold(f64::INFINITY, f64::min);
-            let lo = (((longest + ext_extra) / spacing.max_ext).ceil() as usize).max(MIN_NODES);
-            let hi = ((shortest / spacing.min).floor() as usize).max(lo);
-            (lo, hi)
-        })
-        .collect();
-    for &b in order.iter().rev() {
-        let children = &graph.branches[b].children;
-        if children.is_empty() {
-            continue;
+impl Spacing {
+    /// Printable node count range of a layer: `lo` keeps the external spacing at most `max_ext`,
+    /// `hi` every chord between consecutive internal nodes at least `min` (a curve folded at a
+    /// crotch has chords much shorter than its arc spacing). `lo` wins when they cross.
+    fn range(&self, curve: &Curve) -> (usize, usize) {
+        let ext = curve.length + std::f64::consts::TAU * self.offset;
+        let lo = ((ext / self.max_ext).ceil() as usize).max(MIN_NODES);
+        let mut hi = (curve.length / self.min).floor() as usize;
+        while hi > lo && min_chord(curve, hi) < self.min {
+            // Fewer nodes in proportion to the shortfall, at least one.
+            let shrink = (hi as f64 * min_chord(curve, hi) / self.min).floor() as usize;
+            hi = shrink.clamp(lo, hi - 1);
         }
-        let lo: usize = children.iter().map(|&c| range[c as usize].0).sum();
-        let hi: usize = children.iter().map(|&c| range[c as usize].1).sum();
-        let (own_lo, own_hi) = range[b];
-        let lo = own_lo.max(lo);
-        range[b] = (lo, own_hi.min(hi).max(lo));
+        (lo, hi.max(lo))
     }
-    let mut counts = vec![0usize; nb];
-    for root in order.iter().copied().filter(|&b| graph.branches[b].parent.is_none()) {
-        let tree = subtree(graph, root);
-        let lengths: Vec<(usize, f64)> = tree
-            .iter()
-            .flat_map(|&b| {
-                graph.branches[b]
-                    .curves
-                    .iter()
-                    .map(move |&c| (b, curves[c as usize].length))
+
+    /// The count nearest the target spacing within the printable range.
+    fn ideal(&self, length: f64, (lo, hi): (usize, usize)) -> usize {
+        ((length / self.target).round() as usize).clamp(lo, hi)
+    }
+
+    /// Whether `n` nodes on a layer of `length` keep the spacing within [`SPACING_TOLERANCE`] of
+    /// the target and printable: a branch keeps its count through such layers.
+    fn acceptable(&self, length: f64, n: usize, (lo, hi): (usize, usize)) -> bool {
+        let ratio = length / n as f64 / self.target;
+        (lo..=hi).contains(&n) && (1.0 / SPACING_TOLERANCE..=SPACING_TOLERANCE).contains(&ratio)
+    }
+}
+
+/// Factor by which a layer's spacing may stray from the target before its branch's count changes.
+pub const SPACING_TOLERANCE: f64 = 1.25;
+
+/// Shortest chord between consecutive nodes of `curve` divided into `n`.
+fn min_chord(curve: &Curve, n: usize) -> f64 {
+    let nodes = divide(curve, n);
+    (0..n)
+        .map(|k| (nodes[(k + 1) % n].0 - nodes[k].0).norm())
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Largest share of a layer's node count by which the next layer of its branch may differ (at least
+/// one node): a count-transition step then pairs at most one node in five with a neighbour's.
+pub const TRANSITION_RATE: f64 = 0.2;
+
+/// The most nodes a layer of `n` nodes may gain or lose towards a layer with `n` or more nodes.
+fn transition_step(n: usize) -> usize {
+    ((TRANSITION_RATE * n as f64).floor() as usize).max(1)
+}
+
+/// Whether consecutive layers of a branch may carry `a` and `b` nodes.
+pub fn transition_allowed(a: usize, b: usize) -> bool {
+    a.abs_diff(b) <= transition_step(a.min(b))
+}
+
+/// The counts a layer next to one of `n` nodes may carry: `[reach_down(n), reach_up(n)]`.
+fn reach_up(n: usize) -> usize {
+    n + transition_step(n)
+}
+
+fn reach_down(n: usize) -> usize {
+    let mut lo = n;
+    while lo > MIN_NODES && reach_up(lo - 1) >= n {
+        lo -= 1;
+    }
+    lo
+}
+
+/// Node count of every curve (index as in `curves`). At a joint the children's first layers share
+/// the parent's top layer (by perimeter, Fig. 9); within a branch the count stays put while its
+/// spacing is acceptable and otherwise changes by at most [`transition_allowed`] per layer, so a
+/// narrow trunk can widen into a joint that must carry all its subtree's nodes.
+pub fn layer_counts(graph: &CurveGraph, curves: &[Curve], spacing: Spacing) -> Result<Vec<usize>> {
+    let order = top_down_order(graph)?;
+    let ranges: Vec<(usize, usize)> = curves.iter().map(|c| spacing.range(c)).collect();
+    let ideal: Vec<usize> = curves
+        .iter()
+        .zip(&ranges)
+        .map(|(c, &r)| spacing.ideal(c.length, r))
+        .collect();
+    // Bottom-up, per curve: the counts from which its branch can still reach a top layer count
+    // its children's first layers can share.
+    let mut feasible = ranges.clone();
+    for &b in order.iter().rev() {
+        let branch = &graph.branches[b];
+        let mut span = if branch.children.is_empty() {
+            (MIN_NODES, usize::MAX)
+        } else {
+            branch.children.iter().fold((0usize, 0usize), |(lo, hi), &ch| {
+                let f = feasible[graph.branches[ch as usize].curves[0] as usize];
+                (lo + f.0, hi.saturating_add(f.1))
             })
-            .collect();
-        let cost = |candidate: &[usize]| -> f64 {
-            lengths
-                .iter()
-                .map(|&(b, len)| {
-                    let n = candidate[b] as f64;
-                    let (s, s_ext) = (len / n, (len + ext_extra) / n);
-                    let below = (spacing.min / s).ln().max(0.0);
-                    let above = (s_ext / spacing.max_ext).ln().max(0.0);
-                    (s / spacing.target).ln().powi(2) + OUT_OF_BOUNDS_WEIGHT * (below.powi(2) + above.powi(2))
-                })
-                .sum()
         };
-        let (lo, hi) = range[root];
-        let mut best: Option<(f64, Vec<usize>)> = None;
-        for n_root in lo..=hi.min(lo + MAX_CANDIDATES) {
-            let mut trial = counts.clone();
-            trial[root] = n_root;
-            distribute(graph, &tree, curves, &range, &mut trial);
-            let c = cost(&trial);
-            if best.as_ref().is_none_or(|(bc, _)| c < *bc) {
-                best = Some((c, trial));
-            }
+        for &c in branch.curves.iter().rev() {
+            let c = c as usize;
+            span = meet(span, ranges[c]);
+            feasible[c] = span;
+            span = (reach_down(span.0), reach_up(span.1));
         }
-        if let Some((_, trial)) = best {
-            counts = trial;
+    }
+    let mut counts = vec![0usize; curves.len()];
+    let mut first_count: Vec<Option<usize>> = vec![None; graph.branches.len()];
+    for &b in &order {
+        let branch = &graph.branches[b];
+        let mut previous: Option<usize> = None;
+        for &c in &branch.curves {
+            let c = c as usize;
+            let (lo, hi) = match previous {
+                None => feasible[c],
+                Some(p) => meet((reach_down(p), reach_up(p)), feasible[c]),
+            };
+            let n = match (previous, first_count[b]) {
+                (None, Some(n)) => n,
+                (Some(p), _) if (lo..=hi).contains(&p) && spacing.acceptable(curves[c].length, p, ranges[c]) => p,
+                _ => ideal[c].clamp(lo, hi),
+            };
+            counts[c] = n;
+            previous = Some(n);
+        }
+        let (Some(total), false) = (previous, branch.children.is_empty()) else {
+            continue;
+        };
+        let firsts: Vec<usize> = branch
+            .children
+            .iter()
+            .map(|&ch| graph.branches[ch as usize].curves[0] as usize)
+            .collect();
+        let weights: Vec<f64> = firsts.iter().map(|&f| curves[f].length).collect();
+        let lows: Vec<usize> = firsts.iter().map(|&f| feasible[f].0).collect();
+        let highs: Vec<usize> = firsts.iter().map(|&f| feasible[f].1).collect();
+        let mins = vec![MIN_NODES; firsts.len()];
+        let lows_fit = lows.iter().sum::<usize>() <= total;
+        let shares = apportion(total, &weights, if lows_fit { &lows } else { &mins }, &highs);
+        for (&ch, n) in branch.children.iter().zip(shares) {
+            first_count[ch as usize] = Some(n);
         }
     }
     Ok(counts)
 }
 
-/// Root counts tried above the minimum: bounds the search on absurdly fine intervals.
-const MAX_CANDIDATES: usize = 20_000;
-
-/// Fills the counts of the descendants of `tree[0]` from its count, top-down.
-fn distribute(graph: &CurveGraph, tree: &[usize], curves: &[Curve], range: &[(usize, usize)], counts: &mut [usize]) {
-    for &b in tree {
-        let children: Vec<usize> = graph.branches[b].children.iter().map(|&c| c as usize).collect();
-        if children.is_empty() {
-            continue;
-        }
-        let weights: Vec<f64> = children
-            .iter()
-            .map(|&c| {
-                graph.branches[c]
-                    .curves
-                    .first()
-                    .map_or(1.0, |&k| curves[k as usize].length)
-            })
-            .collect();
-        // Minimum: enough for every descendant's MIN_NODES, whatever the printable ranges say.
-        let mins: Vec<usize> = children.iter().map(|&c| subtree_leaves(graph, c) * MIN_NODES).collect();
-        let lows: Vec<usize> = children.iter().map(|&c| range[c].0).collect();
-        let highs: Vec<usize> = children.iter().map(|&c| range[c].1).collect();
-        let lows_fit = lows.iter().sum::<usize>() <= counts[b];
-        let shares = apportion(counts[b], &weights, if lows_fit { &lows } else { &mins }, &highs);
-        for (c, n) in children.iter().zip(shares) {
-            counts[*c] = n;
-        }
+/// The overlap of two count intervals, or, when they are disjoint, the point of `a` nearest `b`.
+fn meet(a: (usize, usize), b: (usize, usize)) -> (usize, usize) {
+    let (lo, hi) = (a.0.max(b.0), a.1.min(b.1));
+    if lo <= hi {
+        (lo, hi)
+    } else if a.1 < b.0 {
+        (a.1, a.1)
+    } else {
+        (a.0, a.0)
     }
 }
 
@@ -233,23 +279,6 @@ pub fn top_down_order(graph: &CurveGraph) -> Result<Vec<usize>> {
         )));
     }
     Ok(order)
-}
-
-fn subtree_leaves(graph: &CurveGraph, root: usize) -> usize {
-    subtree(graph, root)
-        .iter()
-        .filter(|&&b| graph.branches[b].children.is_empty())
-        .count()
-}
-
-fn subtree(graph: &CurveGraph, root: usize) -> Vec<usize> {
-    let mut out = vec![root];
-    let mut i = 0;
-    while let Some(&b) = out.get(i) {
-        out.extend(graph.branches[b].children.iter().map(|&c| c as usize));
-        i += 1;
-    }
-    out
 }
 
 #[cfg(test)]
@@ -287,7 +316,7 @@ mod tests {
     }
 
     #[test]
-    fn counts_are_equal_per_branch_and_add_up_at_joints() {
+    fn counts_add_up_at_joints_and_change_gradually_within_a_branch() {
         let (layers, graph, _) = synthetic::y_tree(6, 5, 40.0, 20.0);
         let free = Spacing {
             target: 15.0,
@@ -295,8 +324,10 @@ mod tests {
             max_ext: 1e3,
             offset: 30.0,
         };
-        let counts = branch_counts(&graph, &layers.curves, free).unwrap();
-        assert_eq!(counts[1] + counts[2], counts[0]);
+        let counts = layer_counts(&graph, &layers.curves, free).unwrap();
+        let top = |b: usize| *graph.branches[b].curves.last().unwrap() as usize;
+        let first = |b: usize| graph.branches[b].curves[0] as usize;
+        assert_eq!(counts[first(1)] + counts[first(2)], counts[top(0)]);
         let root_len = layers.curves[0].length;
         assert!(
             ((root_len / counts[0] as f64) - 15.0).abs() < 5.0,
@@ -304,13 +335,53 @@ mod tests {
         );
         // A tight upper bound on the external spacing forces more nodes than the target asks for.
         let tight = Spacing { max_ext: 12.0, ..free };
-        let more = branch_counts(&graph, &layers.curves, tight).unwrap();
+        let more = layer_counts(&graph, &layers.curves, tight).unwrap();
         assert!(more[0] > counts[0]);
-        for (b, branch) in graph.branches.iter().enumerate() {
-            for &c in &branch.curves {
-                let ext = (layers.curves[c as usize].length + std::f64::consts::TAU * 30.0) / more[b] as f64;
-                assert!(ext <= 12.0 + 1e-9, "branch {b}: external spacing {ext}");
+        for (c, curve) in layers.curves.iter().enumerate() {
+            let ext = (curve.length + std::f64::consts::TAU * 30.0) / more[c] as f64;
+            assert!(ext <= 12.0 + 1e-9, "curve {c}: external spacing {ext}");
+        }
+        for branch in &graph.branches {
+            for w in branch.curves.windows(2) {
+                assert!(transition_allowed(more[w[0] as usize], more[w[1] as usize]));
             }
+        }
+    }
+
+    #[test]
+    fn a_narrow_trunk_widens_gradually_into_a_joint_carrying_its_children() {
+        // Trunk layers from 100 to 200 mm round; children of 100 mm need 8..10 nodes each (external
+        // spacing <= 38 mm, internal >= 10 mm), so the trunk must go from at most 10 to at least 16:
+        // no single count per branch could do.
+        let (mut layers, graph, _) = synthetic::y_tree(6, 5, 32.0, 20.0);
+        let spacing = Spacing {
+            target: 12.0,
+            min: 10.0,
+            max_ext: 38.0,
+            offset: 30.0,
+        };
+        for (j, &c) in graph.branches[0].curves.iter().enumerate() {
+            let curve = &mut layers.curves[c as usize];
+            let scale = 0.5 + 0.1 * j as f64;
+            let centre = curve.centre;
+            for p in &mut curve.points {
+                *p = centre + (*p - centre) * scale;
+            }
+            curve.length *= scale;
+        }
+        let counts = layer_counts(&graph, &layers.curves, spacing).unwrap();
+        let trunk: Vec<usize> = graph.branches[0].curves.iter().map(|&c| counts[c as usize]).collect();
+        assert!(trunk.windows(2).all(|w| transition_allowed(w[0], w[1])), "{trunk:?}");
+        assert!(trunk[0] <= 10 && trunk[5] >= 16, "the trunk widens: {trunk:?}");
+        let firsts = counts[graph.branches[1].curves[0] as usize] + counts[graph.branches[2].curves[0] as usize];
+        assert_eq!(firsts, trunk[5]);
+        for (c, curve) in layers.curves.iter().enumerate() {
+            let n = counts[c] as f64;
+            let ext = (curve.length + std::f64::consts::TAU * 30.0) / n;
+            assert!(
+                curve.length / n >= 10.0 - 1e-9 && ext <= 38.0 + 1e-9,
+                "curve {c}: {n} nodes"
+            );
         }
     }
 }

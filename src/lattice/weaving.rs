@@ -91,8 +91,18 @@ pub fn weave(input: &WeaveInput) -> Vec<Strut> {
             Beneath::Curve { curve, columns } => {
                 let below = &input.rings[*curve as usize];
                 let col = |k: usize| columns.as_ref().map_or(k, |m| m[k] as usize);
-                let li: Vec<u32> = (0..n).map(|k| below.int[col(k)]).collect();
-                let le: Vec<u32> = (0..n).map(|k| below.ext[col(k)]).collect();
+                let n_lower = columns.as_ref().map_or(below.int.len(), Vec::len);
+                let li: Vec<u32> = (0..n_lower).map(|k| below.int[col(k)]).collect();
+                let le: Vec<u32> = (0..n_lower).map(|k| below.ext[col(k)]).collect();
+                let rungs = rung_pairs(n, n_lower);
+                let r = rungs.len();
+                let step = |j: usize, c0: usize| -> usize {
+                    if input.reverse {
+                        (c0 + r * (j / r + 1) - j % r) % r
+                    } else {
+                        (c0 + j) % r
+                    }
+                };
                 // An articulated base is an arc of the parent ring: the column whose successor
                 // jumps from one arc end to the other (across the crotch) is walked last.
                 let wrap = columns.as_ref().and_then(|m| {
@@ -102,18 +112,21 @@ pub fn weave(input: &WeaveInput) -> Vec<Strut> {
                         (a + 1) % np != b && (b + 1) % np != a
                     })
                 });
-                let at = current.and_then(|p| le.iter().position(|&e| e == p));
+                let at = current.and_then(|p| rungs.iter().position(|&(_, l)| le[l] == p));
                 let c0 = match (wrap, at) {
                     (None, Some(k)) => k,
                     (Some(w), Some(k)) if k == step(1, w) => k,
                     _ => {
                         let start = match (wrap, current) {
                             (Some(w), _) => step(1, w),
-                            (None, Some(p)) => nearest(input.positions, &le, p),
+                            (None, Some(p)) => {
+                                let feet: Vec<u32> = rungs.iter().map(|&(_, l)| le[l]).collect();
+                                nearest(input.positions, &feet, p)
+                            }
                             (None, None) => 0,
                         };
                         if let Some(p) = current {
-                            for (a, b) in ring_walk(&below.ext, p, le[start], &walked) {
+                            for (a, b) in ring_walk(&below.ext, p, le[rungs[start].1], &walked) {
                                 walked.insert((a.min(b), a.max(b)));
                                 push(a, b, StrutKind::Horizontal);
                             }
@@ -121,32 +134,63 @@ pub fn weave(input: &WeaveInput) -> Vec<Strut> {
                         start
                     }
                 };
-                for j in 0..n {
-                    let (k, k1) = (step(j, c0), step(j + 1, c0));
-                    let (ui, ue) = (ring.int[k], ring.ext[k]);
-                    push(le[k], ue, StrutKind::VerticalZigzag);
-                    push(ue, li[k], StrutKind::InclinedZigzag);
-                    push(li[k], ui, StrutKind::VerticalZigzag);
-                    if wrap.is_some() && j + 1 == n {
+                for j in 0..r {
+                    let ((u, l), (u1, l1)) = (rungs[step(j, c0)], rungs[step(j + 1, c0)]);
+                    let (ui, ue) = (ring.int[u], ring.ext[u]);
+                    push(le[l], ue, StrutKind::VerticalZigzag);
+                    push(ue, li[l], StrutKind::InclinedZigzag);
+                    push(li[l], ui, StrutKind::VerticalZigzag);
+                    // The upper columns from this rung's to the next one's (more than one past a
+                    // count increase: those between have no rung of their own).
+                    let gap = (if input.reverse { u + n - u1 } else { u1 + n - u }) % n;
+                    let cols: Vec<usize> = (0..=gap)
+                        .map(|s| if input.reverse { (u + n - s) % n } else { (u + s) % n })
+                        .collect();
+                    if wrap.is_some() && j + 1 == r {
                         // Nothing reaches across the crotch; the ring closes and the walk ends on E_U.
-                        push(ui, ring.int[k1], StrutKind::Horizontal);
-                        push(ring.int[k1], ue, StrutKind::HorizontalZigzag);
+                        for w in cols.windows(2) {
+                            push(ring.int[w[0]], ring.int[w[1]], StrutKind::Horizontal);
+                        }
+                        for w in cols.windows(2).rev() {
+                            push(ring.int[w[1]], ring.ext[w[0]], StrutKind::HorizontalZigzag);
+                            if w[0] != u {
+                                push(ring.ext[w[0]], ring.int[w[0]], StrutKind::HorizontalZigzag);
+                            }
+                        }
                         continue;
                     }
-                    push(ui, ue, StrutKind::HorizontalZigzag);
-                    push(ue, ring.int[k1], StrutKind::HorizontalZigzag);
-                    push(ring.int[k1], ui, StrutKind::Horizontal);
-                    push(ui, li[k1], StrutKind::VerticalZigzag);
-                    push(li[k1], ue, StrutKind::InclinedZigzag);
-                    if j + 1 < n {
-                        push(ue, le[k1], StrutKind::VerticalZigzag);
+                    // Zigzag out along the layer, then back along its internal ring.
+                    for w in cols.windows(2) {
+                        push(ring.int[w[0]], ring.ext[w[0]], StrutKind::HorizontalZigzag);
+                        push(ring.ext[w[0]], ring.int[w[1]], StrutKind::HorizontalZigzag);
+                    }
+                    for w in cols.windows(2).rev() {
+                        push(ring.int[w[1]], ring.int[w[0]], StrutKind::Horizontal);
+                    }
+                    push(ui, li[l1], StrutKind::VerticalZigzag);
+                    push(li[l1], ue, StrutKind::InclinedZigzag);
+                    if j + 1 < r {
+                        push(ue, le[l1], StrutKind::VerticalZigzag);
                     }
                 }
-                current = Some(ring.ext[step(n - 1, c0)]);
+                current = Some(ring.ext[rungs[step(r - 1, c0)].0]);
             }
         }
     }
     out
+}
+
+/// The rungs of a layer step from a lower ring of `n_lower` nodes to an upper ring of `n_upper`,
+/// as `(upper column, lower column)` pairs in column order, both seams (column 0) paired. Equal
+/// counts pair column k with k; otherwise every column of the smaller ring gets the proportionally
+/// nearest column of the larger one, and the larger ring's columns in between get no rung.
+pub fn rung_pairs(n_upper: usize, n_lower: usize) -> Vec<(usize, usize)> {
+    let near = |k: usize, from: usize, to: usize| ((k * to) as f64 / from as f64).round() as usize % to;
+    if n_upper <= n_lower {
+        (0..n_upper).map(|u| (u, near(u, n_upper, n_lower))).collect()
+    } else {
+        (0..n_lower).map(|l| (near(l, n_lower, n_upper), l)).collect()
+    }
 }
 
 /// Index in `ids` of the node nearest to node `p`.
