@@ -337,9 +337,19 @@ fn build(
             .collect();
         let child_pos: Vec<RingPositions> = firsts.iter().map(|&f| positions_of[f as usize].clone()).collect();
         let bases = articulation::articulate(&positions_of[top as usize], &child_pos);
-        for (&f, base) in firsts.iter().zip(&bases) {
+        for ((&f, &ch), base) in firsts.iter().zip(&branch.children).zip(&bases) {
             let parent = positions_of[top as usize].clone();
             offset::blend_base_offsets(&mut positions_of[f as usize], &parent, &base.columns, options.offset);
+            // The child's second layer follows its blended base halfway, or the external struts
+            // down to the base converge where the base turned sideways. Only over an equal-count
+            // step: over a count transition the rungs already lean.
+            let second = graph.branches[ch as usize].curves.get(1).map(|&c| c as usize);
+            let n_base = positions_of[f as usize].int.len();
+            if let Some(second) = second.filter(|&c| positions_of[c].int.len() == n_base) {
+                let base_ring = positions_of[f as usize].clone();
+                let under: Vec<u32> = (0..n_base as u32).collect();
+                offset::blend_base_offsets(&mut positions_of[second], &base_ring, &under, options.offset);
+            }
             beneath[f as usize] = Beneath::Curve {
                 curve: top,
                 columns: Some(base.columns.clone()),

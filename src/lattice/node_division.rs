@@ -200,12 +200,30 @@ pub fn layer_counts(graph: &CurveGraph, curves: &[Curve], spacing: Spacing) -> R
     let mut first_count: Vec<Option<usize>> = vec![None; graph.branches.len()];
     for &b in &order {
         let branch = &graph.branches[b];
+        // A joint's top aims at what its children's first layers want; the layers below aim at
+        // counts from which that stays reachable.
+        let mut goal: Vec<(usize, usize)> = branch.curves.iter().map(|&c| feasible[c as usize]).collect();
+        if let Some(&top) = branch.curves.last().filter(|_| !branch.children.is_empty()) {
+            let wanted: usize = branch
+                .children
+                .iter()
+                .map(|&ch| ideal[graph.branches[ch as usize].curves[0] as usize])
+                .sum();
+            let (lo, hi) = feasible[top as usize];
+            let t = wanted.clamp(lo, hi);
+            let mut span = (t, t);
+            for (j, &c) in branch.curves.iter().enumerate().rev() {
+                span = meet(span, feasible[c as usize]);
+                goal[j] = span;
+                span = (reach_down(span.0), reach_up(span.1));
+            }
+        }
         let mut previous: Option<usize> = None;
-        for &c in &branch.curves {
+        for (j, &c) in branch.curves.iter().enumerate() {
             let c = c as usize;
             let (lo, hi) = match previous {
-                None => feasible[c],
-                Some(p) => meet((reach_down(p), reach_up(p)), feasible[c]),
+                None => goal[j],
+                Some(p) => meet((reach_down(p), reach_up(p)), goal[j]),
             };
             let n = match (previous, first_count[b]) {
                 (None, Some(n)) => n,
