@@ -157,7 +157,6 @@ fn multi_level_prototype_is_printable() {
 }
 
 #[test]
-#[ignore = "known: 7 of 12 trees fail (1..15 violations): struts out of 10-80 mm at a crotch (child base layers)"]
 fn random_trees_are_printable() {
     let failing: Vec<String> = (0..12u64)
         .filter_map(|seed| {

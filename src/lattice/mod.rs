@@ -5,6 +5,7 @@
 //! printing order, so [`crate::path::Path`] only adds travels, tool axes and speeds.
 
 pub mod articulation;
+pub mod crotch_repair;
 pub mod node_division;
 pub mod offset;
 pub mod weaving;
@@ -397,7 +398,7 @@ fn build(
         }
     }
 
-    let positions: Vec<Point3<f64>> = nodes.iter().map(|n| n.position).collect();
+    let mut positions: Vec<Point3<f64>> = nodes.iter().map(|n| n.position).collect();
     let struts = weaving::weave(&weaving::WeaveInput {
         rings: &rings,
         beneath: &beneath,
@@ -407,6 +408,29 @@ fn build(
     });
     if struts.is_empty() {
         return Err(Error::EmptyResult("the weave produced no strut".into()));
+    }
+    let normals: Vec<_> = curves
+        .iter()
+        .map(|c| {
+            articulation::newell_normal(&c.points)
+                .try_normalize(1e-12)
+                .unwrap_or_else(nalgebra::Vector3::z)
+        })
+        .collect();
+    crotch_repair::repair(
+        &mut positions,
+        &crotch_repair::RepairInput {
+            struts: &struts,
+            rings: &rings,
+            curves,
+            normals: &normals,
+            offset: options.offset,
+            strut_min: options.strut_min,
+            strut_max: options.strut_max,
+        },
+    );
+    for (node, p) in nodes.iter_mut().zip(positions) {
+        node.position = p;
     }
     Ok(Lattice {
         nodes,

@@ -1,0 +1,268 @@
+//! Crotch repair: at a joint the layers crowd together (a child's first layer passes within a few
+//! millimetres of the parent's top on one side) and the offset directions of vertically linked
+//! external nodes converge or diverge, so some struts there leave the printable range whatever the
+//! node counts. Each external node of such a strut is turned, keeping its offset distance, to the
+//! nearby direction (within the ring plane and tilted out of it) that brings its struts back.
+//! Where two internal nodes crowd (the layers themselves closer than the shortest strut), the
+//! node is slid a little along its curve instead, its external node with it.
+
+use super::weaving::Strut;
+use super::CurveRing;
+use crate::slicing::Curve;
+use nalgebra::{Point3, Unit, UnitQuaternion, Vector3};
+
+/// Turns within the ring plane (degrees), smallest first so ties keep the node closest to its
+/// original direction.
+const TURNS_DEG: [f64; 11] = [0.0, 8.0, -8.0, 16.0, -16.0, 25.0, -25.0, 35.0, -35.0, 50.0, -50.0];
+/// Tilts out of the ring plane (degrees).
+const TILTS_DEG: [f64; 7] = [0.0, 12.0, -12.0, 25.0, -25.0, 40.0, -40.0];
+/// Passes over the remaining out-of-range struts: a turned node can push a neighbour's strut out.
+const PASSES: usize = 4;
+/// Share of the range kept clear at both ends, so repaired struts do not sit on the bound.
+const MARGIN: f64 = 0.02;
+/// Slides of an internal node along its curve, in shares of its layer's node spacing.
+const SLIDES: [f64; 8] = [0.1, -0.1, 0.2, -0.2, 0.3, -0.3, 0.4, -0.4];
+
+/// What the repair reads besides the positions it moves.
+pub struct RepairInput<'a> {
+    pub struts: &'a [Strut],
+    pub rings: &'a [CurveRing],
+    /// The curves the rings lie on (index as in `rings`), divided from their seams.
+    pub curves: &'a [Curve],
+    /// Per curve, the unit normal of its mean plane.
+    pub normals: &'a [Vector3<f64>],
+    pub offset: f64,
+    pub strut_min: f64,
+    pub strut_max: f64,
+}
+
+/// Turns the external nodes of out-of-range struts; returns how many nodes moved.
+pub fn repair(positions: &mut [Point3<f64>], input: &RepairInput) -> usize {
+    let n = positions.len();
+    let mut incident: Vec<Vec<u32>> = vec![vec![]; n];
+    for s in input.struts {
+        incident[s.a as usize].push(s.b);
+        incident[s.b as usize].push(s.a);
+    }
+    // Per external node: its internal node and its curve.
+    let mut anchor: Vec<Option<(u32, usize)>> = vec![None; n];
+    for (c, ring) in input.rings.iter().enumerate() {
+        for (&e, &i) in ring.ext.iter().zip(&ring.int) {
+            anchor[e as usize] = Some((i, c));
+        }
+    }
+    let (lo, hi) = (input.strut_min, input.strut_max);
+    let (lo_aim, hi_aim) = (lo * (1.0 + MARGIN), hi * (1.0 - MARGIN));
+    let excess = |len: f64| (lo_aim - len).max(0.0) + (len - hi_aim).max(0.0);
+    let mut moved = vec![false; n];
+    for _ in 0..PASSES {
+        let mut bad: Vec<u32> = input
+            .struts
+            .iter()
+            .filter(|s| {
+                let len = (positions[s.b as usize] - positions[s.a as usize]).norm();
+                !(lo..=hi).contains(&len)
+            })
+            .flat_map(|s| [s.a, s.b])
+            .filter(|&v| anchor[v as usize].is_some())
+            .collect();
+        bad.sort_unstable();
+        bad.dedup();
+        let mut changed = false;
+        for e in bad {
+            let Some((i, c)) = anchor[e as usize] else {
+                continue;
+            };
+            let base = positions[i as usize];
+            let cost = |p: Point3<f64>| -> f64 {
+                incident[e as usize]
+                    .iter()
+                    .map(|&o| excess((positions[o as usize] - p).norm()))
+                    .sum()
+            };
+            let Some(d0) = (positions[e as usize] - base).try_normalize(1e-9) else {
+                continue;
+            };
+            let normal = input.normals.get(c).copied().unwrap_or_else(Vector3::z);
+            let Some(side) = normal.cross(&d0).try_normalize(1e-9).map(Unit::new_unchecked) else {
+                continue;
+            };
+            let plane_axis = Unit::new_normalize(normal);
+            let current = cost(positions[e as usize]);
+            let mut best = (current, positions[e as usize]);
+            for tilt in TILTS_DEG {
+                for turn in TURNS_DEG {
+                    let rotation = UnitQuaternion::from_axis_angle(&plane_axis, turn.to_radians())
+                        * UnitQuaternion::from_axis_angle(&side, -tilt.to_radians());
+                    let p = base + rotation * d0 * input.offset;
+                    let c = cost(p);
+                    if c < best.0 - 1e-9 {
+                        best = (c, p);
+                    }
+                }
+            }
+            if best.0 < current - 1e-9 {
+                positions[e as usize] = best.1;
+                moved[e as usize] = true;
+                changed = true;
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    slide_internal_nodes(positions, input, &incident, &mut moved, &excess);
+    moved.iter().filter(|&&m| m).count()
+}
+
+/// Slides each internal node of a strut still out of range along its curve (with its external
+/// node) to the nearby place of least range excess over both nodes' struts.
+fn slide_internal_nodes(
+    positions: &mut [Point3<f64>],
+    input: &RepairInput,
+    incident: &[Vec<u32>],
+    moved: &mut [bool],
+    excess: &dyn Fn(f64) -> f64,
+) {
+    let (lo, hi) = (input.strut_min, input.strut_max);
+    let mut place: Vec<Option<(usize, usize, u32)>> = vec![None; positions.len()];
+    for (c, ring) in input.rings.iter().enumerate() {
+        for (k, (&i, &e)) in ring.int.iter().zip(&ring.ext).enumerate() {
+            place[i as usize] = Some((c, k, e));
+        }
+    }
+    let mut bad: Vec<u32> = input
+        .struts
+        .iter()
+        .filter(|s| !(lo..=hi).contains(&(positions[s.b as usize] - positions[s.a as usize]).norm()))
+        .flat_map(|s| [s.a, s.b])
+        .filter(|&v| place[v as usize].is_some())
+        .collect();
+    bad.sort_unstable();
+    bad.dedup();
+    for i in bad {
+        let Some((c, k, e)) = place[i as usize] else {
+            continue;
+        };
+        let (Some(curve), Some(ring)) = (input.curves.get(c), input.rings.get(c)) else {
+            continue;
+        };
+        let total = perimeter(curve);
+        let spacing = total / ring.int.len() as f64;
+        let cost = |shift: nalgebra::Vector3<f64>| -> f64 {
+            [i, e]
+                .iter()
+                .map(|&v| {
+                    let p = positions[v as usize] + shift;
+                    incident[v as usize]
+                        .iter()
+                        .filter(|&&o| o != i && o != e)
+                        .map(|&o| excess((positions[o as usize] - p).norm()))
+                        .sum::<f64>()
+                })
+                .sum()
+        };
+        let here = positions[i as usize];
+        let current = cost(Vector3::zeros());
+        let arc = total * k as f64 / ring.int.len() as f64;
+        let best = SLIDES
+            .iter()
+            .map(|f| point_at(curve, arc + f * spacing) - here)
+            .map(|shift| (cost(shift), shift))
+            .fold(
+                (current, Vector3::zeros()),
+                |best, t| if t.0 < best.0 - 1e-9 { t } else { best },
+            );
+        if best.0 < current - 1e-9 {
+            positions[i as usize] += best.1;
+            positions[e as usize] += best.1;
+            moved[i as usize] = true;
+            moved[e as usize] = true;
+        }
+    }
+}
+
+fn perimeter(curve: &Curve) -> f64 {
+    let m = curve.points.len();
+    (0..m)
+        .map(|j| (curve.points[(j + 1) % m] - curve.points[j]).norm())
+        .sum()
+}
+
+/// The point at arc length `s` (wrapping) from the seam, in the curve's orientation.
+fn point_at(curve: &Curve, s: f64) -> Point3<f64> {
+    let pts = &curve.points;
+    let m = pts.len();
+    let mut s = s.rem_euclid(perimeter(curve));
+    for j in 0..m {
+        let (a, b) = (pts[j], pts[(j + 1) % m]);
+        let len = (b - a).norm();
+        if s <= len && len > 0.0 {
+            return a + (b - a) * (s / len);
+        }
+        s -= len;
+    }
+    pts[0]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::path::StrutKind;
+
+    #[test]
+    fn a_converging_external_pair_is_turned_apart_keeping_the_offset() {
+        // Two layers 12 mm apart, external nodes offset 30 mm but tilted towards each other so
+        // their vertical strut is 4 mm long.
+        let a = (8.0f64 / 60.0).asin();
+        let lift = 30.0 * a.sin();
+        let reach = 30.0 * a.cos();
+        let positions_before = vec![
+            Point3::new(0.0, 0.0, 0.0),
+            Point3::new(reach, 0.0, lift),
+            Point3::new(0.0, 0.0, 12.0),
+            Point3::new(reach, 0.0, 12.0 - lift),
+        ];
+        let rings = vec![
+            CurveRing {
+                int: vec![0],
+                ext: vec![1],
+            },
+            CurveRing {
+                int: vec![2],
+                ext: vec![3],
+            },
+        ];
+        let strut = |a, b| Strut {
+            a,
+            b,
+            kind: StrutKind::VerticalZigzag,
+            curve: 1,
+        };
+        let struts = [strut(0, 2), strut(1, 3), strut(2, 3), strut(0, 1)];
+        let normals = [Vector3::z(), Vector3::z()];
+        let input = RepairInput {
+            struts: &struts,
+            rings: &rings,
+            curves: &[],
+            normals: &normals,
+            offset: 30.0,
+            strut_min: 10.0,
+            strut_max: 80.0,
+        };
+        let mut positions = positions_before.clone();
+        let moved = repair(&mut positions, &input);
+        assert!(moved >= 1);
+        for s in &struts {
+            let len = (positions[s.b as usize] - positions[s.a as usize]).norm();
+            assert!((10.0..=80.0).contains(&len), "{}-{}: {len}", s.a, s.b);
+        }
+        for (e, i) in [(1, 0), (3, 2)] {
+            assert!(
+                ((positions[e] - positions[i]).norm() - 30.0).abs() < 1e-9,
+                "offset kept"
+            );
+        }
+        assert_eq!(positions[0], positions_before[0], "internal nodes stay");
+    }
+}
