@@ -202,18 +202,30 @@ pub fn layer_counts(graph: &CurveGraph, curves: &[Curve], spacing: Spacing) -> R
         let branch = &graph.branches[b];
         // A joint's top aims at what its children's first layers want; the layers below aim at
         // counts from which that stays reachable.
-        let mut goal: Vec<(usize, usize)> = branch.curves.iter().map(|&c| feasible[c as usize]).collect();
+        // Counts reachable layer by layer from the first layer's (known for a child, free for a root).
+        let mut goal: Vec<(usize, usize)> = Vec::with_capacity(branch.curves.len());
+        for (j, &c) in branch.curves.iter().enumerate() {
+            let here = feasible[c as usize];
+            goal.push(match (j, first_count[b]) {
+                (0, Some(n)) => (n, n),
+                (0, None) => here,
+                _ => {
+                    let (lo, hi) = goal[j - 1];
+                    meet((reach_down(lo), reach_up(hi)), here)
+                }
+            });
+        }
         if let Some(&top) = branch.curves.last().filter(|_| !branch.children.is_empty()) {
             let wanted: usize = branch
                 .children
                 .iter()
                 .map(|&ch| ideal[graph.branches[ch as usize].curves[0] as usize])
                 .sum();
-            let (lo, hi) = feasible[top as usize];
+            let (lo, hi) = meet(goal[goal.len() - 1], feasible[top as usize]);
             let t = wanted.clamp(lo, hi);
             let mut span = (t, t);
-            for (j, &c) in branch.curves.iter().enumerate().rev() {
-                span = meet(span, feasible[c as usize]);
+            for j in (0..goal.len()).rev() {
+                span = meet(span, goal[j]);
                 goal[j] = span;
                 span = (reach_down(span.0), reach_up(span.1));
             }
