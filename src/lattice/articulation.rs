@@ -108,6 +108,10 @@ pub fn articulate(parent_ring: &RingPositions, children_rings: &[RingPositions])
     bases
 }
 
+/// Arc nodes whose nearest child node proposes a shift, and the shifts tried either side of each.
+const SHIFT_SAMPLES: usize = 4;
+const SHIFT_SLACK: usize = 2;
+
 /// Order-preserving cyclic match of `child` onto `arc`: the child node at `(s +- j) mod n` gets
 /// `arc[j]`, with the sign following the child's turning sense and `s` of least squared distance.
 fn match_to_arc(child: &RingPositions, parent: &RingPositions, arc: &[usize], same_sense: bool) -> ChildBase {
@@ -117,7 +121,24 @@ fn match_to_arc(child: &RingPositions, parent: &RingPositions, arc: &[usize], sa
         (child.int[k] - parent.int[a]).norm_squared() + (child.ext[k] - parent.ext[a]).norm_squared()
     };
     let cost = |s: usize| -> f64 { (0..n).map(|j| pair(index(s, j), arc[j])).sum() };
-    let shift = (0..n).min_by(|&a, &b| cost(a).total_cmp(&cost(b))).unwrap_or(0);
+    // Candidate shifts: those putting the child node nearest to one of a few arc nodes onto it,
+    // and their neighbours. The least-cost shift aligns every node with a near one, so it is among
+    // them, and the search stays linear in the ring size (trying all n shifts is quadratic).
+    let nearest_child = |a: usize| (0..n).min_by(|&x, &y| pair(x, a).total_cmp(&pair(y, a))).unwrap_or(0);
+    let mut candidates: Vec<usize> = (0..SHIFT_SAMPLES)
+        .map(|q| q * arc.len() / SHIFT_SAMPLES)
+        .flat_map(|j| {
+            let k = nearest_child(arc[j]);
+            let s = (if same_sense { k + n - j % n } else { k + j }) % n;
+            (0..=2 * SHIFT_SLACK).map(move |d| (s + n + d - SHIFT_SLACK) % n)
+        })
+        .collect();
+    candidates.sort_unstable();
+    candidates.dedup();
+    let shift = candidates
+        .into_iter()
+        .min_by(|&a, &b| cost(a).total_cmp(&cost(b)).then(a.cmp(&b)))
+        .unwrap_or(0);
     let mut columns = vec![0u32; n];
     let mut max_distance: f64 = 0.0;
     for (j, &a) in arc.iter().enumerate() {
