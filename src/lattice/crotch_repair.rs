@@ -20,6 +20,12 @@ const TILTS_DEG: [f64; 7] = [0.0, 12.0, -12.0, 25.0, -25.0, 40.0, -40.0];
 const PASSES: usize = 4;
 /// Share of the range kept clear at both ends, so repaired struts do not sit on the bound.
 const MARGIN: f64 = 0.02;
+/// Largest share of out-of-range struts the repair takes on: beyond it the options do not fit the
+/// geometry (say, a layer interval below the shortest strut), no local turn can help, and trying
+/// would cost a search per node of the whole lattice.
+const MAX_REPAIR_SHARE: f64 = 0.05;
+/// Out-of-range struts repaired whatever their share (a small lattice with one bad crotch).
+const ALWAYS_REPAIRED: usize = 16;
 /// Slides of an internal node along its curve, in shares of its layer's node spacing.
 const SLIDES: [f64; 8] = [0.1, -0.1, 0.2, -0.2, 0.3, -0.3, 0.4, -0.4];
 
@@ -55,6 +61,14 @@ pub fn repair(positions: &mut [Point3<f64>], input: &RepairInput) -> usize {
     let (lo_aim, hi_aim) = (lo * (1.0 + MARGIN), hi * (1.0 - MARGIN));
     let excess = |len: f64| (lo_aim - len).max(0.0) + (len - hi_aim).max(0.0);
     let mut moved = vec![false; n];
+    let out_of_range = input
+        .struts
+        .iter()
+        .filter(|s| !(lo..=hi).contains(&(positions[s.b as usize] - positions[s.a as usize]).norm()))
+        .count();
+    if out_of_range as f64 > (MAX_REPAIR_SHARE * input.struts.len() as f64).max(ALWAYS_REPAIRED as f64) {
+        return 0;
+    }
     for _ in 0..PASSES {
         let mut bad: Vec<u32> = input
             .struts
@@ -90,7 +104,7 @@ pub fn repair(positions: &mut [Point3<f64>], input: &RepairInput) -> usize {
             let plane_axis = Unit::new_normalize(normal);
             let current = cost(positions[e as usize]);
             let mut best = (current, positions[e as usize]);
-            for tilt in TILTS_DEG {
+            'search: for tilt in TILTS_DEG {
                 for turn in TURNS_DEG {
                     let rotation = UnitQuaternion::from_axis_angle(&plane_axis, turn.to_radians())
                         * UnitQuaternion::from_axis_angle(&side, -tilt.to_radians());
@@ -98,6 +112,9 @@ pub fn repair(positions: &mut [Point3<f64>], input: &RepairInput) -> usize {
                     let c = cost(p);
                     if c < best.0 - 1e-9 {
                         best = (c, p);
+                    }
+                    if best.0 <= 0.0 {
+                        break 'search;
                     }
                 }
             }
@@ -264,5 +281,53 @@ mod tests {
             );
         }
         assert_eq!(positions[0], positions_before[0], "internal nodes stay");
+    }
+
+    #[test]
+    fn crowded_internal_nodes_slide_along_their_curves_with_their_external_nodes() {
+        use crate::lattice::node_division::divide;
+        use crate::lattice::synthetic::circle;
+        // Two rings 9 mm apart: the internal strut between their seams is too short, and no turn
+        // of an external node can change it.
+        let curves = [
+            circle(Point3::origin(), 50.0, 64, 0, 0.0),
+            circle(Point3::new(0.0, 0.0, 9.0), 50.0, 64, 1, 9.0),
+        ];
+        let mut positions = vec![];
+        let mut rings = vec![];
+        for curve in &curves {
+            let int: Vec<Point3<f64>> = divide(curve, 20).into_iter().map(|d| d.0).collect();
+            let ext: Vec<Point3<f64>> = int.iter().map(|p| curve.centre + (p - curve.centre) * 1.6).collect();
+            let base = positions.len() as u32;
+            rings.push(CurveRing {
+                int: (base..base + 20).collect(),
+                ext: (base + 20..base + 40).collect(),
+            });
+            positions.extend(int);
+            positions.extend(ext);
+        }
+        let strut = |a, b, kind| Strut { a, b, kind, curve: 1 };
+        let struts = [
+            strut(0, 20, StrutKind::HorizontalZigzag),
+            strut(0, 40, StrutKind::VerticalZigzag),
+            strut(40, 60, StrutKind::HorizontalZigzag),
+        ];
+        let before = positions.clone();
+        let input = RepairInput {
+            struts: &struts,
+            rings: &rings,
+            curves: &curves,
+            normals: &[Vector3::z(), Vector3::z()],
+            offset: 30.0,
+            strut_min: 10.0,
+            strut_max: 80.0,
+        };
+        assert!(repair(&mut positions, &input) >= 2);
+        assert!((positions[40] - positions[0]).norm() >= 10.0);
+        for (i, e) in [(0, 20), (40, 60)] {
+            let r = (positions[i] - curves[0].centre).xy().norm();
+            assert!((49.0..=50.0 + 1e-9).contains(&r), "node {i} stays on its curve: r {r}");
+            assert!(((positions[e] - positions[i]) - (before[e] - before[i])).norm() < 1e-9);
+        }
     }
 }

@@ -104,13 +104,21 @@ impl Spacing {
     fn range(&self, curve: &Curve) -> (usize, usize) {
         let ext = curve.length + std::f64::consts::TAU * self.offset;
         let lo = ((ext / self.max_ext).ceil() as usize).max(MIN_NODES);
-        let mut hi = (curve.length / self.min).floor() as usize;
-        while hi > lo && min_chord(curve, hi) < self.min {
-            // Fewer nodes in proportion to the shortfall, at least one.
-            let shrink = (hi as f64 * min_chord(curve, hi) / self.min).floor() as usize;
-            hi = shrink.clamp(lo, hi - 1);
+        let mut hi = ((curve.length / self.min).floor() as usize).max(lo);
+        if min_chord(curve, hi) < self.min {
+            // Bisect for the most nodes whose chords all pass (fewer nodes, longer chords).
+            let mut pass = lo;
+            while pass + 1 < hi {
+                let mid = (pass + hi) / 2;
+                if min_chord(curve, mid) >= self.min {
+                    pass = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            hi = pass;
         }
-        (lo, hi.max(lo))
+        (lo, hi)
     }
 
     /// The count nearest the target spacing within the printable range.
