@@ -6,8 +6,9 @@
 //! nodes near the crotch to one parent node and leaves others unused (gaps, doubled struts). Here
 //! each child receives a contiguous arc of the parent ring (arcs in the angular order of the
 //! children's centres around the parent), and the child ring is matched to its arc order-preservingly
-//! with the cyclic shift of least total squared distance: the closest correspondence that stays a
-//! bijection.
+//! with the cyclic shift of least total squared distance (searched among the shifts that put some
+//! arc node on its nearest child node, so in linear time): the closest correspondence that stays
+//! a bijection.
 
 use nalgebra::{Point3, Vector3};
 

@@ -22,6 +22,13 @@
 //! I_L[k'] -> E_U[k], E_U[k] -> E_L[k']): E_L -> E_U -> I_L -> I_U -> I_U[k'] -> E_U. The walk from
 //! the parent's last node to the child's first goes along the parent's external ring (b), which no
 //! layer step uses.
+//!
+//! Where a branch's node count changes between two layers (a count-transition step), the columns
+//! above are the rungs of [`rung_pairs`]: each node of the smaller ring paired with the
+//! proportionally nearest node of the larger one. Per rung the walk is the one above, the diagonal
+//! going to the next rung's lower node; upper nodes without a rung are zigzagged over on the way
+//! to the next rung (I -> E -> I' .. then back along the internal ring), lower nodes without one
+//! stay as printed below. Equal counts give the rungs (k, k), the plain walk.
 
 use super::CurveRing;
 use crate::path::StrutKind;
