@@ -15,6 +15,14 @@ fn out_dir() -> PathBuf {
     target_profile_dir().join("ffi_tests")
 }
 
+/// A command for a C program (or valgrind running one). Cargo puts its target directories on
+/// LD_LIBRARY_PATH, which outranks the programs' rpath and could load a stale libappg.so from there.
+fn c_program(exe: impl AsRef<std::ffi::OsStr>) -> Command {
+    let mut cmd = Command::new(exe);
+    cmd.env_remove("LD_LIBRARY_PATH");
+    cmd
+}
+
 struct Program {
     name: String,
     exe: PathBuf,
@@ -65,7 +73,7 @@ fn programs() -> &'static [Program] {
 #[test]
 fn c_programs_pass() {
     for p in programs() {
-        let out = Command::new(&p.exe).arg(&p.scratch).output().expect("run C program");
+        let out = c_program(&p.exe).arg(&p.scratch).output().expect("run C program");
         assert_ok(&out, &format!("ffi_tests/{}.c", p.name));
         print!("{}", String::from_utf8_lossy(&out.stdout));
     }
@@ -77,7 +85,7 @@ const VALGRIND_ERROR: i32 = 97;
 #[test]
 fn c_programs_are_valgrind_clean() {
     for p in programs() {
-        let out = Command::new("valgrind")
+        let out = c_program("valgrind")
             .arg("--tool=memcheck")
             .arg(format!(
                 "--suppressions={}",
@@ -103,4 +111,33 @@ fn c_programs_are_valgrind_clean() {
         assert_ok(&out, &format!("valgrind ffi_tests/{}.c", p.name));
         assert!(log.contains("ERROR SUMMARY: 0 errors"), "valgrind {}:\n{log}", p.name);
     }
+}
+
+/// ffi_tests/catalog.c writes the bad-input catalog as it checks it; docs/bad-input-catalog.md must
+/// be that output (`APPG_UPDATE_CATALOG=1` rewrites it).
+#[test]
+fn bad_input_catalog_is_current() {
+    let p = programs()
+        .iter()
+        .find(|p| p.name == "catalog")
+        .expect("ffi_tests/catalog.c");
+    let out = c_program(&p.exe).arg(&p.scratch).output().expect("run the catalog");
+    assert_ok(&out, "ffi_tests/catalog.c");
+    let fresh = std::fs::read_to_string(p.scratch.join("bad-input-catalog.md")).expect("the catalog it wrote");
+    let rows = fresh
+        .lines()
+        .filter(|l| l.starts_with("| ") && l.contains("`APPG_STATUS_"))
+        .count();
+    assert!(rows >= 30, "the catalog has {rows} cases, fewer than 30");
+    let doc = manifest_dir().join("docs/bad-input-catalog.md");
+    if std::env::var_os("APPG_UPDATE_CATALOG").is_some_and(|v| v == "1") {
+        std::fs::write(&doc, &fresh).expect("write docs/bad-input-catalog.md");
+        return;
+    }
+    let current = std::fs::read_to_string(&doc).unwrap_or_default();
+    assert!(
+        current == fresh,
+        "docs/bad-input-catalog.md is stale: regenerate it with `APPG_UPDATE_CATALOG=1 cargo test --release --test c_harness`"
+    );
+    println!("bad-input catalog: {rows} cases");
 }

@@ -5,15 +5,14 @@
 //! the sources. All systems share one sparsity pattern, so one symbolic Cholesky analysis serves the
 //! heat matrices and the Poisson matrix; the numeric factorisations run in parallel.
 
-use super::gradient::{integrated_divergence, unit_descent, Surface};
+use super::cholesky::{Factor, Symbolic};
+use super::gradient::FaceFrames;
 use super::operators::{edge_lengths, Operators, Pattern};
 use super::time_step::time_step;
 use super::{HeatBoundary, HeatOptions};
 use crate::error::{require_positive, Error, Result};
 use crate::mesh::Mesh;
-use faer::linalg::solvers::Solve;
-use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
-use faer::{MatMut, Side};
+use crate::monitor::{CancelToken, Monitor};
 use nalgebra::Point3;
 
 /// Heat below this on a vertex that is not held at 0 means the step underflowed there.
@@ -24,7 +23,7 @@ const UNDERFLOW: f64 = 1e-280;
 #[derive(Debug)]
 pub struct HeatSolver {
     positions: Vec<Point3<f64>>,
-    triangles: Vec<[u32; 3]>,
+    frames: FaceFrames,
     edges: Vec<[u32; 2]>,
     cotan_weights: Vec<f64>,
     referenced: Vec<bool>,
@@ -35,24 +34,31 @@ pub struct HeatSolver {
     options: HeatOptions,
     heat_neumann: Option<HeatSystem>,
     heat_dirichlet: Option<HeatSystem>,
-    poisson: Llt<usize, f64>,
+    poisson: Factor,
     pinned: usize,
 }
 
 /// A factorised heat matrix.
 #[derive(Debug)]
 struct HeatSystem {
-    llt: Llt<usize, f64>,
+    llt: Factor,
 }
 
 impl HeatSolver {
     /// Builds the operators, chooses the time step and factorises the heat and Poisson systems.
     pub fn new(mesh: &Mesh, options: &HeatOptions) -> Result<HeatSolver> {
+        Self::new_monitored(mesh, options, &Monitor::none())
+    }
+
+    /// [`HeatSolver::new`] reporting to and cancelled through `monitor` between its steps (the
+    /// factorisations themselves cannot be interrupted).
+    pub fn new_monitored(mesh: &Mesh, options: &HeatOptions, monitor: &Monitor) -> Result<HeatSolver> {
         require_positive("time_step_factor", options.time_step_factor)?;
         let n = mesh.n_vertices();
         let edges = mesh.topology().edges().to_vec();
         let lengths = edge_lengths(mesh);
         let ops = Operators::new(mesh)?;
+        monitor.checkpoint(1, 3)?;
         let mut referenced = vec![false; n];
         for &v in mesh.triangles().iter().flatten() {
             referenced[v as usize] = true;
@@ -65,8 +71,9 @@ impl HeatSolver {
         }
         let t = time_step(mesh, options.time_step_factor, &lengths);
         let pattern = Pattern::new(n, &edges);
-        let symbolic = SymbolicLlt::try_new(pattern.symbolic.as_ref(), Side::Lower)
-            .map_err(|e| Error::SolverFailed(format!("symbolic Cholesky analysis failed: {e:?}")))?;
+        let symbolic = Symbolic::new(pattern.symbolic.as_ref())
+            .map_err(|e| Error::SolverFailed(format!("symbolic Cholesky analysis failed: {e}")))?;
+        monitor.checkpoint(2, 3)?;
         let unreferenced: Vec<bool> = referenced.iter().map(|r| !r).collect();
 
         let heat_values = |dirichlet: bool| {
@@ -86,7 +93,7 @@ impl HeatSolver {
         pattern.fix_vertices(&mut poisson_values, &poisson_fixed, &edges);
 
         let factorise = |values: &[f64], what: &str| {
-            Llt::try_new_with_symbolic(symbolic.clone(), pattern.matrix(values), Side::Lower)
+            Factor::new(&symbolic, pattern.matrix(values))
                 .map_err(|e| Error::SolverFailed(format!("Cholesky factorisation of the {what} failed: {e:?}")))
         };
         let heat_system = |dirichlet: bool| -> Result<HeatSystem> {
@@ -114,7 +121,7 @@ impl HeatSolver {
         });
         Ok(HeatSolver {
             positions: mesh.positions().to_vec(),
-            triangles: mesh.triangles().to_vec(),
+            frames: FaceFrames::new(mesh.positions(), mesh.triangles()),
             edges,
             cotan_weights: ops.cotan_weights,
             referenced,
@@ -156,11 +163,8 @@ impl HeatSolver {
         &self.positions
     }
 
-    pub(super) fn surface(&self) -> Surface<'_> {
-        Surface {
-            positions: &self.positions,
-            triangles: &self.triangles,
-        }
+    pub(super) fn frames(&self) -> &FaceFrames {
+        &self.frames
     }
 
     /// Geodesic distance (mm) from the vertex set `sources` to every vertex; exactly 0 on the
@@ -168,14 +172,14 @@ impl HeatSolver {
     pub fn distance(&self, sources: &[u32]) -> Result<Vec<f64>> {
         let is_source = self.source_mask(sources)?;
         let u = self.heat(&is_source)?;
-        let mut b = integrated_divergence(self.surface(), |t| unit_descent(self.surface(), t, &u));
+        let mut b = self.frames.integrated_divergence(|t| self.frames.unit_descent(t, &u));
         b[self.pinned] = 0.0;
         for (v, bv) in b.iter_mut().enumerate() {
             if !self.referenced[v] {
                 *bv = 0.0;
             }
         }
-        self.poisson.solve_in_place(column(&mut b));
+        self.poisson.solve_in_place(&mut b);
         let phi = b;
         let (sum, count) = sources
             .iter()
@@ -197,6 +201,11 @@ impl HeatSolver {
 
     /// [`HeatSolver::distance`] for several source sets, solved on parallel threads.
     pub fn distances(&self, source_sets: &[&[u32]]) -> Result<Vec<Vec<f64>>> {
+        self.distances_cancellable(source_sets, None)
+    }
+
+    /// [`HeatSolver::distances`] that checks `cancel` before each solve.
+    pub fn distances_cancellable(&self, source_sets: &[&[u32]], cancel: Option<&CancelToken>) -> Result<Vec<Vec<f64>>> {
         let threads = std::thread::available_parallelism()
             .map_or(1, |n| n.get())
             .clamp(1, source_sets.len().max(1));
@@ -207,7 +216,10 @@ impl HeatSolver {
                     s.spawn(move || {
                         (k..source_sets.len())
                             .step_by(threads)
-                            .map(|i| (i, self.distance(source_sets[i])))
+                            .map(|i| match cancel.is_some_and(CancelToken::is_cancelled) {
+                                true => (i, Err(Error::Cancelled)),
+                                false => (i, self.distance(source_sets[i])),
+                            })
                             .collect::<Vec<_>>()
                     })
                 })
@@ -314,7 +326,7 @@ impl HeatSolver {
     /// Neumann (natural) boundary: heat leaves through no boundary, isolines meet it at right angles.
     fn heat_neumann_step(&self, h: &HeatSystem, u0: &[f64]) -> Vec<f64> {
         let mut u = u0.to_vec();
-        h.llt.solve_in_place(column(&mut u));
+        h.llt.solve_in_place(&mut u);
         u
     }
 
@@ -339,14 +351,9 @@ impl HeatSolver {
                 }
             }
         }
-        h.llt.solve_in_place(column(&mut rhs));
+        h.llt.solve_in_place(&mut rhs);
         rhs
     }
-}
-
-fn column(v: &mut [f64]) -> MatMut<'_, f64> {
-    let n = v.len();
-    MatMut::from_column_major_slice_mut(v, n, 1)
 }
 
 fn peak(u: &[f64]) -> f64 {
