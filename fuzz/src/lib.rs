@@ -126,7 +126,19 @@ pub fn pipeline(data: &[u8]) {
     };
     let Ok(mesh) = mesh else { return };
     let pick = |k: usize, values: &[f64]| values[byte(k) as usize % values.len()];
-    let lengths = [20.0, 35.0, 50.0, 8.0, 120.0, 0.0, -5.0, f64::NAN, f64::INFINITY, 1e-3, 1e9];
+    let lengths = [
+        20.0,
+        35.0,
+        50.0,
+        8.0,
+        120.0,
+        0.0,
+        -5.0,
+        f64::NAN,
+        f64::INFINITY,
+        1e-3,
+        1e9,
+    ];
     let options = PipelineOptions {
         layer_interval: pick(0, &lengths),
         node_interval: pick(1, &lengths),
@@ -142,7 +154,11 @@ pub fn pipeline(data: &[u8]) {
         } else {
             appg::heat_method::FieldKind::Equalised
         },
-        order: if byte(10) % 2 == 0 { OrderKind::Dfs } else { OrderKind::Lfs },
+        order: if byte(10) % 2 == 0 {
+            OrderKind::Dfs
+        } else {
+            OrderKind::Lfs
+        },
         source: match byte(11) % 4 {
             0 | 1 => SourceSelection::Auto,
             2 => SourceSelection::Loop(byte(11) as usize / 4 % 5),
@@ -159,7 +175,11 @@ pub fn pipeline(data: &[u8]) {
             "non-finite visit {v:?}"
         );
     }
-    assert!(result.figures.l_path_mm.is_finite(), "L_path {}", result.figures.l_path_mm);
+    assert!(
+        result.figures.l_path_mm.is_finite(),
+        "L_path {}",
+        result.figures.l_path_mm
+    );
 }
 
 /// A coarse two-branch prototype, made once.
@@ -189,7 +209,11 @@ fn jittered_tube(shape: &[u8]) -> Result<Mesh> {
         for s in 0..segments {
             let a = std::f64::consts::TAU * s as f64 / segments as f64;
             let jitter = (byte(6 + r * segments + s) - 128.0) / 512.0 * rr;
-            xyz.extend([rr * a.cos() + bend * height * t * t + jitter, rr * a.sin(), height * t + jitter]);
+            xyz.extend([
+                rr * a.cos() + bend * height * t * t + jitter,
+                rr * a.sin(),
+                height * t + jitter,
+            ]);
         }
     }
     let mut indices = Vec::new();
