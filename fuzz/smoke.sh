@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Bounded fuzz run of every target, seeded from fuzz/seeds/<target>/.
 # Inputs that crash, leak, run out of memory or time out are copied to
-# fuzz/regressions/<target>/, which `cargo test` replays (tests/fuzz_regressions.rs).
+# fuzz/regressions/<target>/, which `cargo test` replays (tests/fuzz_regressions.rs). Slow inputs
+# (libFuzzer's slow-unit, under the timeout: e.g. 1e-3 mm layers on a whole tube) are listed only.
 #
 # Usage: fuzz/smoke.sh [SECONDS_PER_TARGET]   (default 25: 4 targets, about 100 s of fuzzing)
 #        fuzz/smoke.sh 3600                    (a long run)
@@ -31,7 +32,10 @@ for target in $("${fuzz[@]}" list); do
         >"$log" 2>&1
     status=$?
     runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
-    for crash in artifacts/"$target"/{crash,leak,oom,timeout,slow-unit}-*; do
+    for slow in artifacts/"$target"/slow-unit-*; do
+        [ -e "$slow" ] && echo "  $target: slow input (not a failure) $slow"
+    done
+    for crash in artifacts/"$target"/{crash,leak,oom,timeout}-*; do
         [ -e "$crash" ] || continue
         cp "$crash" "regressions/$target/"
         echo "  $target: kept $(basename "$crash") in fuzz/regressions/$target/"
