@@ -40,7 +40,8 @@ struct Run {
     joints_max_mm: f64,
 }
 
-/// `scale` shrinks the printable strut range with the intervals, so a fine lattice is not capped by it.
+/// `scale` shrinks the printable strut range and the offset with the node interval (in the lattice
+/// and in the path alike), so a fine lattice is the paper's lattice at a smaller size.
 fn run(mesh: &Mesh, layer_interval: f64, node_interval: f64, scale: f64) -> appg::Result<Run> {
     let (strut_min, strut_max) = (10.0 * scale, 80.0 * scale);
     let mut seconds = [0.0; 10];
@@ -76,6 +77,9 @@ fn run(mesh: &Mesh, layer_interval: f64, node_interval: f64, scale: f64) -> appg
         &order,
         &LatticeOptions {
             node_interval,
+            offset: LatticeOptions::default().offset * scale,
+            strut_min,
+            strut_max,
             ..Default::default()
         },
     )?;
@@ -198,8 +202,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!("strut angle to horizontal (deg): {}", hist.join(" "));
 
     if let Some(edge) = arg(&args, "--large") {
-        let large_node = arg(&args, "--large-node-interval").unwrap_or(node_interval / 3.0);
-        let large_layer = arg(&args, "--large-layer-interval").unwrap_or(layer_interval / 3.0);
+        let large_node = arg(&args, "--large-node-interval").unwrap_or(node_interval / 6.0);
+        let large_layer = arg(&args, "--large-layer-interval").unwrap_or(layer_interval / 6.0);
         let t = Instant::now();
         let options = PrototypeOptions {
             resolution: Resolution::EdgeLength(edge),

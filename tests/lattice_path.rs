@@ -158,7 +158,8 @@ fn multi_level_prototype_is_printable() {
 
 #[test]
 fn random_trees_are_printable() {
-    let failing: Vec<String> = (0..12u64)
+    // The 50 random trees of tests/topology.rs.
+    let failing: Vec<String> = (0..50u64)
         .filter_map(|seed| {
             let skeleton = prototype::random_skeleton(seed, 3);
             let mesh = prototype::from_skeleton(&skeleton, &PrototypeOptions::default()).unwrap();
