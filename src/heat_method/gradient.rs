@@ -3,9 +3,10 @@
 
 use nalgebra::{Point3, Vector3};
 
-/// Faces per chunk of the divergence sum: chunks are summed in a fixed order, so the result is
-/// bit-identical whatever the number of threads.
-const CHUNK: usize = 16 * 1024;
+/// The divergence sum is split into at most this many fixed parts of at least `PART_MIN` faces,
+/// summed in a fixed order: the result depends on the mesh only, never on the thread count.
+const MAX_PARTS: usize = 4;
+const PART_MIN: usize = 16 * 1024;
 
 /// Per-face data of the gradient and divergence, precomputed once per mesh (the "precompute" half
 /// of the heat method): for face `[i, j, k]` with doubled area vector `c = (p_j - p_i) x (p_k - p_i)`,
@@ -57,12 +58,13 @@ impl FaceFrames {
     /// Integrated divergence `b_i = sum_f area_f X_f . grad(phi_i)` of the per-face field
     /// `field(t)`: the right-hand side of `L phi = b` for the positive semi-definite cotan Laplacian
     /// `L`, i.e. the least-squares fit `grad phi ~ X`. Taking the field as a function avoids storing
-    /// it; chunks of faces run on parallel threads.
+    /// it; fixed parts of the faces run on parallel threads.
     pub fn integrated_divergence(&self, field: impl Fn(usize) -> Vector3<f64> + Sync) -> Vec<f64> {
         let n_faces = self.triangles.len();
-        let chunk_sum = |chunk: usize| {
+        let parts = (n_faces / PART_MIN).clamp(1, MAX_PARTS);
+        let part_sum = |part: usize| {
             let mut b = vec![0.0; self.n_vertices];
-            for t in chunk * CHUNK..((chunk + 1) * CHUNK).min(n_faces) {
+            for t in part * n_faces / parts..(part + 1) * n_faces / parts {
                 let x = field(t);
                 // area * grad(phi_c) = |c|/2 * rotated_c / |c|^2.
                 let scale = self.half_inverse_norm[t];
@@ -72,37 +74,34 @@ impl FaceFrames {
             }
             b
         };
-        let n_chunks = n_faces.div_ceil(CHUNK).max(1);
-        let threads = std::thread::available_parallelism()
-            .map_or(1, |n| n.get())
-            .min(n_chunks);
+        let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(parts);
         let mut partial: Vec<Vec<f64>> = if threads <= 1 {
-            (0..n_chunks).map(chunk_sum).collect()
+            (0..parts).map(part_sum).collect()
         } else {
-            let mut slots: Vec<Option<Vec<f64>>> = vec![None; n_chunks];
+            let mut slots: Vec<Option<Vec<f64>>> = vec![None; parts];
             std::thread::scope(|s| {
                 let handles: Vec<_> = (0..threads)
                     .map(|k| {
-                        let chunk_sum = &chunk_sum;
+                        let part_sum = &part_sum;
                         s.spawn(move || {
-                            (k..n_chunks)
+                            (k..parts)
                                 .step_by(threads)
-                                .map(|c| (c, chunk_sum(c)))
+                                .map(|p| (p, part_sum(p)))
                                 .collect::<Vec<_>>()
                         })
                     })
                     .collect();
                 for h in handles {
-                    // A thread here only panics on a bug; recompute its chunks on this thread then.
-                    for (c, b) in h.join().unwrap_or_default() {
-                        slots[c] = Some(b);
+                    // A thread here only panics on a bug; recompute its parts on this thread then.
+                    for (p, b) in h.join().unwrap_or_default() {
+                        slots[p] = Some(b);
                     }
                 }
             });
             slots
                 .into_iter()
                 .enumerate()
-                .map(|(c, b)| b.unwrap_or_else(|| chunk_sum(c)))
+                .map(|(p, b)| b.unwrap_or_else(|| part_sum(p)))
                 .collect()
         };
         let mut total = partial.remove(0);
@@ -204,10 +203,10 @@ mod tests {
     }
 
     #[test]
-    fn chunked_parallel_divergence_equals_one_pass_and_is_reproducible() {
+    fn parallel_divergence_equals_one_pass_and_is_reproducible() {
         let a = crate::heat_method::analytic::cylinder(1.0, 2.0, 0.02).unwrap();
         let f = frames(&a.mesh);
-        assert!(a.mesh.n_triangles() > 2 * CHUNK, "the test needs several chunks");
+        assert!(a.mesh.n_triangles() > 2 * PART_MIN, "the test needs several parts");
         let field = |t: usize| Vector3::new((t % 5) as f64 - 2.0, 1.0, (t % 3) as f64);
         let mut one_pass = vec![0.0; a.mesh.n_vertices()];
         for t in 0..a.mesh.n_triangles() {
