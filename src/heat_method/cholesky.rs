@@ -289,6 +289,11 @@ fn forward(llt: SupernodalLltRef<'_, usize, f64>, s: usize, row0: usize, x: &mut
     let size = l.ncols();
     let (diag, below) = l.split_at_row(size);
     let start = node.start() - row0;
+    // A zero right-hand side stays zero and updates nothing (the heat step's is zero away from the
+    // sources): skip reading this block of the factor.
+    if x[start..start + size].iter().all(|&v| v == 0.0) {
+        return;
+    }
     let mut xs = MatMut::from_column_major_slice_mut(&mut x[start..start + size], size, 1);
     solve_lower_triangular_in_place(diag, xs.as_mut(), Par::Seq);
     let pattern = node.pattern();
