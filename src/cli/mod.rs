@@ -240,6 +240,8 @@ pub fn main() -> ExitCode {
             .options()
             .and_then(|o| topology::run(&args.stages.mesh, &o, args.json)),
     };
+    // Ends an open stage line, so an error message starts on its own line.
+    drop(progress);
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {

@@ -3,7 +3,7 @@
 use super::progress::Progress;
 use super::prototype::{build, Kind};
 use super::{outputs, summary};
-use appg::pipeline::{run_with_progress, PipelineOptions};
+use appg::pipeline::{run_monitored, PipelineOptions};
 use appg::{Mesh, Result};
 use std::path::Path;
 
@@ -15,7 +15,7 @@ fn run_mesh(
     with_paper: bool,
     progress: &Progress,
 ) -> Result<()> {
-    let result = run_with_progress(mesh, options, &mut |i, name| progress.stage(i, name))?;
+    let result = run_monitored(mesh, options, &mut |p| progress.report(&p), None)?;
     progress.note(&format!("writing exports into {}", out.display()));
     let written = outputs::write_all(out, mesh, options, &result)?;
     if json {
