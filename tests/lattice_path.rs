@@ -172,3 +172,16 @@ fn random_trees_are_printable() {
         .collect();
     assert!(failing.is_empty(), "failing random trees: {failing:?}");
 }
+
+#[test]
+fn absurdly_many_nodes_are_refused_before_they_are_built() {
+    // 0.05 mm layers on the 700 mm prototype: some 14,000 levels, over a million nodes.
+    let mesh = prototype::two_branch(&PrototypeOptions::default()).unwrap();
+    let options = appg::pipeline::PipelineOptions {
+        layer_interval: 0.05,
+        ..Default::default()
+    };
+    let e = appg::pipeline::run(&mesh, &options).unwrap_err();
+    assert!(matches!(e, appg::Error::InvalidArgument(_)), "{e}");
+    assert!(e.to_string().contains("more than the maximum of 1000000"), "{e}");
+}

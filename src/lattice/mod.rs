@@ -50,6 +50,9 @@ impl LatticeOptions {
     pub const EXT_SPACING_SHARE: f64 = 0.8;
     /// Layer interval (mm) at which the 700 mm two-branch prototype gets the paper's 31 layers.
     pub const PAPER_LAYER_INTERVAL: f64 = 22.0;
+    /// More nodes than this is refused as absurd parameters: a million nodes is about 4 million
+    /// struts, some fifty days of printing at the paper's speed, and gigabytes of path.
+    pub const MAX_NODES: usize = 1_000_000;
 }
 
 impl Default for LatticeOptions {
@@ -308,6 +311,17 @@ fn build(
         offset: options.offset,
     };
     let counts = node_division::layer_counts(graph, curves, spacing)?;
+    // Internal and external nodes: one of each per position.
+    let n_nodes = 2 * counts.iter().sum::<usize>();
+    if n_nodes > LatticeOptions::MAX_NODES {
+        return Err(Error::InvalidArgument(format!(
+            "the lattice would have {n_nodes} nodes on {} layers, more than the maximum of {}: raise the layer \
+             interval or the node interval ({} mm)",
+            curves.len(),
+            LatticeOptions::MAX_NODES,
+            options.node_interval
+        )));
+    }
 
     // Internal positions per curve, then the external ones.
     let mut positions_of = Vec::with_capacity(curves.len());
