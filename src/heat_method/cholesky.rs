@@ -212,10 +212,10 @@ impl Split {
     fn solve(&self, llt: SupernodalLltRef<'_, usize, f64>, y: &mut [f64]) {
         // Forward: subtrees in parallel, each collecting its updates of rows above it; then the top.
         let updates = self.in_parallel(y, |segments| {
-            let mut above = vec![0.0; self.n];
+            let (mut above, mut scratch) = (vec![0.0; self.n], Vec::new());
             for seg in segments {
                 for s in seg.first..=seg.last {
-                    forward(llt, s, seg.row0, seg.rows, &mut above);
+                    forward(llt, s, seg.row0, seg.rows, &mut above, &mut scratch);
                 }
             }
             above
@@ -223,18 +223,20 @@ impl Split {
         for above in updates {
             y.iter_mut().zip(above).for_each(|(x, u)| *x -= u);
         }
+        let mut scratch = Vec::new();
         for &s in &self.top {
-            forward(llt, s, 0, y, &mut []);
+            forward(llt, s, 0, y, &mut [], &mut scratch);
         }
         // Backward: the top first, then the subtrees, which read the top's rows from a snapshot.
         for &s in self.top.iter().rev() {
-            backward(llt, s, 0, y, &[]);
+            backward(llt, s, 0, y, &[], &mut scratch);
         }
         let snapshot = y.to_vec();
         self.in_parallel(y, |segments| {
+            let mut scratch = Vec::new();
             for seg in segments {
                 for s in (seg.first..=seg.last).rev() {
-                    backward(llt, s, seg.row0, seg.rows, &snapshot);
+                    backward(llt, s, seg.row0, seg.rows, &snapshot, &mut scratch);
                 }
             }
         });
@@ -283,7 +285,15 @@ struct Segment<'a> {
 
 /// Forward step of supernode `s` on the rows `x` (starting at `row0`): solve its diagonal block,
 /// subtract its off-diagonal block from the rows below; rows outside `x` are added to `above`.
-fn forward(llt: SupernodalLltRef<'_, usize, f64>, s: usize, row0: usize, x: &mut [f64], above: &mut [f64]) {
+/// `scratch` is reused across supernodes, so the solve allocates once per thread.
+fn forward(
+    llt: SupernodalLltRef<'_, usize, f64>,
+    s: usize,
+    row0: usize,
+    x: &mut [f64],
+    above: &mut [f64],
+    scratch: &mut Vec<f64>,
+) {
     let node = llt.supernode(s);
     let l = node.val();
     let size = l.ncols();
@@ -297,16 +307,17 @@ fn forward(llt: SupernodalLltRef<'_, usize, f64>, s: usize, row0: usize, x: &mut
     let mut xs = MatMut::from_column_major_slice_mut(&mut x[start..start + size], size, 1);
     solve_lower_triangular_in_place(diag, xs.as_mut(), Par::Seq);
     let pattern = node.pattern();
-    let mut tmp = vec![0.0; pattern.len()];
+    scratch.clear();
+    scratch.resize(pattern.len(), 0.0);
     matmul(
-        MatMut::from_column_major_slice_mut(&mut tmp, pattern.len(), 1),
+        MatMut::from_column_major_slice_mut(scratch, pattern.len(), 1),
         Accum::Replace,
         below,
         xs.as_ref(),
         1.0,
         Par::Seq,
     );
-    for (&i, t) in pattern.iter().zip(tmp) {
+    for (&i, &t) in pattern.iter().zip(scratch.iter()) {
         match i.checked_sub(row0).filter(|&k| k < x.len()) {
             Some(k) => x[k] -= t,
             None => above[i] += t,
@@ -316,26 +327,35 @@ fn forward(llt: SupernodalLltRef<'_, usize, f64>, s: usize, row0: usize, x: &mut
 
 /// Backward step of supernode `s`: gather the solved rows below it (from `x` when they are its
 /// own, else from `outside`), subtract, solve the transposed diagonal block.
-fn backward(llt: SupernodalLltRef<'_, usize, f64>, s: usize, row0: usize, x: &mut [f64], outside: &[f64]) {
+fn backward(
+    llt: SupernodalLltRef<'_, usize, f64>,
+    s: usize,
+    row0: usize,
+    x: &mut [f64],
+    outside: &[f64],
+    scratch: &mut Vec<f64>,
+) {
     let node = llt.supernode(s);
     let l = node.val();
     let size = l.ncols();
     let (diag, below) = l.split_at_row(size);
     let pattern = node.pattern();
-    let tmp: Vec<f64> = pattern
-        .iter()
-        .map(|&i| match i.checked_sub(row0).filter(|&k| k < x.len()) {
-            Some(k) => x[k],
-            None => outside[i],
-        })
-        .collect();
+    scratch.clear();
+    scratch.extend(
+        pattern
+            .iter()
+            .map(|&i| match i.checked_sub(row0).filter(|&k| k < x.len()) {
+                Some(k) => x[k],
+                None => outside[i],
+            }),
+    );
     let start = node.start() - row0;
     let mut xs = MatMut::from_column_major_slice_mut(&mut x[start..start + size], size, 1);
     matmul(
         xs.as_mut(),
         Accum::Add,
         below.transpose(),
-        faer::MatRef::from_column_major_slice(&tmp, pattern.len(), 1),
+        faer::MatRef::from_column_major_slice(scratch, pattern.len(), 1),
         -1.0,
         Par::Seq,
     );
