@@ -14,7 +14,7 @@ use faer::sparse::linalg::cholesky::{
     factorize_symbolic_cholesky, LltRef, SymbolicCholesky, SymbolicCholeskyRaw, SymmetricOrdering,
 };
 use faer::sparse::linalg::LltError;
-use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
+use faer::sparse::{FaerError, SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Accum, Conj, MatMut, Par, Side};
 use std::sync::Arc;
 
@@ -33,9 +33,8 @@ pub struct Symbolic {
 }
 
 impl Symbolic {
-    pub fn new(pattern: SymbolicSparseColMatRef<'_, usize>) -> Result<Self, String> {
-        let inner = factorize_symbolic_cholesky(pattern, Side::Lower, SymmetricOrdering::Amd, Default::default())
-            .map_err(|e| format!("{e:?}"))?;
+    pub fn new(pattern: SymbolicSparseColMatRef<'_, usize>) -> Result<Self, FaerError> {
+        let inner = factorize_symbolic_cholesky(pattern, Side::Lower, SymmetricOrdering::Amd, Default::default())?;
         let split = match inner.raw() {
             SymbolicCholeskyRaw::Supernodal(s) if s.len_val() >= PARALLEL_MIN_VALUES => Split::new(s).map(Arc::new),
             _ => None,
@@ -65,7 +64,13 @@ pub struct Factor {
 impl Factor {
     pub fn new(symbolic: &Symbolic, matrix: SparseColMatRef<'_, usize, f64>) -> Result<Self, LltError> {
         let inner = &symbolic.inner;
-        let mut values = vec![0.0; inner.len_val()];
+        // The factor is the largest allocation of the heat method: running out of memory must be an
+        // error for the host, not an abort.
+        let mut values = Vec::new();
+        values
+            .try_reserve_exact(inner.len_val())
+            .map_err(|_| LltError::Generic(FaerError::OutOfMemory))?;
+        values.resize(inner.len_val(), 0.0);
         let scratch = inner.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default());
         inner.factorize_numeric_llt(
             &mut values,

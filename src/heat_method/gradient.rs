@@ -74,35 +74,20 @@ impl FaceFrames {
             }
             b
         };
-        let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(parts);
-        let mut partial: Vec<Vec<f64>> = if threads <= 1 {
+        let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+        let mut partial: Vec<Vec<f64>> = if threads <= 1 || parts == 1 {
             (0..parts).map(part_sum).collect()
         } else {
-            let mut slots: Vec<Option<Vec<f64>>> = vec![None; parts];
             std::thread::scope(|s| {
-                let handles: Vec<_> = (0..threads)
-                    .map(|k| {
-                        let part_sum = &part_sum;
-                        s.spawn(move || {
-                            (k..parts)
-                                .step_by(threads)
-                                .map(|p| (p, part_sum(p)))
-                                .collect::<Vec<_>>()
-                        })
-                    })
-                    .collect();
-                for h in handles {
-                    // A thread here only panics on a bug; recompute its parts on this thread then.
-                    for (p, b) in h.join().unwrap_or_default() {
-                        slots[p] = Some(b);
-                    }
-                }
-            });
-            slots
-                .into_iter()
-                .enumerate()
-                .map(|(p, b)| b.unwrap_or_else(|| part_sum(p)))
-                .collect()
+                let part_sum = &part_sum;
+                let others: Vec<_> = (1..parts).map(|p| s.spawn(move || part_sum(p))).collect();
+                let first = part_sum(0);
+                // A part only panics on a bug: carry it to the caller (the ABI catches it).
+                let joined = others
+                    .into_iter()
+                    .map(|h| h.join().unwrap_or_else(|e| std::panic::resume_unwind(e)));
+                std::iter::once(first).chain(joined).collect()
+            })
         };
         let mut total = partial.remove(0);
         for b in partial {

@@ -72,7 +72,7 @@ impl HeatSolver {
         let t = time_step(mesh, options.time_step_factor, &lengths);
         let pattern = Pattern::new(n, &edges);
         let symbolic = Symbolic::new(pattern.symbolic.as_ref())
-            .map_err(|e| Error::SolverFailed(format!("symbolic Cholesky analysis failed: {e}")))?;
+            .map_err(|e| Error::SolverFailed(format!("symbolic Cholesky analysis failed: {e:?}")))?;
         monitor.checkpoint(2, 3)?;
         let unreferenced: Vec<bool> = referenced.iter().map(|r| !r).collect();
 
