@@ -1,17 +1,29 @@
-//! The heat method on the paper's prototypes: distances agree with the skeleton, and the layer
-//! fields have the properties the slicer relies on.
+//! The heat method on the paper's prototypes: distances agree with a reference geodesic and with
+//! the skeleton, and the layer fields have the properties the slicer relies on.
 
 use appg::heat_method::{FieldKind, HeatOptions, HeatSolver};
 use appg::mesh::{SourceSelection, SourceSinks};
 use appg::prototype::{self, two_branch_skeleton, PrototypeOptions, Resolution};
 
-/// The surface geodesic is shorter than the skeleton's centre line: it cuts the inside of the 25
-/// degree bends. On this mesh the exact polyhedral distance (MMP, libigl `exact_geodesic`) averages
-/// 721.8 mm over each sink loop against 742.8 mm along the skeleton (-2.8%), and spans 711.9 to
-/// 741.4 mm around the loop; our mean is 726.7 mm. So the skeleton bounds the distance from above,
-/// within 3.5%, and the mirror-symmetric sinks must agree with each other.
+#[path = "support/steiner.rs"]
+mod steiner;
+
+/// Points per edge of the reference geodesic's graph, and of a coarser graph that shows it has
+/// converged: the worst sink point moves 0.41 / 0.11% from k = 4 / 8 to 16, and 0.04% from 16 to 32.
+/// At 32 the reference lies 0.010 to 0.015% above MMP at every sink point.
+const COARSE_POINTS_PER_EDGE: usize = 16;
+const REFERENCE_POINTS_PER_EDGE: usize = 32;
+
+/// Two separate claims. The heat distance is the surface geodesic: at every sink-loop point it is
+/// within 1% of a reference geodesic (Dijkstra on a Steiner-point graph, an upper bound of the exact
+/// polyhedral distance) whose own convergence is checked. And the surface geodesic is shorter than the
+/// skeleton's centre line because it cuts the inside of the 25 degree bends: the reference lies below
+/// the skeleton length at every sink point, its mean within 3.5%, so no correct distance is within 1%
+/// of the skeleton everywhere on this fat tube. For the record, the exact distance (MMP, libigl
+/// `exact_geodesic`) averages 721.8 mm over each sink loop against 742.8 mm along the skeleton (-2.8%)
+/// and spans 712.0 to 740.7 mm around the loop.
 #[test]
-fn two_branch_sink_distances_match_the_skeleton() {
+fn two_branch_sink_distances_match_the_geodesic_and_the_skeleton() {
     let options = PrototypeOptions {
         resolution: Resolution::SegmentsAroundRoot(40),
         ..PrototypeOptions::default()
@@ -20,10 +32,14 @@ fn two_branch_sink_distances_match_the_skeleton() {
     let skeleton = two_branch_skeleton(options.height).unwrap();
     let ends = SourceSinks::select(&mesh, &SourceSelection::Auto, None).unwrap();
     let solver = HeatSolver::new(&mesh, &HeatOptions::default()).unwrap();
-    let d = solver.distance(&ends.source).unwrap();
+    let heat = solver.distance(&ends.source).unwrap();
+    let coarse = steiner::SteinerGraph::new(&mesh, COARSE_POINTS_PER_EDGE).distance(&ends.source);
+    let reference = steiner::SteinerGraph::new(&mesh, REFERENCE_POINTS_PER_EDGE).distance(&ends.source);
     let nodes = skeleton.nodes();
     let mut means = Vec::new();
     for sink in &ends.sinks {
+        let at = |field: &[f64]| -> Vec<f64> { sink.iter().map(|&v| field[v as usize]).collect() };
+        let (heat, coarse, reference) = (at(&heat), at(&coarse), at(&reference));
         let centroid = sink.iter().fold(nalgebra::Vector3::zeros(), |a, &v| {
             a + mesh.positions()[v as usize].coords
         }) / sink.len() as f64;
@@ -43,28 +59,100 @@ fn two_branch_sink_distances_match_the_skeleton() {
             along += (nodes[n].position - nodes[p].position).norm();
             n = p;
         }
-        let values: Vec<f64> = sink.iter().map(|&v| d[v as usize]).collect();
-        let mean = values.iter().sum::<f64>() / values.len() as f64;
-        let worst = values.iter().map(|x| (x / along - 1.0).abs()).fold(0.0, f64::max);
+
+        let heat_error = worst_relative_difference(&heat, &reference);
+        let reference_change = worst_relative_difference(&coarse, &reference);
+        let (mean, ..) = spread(&heat);
+        let off_skeleton = heat.iter().map(|x| (x / along - 1.0).abs()).fold(0.0, f64::max);
+        let (reference_mean, reference_min, reference_max) = spread(&reference);
         println!(
-            "leaf {leaf}: skeleton {along:.2} mm, sink mean {mean:.2} mm, worst point {:.3}%",
-            100.0 * worst
+            "leaf {leaf}: skeleton {along:.2} mm; heat mean {mean:.2} mm, worst point {:.3}% off the \
+             reference; reference (k = {REFERENCE_POINTS_PER_EDGE}) mean {reference_mean:.2}, min \
+             {reference_min:.2}, max {reference_max:.2} mm, worst point {:.3}% off k = \
+             {COARSE_POINTS_PER_EDGE}",
+            100.0 * heat_error,
+            100.0 * reference_change
         );
         assert!(
-            mean < along && mean / along > 0.965,
-            "leaf {leaf}: mean {mean} vs skeleton {along}"
+            heat_error < 0.01,
+            "leaf {leaf}: a sink point is {:.2}% off the reference geodesic",
+            100.0 * heat_error
         );
         assert!(
-            worst < 0.05,
+            reference_change < 0.001,
+            "leaf {leaf}: the reference has not converged, a sink point moves {:.3}%",
+            100.0 * reference_change
+        );
+        // An upper bound of the exact distance below the skeleton: the shortcut is the geometry's.
+        assert!(
+            reference_max < along,
+            "leaf {leaf}: reference {reference_max} above skeleton {along}"
+        );
+        assert!(
+            off_skeleton < 0.05,
             "leaf {leaf}: a sink point is {:.2}% off the skeleton",
-            100.0 * worst
+            100.0 * off_skeleton
         );
+        for (name, value) in [("heat", mean), ("reference", reference_mean)] {
+            assert!(
+                value < along && value / along > 0.965,
+                "leaf {leaf}: {name} mean {value} vs skeleton {along}"
+            );
+        }
         means.push(mean);
     }
     assert!(
         (means[0] / means[1] - 1.0).abs() < 0.005,
         "symmetric sinks differ: {means:?}"
     );
+}
+
+/// The reference on a sheet folded 90 degrees along x = 0 (z = |x|): the surface unfolds onto a
+/// rectangle, where the geodesic is the straight line, so the distance is known exactly. The
+/// reference must never undercut it and must come within 0.1%.
+#[test]
+fn steiner_reference_is_the_unfolded_distance_on_a_folded_sheet() {
+    let n = 10;
+    let position = |i: usize, j: usize| {
+        let x = 20.0 * i as f64 / n as f64 - 10.0;
+        nalgebra::Point3::new(x, 20.0 * j as f64 / n as f64, x.abs())
+    };
+    let positions: Vec<_> = (0..=n).flat_map(|j| (0..=n).map(move |i| position(i, j))).collect();
+    let id = |i: usize, j: usize| (j * (n + 1) + i) as u32;
+    let triangles: Vec<[u32; 3]> = (0..n)
+        .flat_map(|j| {
+            (0..n).flat_map(move |i| {
+                [
+                    [id(i, j), id(i + 1, j), id(i + 1, j + 1)],
+                    [id(i, j), id(i + 1, j + 1), id(i, j + 1)],
+                ]
+            })
+        })
+        .collect();
+    let unfolded = |p: &nalgebra::Point3<f64>| nalgebra::Point2::new(p.x.signum() * p.x.hypot(p.z), p.y);
+    let mesh = appg::Mesh::from_triangles(positions, &triangles).unwrap();
+    let reference = steiner::SteinerGraph::new(&mesh, REFERENCE_POINTS_PER_EDGE).distance(&[id(0, 0)]);
+    let source = unfolded(&mesh.positions()[id(0, 0) as usize]);
+    for (p, r) in mesh.positions().iter().zip(&reference) {
+        let exact = (unfolded(p) - source).norm();
+        assert!(
+            *r >= exact - 1e-9 && *r <= exact * 1.001,
+            "at {p}: reference {r}, exact {exact}"
+        );
+    }
+}
+
+/// Mean, min and max.
+fn spread(values: &[f64]) -> (f64, f64, f64) {
+    let mean = values.iter().sum::<f64>() / values.len() as f64;
+    let min = values.iter().copied().fold(f64::INFINITY, f64::min);
+    let max = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    (mean, min, max)
+}
+
+/// The largest `|a / b - 1|` over paired values.
+fn worst_relative_difference(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(a, b)| (a / b - 1.0).abs()).fold(0.0, f64::max)
 }
 
 #[test]
