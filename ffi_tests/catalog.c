@@ -225,6 +225,10 @@ static void stage_cases(const chain *c) {
     ho = appg_heat_options_default();
     ho.boundary = 3;
     CASE("heat: unknown boundary condition", APPG_STATUS_INVALID_ARGUMENT, "boundary 3", appg_heat_solver_new(c->mesh, &ho, &s, &err));
+    ho = appg_heat_options_default();
+    ho.intrinsic_delaunay = 2;
+    CASE("heat: intrinsic_delaunay neither 0 nor 1", APPG_STATUS_INVALID_ARGUMENT, "intrinsic_delaunay 2",
+         appg_heat_solver_new(c->mesh, &ho, &s, &err));
     appg_layer_field *f = NULL;
     CASE("heat: zero layer interval", APPG_STATUS_INVALID_ARGUMENT, "layer_interval must be a finite number > 0, got 0",
          appg_heat_solver_layer_field(c->solver, c->ends, APPG_FIELD_GEODESIC, 0.0, &f, &err));

@@ -271,6 +271,11 @@ typedef struct appg_heat_options {
    * One of `APPG_HEAT_BOUNDARY_*`.
    */
   uint32_t boundary;
+  /**
+   * 1: solve on the intrinsic Delaunay triangulation (for meshes with obtuse or sliver
+   * triangles); 0 (the default): on the mesh's own triangles.
+   */
+  uint32_t intrinsic_delaunay;
 } appg_heat_options;
 
 /**

@@ -141,6 +141,39 @@ fn distance_writes_one_value_per_vertex() {
 }
 
 #[test]
+fn distance_takes_the_heat_options() {
+    let dir = tmp("distance-options");
+    let mesh = cylinder_obj(&dir);
+    let out = dir.join("d.txt");
+    let (m, o) = (mesh.to_str().unwrap(), out.to_str().unwrap());
+    let run = appg(&[
+        "distance",
+        m,
+        "-o",
+        o,
+        "--intrinsic-delaunay",
+        "--time-step-factor",
+        "1",
+    ]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let json: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+    assert!(json["intrinsic_flips"].as_u64().is_some(), "{json}");
+    let h = json["time_step"].as_f64().unwrap();
+    let default = appg(&["distance", m, "-o", o]);
+    let json: serde_json::Value = serde_json::from_slice(&default.stdout).unwrap();
+    assert!(
+        json["time_step"].as_f64().unwrap() > 1.5 * h,
+        "m = 2 doubles the time step"
+    );
+    assert_eq!(json["intrinsic_flips"], 0);
+    assert_one_line_error(
+        &appg(&["distance", m, "-o", o, "--time-step-factor", "-1"]),
+        1,
+        "time_step_factor",
+    );
+}
+
+#[test]
 fn topology_json_has_the_counts() {
     let dir = tmp("topology");
     let mesh = cylinder_obj(&dir);

@@ -80,7 +80,7 @@ class HeatOptions(_Options):
     """appg_heat_options; start from HeatOptions.default()."""
 
     _default = "appg_heat_options_default"
-    _fields_ = [("time_step_factor", c_double), ("boundary", c_uint32)]
+    _fields_ = [("time_step_factor", c_double), ("boundary", c_uint32), ("intrinsic_delaunay", c_uint32)]
 
 
 class SliceOptions(_Options):

@@ -166,6 +166,16 @@ class ChainTest(BindingTest):
         source_distance = self.solver.distance(ints("chain.source"))
         self.assertEqual(len(source_distance), self.mesh.n_vertices)
         self.assertGreater(max(source_distance), 0.5 * self.mesh_height())
+        options = appg.HeatOptions.default()
+        self.assertEqual(options.intrinsic_delaunay, 0)
+        options.intrinsic_delaunay = 1
+        with HeatSolver(self.mesh, options) as flipped:
+            change = max(abs(a - b) for a, b in zip(flipped.distance(ints("chain.source")), source_distance))
+        self.assertGreater(change, 0.0)
+        self.assertLess(change, 0.01 * max(source_distance))
+        options.intrinsic_delaunay = 2
+        with self.assertRaisesRegex(AppgError, "intrinsic_delaunay 2"):
+            HeatSolver(self.mesh, options)
         with self.solver.layer_field(self.ends, appg.FIELD_EQUALISED) as f:
             self.assertEqual(len(f.sink_layers()), one("chain.n_sinks"))
             self.assertEqual(len(f.sink_values()), one("chain.n_sinks"))

@@ -17,6 +17,12 @@ pub struct DistanceArgs {
     /// Output file: one distance per vertex per line.
     #[arg(short, long)]
     out: PathBuf,
+    /// `m` in the heat time step `t = m h^2` (h: mean edge length).
+    #[arg(long, default_value_t = HeatOptions::default().time_step_factor)]
+    time_step_factor: f64,
+    /// Solve on the intrinsic Delaunay triangulation (for meshes with obtuse or sliver triangles).
+    #[arg(long)]
+    intrinsic_delaunay: bool,
 }
 
 pub fn run(args: &DistanceArgs) -> Result<()> {
@@ -26,7 +32,12 @@ pub fn run(args: &DistanceArgs) -> Result<()> {
     } else {
         appg::mesh::io::read_vertex_set_json(&args.sources)?
     };
-    let d = timed_distance(&mesh, &sources, &HeatOptions::default())?;
+    let options = HeatOptions {
+        time_step_factor: args.time_step_factor,
+        intrinsic_delaunay: args.intrinsic_delaunay,
+        ..HeatOptions::default()
+    };
+    let d = timed_distance(&mesh, &sources, &options)?;
     let io_err = |e: std::io::Error| Error::Io {
         path: args.out.display().to_string(),
         message: e.to_string(),
@@ -46,6 +57,7 @@ pub fn run(args: &DistanceArgs) -> Result<()> {
             "precompute_s": d.precompute_s,
             "solve_s": d.solve_s,
             "time_step": d.time_step,
+            "intrinsic_flips": d.intrinsic_flips,
         })
     );
     Ok(())

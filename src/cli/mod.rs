@@ -47,6 +47,7 @@ enum Command {
     #[command(allow_negative_numbers = true)]
     Run(RunArgs),
     /// Geodesic distance by the heat method: one value per vertex per line, timings as JSON.
+    #[command(allow_negative_numbers = true)]
     Distance(distance::DistanceArgs),
     /// The topology report: branches, joints, leaves, cycles, class.
     #[command(allow_negative_numbers = true)]

@@ -28,6 +28,9 @@ pub struct appg_heat_options {
     pub time_step_factor: f64,
     /// One of `APPG_HEAT_BOUNDARY_*`.
     pub boundary: u32,
+    /// 1: solve on the intrinsic Delaunay triangulation (for meshes with obtuse or sliver
+    /// triangles); 0 (the default): on the mesh's own triangles.
+    pub intrinsic_delaunay: u32,
 }
 
 impl appg_heat_options {
@@ -43,9 +46,20 @@ impl appg_heat_options {
                 ))
             }
         };
+        let intrinsic_delaunay = match self.intrinsic_delaunay {
+            0 => false,
+            1 => true,
+            x => {
+                return Err(Failure::new(
+                    appg_status::InvalidArgument,
+                    format!("intrinsic_delaunay {x} is neither 0 nor 1"),
+                ))
+            }
+        };
         Ok(HeatOptions {
             time_step_factor: self.time_step_factor,
             boundary,
+            intrinsic_delaunay,
         })
     }
 }
@@ -62,6 +76,7 @@ pub extern "C" fn appg_heat_options_default() -> appg_heat_options {
                 HeatBoundary::Dirichlet => APPG_HEAT_BOUNDARY_DIRICHLET,
                 HeatBoundary::Average => APPG_HEAT_BOUNDARY_AVERAGE,
             },
+            intrinsic_delaunay: u32::from(o.intrinsic_delaunay),
         }
     })
 }

@@ -83,6 +83,52 @@ pub fn oblique_cylinder(radius: f64, height: f64, slope: f64, h: f64) -> Result<
     })
 }
 
+/// A poor triangulation of a flat `width` x `height` parallelogram sheet (source: the vertex at
+/// the middle of the bottom row; distance: Euclidean, the sheet being flat and convex): rows `h`
+/// apart, row `k` shifted by `k * shear` steps of `h`, each vertex joined to the one with its index
+/// in the next row. For `shear` beyond 1 every triangle is an obtuse sliver and the cotan weights
+/// across the long edges turn negative, while the vertices stay evenly spread: the case an
+/// intrinsic Delaunay triangulation repairs. `shear = 0.5` is the regular staggered grid.
+pub fn sheared_sheet(width: f64, height: f64, h: f64, shear: f64) -> Result<Analytic> {
+    require_positive("width", width)?;
+    require_positive("height", height)?;
+    require_positive("h", h)?;
+    if !(shear.is_finite() && shear.abs() <= 8.0) {
+        return Err(Error::InvalidArgument(format!(
+            "shear must lie in [-8, 8] steps, got {shear}"
+        )));
+    }
+    let (rows, columns) = ((height / h).round() as usize + 1, (width / h).round() as usize + 1);
+    if rows < 2 || columns < 2 || rows * columns > 1 << 24 {
+        return Err(Error::InvalidArgument(format!(
+            "h = {h} does not fit a {width} x {height} sheet"
+        )));
+    }
+    let (dx, dy) = (width / (columns - 1) as f64, height / (rows - 1) as f64);
+    let positions: Vec<Point3<f64>> = (0..rows)
+        .flat_map(|k| (0..columns).map(move |j| Point3::new((j as f64 + shear * k as f64) * dx, k as f64 * dy, 0.0)))
+        .collect();
+    let at = |k: usize, j: usize| (k * columns + j) as u32;
+    let mut triangles = Vec::with_capacity(2 * (rows - 1) * (columns - 1));
+    for k in 0..rows - 1 {
+        for j in 0..columns - 1 {
+            triangles.push([at(k, j), at(k, j + 1), at(k + 1, j)]);
+            triangles.push([at(k, j + 1), at(k + 1, j + 1), at(k + 1, j)]);
+        }
+    }
+    let source = at(0, columns / 2);
+    let exact = positions
+        .iter()
+        .map(|p| (p - positions[source as usize]).norm())
+        .collect();
+    let mesh = Mesh::from_triangles(positions, &triangles)?;
+    Ok(Analytic {
+        mesh,
+        source: vec![source],
+        exact,
+    })
+}
+
 /// Mean of `|d - exact| / exact` over the vertices with `exact > 0`.
 pub fn mean_relative_error(d: &[f64], exact: &[f64]) -> f64 {
     let (sum, count) = d

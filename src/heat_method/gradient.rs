@@ -22,10 +22,19 @@ pub struct FaceFrames {
 
 impl FaceFrames {
     pub fn new(positions: &[Point3<f64>], triangles: &[[u32; 3]]) -> Self {
-        let (rotated, half_inverse_norm) = triangles
-            .iter()
-            .map(|tri| {
-                let [a, b, c] = tri.map(|v| positions[v as usize]);
+        let layouts = triangles.iter().map(|tri| tri.map(|v| positions[v as usize]));
+        Self::from_layouts(triangles, layouts, positions.len())
+    }
+
+    /// Frames from the corner positions of each face in any isometric layout: the mesh's own, or
+    /// a triangle of the intrinsic triangulation laid out in the plane from its edge lengths.
+    pub fn from_layouts(
+        triangles: &[[u32; 3]],
+        layouts: impl Iterator<Item = [Point3<f64>; 3]>,
+        n_vertices: usize,
+    ) -> Self {
+        let (rotated, half_inverse_norm) = layouts
+            .map(|[a, b, c]| {
                 let cross = (b - a).cross(&(c - a));
                 let rotated = [cross.cross(&(c - b)), cross.cross(&(a - c)), cross.cross(&(b - a))];
                 (rotated, 0.5 / cross.norm())
@@ -35,7 +44,7 @@ impl FaceFrames {
             triangles: triangles.to_vec(),
             rotated,
             half_inverse_norm,
-            n_vertices: positions.len(),
+            n_vertices,
         }
     }
 

@@ -8,6 +8,7 @@
 pub mod analytic;
 mod cholesky;
 mod gradient;
+mod intrinsic_delaunay;
 mod layer_field;
 mod operators;
 mod solver;
@@ -51,6 +52,13 @@ pub struct HeatOptions {
     /// m grows slowly under refinement (larger t smooths the direction noise of the triangulation).
     pub time_step_factor: f64,
     pub boundary: HeatBoundary,
+    /// Solve on the intrinsic Delaunay triangulation of the mesh (edge flips on edge lengths; the
+    /// surface and its vertices stay as they are) instead of the mesh's own triangles. For meshes
+    /// with obtuse or sliver triangles (CAD tessellations, sheared grids), where the cotan weights
+    /// turn negative; see `intrinsic_delaunay.rs` for the measured effect. Off by default: on the
+    /// remeshed prototypes it flips few edges and changes little.
+    #[serde(default)]
+    pub intrinsic_delaunay: bool,
 }
 
 impl Default for HeatOptions {
@@ -58,6 +66,7 @@ impl Default for HeatOptions {
         HeatOptions {
             time_step_factor: 2.0,
             boundary: HeatBoundary::default(),
+            intrinsic_delaunay: false,
         }
     }
 }
@@ -70,6 +79,8 @@ pub struct TimedDistance {
     pub solve_s: f64,
     /// The heat-step time used.
     pub time_step: f64,
+    /// Edge flips of the intrinsic Delaunay triangulation (0 without it).
+    pub intrinsic_flips: usize,
 }
 
 /// Builds a solver and solves once, timing both phases.
@@ -85,5 +96,6 @@ pub fn timed_distance(mesh: &Mesh, sources: &[u32], options: &HeatOptions) -> Re
         precompute_s,
         solve_s,
         time_step: solver.time_step(),
+        intrinsic_flips: solver.intrinsic_flips(),
     })
 }

@@ -12,7 +12,10 @@ use nalgebra::Point3;
 /// The Laplacian is `L = sum_e w_e (e_a - e_b)(e_a - e_b)^T`, positive semi-definite.
 #[derive(Debug, Clone)]
 pub struct Operators {
-    /// One weight per edge of `Topology::edges` (negative across obtuse angles).
+    /// The vertex pairs `[a, b]`, `a < b`, that carry a weight: the mesh's edges, or the intrinsic
+    /// triangulation's.
+    pub edges: Vec<[u32; 2]>,
+    /// One weight per edge (negative across obtuse angles).
     pub cotan_weights: Vec<f64>,
     /// One third of the area of the incident triangles, per vertex (0 for unreferenced vertices).
     pub mass: Vec<f64>,
@@ -44,7 +47,11 @@ impl Operators {
                 mass[v as usize] += double_area / 6.0;
             }
         }
-        Ok(Operators { cotan_weights, mass })
+        Ok(Operators {
+            edges: mesh.topology().edges().to_vec(),
+            cotan_weights,
+            mass,
+        })
     }
 }
 

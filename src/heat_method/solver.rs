@@ -7,6 +7,7 @@
 
 use super::cholesky::{Factor, Symbolic};
 use super::gradient::FaceFrames;
+use super::intrinsic_delaunay::IntrinsicTriangulation;
 use super::operators::{edge_lengths, Operators, Pattern};
 use super::time_step::time_step;
 use super::{HeatBoundary, HeatOptions};
@@ -23,8 +24,16 @@ const UNDERFLOW: f64 = 1e-280;
 #[derive(Debug)]
 pub struct HeatSolver {
     positions: Vec<Point3<f64>>,
+    /// The mesh's face frames: gradients of the results, for the later stages.
     frames: FaceFrames,
+    /// The intrinsic Delaunay triangulation's frames, when the solve runs on it.
+    intrinsic_frames: Option<FaceFrames>,
+    intrinsic_flips: usize,
+    /// The mesh's edges.
     edges: Vec<[u32; 2]>,
+    /// The vertex pairs of the Laplacian (the mesh's edges, or the intrinsic triangulation's) and
+    /// their cotan weights.
+    laplacian_edges: Vec<[u32; 2]>,
     cotan_weights: Vec<f64>,
     referenced: Vec<bool>,
     /// Boundary vertices: held at 0 (or 1 when a source) by the Dirichlet heat step.
@@ -57,7 +66,14 @@ impl HeatSolver {
         let n = mesh.n_vertices();
         let edges = mesh.topology().edges().to_vec();
         let lengths = edge_lengths(mesh);
-        let ops = Operators::new(mesh)?;
+        let intrinsic = match options.intrinsic_delaunay {
+            true => Some(IntrinsicTriangulation::delaunay(mesh)?),
+            false => None,
+        };
+        let ops = match &intrinsic {
+            Some(tri) => tri.operators(n)?,
+            None => Operators::new(mesh)?,
+        };
         monitor.checkpoint(1, 3)?;
         let mut referenced = vec![false; n];
         for &v in mesh.triangles().iter().flatten() {
@@ -70,27 +86,27 @@ impl HeatSolver {
             }
         }
         let t = time_step(mesh, options.time_step_factor, &lengths);
-        let pattern = Pattern::new(n, &edges);
+        let pattern = Pattern::new(n, &ops.edges);
         let symbolic = Symbolic::new(pattern.symbolic.as_ref())
             .map_err(|e| Error::SolverFailed(format!("symbolic Cholesky analysis failed: {e:?}")))?;
         monitor.checkpoint(2, 3)?;
         let unreferenced: Vec<bool> = referenced.iter().map(|r| !r).collect();
 
         let heat_values = |dirichlet: bool| {
-            let mut values = pattern.assemble(&ops.mass, &ops.cotan_weights, &edges, t);
+            let mut values = pattern.assemble(&ops.mass, &ops.cotan_weights, &ops.edges, t);
             let fixed: Vec<bool> = if dirichlet {
                 (0..n).map(|v| unreferenced[v] || on_boundary[v]).collect()
             } else {
                 unreferenced.clone()
             };
-            pattern.fix_vertices(&mut values, &fixed, &edges);
+            pattern.fix_vertices(&mut values, &fixed, &ops.edges);
             values
         };
         let pinned = referenced.iter().position(|&r| r).unwrap_or(0);
         let mut poisson_fixed = unreferenced.clone();
         poisson_fixed[pinned] = true;
-        let mut poisson_values = pattern.assemble(&vec![0.0; n], &ops.cotan_weights, &edges, 1.0);
-        pattern.fix_vertices(&mut poisson_values, &poisson_fixed, &edges);
+        let mut poisson_values = pattern.assemble(&vec![0.0; n], &ops.cotan_weights, &ops.edges, 1.0);
+        pattern.fix_vertices(&mut poisson_values, &poisson_fixed, &ops.edges);
 
         let factorise = |values: &[f64], what: &str| {
             Factor::new(&symbolic, pattern.matrix(values))
@@ -122,7 +138,12 @@ impl HeatSolver {
         Ok(HeatSolver {
             positions: mesh.positions().to_vec(),
             frames: FaceFrames::new(mesh.positions(), mesh.triangles()),
+            intrinsic_frames: intrinsic
+                .as_ref()
+                .map(|tri| FaceFrames::from_layouts(tri.triangles(), tri.layouts(), n)),
+            intrinsic_flips: intrinsic.as_ref().map_or(0, IntrinsicTriangulation::flips),
             edges,
+            laplacian_edges: ops.edges,
             cotan_weights: ops.cotan_weights,
             referenced,
             on_boundary,
@@ -149,6 +170,11 @@ impl HeatSolver {
         &self.options
     }
 
+    /// Edge flips of the intrinsic Delaunay triangulation (0 without it).
+    pub fn intrinsic_flips(&self) -> usize {
+        self.intrinsic_flips
+    }
+
     /// Unique edges `[a, b]`, `a < b` (the mesh's).
     pub(super) fn edges(&self) -> &[[u32; 2]] {
         &self.edges
@@ -172,7 +198,8 @@ impl HeatSolver {
     pub fn distance(&self, sources: &[u32]) -> Result<Vec<f64>> {
         let is_source = self.source_mask(sources)?;
         let u = self.heat(&is_source)?;
-        let mut b = self.frames.integrated_divergence(|t| self.frames.unit_descent(t, &u));
+        let frames = self.intrinsic_frames.as_ref().unwrap_or(&self.frames);
+        let mut b = frames.integrated_divergence(|t| frames.unit_descent(t, &u));
         b[self.pinned] = 0.0;
         for (v, bv) in b.iter_mut().enumerate() {
             if !self.referenced[v] {
@@ -342,7 +369,7 @@ impl HeatSolver {
             })
             .collect();
         // Move the held value 1 of boundary sources to the right-hand side of their free neighbours.
-        for (e, &[a, b]) in self.edges.iter().enumerate() {
+        for (e, &[a, b]) in self.laplacian_edges.iter().enumerate() {
             let coupling = self.time_step * self.cotan_weights[e];
             for (held, free) in [(a, b), (b, a)] {
                 let (held, free) = (held as usize, free as usize);
@@ -475,6 +502,34 @@ mod tests {
         );
         assert!(avg < 0.5 * n.min(d), "average {avg}, neumann {n}, dirichlet {d}");
         assert!(avg < 0.006, "average {avg}");
+    }
+
+    #[test]
+    fn intrinsic_delaunay_repairs_a_sliver_triangulation() {
+        let intrinsic = HeatOptions {
+            intrinsic_delaunay: true,
+            ..HeatOptions::default()
+        };
+        // Obtuse slivers (shear 2.5): the mesh's Laplacian fails outright and does not converge; the
+        // intrinsic Delaunay one is accurate and converges like a good mesh.
+        let mut errors = Vec::new();
+        for h in [0.04, 0.02, 0.01] {
+            let a = analytic::sheared_sheet(1.0, 1.0, h, 2.5).unwrap();
+            let (own, flipped) = (error_of(&a, &HeatOptions::default()), error_of(&a, &intrinsic));
+            println!("h {h}: mesh {:.2}%, intrinsic {:.2}%", 100.0 * own, 100.0 * flipped);
+            assert!(own > 0.3, "the sliver mesh was expected to fail: {:.2}%", 100.0 * own);
+            assert!(flipped < 0.03, "intrinsic Delaunay at h = {h}: {:.2}%", 100.0 * flipped);
+            errors.push(flipped);
+        }
+        assert!(errors[2] < errors[1] && errors[1] < errors[0], "{errors:?}");
+        // On good meshes it changes little.
+        for (name, a) in surfaces(0.05) {
+            let (own, flipped) = (error_of(&a, &HeatOptions::default()), error_of(&a, &intrinsic));
+            assert!(
+                flipped < 0.005 && (flipped - own).abs() < 0.0005,
+                "{name}: {own} vs {flipped}"
+            );
+        }
     }
 
     #[test]

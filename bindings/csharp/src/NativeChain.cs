@@ -22,6 +22,8 @@ namespace Appg
     {
         public double TimeStepFactor;
         public uint Boundary;
+        /// <summary>1: solve on the intrinsic Delaunay triangulation; 0: on the mesh's triangles.</summary>
+        public uint IntrinsicDelaunay;
 
         public static HeatOptions Default => Native.appg_heat_options_default();
     }

@@ -33,6 +33,15 @@ namespace Appg.Tests
                 }
                 double[] distance = solver.Distance(ends.Source());
                 Check.That(distance.Length == mesh.VertexCount && distance.Max() > 500.0, "geodesic distance up the prototype");
+                HeatOptions intrinsic = HeatOptions.Default;
+                Check.Equal(0u, intrinsic.IntrinsicDelaunay, "intrinsic Delaunay is off by default");
+                intrinsic.IntrinsicDelaunay = 1;
+                using (var flipped = new HeatSolver(mesh, intrinsic))
+                {
+                    double[] d = flipped.Distance(ends.Source());
+                    double change = d.Zip(distance, (a, b) => Math.Abs(a - b)).Max();
+                    Check.That(change > 0.0 && change < 0.01 * distance.Max(), "intrinsic Delaunay distance close on a good mesh");
+                }
                 using (Layers layers = Layers.Slice(mesh, field, slice))
                 using (var graph = new Graph(mesh, field, layers))
                 using (Order order = Order.Dfs(graph, layers))
