@@ -1,9 +1,10 @@
 //! Times the heat method on a fine analytic tube and writes the mesh for `bench/heat_compare.py`.
 //!
-//! `cargo run --release --example bench_heat -- VERTICES OUT_DIR` builds an open cylinder of radius
-//! 10 mm and length 160 mm with about VERTICES vertices, solves the distance from its bottom loop,
-//! writes `V.f64 F.u32 source.u32 exact.f64 ours.f64` (raw little-endian) into OUT_DIR and prints one
-//! JSON line of figures.
+//! `cargo run --release --example bench_heat -- VERTICES OUT_DIR [--intrinsic-delaunay]` builds an
+//! open cylinder of radius 10 mm and length 160 mm with about VERTICES vertices, solves the distance
+//! from its bottom loop, writes `V.f64 F.u32 source.u32 exact.f64 ours.f64` (raw little-endian) into
+//! OUT_DIR and prints one JSON line of figures. With `--intrinsic-delaunay` the solver runs on the
+//! intrinsic Delaunay triangulation (for its cost).
 
 use appg::heat_method::analytic::{cylinder, mean_relative_error};
 use appg::heat_method::{HeatOptions, HeatSolver};
@@ -18,8 +19,9 @@ const RESOLVES: usize = 7;
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
     let (Some(n), Some(out)) = (args.get(1), args.get(2)) else {
-        return Err("usage: bench_heat VERTICES OUT_DIR".into());
+        return Err("usage: bench_heat VERTICES OUT_DIR [--intrinsic-delaunay]".into());
     };
+    let intrinsic_delaunay = args.iter().skip(3).any(|a| a == "--intrinsic-delaunay");
     let n: f64 = n.parse()?;
     let out = Path::new(out);
     std::fs::create_dir_all(out)?;
@@ -29,7 +31,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mesh = &tube.mesh;
     let rss_mesh = peak_rss_mb();
 
-    let options = HeatOptions::default();
+    let options = HeatOptions {
+        intrinsic_delaunay,
+        ..HeatOptions::default()
+    };
     let start = Instant::now();
     let solver = HeatSolver::new(mesh, &options)?;
     let precompute_s = start.elapsed().as_secs_f64();
@@ -87,6 +92,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             "h": mesh.mean_edge_length(),
             "time_step": solver.time_step(),
             "time_step_factor_used": solver.time_step() / mesh.mean_edge_length().powi(2),
+            "intrinsic_flips": solver.intrinsic_flips(),
             "precompute_s": precompute_s,
             "solve_s": solve_s,
             "resolve_median_s": resolve[RESOLVES / 2],

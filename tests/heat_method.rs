@@ -150,6 +150,38 @@ fn spread(values: &[f64]) -> (f64, f64, f64) {
     (mean, min, max)
 }
 
+/// The prototypes' remesher flips to Delaunay itself, so the intrinsic Delaunay option finds nothing
+/// to flip there and gives the same distances (the option is for poor triangulations; see the
+/// sheared-sheet test in `solver.rs`).
+#[test]
+fn the_prototypes_are_already_intrinsic_delaunay() {
+    let options = PrototypeOptions {
+        resolution: Resolution::SegmentsAroundRoot(40),
+        ..PrototypeOptions::default()
+    };
+    let intrinsic = HeatOptions {
+        intrinsic_delaunay: true,
+        ..HeatOptions::default()
+    };
+    for (name, mesh) in [
+        ("two-branch", prototype::two_branch(&options).unwrap()),
+        ("multi-branch", prototype::multi_branch(&options).unwrap()),
+        ("multi-level", prototype::multi_level(&options).unwrap()),
+    ] {
+        let ends = SourceSinks::select(&mesh, &SourceSelection::Auto, None).unwrap();
+        let own = HeatSolver::new(&mesh, &HeatOptions::default()).unwrap();
+        let flipped = HeatSolver::new(&mesh, &intrinsic).unwrap();
+        assert_eq!(flipped.intrinsic_flips(), 0, "{name}");
+        let (a, b) = (
+            own.distance(&ends.source).unwrap(),
+            flipped.distance(&ends.source).unwrap(),
+        );
+        let far = a.iter().copied().fold(0.0, f64::max);
+        let change = a.iter().zip(&b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
+        assert!(change < 1e-9 * far, "{name}: distances differ by {change} mm");
+    }
+}
+
 /// The largest `|a / b - 1|` over paired values.
 fn worst_relative_difference(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(a, b)| (a / b - 1.0).abs()).fold(0.0, f64::max)

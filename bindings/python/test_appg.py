@@ -171,7 +171,6 @@ class ChainTest(BindingTest):
         options.intrinsic_delaunay = 1
         with HeatSolver(self.mesh, options) as flipped:
             change = max(abs(a - b) for a, b in zip(flipped.distance(ints("chain.source")), source_distance))
-        self.assertGreater(change, 0.0)
         self.assertLess(change, 0.01 * max(source_distance))
         options.intrinsic_delaunay = 2
         with self.assertRaisesRegex(AppgError, "intrinsic_delaunay 2"):

@@ -40,8 +40,11 @@ namespace Appg.Tests
                 {
                     double[] d = flipped.Distance(ends.Source());
                     double change = d.Zip(distance, (a, b) => Math.Abs(a - b)).Max();
-                    Check.That(change > 0.0 && change < 0.01 * distance.Max(), "intrinsic Delaunay distance close on a good mesh");
+                    Check.That(change < 0.01 * distance.Max(), "intrinsic Delaunay: close on a well-shaped prototype");
                 }
+                intrinsic.IntrinsicDelaunay = 2;
+                Check.Throws(Status.InvalidArgument, "intrinsic_delaunay 2 is neither 0 nor 1",
+                    () => new HeatSolver(mesh, intrinsic).Dispose(), "an intrinsic_delaunay flag out of range");
                 using (Layers layers = Layers.Slice(mesh, field, slice))
                 using (var graph = new Graph(mesh, field, layers))
                 using (Order order = Order.Dfs(graph, layers))
