@@ -1259,8 +1259,8 @@ appg_status appg_path_report_json(const struct appg_path *path,
 /**
  * Runs the whole pipeline on `mesh` (source/sinks, heat method, slicing, graph, order, curve
  * adjust, lattice, path) for hosts that want one step. `options_json` is a JSON object of
- * pipeline options (fields missing take their defaults; e.g. `{"layer_interval": 15}`), or NULL
- * for all defaults. `progress` (may be NULL) is called on the calling thread as each stage starts.
+ * pipeline options (fields missing take their defaults; e.g. `{"layer_interval": 15}` or
+ * `{"heat": {"intrinsic_delaunay": true}}`), or NULL for all defaults. `progress` (may be NULL) is called on the calling thread as each stage starts.
  *
  * Ownership: on success `*out` is the path; free it with `appg_path_free`. Thread-safe: several
  * threads may run pipelines on one mesh at once, with bit-identical results.

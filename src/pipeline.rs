@@ -56,6 +56,8 @@ pub struct PipelineOptions {
     pub strut_min: f64,
     pub strut_max: f64,
     pub order: OrderKind,
+    /// The heat method's time step factor, boundary condition and intrinsic Delaunay switch.
+    pub heat: HeatOptions,
 }
 
 impl Default for PipelineOptions {
@@ -77,6 +79,7 @@ impl Default for PipelineOptions {
             strut_min: path.strut_min,
             strut_max: path.strut_max,
             order: OrderKind::Dfs,
+            heat: HeatOptions::default(),
         }
     }
 }
@@ -87,6 +90,7 @@ impl PipelineOptions {
         require_positive("layer_interval", self.layer_interval)?;
         require_positive("node_interval", self.node_interval)?;
         require_positive("offset", self.offset)?;
+        require_positive("heat.time_step_factor", self.heat.time_step_factor)?;
         if self.layer_count == Some(0) {
             return Err(Error::InvalidArgument("layer count must be >= 1".into()));
         }
@@ -216,7 +220,7 @@ struct Skeleton {
 
 fn skeleton(mesh: &Mesh, options: &PipelineOptions, st: &mut Stages) -> Result<Skeleton> {
     let source_sinks = st.run(|_| SourceSinks::select(mesh, &options.source, options.sinks.as_deref()))?;
-    let solver = st.run(|m| HeatSolver::new_monitored(mesh, &HeatOptions::default(), m))?;
+    let solver = st.run(|m| HeatSolver::new_monitored(mesh, &options.heat, m))?;
     let field = st.run(|m| solver.layer_field_monitored(&source_sinks, options.field, options.layer_interval, m))?;
     let layers = st.run(|m| slicing::slice_monitored(mesh, &field.values, &options.slice_options(), m))?;
     let graph = st.run(|_| graph_gen::build(mesh, &field.values, &layers))?;
@@ -386,10 +390,15 @@ mod tests {
 
     #[test]
     fn options_from_partial_json() {
-        let o: PipelineOptions = serde_json::from_str(r#"{"offset": 25, "order": "lfs"}"#).unwrap();
+        let json = r#"{"offset": 25, "order": "lfs", "heat": {"intrinsic_delaunay": true}}"#;
+        let o: PipelineOptions = serde_json::from_str(json).unwrap();
         assert_eq!(o.offset, 25.0);
         assert_eq!(o.order, OrderKind::Lfs);
         assert_eq!(o.speed, PipelineOptions::default().speed);
+        assert!(o.heat.intrinsic_delaunay);
+        assert_eq!(o.heat.time_step_factor, HeatOptions::default().time_step_factor);
+        let e = serde_json::from_str::<PipelineOptions>(r#"{"heat": {"boundary": "dirichlet", "m": 2}}"#);
+        assert!(e.unwrap_err().to_string().contains("unknown field `m`"));
         let back: PipelineOptions = serde_json::from_value(serde_json::to_value(&o).unwrap()).unwrap();
         assert_eq!(back, o);
     }
@@ -413,11 +422,21 @@ mod tests {
                 layer_count: Some(0),
                 ..PipelineOptions::default()
             },
+            PipelineOptions {
+                heat: HeatOptions {
+                    time_step_factor: -2.0,
+                    ..HeatOptions::default()
+                },
+                ..PipelineOptions::default()
+            },
         ];
-        for (o, name) in bad
-            .iter()
-            .zip(["layer_interval", "node_interval", "strut_min", "layer count"])
-        {
+        for (o, name) in bad.iter().zip([
+            "layer_interval",
+            "node_interval",
+            "strut_min",
+            "layer count",
+            "heat.time_step_factor",
+        ]) {
             let e = run(&cylinder(), o).unwrap_err().to_string();
             assert!(e.contains(name), "{e}");
         }

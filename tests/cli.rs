@@ -171,6 +171,14 @@ fn distance_takes_the_heat_options() {
         1,
         "time_step_factor",
     );
+    // The pipeline commands take the same flags.
+    let topology = appg(&["topology", m, "--intrinsic-delaunay", "--heat-boundary", "average", "--json"]);
+    assert!(topology.status.success(), "{}", String::from_utf8_lossy(&topology.stderr));
+    assert_one_line_error(
+        &appg(&["topology", m, "--time-step-factor", "0"]),
+        1,
+        "heat.time_step_factor",
+    );
 }
 
 #[test]

@@ -1,6 +1,7 @@
 //! Checks shared by the fuzz targets and by the main crate's regression replay
 //! (`tests/fuzz_regressions.rs` includes this file).
 
+use appg::heat_method::{HeatBoundary, HeatOptions};
 use appg::mesh::io::{self, PolygonSoup};
 use appg::mesh::{SourceSelection, SourceSinks};
 use appg::pipeline::{self, OrderKind, PipelineOptions};
@@ -163,6 +164,13 @@ pub fn pipeline(data: &[u8]) {
             0 | 1 => SourceSelection::Auto,
             2 => SourceSelection::Loop(byte(11) as usize / 4 % 5),
             _ => SourceSelection::Vertices(vec![byte(11) as u32, 0, 1]),
+        },
+        // The high bits of the field and order bytes (0: the defaults, so older inputs keep their
+        // meaning).
+        heat: HeatOptions {
+            time_step_factor: [2.0, 1.0, 0.0, -1.0, f64::NAN, 1e-9, 1e9][byte(10) as usize / 2 % 7],
+            boundary: [HeatBoundary::Neumann, HeatBoundary::Dirichlet, HeatBoundary::Average][byte(9) as usize / 4 % 3],
+            intrinsic_delaunay: byte(9) & 2 != 0,
         },
         ..PipelineOptions::default()
     };

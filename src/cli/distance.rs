@@ -1,6 +1,7 @@
 //! `appg distance`: the heat method alone, for benchmarking against other implementations.
 
-use appg::heat_method::{timed_distance, HeatOptions};
+use super::heat_args::HeatArgs;
+use appg::heat_method::timed_distance;
 use appg::mesh::{SourceSelection, SourceSinks};
 use appg::{Error, Mesh, Result};
 use clap::Args;
@@ -17,12 +18,8 @@ pub struct DistanceArgs {
     /// Output file: one distance per vertex per line.
     #[arg(short, long)]
     out: PathBuf,
-    /// `m` in the heat time step `t = m h^2` (h: mean edge length).
-    #[arg(long, default_value_t = HeatOptions::default().time_step_factor)]
-    time_step_factor: f64,
-    /// Solve on the intrinsic Delaunay triangulation (for meshes with obtuse or sliver triangles).
-    #[arg(long)]
-    intrinsic_delaunay: bool,
+    #[command(flatten)]
+    heat: HeatArgs,
 }
 
 pub fn run(args: &DistanceArgs) -> Result<()> {
@@ -32,12 +29,7 @@ pub fn run(args: &DistanceArgs) -> Result<()> {
     } else {
         appg::mesh::io::read_vertex_set_json(&args.sources)?
     };
-    let options = HeatOptions {
-        time_step_factor: args.time_step_factor,
-        intrinsic_delaunay: args.intrinsic_delaunay,
-        ..HeatOptions::default()
-    };
-    let d = timed_distance(&mesh, &sources, &options)?;
+    let d = timed_distance(&mesh, &sources, &args.heat.options())?;
     let io_err = |e: std::io::Error| Error::Io {
         path: args.out.display().to_string(),
         message: e.to_string(),

@@ -3,6 +3,7 @@
 //! panic message.
 
 mod distance;
+mod heat_args;
 mod outputs;
 mod progress;
 mod prototype;
@@ -86,6 +87,8 @@ struct StageArgs {
     /// Number of layers instead of an interval.
     #[arg(long)]
     layers: Option<u32>,
+    #[command(flatten)]
+    heat: heat_args::HeatArgs,
 }
 
 #[derive(Args)]
@@ -160,6 +163,7 @@ impl StageArgs {
                 .map(appg::mesh::io::read_vertex_set_json)
                 .transpose()?,
             layer_count: self.layers,
+            heat: self.heat.options(),
             ..PipelineOptions::default()
         };
         if let Some(f) = self.field {

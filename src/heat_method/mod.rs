@@ -26,6 +26,7 @@ use std::time::Instant;
 
 /// Boundary condition of the heat step (the Poisson step is always natural, pinned at one vertex).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
 pub enum HeatBoundary {
     /// No heat flux through the boundary: isolines meet every boundary loop at right angles.
     /// Exact distances on straight tube ends; bends isolines near oblique ends. The default: the
@@ -42,8 +43,9 @@ pub enum HeatBoundary {
     Average,
 }
 
-/// Options of [`HeatSolver::new`].
+/// Options of [`HeatSolver::new`] (in JSON, fields missing take their defaults).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct HeatOptions {
     /// `m` in `t = m h^2` (h: mean edge length). The solver raises `t` further when the heat would
     /// underflow across the mesh (see [`MAX_DECAY`]). Default 2, measured against exact polyhedral
@@ -57,7 +59,6 @@ pub struct HeatOptions {
     /// with obtuse or sliver triangles (CAD tessellations, sheared grids), where the cotan weights
     /// turn negative; see `intrinsic_delaunay.rs` for the measured effect. Off by default: on the
     /// remeshed prototypes it flips few edges and changes little.
-    #[serde(default)]
     pub intrinsic_delaunay: bool,
 }
 
