@@ -7,8 +7,10 @@ Creates ./bench-venv (gitignored) and installs numpy, potpourri3d and libigl fro
 first use, builds `examples/bench_heat.rs` in release mode, and for each size: runs our solver (it
 builds a 20 mm x 160 mm open tube and writes the mesh), then potpourri3d and libigl on the same mesh,
 each in its own process so peak memory (ru_maxrss) is per library. Every timing is the minimum over
---repeat runs (the machine is shared). Prints one table: times, ours/theirs ratios, the mean
-difference to ours and each library's mean relative error against the exact distance (z).
+--repeat runs (the machine is shared). Our solver also runs on the intrinsic Delaunay triangulation
+(`appg, intrinsic`: what potpourri3d does by default), alternating with the plain runs. Prints one
+table: times, ours/theirs ratios (for `appg, intrinsic`: over appg's plain run), the mean difference
+to ours and each library's mean relative error against the exact distance (z).
 """
 import argparse
 import json
@@ -128,7 +130,12 @@ def main():
     rows = []
     for n in sizes:
         d = os.path.join(WORK, str(n))
-        ours = best_of([run_json([exe, str(n), d]) for _ in range(args.repeat)])
+        plain, intrinsic = [], []
+        for _ in range(args.repeat):
+            plain.append(run_json([exe, str(n), d]))
+            intrinsic.append(run_json([exe, str(n), d + "-intrinsic", "--intrinsic-delaunay"]))
+        ours = best_of(plain)
+        ours["intrinsic"] = best_of(intrinsic)
         theirs = {}
         for lib in ["potpourri3d", "libigl"]:
             runs = [run_json([PYTHON, os.path.abspath(__file__), "--worker", lib, d]) for _ in range(args.repeat)]
@@ -152,6 +159,13 @@ def main():
         print(f"| {ours.get('n_vertices', n)} | appg | {fmt(ours.get('precompute_s'), '.3f')} | "
               f"{fmt(ours.get('solve_s'), '.4f')} | {fmt(1e3 * ours.get('resolve_median_s', float('nan')), '.1f')} | "
               f"1 | {fmt(ours.get('peak_rss_mb'), '.0f')} | {fmt(100 * ours.get('mean_relative_error', float('nan')), '.4f')}% | 0 |")
+        flipped = ours.get("intrinsic")
+        if flipped and "error" not in flipped:
+            total = flipped["precompute_s"] + flipped["solve_s"]
+            print(f"| {flipped['n_vertices']} | appg, intrinsic ({flipped['intrinsic_flips']} flips) | "
+                  f"{flipped['precompute_s']:.3f} | {flipped['solve_s']:.4f} | {1e3 * flipped['resolve_median_s']:.1f} | "
+                  f"{total / total_ours:.3f} | {flipped['peak_rss_mb']:.0f} | "
+                  f"{100 * flipped['mean_relative_error']:.4f}% | - |")
         for lib, r in theirs.items():
             if "error" in r:
                 print(f"| {n} | {lib} | failed: {r['error']} | | | | | | |")

@@ -1,6 +1,7 @@
 //! The `appg` binary: its commands on real input, and every kind of bad input giving one clear
 //! line on stderr and a non-zero exit, never a panic message.
 
+use appg::Mesh;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -71,6 +72,49 @@ fn usage_errors_are_one_line_and_exit_2() {
     assert_one_line_error(&appg(&["prototype", "three-branch", "-o", "x.obj"]), 2, "three-branch");
     let help = appg(&["--help"]);
     assert!(help.status.success() && String::from_utf8_lossy(&help.stdout).contains("demo"));
+}
+
+#[test]
+fn prototype_takes_a_resolution() {
+    let dir = tmp("prototype-resolution");
+    let count = |flags: &[&str]| {
+        let out = dir.join("p.obj");
+        let mut args = vec!["prototype", "two-branch", "-o", out.to_str().unwrap()];
+        args.extend_from_slice(flags);
+        let run = appg(&args);
+        assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+        Mesh::load(&out).unwrap().n_vertices()
+    };
+    let (coarse, finer) = (count(&["--segments", "16"]), count(&["--segments", "24"]));
+    assert!(coarse < finer, "{coarse} vs {finer}");
+    let by_edge = count(&["--edge-length", "30"]);
+    assert!(by_edge < finer, "30 mm edges: {by_edge} vertices");
+    let out = dir.join("q.obj");
+    let o = out.to_str().unwrap();
+    assert_one_line_error(
+        &appg(&["prototype", "two-branch", "-o", o, "--edge-length", "-1"]),
+        1,
+        "edge length",
+    );
+    assert_one_line_error(
+        &appg(&["prototype", "two-branch", "-o", o, "--segments", "0"]),
+        1,
+        "segments",
+    );
+    assert_one_line_error(
+        &appg(&[
+            "prototype",
+            "two-branch",
+            "-o",
+            o,
+            "--segments",
+            "16",
+            "--edge-length",
+            "9",
+        ]),
+        2,
+        "--edge-length",
+    );
 }
 
 #[test]
@@ -172,8 +216,19 @@ fn distance_takes_the_heat_options() {
         "time_step_factor",
     );
     // The pipeline commands take the same flags.
-    let topology = appg(&["topology", m, "--intrinsic-delaunay", "--heat-boundary", "average", "--json"]);
-    assert!(topology.status.success(), "{}", String::from_utf8_lossy(&topology.stderr));
+    let topology = appg(&[
+        "topology",
+        m,
+        "--intrinsic-delaunay",
+        "--heat-boundary",
+        "average",
+        "--json",
+    ]);
+    assert!(
+        topology.status.success(),
+        "{}",
+        String::from_utf8_lossy(&topology.stderr)
+    );
     assert_one_line_error(
         &appg(&["topology", m, "--time-step-factor", "0"]),
         1,

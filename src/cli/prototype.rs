@@ -1,7 +1,7 @@
 //! `appg prototype`: the paper's three input meshes (Fig. 1), written to a mesh file.
 
 use appg::mesh::io::{write_obj, write_ply, write_stl};
-use appg::prototype::{self, PrototypeOptions};
+use appg::prototype::{self, PrototypeOptions, Resolution};
 use appg::{Error, Mesh, Result};
 use clap::{Args, ValueEnum};
 use std::path::{Path, PathBuf};
@@ -22,23 +22,39 @@ pub struct PrototypeArgs {
     /// Number of branches of multi-branch (2..=6).
     #[arg(long)]
     branches: Option<usize>,
+    /// Target edge length (mm) instead of the default resolution.
+    #[arg(long, conflicts_with = "segments")]
+    edge_length: Option<f64>,
+    /// Number of edges around the root tube instead of the default resolution.
+    #[arg(long)]
+    segments: Option<u32>,
     /// Output mesh file (.obj, .ply or .stl).
     #[arg(short, long)]
     out: PathBuf,
 }
 
-/// The prototype `kind` with the given height (default options otherwise).
-pub fn build(kind: Kind, height: Option<f64>, branches: Option<usize>) -> Result<Mesh> {
+/// The prototype options the flags ask for (the defaults otherwise).
+fn options(args: &PrototypeArgs) -> PrototypeOptions {
     let defaults = PrototypeOptions::default();
-    let options = PrototypeOptions {
-        height: height.unwrap_or(defaults.height),
-        branch_count: branches.unwrap_or(defaults.branch_count),
-        ..defaults
+    let resolution = match (args.edge_length, args.segments) {
+        (Some(e), _) => Resolution::EdgeLength(e),
+        (None, Some(n)) => Resolution::SegmentsAroundRoot(n),
+        (None, None) => defaults.resolution.clone(),
     };
+    PrototypeOptions {
+        height: args.height.unwrap_or(defaults.height),
+        branch_count: args.branches.unwrap_or(defaults.branch_count),
+        resolution,
+        ..defaults
+    }
+}
+
+/// The prototype `kind`.
+pub fn build(kind: Kind, options: &PrototypeOptions) -> Result<Mesh> {
     match kind {
-        Kind::TwoBranch => prototype::two_branch(&options),
-        Kind::MultiBranch => prototype::multi_branch(&options),
-        Kind::MultiLevel => prototype::multi_level(&options),
+        Kind::TwoBranch => prototype::two_branch(options),
+        Kind::MultiBranch => prototype::multi_branch(options),
+        Kind::MultiLevel => prototype::multi_level(options),
     }
 }
 
@@ -61,7 +77,7 @@ pub fn write_mesh(mesh: &Mesh, path: &Path) -> Result<()> {
 }
 
 pub fn run(args: &PrototypeArgs) -> Result<()> {
-    let mesh = build(args.kind, args.height, args.branches)?;
+    let mesh = build(args.kind, &options(args))?;
     write_mesh(&mesh, &args.out)?;
     println!(
         "{}: {} vertices, {} triangles, {} boundary loops",

@@ -4,6 +4,7 @@ use super::progress::Progress;
 use super::prototype::{build, Kind};
 use super::{outputs, summary};
 use appg::pipeline::{run_monitored, PipelineOptions};
+use appg::prototype::PrototypeOptions;
 use appg::{Mesh, Result};
 use std::path::Path;
 
@@ -36,7 +37,7 @@ pub fn run(mesh: &Path, options: &PipelineOptions, out: &Path, json: bool, progr
 /// The README's main job: the 700 mm two-branch prototype with every default.
 pub fn demo(out: &Path, progress: &Progress) -> Result<()> {
     progress.note("building the two-branch prototype (700 mm)");
-    let mesh = build(Kind::TwoBranch, None, None)?;
+    let mesh = build(Kind::TwoBranch, &PrototypeOptions::default())?;
     std::fs::create_dir_all(out).map_err(|e| appg::Error::Io {
         path: out.display().to_string(),
         message: format!("cannot create the output directory: {e}"),
