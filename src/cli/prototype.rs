@@ -39,7 +39,7 @@ fn options(args: &PrototypeArgs) -> PrototypeOptions {
     let resolution = match (args.edge_length, args.segments) {
         (Some(e), _) => Resolution::EdgeLength(e),
         (None, Some(n)) => Resolution::SegmentsAroundRoot(n),
-        (None, None) => defaults.resolution.clone(),
+        (None, None) => defaults.resolution,
     };
     PrototypeOptions {
         height: args.height.unwrap_or(defaults.height),
