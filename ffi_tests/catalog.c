@@ -335,6 +335,12 @@ static void stage_cases(const chain *c) {
          appg_mesh_positions(c->mesh, small, 8, &len, &err));
     CHECK(len == 3 * c->nv); /* the needed size comes back */
     CASE("export: KRL into a missing directory", APPG_STATUS_IO, "no/such/dir", appg_path_export_krl(c->path, "no/such/dir", &err));
+    CASE("export: misspelt robot setting", APPG_STATUS_INVALID_ARGUMENT, "unknown field `tool_number`",
+         appg_path_export_with_settings(c->path, APPG_EXPORT_RAPID, "{\"rapid\": {\"tool_number\": 1}}", NULL, 0, &len, &err));
+    CASE("export: KRL $OUT beyond the controller", APPG_STATUS_INVALID_ARGUMENT, "$OUT[1..4096], got 5000",
+         appg_path_export_krl_with_settings(c->path, "{\"krl\": {\"extruder_output\": 5000}}", ".", &err));
+    CASE("export: settings that are not JSON", APPG_STATUS_INVALID_ARGUMENT, "export settings",
+         appg_path_export_with_settings(c->path, APPG_EXPORT_GCODE, "tool=3", NULL, 0, &len, &err));
 
     CASE("pipeline: malformed JSON options", APPG_STATUS_INVALID_ARGUMENT, "options_json",
          appg_pipeline_run(c->mesh, "{\"layer_interval\": ", NULL, NULL, &p, &err));

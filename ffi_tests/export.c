@@ -79,6 +79,28 @@ int main(int argc, char **argv) {
     EXPECT(APPG_STATUS_IO, NULL, appg_path_export_krl(path, "/nonexistent/appg-dir", &err));
     EXPECT(APPG_STATUS_NULL_ARGUMENT, "`dir`", appg_path_export_krl(path, NULL, &err));
 
+    /* The robot settings: the lab's tool, base, $OUT and names reach the programs. */
+    const char *settings = "{\"krl\": {\"name\": \"tube\", \"tool\": 3, \"base\": 2, \"extruder_output\": 17},"
+                           " \"rapid\": {\"module\": \"tube_mod\", \"tool\": \"nozzle\", \"wobj\": \"table\"}}";
+    OK(appg_path_export_krl_with_settings(path, settings, argv[1], &err));
+    snprintf(name, sizeof name, "%s/tube.src", argv[1]);
+    CHECK(file_contains(name, "DEF tube") && file_contains(name, "$TOOL = TOOL_DATA[3]") &&
+          file_contains(name, "$BASE = BASE_DATA[2]") && file_contains(name, "$OUT[17]"));
+    size_t need_rapid = 0;
+    EXPECT(APPG_STATUS_BUFFER_TOO_SMALL, "text",
+           appg_path_export_with_settings(path, APPG_EXPORT_RAPID, settings, NULL, 0, &need_rapid, &err));
+    char *configured = malloc(need_rapid);
+    CHECK(configured != NULL);
+    OK(appg_path_export_with_settings(path, APPG_EXPORT_RAPID, settings, configured, need_rapid, &need_rapid, &err));
+    CHECK(strstr(configured, "MODULE tube_mod") != NULL && strstr(configured, "nozzle \\WObj:=table") != NULL);
+    free(configured);
+    EXPECT(APPG_STATUS_BUFFER_TOO_SMALL, "text", appg_path_export_with_settings(path, APPG_EXPORT_CSV, NULL, NULL, 0, &need, &err));
+    CHECK(need == strlen(csv) + 1); /* NULL settings: the defaults */
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "unknown field `tool_no`",
+           appg_path_export_krl_with_settings(path, "{\"krl\": {\"tool_no\": 3}}", argv[1], &err));
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "KRL tool index must be 1..32, got 40",
+           appg_path_export_krl_with_settings(path, "{\"krl\": {\"tool\": 40}}", argv[1], &err));
+
     /* Cancellation: CANCELLED at the next stage, `*out` untouched, nothing leaked (valgrind run). */
     appg_cancel_token *token = NULL;
     OK(appg_cancel_token_new(&token, &err));

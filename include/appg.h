@@ -577,7 +577,7 @@ void appg_error_free(struct appg_error *error);
 appg_status appg_debug_panic(struct appg_error **err);
 
 /**
- * Writes `path` in `format` (`APPG_EXPORT_*`, default options) as NUL-terminated text into
+ * Writes `path` in `format` (`APPG_EXPORT_*`, default settings) as NUL-terminated text into
  * `text`; `*len` receives the size needed including the NUL (BUFFER_TOO_SMALL leaves `text`
  * untouched, so `NULL, 0` asks for the size). Nullability: `text` may be NULL when `capacity` is 0.
  * Thread-safe.
@@ -590,13 +590,37 @@ appg_status appg_path_export(const struct appg_path *path,
                              struct appg_error **err);
 
 /**
+ * `appg_path_export` with the robot and printer settings `settings_json`, a JSON object
+ * `{"krl": {...}, "rapid": {...}, "gcode": {...}}` (e.g. `{"rapid": {"tool": "nozzle", "wobj":
+ * "table"}}`; fields missing take their defaults, an unknown field is INVALID_ARGUMENT naming it),
+ * or NULL for the defaults. Thread-safe.
+ */
+appg_status appg_path_export_with_settings(const struct appg_path *path,
+                                           uint32_t format,
+                                           const char *settings_json,
+                                           char *text,
+                                           size_t capacity,
+                                           size_t *len,
+                                           struct appg_error **err);
+
+/**
  * Writes `path` as a KUKA KRL program (`appg_print.src` + `.dat`, split into numbered parts
- * called from the main one when large; default options) into the existing directory `dir`.
+ * called from the main one when large; default settings) into the existing directory `dir`.
  * Nullability: no pointer may be NULL. Thread-safe (distinct directories).
  */
 appg_status appg_path_export_krl(const struct appg_path *path,
                                  const char *dir,
                                  struct appg_error **err);
+
+/**
+ * `appg_path_export_krl` with the settings `settings_json` (see
+ * `appg_path_export_with_settings`; its `krl` object sets the program name, base, tool and the
+ * extruder's `$OUT`), or NULL for the defaults. Thread-safe (distinct directories).
+ */
+appg_status appg_path_export_krl_with_settings(const struct appg_path *path,
+                                               const char *settings_json,
+                                               const char *dir,
+                                               struct appg_error **err);
 
 /**
  * Builds the curve graph of `layers`, sliced from `field` (`n_field` values, one per vertex of

@@ -251,6 +251,46 @@ fn topology_json_has_the_counts() {
 }
 
 #[test]
+fn run_takes_the_robot_settings() {
+    let dir = tmp("run-settings");
+    let mesh = cylinder_obj(&dir);
+    let (out, settings) = (dir.join("out"), dir.join("robot.json"));
+    std::fs::write(
+        &settings,
+        r#"{"krl": {"name": "tube", "tool": 3, "base": 2, "extruder_output": 17},
+            "rapid": {"module": "tube_mod", "tool": "nozzle"}}"#,
+    )
+    .unwrap();
+    let (m, o, s) = (
+        mesh.to_str().unwrap(),
+        out.to_str().unwrap(),
+        settings.to_str().unwrap(),
+    );
+    let run = appg(&["run", m, "-o", o, "--layer-interval", "25", "--export-settings", s]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let src = std::fs::read_to_string(out.join("tube.src")).unwrap();
+    assert!(src.contains("$BASE = BASE_DATA[2]") && src.contains("$TOOL = TOOL_DATA[3]"));
+    assert!(src.contains("$OUT[17]") && !src.contains("$OUT[1]"));
+    let rapid = std::fs::read_to_string(out.join("tube_mod.mod")).unwrap();
+    assert!(rapid.contains("MODULE tube_mod") && rapid.contains("nozzle"));
+    // A misspelt or impossible setting stops the run before any stage, naming it.
+    for (text, needle) in [
+        (r#"{"krl": {"tool_no": 3}}"#, "unknown field `tool_no`"),
+        (r#"{"krl": {"tool": 40}}"#, "KRL tool index must be 1..32, got 40"),
+    ] {
+        std::fs::write(&settings, text).unwrap();
+        let bad = appg(&["run", m, "-o", o, "--export-settings", s]);
+        assert_one_line_error(&bad, 1, needle);
+    }
+    let missing = dir.join("missing.json");
+    assert_one_line_error(
+        &appg(&["run", m, "-o", o, "--export-settings", missing.to_str().unwrap()]),
+        1,
+        "missing.json",
+    );
+}
+
+#[test]
 fn run_json_summary_and_files() {
     let dir = tmp("run");
     let mesh = cylinder_obj(&dir);

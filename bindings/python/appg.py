@@ -272,6 +272,8 @@ _SIGNATURES = {
     "appg_path_report_json": (c_int32, [_PATH, _TEXT, c_size_t, _SZ, _ERR]),
     "appg_path_export": (c_int32, [_PATH, c_uint32, _TEXT, c_size_t, _SZ, _ERR]),
     "appg_path_export_krl": (c_int32, [_PATH, c_char_p, _ERR]),
+    "appg_path_export_with_settings": (c_int32, [_PATH, c_uint32, c_char_p, _TEXT, c_size_t, _SZ, _ERR]),
+    "appg_path_export_krl_with_settings": (c_int32, [_PATH, c_char_p, c_char_p, _ERR]),
     "appg_pipeline_run": (c_int32, [_MESH, c_char_p, PROGRESS_FN, c_void_p, POINTER(_PATH), _ERR]),
     "appg_cancel_token_new": (c_int32, [POINTER(_TOKEN), _ERR]),
     "appg_cancel_token_cancel": (c_int32, [_TOKEN, _ERR]),
@@ -412,6 +414,11 @@ def _read_pair(name, handle, typecode, ctype, typecode2, ctype2):
 def _text(name, handle, *inputs):
     """A NUL-terminated UTF-8 result as str."""
     return _read(name, handle, "b", c_char, *inputs).tobytes().rstrip(b"\0").decode("utf-8")
+
+
+def _settings_json(settings):
+    """Export settings as NUL-terminated UTF-8 JSON, from a dict or from JSON text."""
+    return (settings if isinstance(settings, str) else json.dumps(settings)).encode("utf-8")
 
 
 def points(xyz):
@@ -831,13 +838,21 @@ class Path(_Handle):
             raise raised[0]
         return path
 
-    def export(self, fmt):
-        """The path as text in an EXPORT_* format (RAPID, G-code, CSV, OBJ, PLY; default options)."""
-        return _text("appg_path_export", self, fmt)
+    def export(self, fmt, settings=None):
+        """The path as text in an EXPORT_* format (RAPID, G-code, CSV, OBJ, PLY). `settings`: the robot
+        and printer settings, a dict or JSON text {"krl": {...}, "rapid": {...}, "gcode": {...}}; None
+        for the defaults."""
+        if settings is None:
+            return _text("appg_path_export", self, fmt)
+        return _text("appg_path_export_with_settings", self, fmt, _settings_json(settings))
 
-    def export_krl(self, directory):
-        """Writes a KUKA KRL program (appg_print.src + .dat, split into parts when large) into the existing `directory`."""
-        _call("appg_path_export_krl", self, os.fsencode(directory))
+    def export_krl(self, directory, settings=None):
+        """Writes a KUKA KRL program (NAME.src + .dat, split into parts when large) into the existing
+        `directory`; `settings` as for export (its "krl" object: name, base, tool, extruder_output, ...)."""
+        if settings is None:
+            _call("appg_path_export_krl", self, os.fsencode(directory))
+        else:
+            _call("appg_path_export_krl_with_settings", self, _settings_json(settings), os.fsencode(directory))
 
     def visits_xyz(self):
         return points(_read("appg_path_visits_xyz", self, "d", c_double))

@@ -261,8 +261,19 @@ class ChainTest(BindingTest):
                 with tempfile.TemporaryDirectory() as d:
                     path.export_krl(d)
                     self.assertTrue(os.path.isfile(os.path.join(d, "appg_print.src")))
+                    path.export_krl(d, {"krl": {"name": "tube", "tool": 3, "extruder_output": 17}})
+                    with open(os.path.join(d, "tube.src")) as src:
+                        text = src.read()
+                    self.assertIn("$TOOL = TOOL_DATA[3]", text)
+                    self.assertIn("$OUT[17]", text)
                     missing = os.path.join(d, "missing")
                 self.assertRaisesAppg(Status.IO, "missing", path.export_krl, missing)
+                rapid = path.export(appg.EXPORT_RAPID, '{"rapid": {"tool": "nozzle", "wobj": "table"}}')
+                self.assertIn("nozzle \\WObj:=table", rapid)
+                self.assertEqual(path.export(appg.EXPORT_CSV, {}), path.export(appg.EXPORT_CSV))
+                self.assertRaisesAppg(
+                    Status.INVALID_ARGUMENT, "unknown field `tool_number`", path.export, appg.EXPORT_RAPID, {"rapid": {"tool_number": 1}}
+                )
 
     def test_mesh_file_round_trip(self):
         with tempfile.TemporaryDirectory() as d:

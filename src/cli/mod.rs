@@ -11,6 +11,7 @@ mod run;
 mod summary;
 mod topology;
 
+use appg::export::settings::ExportSettings;
 use appg::heat_method::FieldKind;
 use appg::mesh::SourceSelection;
 use appg::pipeline::{OrderKind, PipelineOptions};
@@ -110,6 +111,10 @@ struct RunArgs {
     /// Layer order.
     #[arg(long, value_enum)]
     order: Option<OrderArg>,
+    /// Robot and printer settings of the exports: a JSON file `{"krl": {...}, "rapid": {...},
+    /// "gcode": {...}}` (KRL tool, base, extruder_output; RAPID tool, wobj, extruder_signal; ...).
+    #[arg(long)]
+    export_settings: Option<PathBuf>,
     /// Output directory.
     #[arg(short, long, default_value = "appg-out")]
     out: PathBuf,
@@ -236,9 +241,13 @@ pub fn main() -> ExitCode {
     let result = match cli.command {
         Command::Demo { out } => run::demo(&out, &progress),
         Command::Prototype(args) => prototype::run(&args),
-        Command::Run(args) => args
-            .options()
-            .and_then(|o| run::run(&args.stages.mesh, &o, &args.out, args.json, &progress)),
+        Command::Run(args) => args.options().and_then(|o| {
+            let settings = match &args.export_settings {
+                Some(file) => ExportSettings::load(file)?,
+                None => ExportSettings::default(),
+            };
+            run::run(&args.stages.mesh, &o, &settings, &args.out, args.json, &progress)
+        }),
         Command::Distance(args) => distance::run(&args),
         Command::Topology(args) => args
             .stages

@@ -1,9 +1,8 @@
 //! Writes every export and picture of a run into one directory.
 
-use appg::export::gcode::{self, GcodeOptions};
-use appg::export::krl::{KrlOptions, KrlProgram};
-use appg::export::rapid::{self, RapidOptions};
-use appg::export::{csv, obj, ply};
+use appg::export::krl::KrlProgram;
+use appg::export::settings::ExportSettings;
+use appg::export::{csv, gcode, obj, ply, rapid};
 use appg::pipeline::{PipelineOptions, PipelineResult};
 use appg::render::{field_picture, lattice_picture, skeleton_picture, Picture};
 use appg::{Error, Mesh, Result};
@@ -35,6 +34,7 @@ pub fn write_all(
     dir: &Path,
     mesh: &Mesh,
     options: &PipelineOptions,
+    settings: &ExportSettings,
     r: &PipelineResult,
 ) -> Result<Vec<(String, Vec<PathBuf>)>> {
     std::fs::create_dir_all(dir).map_err(|e| Error::Io {
@@ -48,19 +48,17 @@ pub fn write_all(
         "result (JSON)".to_string(),
         vec![write_file(&dir.join("result.json"), |w| doc.write(w))?],
     ));
-    let krl = KrlProgram::new(visits, &KrlOptions::default())?;
+    let krl = KrlProgram::new(visits, &settings.krl)?;
     written.push(("KUKA KRL".into(), krl.write_dir(dir)?));
-    let rapid_path = dir.join("appg_print.mod");
+    let rapid_path = dir.join(format!("{}.mod", settings.rapid.module));
     written.push((
         "ABB RAPID".into(),
-        vec![write_file(&rapid_path, |w| {
-            rapid::write(visits, &RapidOptions::default(), w)
-        })?],
+        vec![write_file(&rapid_path, |w| rapid::write(visits, &settings.rapid, w))?],
     ));
     written.push((
         "G-code (5-axis, RTCP)".into(),
         vec![write_file(&dir.join("appg_print.gcode"), |w| {
-            gcode::write(visits, &GcodeOptions::default(), w)
+            gcode::write(visits, &settings.gcode, w)
         })?],
     ));
     written.push((

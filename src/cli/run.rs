@@ -3,6 +3,7 @@
 use super::progress::Progress;
 use super::prototype::{build, Kind};
 use super::{outputs, summary};
+use appg::export::settings::ExportSettings;
 use appg::pipeline::{run_monitored, PipelineOptions};
 use appg::prototype::PrototypeOptions;
 use appg::{Mesh, Result};
@@ -11,6 +12,7 @@ use std::path::Path;
 fn run_mesh(
     mesh: &Mesh,
     options: &PipelineOptions,
+    settings: &ExportSettings,
     out: &Path,
     json: bool,
     with_paper: bool,
@@ -18,7 +20,7 @@ fn run_mesh(
 ) -> Result<()> {
     let result = run_monitored(mesh, options, &mut |p| progress.report(&p), None)?;
     progress.note(&format!("writing exports into {}", out.display()));
-    let written = outputs::write_all(out, mesh, options, &result)?;
+    let written = outputs::write_all(out, mesh, options, settings, &result)?;
     if json {
         println!("{}", summary::json(&result, &written));
     } else {
@@ -28,10 +30,17 @@ fn run_mesh(
     Ok(())
 }
 
-pub fn run(mesh: &Path, options: &PipelineOptions, out: &Path, json: bool, progress: &Progress) -> Result<()> {
+pub fn run(
+    mesh: &Path,
+    options: &PipelineOptions,
+    settings: &ExportSettings,
+    out: &Path,
+    json: bool,
+    progress: &Progress,
+) -> Result<()> {
     progress.note(&format!("reading {}", mesh.display()));
     let mesh = Mesh::load(mesh)?;
-    run_mesh(&mesh, options, out, json, false, progress)
+    run_mesh(&mesh, options, settings, out, json, false, progress)
 }
 
 /// The README's main job: the 700 mm two-branch prototype with every default.
@@ -44,7 +53,15 @@ pub fn demo(out: &Path, progress: &Progress) -> Result<()> {
     })?;
     let mesh_path = out.join("two_branch.obj");
     super::prototype::write_mesh(&mesh, &mesh_path)?;
-    run_mesh(&mesh, &PipelineOptions::default(), out, false, true, progress)?;
+    run_mesh(
+        &mesh,
+        &PipelineOptions::default(),
+        &ExportSettings::default(),
+        out,
+        false,
+        true,
+        progress,
+    )?;
     println!("  {:<30} {}", "input mesh", mesh_path.display());
     println!("Picture of the lattice: {}", out.join("lattice.png").display());
     Ok(())

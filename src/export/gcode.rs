@@ -25,7 +25,7 @@ pub enum ToolAxisOutput {
 
 /// G-code export settings.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct GcodeOptions {
     pub tool_axis: ToolAxisOutput,
     /// Filament diameter (mm).
@@ -55,14 +55,18 @@ impl GcodeOptions {
     pub fn e_per_mm(&self) -> f64 {
         self.flow * (self.strut_diameter / self.filament_diameter).powi(2)
     }
+
+    pub(crate) fn check(&self) -> Result<()> {
+        require_positive("G-code filament_diameter", self.filament_diameter)?;
+        require_positive("G-code strut_diameter", self.strut_diameter)?;
+        require_positive("G-code flow", self.flow)
+    }
 }
 
 /// Writes the G-code program for `visits`.
 pub fn write(visits: &[Visit], options: &GcodeOptions, out: &mut dyn Write) -> Result<()> {
     check_visits(visits)?;
-    require_positive("G-code filament_diameter", options.filament_diameter)?;
-    require_positive("G-code strut_diameter", options.strut_diameter)?;
-    require_positive("G-code flow", options.flow)?;
+    options.check()?;
     let e_per_mm = options.e_per_mm();
     let mut s = format!(
         "; appg {} G-code for a 5-axis spatial printer\n",

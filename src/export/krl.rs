@@ -17,7 +17,7 @@ use std::path::{Path, PathBuf};
 
 /// KRL export settings.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct KrlOptions {
     /// Program name (file stem of the main `.src`/`.dat`); a KRL identifier of at most 20 characters.
     pub name: String,
@@ -56,7 +56,7 @@ impl Default for KrlOptions {
 }
 
 impl KrlOptions {
-    fn check(&self) -> Result<()> {
+    pub(crate) fn check(&self) -> Result<()> {
         check_identifier("KRL program name", &self.name, 20)?;
         for (what, n) in [("base", self.base), ("tool", self.tool)] {
             if !(1..=32).contains(&n) {

@@ -11,6 +11,7 @@ pub mod obj;
 pub mod ply;
 pub mod rapid;
 pub mod rotation;
+pub mod settings;
 
 use crate::error::{Error, Result};
 use crate::path::{StrutKind, Visit};

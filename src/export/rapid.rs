@@ -16,7 +16,7 @@ use std::io::Write;
 
 /// RAPID export settings. Tool, work object and signal must exist in the controller.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
+#[serde(default, deny_unknown_fields)]
 pub struct RapidOptions {
     pub module: String,
     /// `tooldata` of the extruder (TCP at the nozzle tip, tool Z along the nozzle).
@@ -57,7 +57,7 @@ impl Default for RapidOptions {
 }
 
 impl RapidOptions {
-    fn check(&self) -> Result<()> {
+    pub(crate) fn check(&self) -> Result<()> {
         check_identifier("RAPID module name", &self.module, 28)?;
         check_identifier("RAPID tool", &self.tool, 32)?;
         check_identifier("RAPID work object", &self.wobj, 32)?;

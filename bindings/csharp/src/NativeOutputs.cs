@@ -99,6 +99,11 @@ namespace Appg
         internal static extern int appg_path_export(PathHandle path, uint format, byte[] text, UIntPtr capacity, out UIntPtr len, out IntPtr err);
         [DllImport(Lib, CallingConvention = Cdecl)]
         internal static extern int appg_path_export_krl(PathHandle path, byte[] dir, out IntPtr err);
+        [DllImport(Lib, CallingConvention = Cdecl)]
+        internal static extern int appg_path_export_with_settings(PathHandle path, uint format, byte[] settingsJson, byte[] text,
+            UIntPtr capacity, out UIntPtr len, out IntPtr err);
+        [DllImport(Lib, CallingConvention = Cdecl)]
+        internal static extern int appg_path_export_krl_with_settings(PathHandle path, byte[] settingsJson, byte[] dir, out IntPtr err);
 
         [DllImport(Lib, CallingConvention = Cdecl)] internal static extern int appg_cancel_token_new(out CancelTokenHandle token, out IntPtr err);
         [DllImport(Lib, CallingConvention = Cdecl)] internal static extern int appg_cancel_token_cancel(CancelTokenHandle token, out IntPtr err);

@@ -173,9 +173,29 @@ namespace Appg
         public string ReportJson() =>
             Utf8.FromBuffer(Buffers.Read((byte[] b, UIntPtr c, out UIntPtr l, out IntPtr e) => Native.appg_path_report_json(Handle, b, c, out l, out e)));
 
-        /// <summary>The path as a robot program or file (default options) in `format`.</summary>
+        /// <summary>The path as a robot program or file (default settings) in `format`.</summary>
         public string Export(ExportFormat format) =>
             Utf8.FromBuffer(Buffers.Read((byte[] b, UIntPtr c, out UIntPtr l, out IntPtr e) => Native.appg_path_export(Handle, (uint)format, b, c, out l, out e)));
+
+        /// <summary>The path in `format` with the robot and printer settings `settingsJson`:
+        /// {"krl": {...}, "rapid": {...}, "gcode": {...}}, fields missing take their defaults.</summary>
+        public string Export(ExportFormat format, string settingsJson)
+        {
+            if (settingsJson == null) throw new ArgumentNullException(nameof(settingsJson));
+            byte[] settings = Utf8.ToNative(settingsJson);
+            return Utf8.FromBuffer(Buffers.Read((byte[] b, UIntPtr c, out UIntPtr l, out IntPtr e) =>
+                Native.appg_path_export_with_settings(Handle, (uint)format, settings, b, c, out l, out e)));
+        }
+
+        /// <summary>Writes a KUKA KRL program with the settings `settingsJson` (its "krl" object: name,
+        /// base, tool, extruder_output, ...) into the existing `directory`.</summary>
+        public void ExportKrl(string directory, string settingsJson)
+        {
+            if (directory == null) throw new ArgumentNullException(nameof(directory));
+            if (settingsJson == null) throw new ArgumentNullException(nameof(settingsJson));
+            IntPtr err;
+            Errors.Check(Native.appg_path_export_krl_with_settings(Handle, Utf8.ToNative(settingsJson), Utf8.ToNative(directory), out err), err);
+        }
 
         /// <summary>Writes a KUKA KRL program (appg_print.src + .dat, split into parts when large) into the existing `directory`.</summary>
         public void ExportKrl(string directory)

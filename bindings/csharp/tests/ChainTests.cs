@@ -121,12 +121,19 @@ namespace Appg.Tests
             Check.That(path.Export(ExportFormat.Obj).Contains("v "), "OBJ export");
             Check.That(path.Export(ExportFormat.Ply).StartsWith("ply"), "PLY export");
             Check.Throws(Status.InvalidArgument, "export format 9", () => path.Export((ExportFormat)9), "an unknown export format");
+            Check.That(path.Export(ExportFormat.Rapid, "{\"rapid\": {\"tool\": \"nozzle\", \"wobj\": \"table\"}}").Contains("nozzle \\WObj:=table"),
+                "RAPID settings reach the module");
+            Check.Throws(Status.InvalidArgument, "unknown field `tool_number`",
+                () => path.Export(ExportFormat.Rapid, "{\"rapid\": {\"tool_number\": 1}}"), "a misspelt robot setting");
             string dir = System.IO.Path.Combine(System.IO.Path.GetTempPath(), "appg-krl-" + System.Diagnostics.Process.GetCurrentProcess().Id);
             System.IO.Directory.CreateDirectory(dir);
             try
             {
                 path.ExportKrl(dir);
                 Check.That(System.IO.File.Exists(System.IO.Path.Combine(dir, "appg_print.src")), "KRL program written");
+                path.ExportKrl(dir, "{\"krl\": {\"name\": \"tube\", \"tool\": 3, \"extruder_output\": 17}}");
+                string src = System.IO.File.ReadAllText(System.IO.Path.Combine(dir, "tube.src"));
+                Check.That(src.Contains("$TOOL = TOOL_DATA[3]") && src.Contains("$OUT[17]"), "KRL settings reach the program");
             }
             finally
             {
