@@ -158,8 +158,10 @@ fn multi_level_prototype_is_printable() {
 
 #[test]
 fn random_trees_are_printable() {
-    // The 50 random trees of tests/topology.rs.
+    // The 50 random trees of tests/topology.rs, and the later ones whose deep crotches (a child's
+    // first ring bridging over the inside of its parent's) once mapped child nodes across the crotch.
     let failing: Vec<String> = (0..50u64)
+        .chain([71, 78, 112, 127, 138])
         .filter_map(|seed| {
             let skeleton = prototype::random_skeleton(seed, 3);
             let mesh = prototype::from_skeleton(&skeleton, &PrototypeOptions::default()).unwrap();

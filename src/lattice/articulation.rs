@@ -8,12 +8,13 @@
 //! children's centres around the parent), and the child ring is matched to its arc order-preservingly
 //! with the cyclic shift of least total squared distance (searched among the shifts that put some
 //! arc node on its nearest child node, so in linear time): the closest correspondence that stays
-//! a bijection.
+//! a bijection. Where the arcs start is the rotation of least total distance over all children,
+//! searched a few nodes either side of the one centring each arc on its child's angle.
 
 use nalgebra::{Point3, Vector3};
 
 /// The base layer of one child: for each child node k, the parent node column `columns[k]`.
-#[derive(Debug, Clone, serde::Serialize)]
+#[derive(Debug, Clone, Default, serde::Serialize)]
 pub struct ChildBase {
     pub columns: Vec<u32>,
     /// Largest distance between a child node and its parent node, internal or external (mm).
@@ -51,6 +52,9 @@ pub fn articulate(parent_ring: &RingPositions, children_rings: &[RingPositions])
     let parent = &parent_ring.int;
     let children: Vec<&Vec<Point3<f64>>> = children_rings.iter().map(|c| &c.int).collect();
     let np = parent.len();
+    if np == 0 {
+        return vec![ChildBase::default(); children.len()];
+    }
     let centre = centroid(parent);
     let normal = newell_normal(parent).try_normalize(1e-12).unwrap_or_else(Vector3::z);
     let u = (parent[0] - centre)
@@ -76,7 +80,10 @@ pub fn articulate(parent_ring: &RingPositions, children_rings: &[RingPositions])
     ring_order.sort_by(|&a, &b| child_angle[a].total_cmp(&child_angle[b]));
     let node_angle: Vec<f64> = parent.iter().map(|&p| angle(p)).collect();
     let wrap = |a: f64| (a + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI;
-    // Rotation of the arcs: the one putting each arc's middle closest (in angle) to its child.
+    // Rotation of the arcs: first the one putting each arc's middle closest (in angle) to its
+    // child, then, near it, the one of least total match distance. The angle alone misplaces the
+    // arc ends at a deep crotch, where a child's first ring bridges over the inside of the parent
+    // ring: a node or two too far one way maps the bridge's end across the crotch.
     let arc_cost = |offset: usize| -> f64 {
         let mut start = offset;
         ring_order
@@ -89,33 +96,41 @@ pub fn articulate(parent_ring: &RingPositions, children_rings: &[RingPositions])
             })
             .sum()
     };
-    let offset = (0..np)
+    let by_angle = (0..np)
         .min_by(|&a, &b| arc_cost(a).total_cmp(&arc_cost(b)))
         .unwrap_or(0);
-    let mut bases = vec![
-        ChildBase {
-            columns: vec![],
-            max_distance: 0.0
-        };
-        children.len()
-    ];
-    let mut start = offset;
-    for &c in &ring_order {
-        let arc: Vec<usize> = (0..children[c].len()).map(|j| (start + j) % np).collect();
-        start += arc.len();
-        let same_sense = newell_normal(children[c]).dot(&normal) >= 0.0;
-        bases[c] = match_to_arc(&children_rings[c], parent_ring, &arc, same_sense);
-    }
-    bases
+    let same_sense: Vec<bool> = children.iter().map(|c| newell_normal(c).dot(&normal) >= 0.0).collect();
+    let bases_at = |offset: usize| -> (f64, Vec<ChildBase>) {
+        let mut bases = vec![ChildBase::default(); children.len()];
+        let mut total = 0.0;
+        let mut start = offset;
+        for &c in &ring_order {
+            let arc: Vec<usize> = (0..children[c].len()).map(|j| (start + j) % np).collect();
+            start += arc.len();
+            let (base, cost) = match_to_arc(&children_rings[c], parent_ring, &arc, same_sense[c]);
+            bases[c] = base;
+            total += cost;
+        }
+        (total, bases)
+    };
+    let window = ROTATION_WINDOW.min(np / 2);
+    (0..=2 * window)
+        .map(|d| bases_at((by_angle + np + d - window) % np))
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(_, bases)| bases)
+        .unwrap_or_default()
 }
 
+/// Arc rotations tried either side of the angular estimate (parent nodes).
+const ROTATION_WINDOW: usize = 6;
 /// Arc nodes whose nearest child node proposes a shift, and the shifts tried either side of each.
 const SHIFT_SAMPLES: usize = 4;
 const SHIFT_SLACK: usize = 2;
 
 /// Order-preserving cyclic match of `child` onto `arc`: the child node at `(s +- j) mod n` gets
-/// `arc[j]`, with the sign following the child's turning sense and `s` of least squared distance.
-fn match_to_arc(child: &RingPositions, parent: &RingPositions, arc: &[usize], same_sense: bool) -> ChildBase {
+/// `arc[j]`, with the sign following the child's turning sense and `s` of least squared distance;
+/// with that distance.
+fn match_to_arc(child: &RingPositions, parent: &RingPositions, arc: &[usize], same_sense: bool) -> (ChildBase, f64) {
     let n = child.int.len();
     let index = |s: usize, j: usize| if same_sense { (s + j) % n } else { (s + n - j % n) % n };
     let pair = |k: usize, a: usize| {
@@ -136,10 +151,11 @@ fn match_to_arc(child: &RingPositions, parent: &RingPositions, arc: &[usize], sa
         .collect();
     candidates.sort_unstable();
     candidates.dedup();
-    let shift = candidates
+    let (shift, least) = candidates
         .into_iter()
-        .min_by(|&a, &b| cost(a).total_cmp(&cost(b)).then(a.cmp(&b)))
-        .unwrap_or(0);
+        .map(|s| (s, cost(s)))
+        .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)))
+        .unwrap_or((0, 0.0));
     let mut columns = vec![0u32; n];
     let mut max_distance: f64 = 0.0;
     for (j, &a) in arc.iter().enumerate() {
@@ -148,12 +164,13 @@ fn match_to_arc(child: &RingPositions, parent: &RingPositions, arc: &[usize], sa
         let ext = (child.ext[k] - parent.ext[a]).norm();
         max_distance = max_distance.max((child.int[k] - parent.int[a]).norm()).max(ext);
     }
-    ChildBase { columns, max_distance }
+    (ChildBase { columns, max_distance }, least)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::f64::consts::TAU;
 
     fn circle(cx: f64, r: f64, z: f64, n: usize) -> Vec<Point3<f64>> {
         (0..n)
@@ -205,5 +222,65 @@ mod tests {
                 "child node {k} sits above its parent node"
             );
         }
+    }
+
+    /// `n` nodes evenly spaced (by length) around the closed outline of the circle arc of radius
+    /// `r` from angle `a0` to `a1` (counter-clockwise) and the chord back, lifted to `z`, with
+    /// external nodes 30 mm out from the circle's centre.
+    fn d_ring(r: f64, a0: f64, a1: f64, z: f64, n: usize) -> RingPositions {
+        let on = |a: f64| Point3::new(r * a.cos(), r * a.sin(), z);
+        let steps = 2000;
+        let mut outline: Vec<Point3<f64>> = (0..steps)
+            .map(|i| on(a0 + (a1 - a0) * i as f64 / steps as f64))
+            .collect();
+        let (p1, p0) = (on(a1), on(a0));
+        outline.extend((0..steps).map(|i| p1 + (p0 - p1) * (i as f64 / steps as f64)));
+        let seg = |i: usize| (outline[(i + 1) % outline.len()] - outline[i]).norm();
+        let total: f64 = (0..outline.len()).map(seg).sum();
+        let (mut walked, mut int) = (0.0, vec![]);
+        for (i, &p) in outline.iter().enumerate() {
+            if walked >= total * int.len() as f64 / n as f64 {
+                int.push(p);
+            }
+            walked += seg(i);
+        }
+        let ext = int
+            .iter()
+            .map(|p| {
+                let out = Vector3::new(p.x, p.y, 0.0)
+                    .try_normalize(1e-9)
+                    .unwrap_or_else(Vector3::x);
+                p + out * 30.0
+            })
+            .collect();
+        RingPositions { int, ext }
+    }
+
+    #[test]
+    fn arc_ends_follow_a_crotch_bridging_off_centre_over_the_parent() {
+        // Two children split a 60 mm parent ring along a chord that misses its centre, as at a
+        // deep crotch: each child's first ring closes with a bridge over the parent's inside. Where
+        // the arcs end is then a matter of distances, not of the children's centre angles.
+        let (a0, a1) = (-1.85f64, 1.45f64);
+        let children = [d_ring(60.0, a0, a1, 15.0, 24), d_ring(60.0, a1, a0 + TAU, 15.0, 24)];
+        let parent = ring(0.0, 60.0, 0.0, 48);
+        let bases = articulate(&parent, &children);
+        let mut total = 0.0;
+        for (base, child) in bases.iter().zip(&children) {
+            for (k, &m) in base.columns.iter().enumerate() {
+                let m = m as usize;
+                total += (child.int[k] - parent.int[m]).norm_squared() + (child.ext[k] - parent.ext[m]).norm_squared();
+            }
+        }
+        // Every rotation of the arcs, each child matched with its best shift: none is closer.
+        let n_first = children[0].int.len();
+        let best = (0..48)
+            .map(|start| {
+                let arc = |from: usize, len: usize| -> Vec<usize> { (from..from + len).map(|j| j % 48).collect() };
+                let first = match_to_arc(&children[0], &parent, &arc(start, n_first), true).1;
+                first + match_to_arc(&children[1], &parent, &arc(start + n_first, 48 - n_first), true).1
+            })
+            .fold(f64::INFINITY, f64::min);
+        assert!(total <= best + 1e-6, "{total} vs best {best}");
     }
 }
