@@ -339,6 +339,39 @@ mod tests {
     }
 
     #[test]
+    fn crumpled_sheets_flip_to_delaunay_and_keep_their_metric() {
+        // A sheared grid crumpled by large pseudo-random heights: sharp, non-developable vertices
+        // where flips pile up (and can make two triangles share two edges).
+        for seed in 0..6u64 {
+            let base = analytic::sheared_sheet(1.0, 1.0, 0.125, 1.5 + seed as f64 * 0.4).unwrap();
+            let mut state = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
+            let mut random = || {
+                state ^= state << 13;
+                state ^= state >> 7;
+                state ^= state << 17;
+                (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+            };
+            let crumpled: Vec<Point3<f64>> = base
+                .mesh
+                .positions()
+                .iter()
+                .map(|p| Point3::new(p.x, p.y, 0.4 * random()))
+                .collect();
+            let mesh = Mesh::from_triangles(crumpled, base.mesh.triangles()).unwrap();
+            let tri = IntrinsicTriangulation::delaunay(&mesh).unwrap();
+            assert!(tri.flips() > 0, "seed {seed}");
+            assert!(all_delaunay(&tri) && twins_are_consistent(&tri), "seed {seed}");
+            let ops = tri.operators(mesh.n_vertices()).unwrap();
+            let total: f64 = ops.mass.iter().sum();
+            assert!(
+                (total - mesh.area()).abs() < 1e-9 * total,
+                "seed {seed}: area {total} vs {}",
+                mesh.area()
+            );
+        }
+    }
+
+    #[test]
     fn a_delaunay_mesh_keeps_its_own_laplacian() {
         // The same rhombus split along its short diagonal: already Delaunay.
         let p = vec![
