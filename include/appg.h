@@ -131,7 +131,7 @@
  * a `#[repr(C)]` struct changes (structs only gain fields at the end); a host compares it with
  * `appg_abi_version()` at load time and refuses a library of another generation.
  */
-#define APPG_ABI_VERSION 1
+#define APPG_ABI_VERSION 2
 
 /**
  * The outcome of a call. `APPG_STATUS_OK` (0) is success; every other value is a failure whose

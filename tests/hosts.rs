@@ -85,12 +85,22 @@ impl Reference {
     }
 }
 
+/// `APPG_ABI_VERSION` as the checked-in header defines it: the bindings must declare the same.
+fn header_abi_version() -> u32 {
+    let header = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("include/appg.h")).expect("header");
+    header
+        .lines()
+        .find_map(|l| l.strip_prefix("#define APPG_ABI_VERSION "))
+        .and_then(|v| v.trim().parse().ok())
+        .expect("APPG_ABI_VERSION in include/appg.h")
+}
+
 /// Writes the reference file once per test binary and returns its path.
 fn reference() -> &'static Path {
     static PATH: OnceLock<PathBuf> = OnceLock::new();
     PATH.get_or_init(|| {
         let mut r = Reference(String::new());
-        r.put("abi_version", [1u32]);
+        r.put("abi_version", [header_abi_version()]);
         let (xyz, indices, sizes) = cylinder(16, 4);
         let mesh = Mesh::from_flat(&xyz, &indices, &sizes).expect("reference mesh");
         r.put("mesh.xyz", &xyz);

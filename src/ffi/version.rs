@@ -6,7 +6,7 @@ use std::ffi::c_char;
 /// The ABI generation of this header. It grows whenever a function signature, a status number or
 /// a `#[repr(C)]` struct changes (structs only gain fields at the end); a host compares it with
 /// `appg_abi_version()` at load time and refuses a library of another generation.
-pub const APPG_ABI_VERSION: u32 = 1;
+pub const APPG_ABI_VERSION: u32 = 2;
 
 const VERSION: &str = concat!(env!("CARGO_PKG_VERSION"), "\0");
 

@@ -30,7 +30,7 @@ namespace Appg
         private const CallingConvention Cdecl = CallingConvention.Cdecl;
 
         /// <summary>The APPG_ABI_VERSION this binding was written against.</summary>
-        internal const uint AbiVersion = 1;
+        internal const uint AbiVersion = 2;
 
         // errors, status, version
         [DllImport(Lib, CallingConvention = Cdecl)] internal static extern int appg_error_status(IntPtr error);
