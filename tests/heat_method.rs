@@ -3,7 +3,7 @@
 
 use appg::heat_method::{FieldKind, HeatOptions, HeatSolver};
 use appg::mesh::{SourceSelection, SourceSinks};
-use appg::prototype::{self, two_branch_skeleton, PrototypeOptions, Resolution};
+use appg::prototype::{self, two_branch_skeleton, PrototypeOptions, Resolution, Skeleton};
 
 #[path = "support/steiner.rs"]
 mod steiner;
@@ -107,7 +107,64 @@ fn two_branch_sink_distances_match_the_geodesic_and_the_skeleton() {
     );
 }
 
-/// The reference on a sheet folded 90 degrees along x = 0 (z = |x|): the surface unfolds onto a
+/// The same two-branch skeleton with radii a fifth of the prototype's: the bends' shortcut (about
+/// the radius times the bend angle) shrinks with the radius, and every sink point lies within 1% of
+/// the skeleton length. (A loop source lets every geodesic take the inside of the bend and wind
+/// round to its end point almost for free, so the sink loop stays an isoline, below the skeleton by
+/// about r * theta: 0.7% here, 2.8% on the prototype.)
+#[test]
+fn slender_two_branch_sinks_are_within_one_percent_of_the_skeleton() {
+    let scale = 0.2;
+    let full = two_branch_skeleton(700.0).unwrap();
+    let nodes = full.nodes();
+    let mut slender = Skeleton::new(nodes[0].position, scale * nodes[0].radius);
+    for node in &nodes[1..] {
+        slender
+            .add_node(node.parent.unwrap(), node.position, scale * node.radius)
+            .unwrap();
+    }
+    let options = PrototypeOptions {
+        resolution: Resolution::EdgeLength(2.5),
+        ..PrototypeOptions::default()
+    };
+    let mesh = prototype::from_skeleton(&slender, &options).unwrap();
+    let ends = SourceSinks::select(&mesh, &SourceSelection::Auto, None).unwrap();
+    let d = HeatSolver::new(&mesh, &HeatOptions::default())
+        .unwrap()
+        .distance(&ends.source)
+        .unwrap();
+    assert_eq!(ends.sinks.len(), 2);
+    for leaf in slender.leaves() {
+        let mut along = 0.0;
+        let mut n = leaf;
+        while let Some(p) = nodes[n].parent {
+            along += (nodes[n].position - nodes[p].position).norm();
+            n = p;
+        }
+        let sink = ends
+            .sinks
+            .iter()
+            .find(|s| {
+                (mesh.positions()[s[0] as usize] - nodes[leaf].position).norm() < 2.0 * nodes[leaf].radius * scale
+            })
+            .expect("a sink loop at every leaf");
+        let values: Vec<f64> = sink.iter().map(|&v| d[v as usize]).collect();
+        let (mean, min, max) = spread(&values);
+        println!("leaf {leaf}: skeleton {along:.2} mm, sink mean {mean:.2}, min {min:.2}, max {max:.2} mm");
+        let worst = values.iter().map(|x| (x / along - 1.0).abs()).fold(0.0, f64::max);
+        assert!(
+            worst < 0.01,
+            "leaf {leaf}: a sink point is {:.2}% off the skeleton",
+            100.0 * worst
+        );
+        assert!(
+            max < along,
+            "leaf {leaf}: the bend's shortcut must keep every point below the skeleton"
+        );
+    }
+}
+
+/// The reference on a sheet folded 90 degrees/// The reference on a sheet folded 90 degrees along x = 0 (z = |x|): the surface unfolds onto a
 /// rectangle, where the geodesic is the straight line, so the distance is known exactly. The
 /// reference must never undercut it and must come within 0.1%.
 #[test]
