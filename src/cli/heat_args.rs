@@ -9,9 +9,9 @@ pub struct HeatArgs {
     /// `m` in the heat time step `t = m h^2` (h: mean edge length).
     #[arg(long, default_value_t = HeatOptions::default().time_step_factor)]
     time_step_factor: f64,
-    /// Boundary condition of the heat step.
-    #[arg(long, value_enum, default_value = "neumann")]
-    heat_boundary: BoundaryArg,
+    /// Boundary condition of the heat step (default: the library's, neumann).
+    #[arg(long, value_enum)]
+    heat_boundary: Option<BoundaryArg>,
     /// Solve on the intrinsic Delaunay triangulation (for meshes with obtuse or sliver triangles).
     #[arg(long)]
     intrinsic_delaunay: bool,
@@ -29,9 +29,10 @@ impl HeatArgs {
         HeatOptions {
             time_step_factor: self.time_step_factor,
             boundary: match self.heat_boundary {
-                BoundaryArg::Neumann => HeatBoundary::Neumann,
-                BoundaryArg::Dirichlet => HeatBoundary::Dirichlet,
-                BoundaryArg::Average => HeatBoundary::Average,
+                None => HeatOptions::default().boundary,
+                Some(BoundaryArg::Neumann) => HeatBoundary::Neumann,
+                Some(BoundaryArg::Dirichlet) => HeatBoundary::Dirichlet,
+                Some(BoundaryArg::Average) => HeatBoundary::Average,
             },
             intrinsic_delaunay: self.intrinsic_delaunay,
         }

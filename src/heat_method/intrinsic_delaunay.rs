@@ -10,7 +10,7 @@
 
 use super::operators::Operators;
 use crate::error::{Error, Result};
-use crate::mesh::{Mesh, NO_TRIANGLE};
+use crate::mesh::Mesh;
 use nalgebra::Point3;
 
 /// An edge is flipped when its opposite cotangents sum below `-FLIP_TOLERANCE` (dimensionless), so
@@ -46,19 +46,20 @@ impl IntrinsicTriangulation {
             .iter()
             .map(|t| [0, 1, 2].map(|k| (p[t[(k + 1) % 3] as usize] - p[t[k] as usize]).norm()))
             .collect();
-        let topology = mesh.topology();
-        let side = |t: u32, e: usize| {
-            let k = topology.triangle_edges()[t as usize]
-                .iter()
-                .position(|&x| x as usize == e);
-            3 * t + k.unwrap_or(0) as u32
-        };
+        // Side k of triangle t is mesh edge `triangle_edges[t][k]`: the second side seen on an edge
+        // is the first one's twin (a manifold edge has at most two).
+        let mut first_side = vec![NO_TWIN; mesh.topology().edges().len()];
         let mut twin = vec![NO_TWIN; 3 * triangles.len()];
-        for (e, &[t, s]) in topology.edge_triangles().iter().enumerate() {
-            if s != NO_TRIANGLE {
-                let (h, g) = (side(t, e), side(s, e));
-                twin[h as usize] = g;
-                twin[g as usize] = h;
+        for (t, sides) in mesh.topology().triangle_edges().iter().enumerate() {
+            for (k, &e) in sides.iter().enumerate() {
+                let h = (3 * t + k) as u32;
+                match first_side[e as usize] {
+                    NO_TWIN => first_side[e as usize] = h,
+                    g => {
+                        twin[h as usize] = g;
+                        twin[g as usize] = h;
+                    }
+                }
             }
         }
         IntrinsicTriangulation {

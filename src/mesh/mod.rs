@@ -12,7 +12,7 @@ mod topology;
 
 pub use boundary::BoundaryLoop;
 pub use source_sinks::{SourceSelection, SourceSinks};
-pub use topology::{Topology, NO_TRIANGLE};
+pub use topology::Topology;
 
 use nalgebra::{Point3, Vector3};
 
