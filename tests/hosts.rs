@@ -6,6 +6,7 @@
 //! A missing `mcs`/`mono`/`python3`/`valgrind` skips that test with a message, unless
 //! `APPG_REQUIRE_HOSTS=1` (set by `.ci/run`), where it fails.
 
+use appg::lattice::StrutKind;
 use appg::mesh::Mesh;
 use appg::pipeline::{self, PipelineOptions};
 use appg::prototype::{self, PrototypeOptions, Resolution};
@@ -164,29 +165,17 @@ fn chain_reference(r: &mut Reference) {
     r.put_bits("chain.jump_travel", [result.order.jump_travel]);
     r.put(
         "chain.strut_kinds",
-        result.lattice.struts.iter().map(|s| strut_code(s.kind)),
+        result.lattice.struts.iter().map(|s| StrutKind::code(s.kind)),
     );
     r.put(
         "chain.visit_kinds",
-        result.path.visits.iter().map(|v| strut_code(v.kind)),
+        result.path.visits.iter().map(|v| StrutKind::code(v.kind)),
     );
     r.put_bits("chain.visit_xyz", result.path.visit_xyz());
     r.put_bits("chain.visit_axes", result.path.visit_axes());
     let mut csv = Vec::new();
     appg::export::csv::write(&result.path.visits, &mut csv).expect("CSV export");
     r.put("chain.csv_bytes", [csv.len()]);
-}
-
-/// The ABI's `APPG_STRUT_*` number of a strut kind.
-fn strut_code(k: appg::path::StrutKind) -> u32 {
-    use appg::path::StrutKind::*;
-    match k {
-        HorizontalZigzag => 0,
-        Horizontal => 1,
-        VerticalZigzag => 2,
-        InclinedZigzag => 3,
-        Travel => 4,
-    }
 }
 
 /// The ABI's `APPG_NO_PARENT` for a root branch.

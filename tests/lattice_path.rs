@@ -3,9 +3,10 @@
 use appg::dfs::Order;
 use appg::graph_gen::CurveGraph;
 use appg::heat_method::{FieldKind, HeatOptions, HeatSolver};
+use appg::lattice::StrutKind;
 use appg::lattice::{node_division, Lattice, LatticeOptions};
 use appg::mesh::{SourceSelection, SourceSinks};
-use appg::path::{Figures, Path, PathOptions, StrutKind};
+use appg::path::{Figures, Path, PathOptions};
 use appg::prototype::{self, PrototypeOptions};
 use appg::slicing::{self, Layers, SliceOptions};
 use appg::{curve_adjust, dfs, graph_gen, Mesh};

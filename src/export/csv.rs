@@ -1,7 +1,7 @@
 //! CSV of path visits, one row per visit, with the KUKA angles of the tool frame for convenience.
 //! Numbers are written in Rust's shortest round-trip form, so a reader gets the exact values.
 
-use super::{check_visits, kind_name, rotation, write_error};
+use super::{check_visits, rotation, write_error};
 use crate::error::Result;
 use crate::path::Visit;
 use std::io::Write;
@@ -27,7 +27,7 @@ pub fn write(visits: &[Visit], out: &mut dyn Write) -> Result<()> {
             t.x,
             t.y,
             t.z,
-            kind_name(v.kind),
+            v.kind.name(),
             u8::from(v.extrude),
             v.speed,
             v.dwell
@@ -58,7 +58,7 @@ mod tests {
                 [visit.position.x, visit.position.y, visit.position.z]
             );
             assert_eq!(num(13), visit.speed);
-            assert_eq!(cols[11], kind_name(visit.kind));
+            assert_eq!(cols[11], visit.kind.name());
         }
     }
 }

@@ -7,7 +7,7 @@
 //! [`rotation::head_ab`]), or as a comment for printers with other kinematics. E (mm of
 //! filament, relative) is the strut length times the strut cross-section over the filament's.
 
-use super::{check_visits, fixed, kind_name, rotation, write_error};
+use super::{check_visits, fixed, rotation, write_error};
 use crate::error::{require_positive, Result};
 use crate::path::Visit;
 use serde::{Deserialize, Serialize};
@@ -105,7 +105,7 @@ pub fn write(visits: &[Visit], options: &GcodeOptions, out: &mut dyn Write) -> R
             line += &format!(" E{}", fixed((p - prev.position).norm() * e_per_mm, 5));
         }
         line += &format!(" F{}", fixed(v.speed * 60_000.0, 1));
-        line += &format!(" ; {}", kind_name(v.kind));
+        line += &format!(" ; {}", v.kind.name());
         if options.tool_axis == ToolAxisOutput::Comment {
             let t = v.tool_axis;
             line += &format!(" axis {} {} {}", fixed(t.x, 6), fixed(t.y, 6), fixed(t.z, 6));

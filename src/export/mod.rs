@@ -14,33 +14,9 @@ pub mod rotation;
 pub mod settings;
 
 use crate::error::{Error, Result};
-use crate::path::{StrutKind, Visit};
+use crate::lattice::StrutKind;
+use crate::path::Visit;
 use std::ops::Range;
-
-/// Every strut kind, in the order the exports group and number them.
-pub const STRUT_KINDS: [StrutKind; 5] = [
-    StrutKind::HorizontalZigzag,
-    StrutKind::Horizontal,
-    StrutKind::VerticalZigzag,
-    StrutKind::InclinedZigzag,
-    StrutKind::Travel,
-];
-
-/// The snake-case name a kind carries in CSV columns, OBJ groups and PLY comments.
-pub fn kind_name(kind: StrutKind) -> &'static str {
-    match kind {
-        StrutKind::HorizontalZigzag => "horizontal_zigzag",
-        StrutKind::Horizontal => "horizontal",
-        StrutKind::VerticalZigzag => "vertical_zigzag",
-        StrutKind::InclinedZigzag => "inclined_zigzag",
-        StrutKind::Travel => "travel",
-    }
-}
-
-/// The index of `kind` in [`STRUT_KINDS`] (the PLY `kind` property).
-pub fn kind_code(kind: StrutKind) -> u8 {
-    STRUT_KINDS.iter().position(|&k| k == kind).unwrap_or(0) as u8
-}
 
 /// The path as polylines: runs of consecutive moves of one kind (the move into visit `i` goes
 /// from visit `i - 1` and has visit `i`'s kind).

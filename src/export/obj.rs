@@ -2,9 +2,10 @@
 //! one group `layers` holding each layer curve as an object named by its `{branch;layer}` path.
 //! Rhino's OBJ import can map groups to layers, so each kind lands on its own layer.
 
-use super::{check_visits, kind_name, kind_runs, layer_name, write_error, STRUT_KINDS};
+use super::{check_visits, kind_runs, layer_name, write_error};
 use crate::error::Result;
 use crate::graph_gen::CurveGraph;
+use crate::lattice::StrutKind;
 use crate::path::Visit;
 use crate::slicing::Layers;
 use nalgebra::Point3;
@@ -33,14 +34,14 @@ pub fn write(visits: &[Visit], layers: Option<&Layers>, graph: Option<&CurveGrap
         n_vertices += points.len();
     };
     let runs = kind_runs(visits);
-    for kind in STRUT_KINDS {
+    for kind in StrutKind::ALL {
         let mut first = true;
         for (i, (_, points)) in runs.iter().enumerate().filter(|(_, r)| r.0 == kind) {
             if first {
-                s += &format!("g {}\n", kind_name(kind));
+                s += &format!("g {}\n", kind.name());
                 first = false;
             }
-            s += &format!("o {}_{i}\n", kind_name(kind));
+            s += &format!("o {}_{i}\n", kind.name());
             polyline(&mut s, points, false);
         }
     }

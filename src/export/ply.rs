@@ -1,14 +1,15 @@
 //! ASCII PLY of the struts and layer curves as vertices and edges, each edge with a `kind`
-//! property: 0-4 the strut kinds in [`STRUT_KINDS`] order, 5 a layer-curve segment.
+//! property: 0-4 the strut kinds in [`StrutKind::ALL`] order, 5 a layer-curve segment.
 
-use super::{check_visits, kind_code, kind_name, kind_runs, write_error, STRUT_KINDS};
+use super::{check_visits, kind_runs, write_error};
 use crate::error::Result;
+use crate::lattice::StrutKind;
 use crate::path::Visit;
 use crate::slicing::Layers;
 use std::io::Write;
 
 /// The `kind` value of layer-curve edges.
-pub const LAYER_KIND: u8 = STRUT_KINDS.len() as u8;
+pub const LAYER_KIND: u8 = StrutKind::ALL.len() as u8;
 
 /// Writes the struts of `visits` and, when given, the layer curves.
 pub fn write(visits: &[Visit], layers: Option<&Layers>, out: &mut dyn Write) -> Result<()> {
@@ -21,7 +22,7 @@ pub fn write(visits: &[Visit], layers: Option<&Layers>, out: &mut dyn Write) -> 
         vertices.extend(points.iter().copied());
         for i in 1..points.len() {
             edges.push([base + i - 1, base + i]);
-            kinds.push(kind_code(kind));
+            kinds.push(kind.code() as u8);
         }
     }
     for curve in layers.map_or(&[][..], |l| &l.curves[..]) {
@@ -36,8 +37,8 @@ pub fn write(visits: &[Visit], layers: Option<&Layers>, out: &mut dyn Write) -> 
     }
     let mut s = String::from("ply\nformat ascii 1.0\n");
     s += &format!("comment appg {}: struts and layer curves\n", env!("CARGO_PKG_VERSION"));
-    for k in STRUT_KINDS {
-        s += &format!("comment kind {} = {}\n", kind_code(k), kind_name(k));
+    for k in StrutKind::ALL {
+        s += &format!("comment kind {} = {}\n", k.code(), k.name());
     }
     s += &format!("comment kind {LAYER_KIND} = layer\n");
     s += &format!(

@@ -7,8 +7,7 @@ use super::layers::appg_layers;
 use super::mesh::appg_mesh;
 use super::order::appg_order;
 use super::status::appg_status;
-use crate::lattice::{Lattice, LatticeOptions, OffsetMode};
-use crate::path::StrutKind;
+use crate::lattice::{Lattice, LatticeOptions, OffsetMode, StrutKind};
 
 /// `appg_lattice_options.offset_mode`: external nodes offset from the curve centre through the node.
 pub const APPG_OFFSET_CENTRE_VECTOR: u32 = 0;
@@ -28,15 +27,15 @@ pub const APPG_STRUT_INCLINED_ZIGZAG: u32 = 3;
 /// Extruder off: a move between separate parts of the path.
 pub const APPG_STRUT_TRAVEL: u32 = 4;
 
-pub(crate) fn strut_kind(k: StrutKind) -> u32 {
-    match k {
-        StrutKind::HorizontalZigzag => APPG_STRUT_HORIZONTAL_ZIGZAG,
-        StrutKind::Horizontal => APPG_STRUT_HORIZONTAL,
-        StrutKind::VerticalZigzag => APPG_STRUT_VERTICAL_ZIGZAG,
-        StrutKind::InclinedZigzag => APPG_STRUT_INCLINED_ZIGZAG,
-        StrutKind::Travel => APPG_STRUT_TRAVEL,
-    }
-}
+// The numbers are `StrutKind::code()`: a kind added there without its constant here fails to build.
+const _: () = {
+    assert!(APPG_STRUT_HORIZONTAL_ZIGZAG == StrutKind::HorizontalZigzag.code());
+    assert!(APPG_STRUT_HORIZONTAL == StrutKind::Horizontal.code());
+    assert!(APPG_STRUT_VERTICAL_ZIGZAG == StrutKind::VerticalZigzag.code());
+    assert!(APPG_STRUT_INCLINED_ZIGZAG == StrutKind::InclinedZigzag.code());
+    assert!(APPG_STRUT_TRAVEL == StrutKind::Travel.code());
+    assert!(StrutKind::ALL.len() == 5);
+};
 
 /// Options of `appg_lattice_build`; start from `appg_lattice_options_default()`.
 #[repr(C)]
@@ -209,7 +208,7 @@ pub unsafe extern "C" fn appg_lattice_strut_kinds(
 ) -> appg_status {
     guard(err, || {
         let lattice = input(lattice, "lattice")?;
-        let k: Vec<u32> = lattice.lattice.struts.iter().map(|s| strut_kind(s.kind)).collect();
+        let k: Vec<u32> = lattice.lattice.struts.iter().map(|s| s.kind.code()).collect();
         fill(Buffer::new(kinds, capacity, len, "kinds")?, &k)
     })
 }

@@ -4,7 +4,7 @@
 use super::args::{self, fill, fill_json, input, output, put_handle, Buffer};
 use super::error::{appg_error, free_handle, guard, guard_options};
 use super::graph::appg_graph;
-use super::lattice::{appg_lattice, strut_kind};
+use super::lattice::appg_lattice;
 use super::layers::appg_layers;
 use super::status::appg_status;
 use crate::path::{Figures, Path, PathOptions};
@@ -147,7 +147,7 @@ pub unsafe extern "C" fn appg_path_visits(
         let nodes = Buffer::new(nodes, nodes_capacity, nodes_len, "nodes")?;
         let kinds = Buffer::new(kinds, kinds_capacity, kinds_len, "kinds")?;
         let n: Vec<u32> = path.path.visits.iter().map(|v| v.node).collect();
-        let k: Vec<u32> = path.path.visits.iter().map(|v| strut_kind(v.kind)).collect();
+        let k: Vec<u32> = path.path.visits.iter().map(|v| v.kind.code()).collect();
         args::fill2(nodes, &n, kinds, &k)
     })
 }

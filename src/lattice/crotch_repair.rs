@@ -225,7 +225,7 @@ fn point_at(curve: &Curve, s: f64) -> Point3<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::path::StrutKind;
+    use crate::lattice::StrutKind;
 
     #[test]
     fn a_converging_external_pair_is_turned_apart_keeping_the_offset() {

@@ -8,6 +8,7 @@ pub mod articulation;
 pub mod crotch_repair;
 pub mod node_division;
 pub mod offset;
+pub mod strut_kind;
 pub mod weaving;
 
 #[cfg(test)]
@@ -15,6 +16,7 @@ pub(crate) mod synthetic;
 
 pub use articulation::{ChildBase, RingPositions};
 pub use offset::OffsetMode;
+pub use strut_kind::StrutKind;
 pub use weaving::{Beneath, Strut};
 
 use crate::dfs::Order;
@@ -500,7 +502,7 @@ fn check_offset_scale(layers: &Layers, graph: &CurveGraph, offset: f64) -> Resul
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::path::StrutKind;
+    use crate::lattice::StrutKind;
     use std::collections::HashSet;
 
     fn undirected(l: &Lattice) -> HashSet<(u32, u32)> {

@@ -31,7 +31,7 @@
 //! stay as printed below. Equal counts give the rungs (k, k), the plain walk.
 
 use super::CurveRing;
-use crate::path::StrutKind;
+use super::StrutKind;
 use nalgebra::Point3;
 use serde::Serialize;
 use std::collections::HashSet;

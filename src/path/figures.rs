@@ -2,8 +2,9 @@
 //! struts per type, travel, tilt and the histogram of strut angles.
 
 use super::tool_orientation::tilt_deg;
-use super::{Path, StrutKind};
+use super::Path;
 use crate::lattice::Lattice;
+use crate::lattice::StrutKind;
 use crate::slicing::Layers;
 use serde::Serialize;
 use std::collections::BTreeSet;

@@ -12,26 +12,11 @@ pub use printability::{PrintabilityReport, Violation, ViolationKind};
 
 use crate::error::{invalid_arg, require_positive, Result};
 use crate::graph_gen::CurveGraph;
-use crate::lattice::Lattice;
+use crate::lattice::{Lattice, StrutKind};
 use crate::monitor::Monitor;
 use crate::slicing::Layers;
 use nalgebra::{Point3, Vector3};
 use serde::Serialize;
-
-/// What the move into a visit lays down.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-pub enum StrutKind {
-    /// Fig. 8a: zigzag between internal and external nodes of one layer.
-    HorizontalZigzag,
-    /// Fig. 8b: along the layer.
-    Horizontal,
-    /// Fig. 8c: zigzag between consecutive layers (internal-internal or external-external).
-    VerticalZigzag,
-    /// Fig. 8d: internal lower node to external upper node.
-    InclinedZigzag,
-    /// Extruder off: a move between separate parts of the path.
-    Travel,
-}
 
 /// One node visit of the printing path: the move from the previous visit ends here.
 #[derive(Debug, Clone, Serialize)]

@@ -2,8 +2,8 @@
 //! wherever a strut does not start where the previous one ended (only at jumps of the layer order).
 
 use super::tool_orientation::blend;
-use super::{PathOptions, StrutKind, Visit};
-use crate::lattice::{Beneath, Lattice};
+use super::{PathOptions, Visit};
+use crate::lattice::{Beneath, Lattice, StrutKind};
 use nalgebra::Vector3;
 
 /// The visits and, for each, the strut its move prints (`None` for travels).

@@ -4,7 +4,8 @@
 #![allow(dead_code)]
 
 use appg::graph_gen::{Branch, CurveGraph};
-use appg::path::{StrutKind, Visit};
+use appg::lattice::StrutKind;
+use appg::path::Visit;
 use appg::slicing::{Curve, Layers};
 use appg::Mesh;
 use nalgebra::{Point3, Rotation3, Vector3};
