@@ -12,9 +12,9 @@
 use appg::curve_adjust;
 use appg::dfs;
 use appg::graph_gen;
-use appg::heat_method::{FieldKind, HeatOptions, HeatSolver};
+use appg::heat_method::{FieldKind, FieldOptions, HeatOptions, HeatSolver, LayerSpacing};
 use appg::lattice::{Lattice, LatticeOptions};
-use appg::mesh::{SourceSelection, SourceSinks};
+use appg::mesh::{EndsOptions, SourceSinks};
 use appg::path::{Figures, Path, PathOptions};
 use appg::prototype::{self, PrototypeOptions, Resolution};
 use appg::slicing::{self, SliceOptions};
@@ -40,8 +40,8 @@ struct Run {
     joints_max_mm: f64,
 }
 
-/// `scale` shrinks the printable strut range and the offset with the node interval (in the lattice
-/// and in the path alike), so a fine lattice is the paper's lattice at a smaller size.
+/// `scale` shrinks the printable strut range and the offset with the node interval (the path checks
+/// the lattice's range), so a fine lattice is the paper's lattice at a smaller size.
 fn run(mesh: &Mesh, layer_interval: f64, node_interval: f64, scale: f64) -> appg::Result<Run> {
     let (strut_min, strut_max) = (10.0 * scale, 80.0 * scale);
     let mut seconds = [0.0; 10];
@@ -50,20 +50,17 @@ fn run(mesh: &Mesh, layer_interval: f64, node_interval: f64, scale: f64) -> appg
         seconds[i] = t.elapsed().as_secs_f64();
         t = Instant::now();
     };
-    let ends = SourceSinks::select(mesh, &SourceSelection::Auto, None)?;
+    let ends = SourceSinks::select(mesh, &EndsOptions::default())?;
     lap(0);
     let solver = HeatSolver::new(mesh, &HeatOptions::default())?;
     lap(1);
-    let field = solver.layer_field(&ends, FieldKind::Equalised, layer_interval)?;
+    let spacing = FieldOptions {
+        kind: FieldKind::Equalised,
+        spacing: LayerSpacing::Interval(layer_interval),
+    };
+    let field = solver.layer_field(&ends, &spacing)?;
     lap(2);
-    let layers = slicing::slice(
-        mesh,
-        &field.values,
-        &SliceOptions {
-            layer_interval,
-            ..SliceOptions::default()
-        },
-    )?;
+    let layers = slicing::slice(mesh, &field.values, field.layer_interval, &SliceOptions::default())?;
     lap(3);
     let graph = graph_gen::build(mesh, &field.values, &layers)?;
     lap(4);
@@ -84,16 +81,7 @@ fn run(mesh: &Mesh, layer_interval: f64, node_interval: f64, scale: f64) -> appg
         },
     )?;
     lap(7);
-    let path = Path::build(
-        &lattice,
-        &graph,
-        &adjusted,
-        &PathOptions {
-            strut_min,
-            strut_max,
-            ..Default::default()
-        },
-    )?;
+    let path = Path::build(&lattice, &graph, &adjusted, &PathOptions::default())?;
     lap(8);
     let mut figures = Figures::compute(&lattice, &path, &adjusted);
     lap(9);

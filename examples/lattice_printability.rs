@@ -3,9 +3,9 @@
 //!
 //! `cargo run --release --example lattice_printability -- [seeds]`
 
-use appg::heat_method::{FieldKind, HeatOptions, HeatSolver};
+use appg::heat_method::{FieldOptions, HeatOptions, HeatSolver};
 use appg::lattice::{Lattice, LatticeOptions};
-use appg::mesh::{SourceSelection, SourceSinks};
+use appg::mesh::{EndsOptions, SourceSinks};
 use appg::path::{Path, PathOptions, ViolationKind};
 use appg::prototype::{self, PrototypeOptions};
 use appg::slicing::{self, SliceOptions};
@@ -13,13 +13,10 @@ use appg::{curve_adjust, dfs, graph_gen, Mesh, Result};
 
 fn report(mesh: &Mesh) -> Result<String> {
     let interval = LatticeOptions::PAPER_LAYER_INTERVAL;
-    let ends = SourceSinks::select(mesh, &SourceSelection::Auto, None)?;
-    let field = HeatSolver::new(mesh, &HeatOptions::default())?.layer_field(&ends, FieldKind::Equalised, interval)?;
-    let options = SliceOptions {
-        layer_interval: interval,
-        ..Default::default()
-    };
-    let sliced = slicing::slice(mesh, &field.values, &options)?;
+    let ends = SourceSinks::select(mesh, &EndsOptions::default())?;
+    let field =
+        HeatSolver::new(mesh, &HeatOptions::default())?.layer_field(&ends, &FieldOptions::equalised(interval))?;
+    let sliced = slicing::slice(mesh, &field.values, field.layer_interval, &SliceOptions::default())?;
     let graph = graph_gen::build(mesh, &field.values, &sliced)?;
     let order = dfs::dfs(&graph, &sliced)?;
     let layers = curve_adjust::adjust(&sliced, &graph, &order)?;

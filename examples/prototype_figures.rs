@@ -3,7 +3,7 @@
 //!
 //! `cargo run --release --example prototype_figures -- [edge_mm ...]`
 
-use appg::mesh::{SourceSelection, SourceSinks};
+use appg::mesh::{EndsOptions, SourceSinks};
 use appg::prototype::{self, quality::TriangleQuality, PrototypeOptions, Resolution};
 use std::time::Instant;
 
@@ -33,7 +33,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let mesh = build(&options)?;
             let seconds = start.elapsed().as_secs_f64();
             let q = TriangleQuality::of(&mesh);
-            let ss = SourceSinks::select(&mesh, &SourceSelection::Auto, None)?;
+            let ss = SourceSinks::select(&mesh, &EndsOptions::default())?;
             println!(
                 "{name:<13} {:>7.3} {:>9} {:>9} {:>7.2} {:>10.1} {:>14.1} {:>6.3} {:>11.2} {:>12} {:>5} {:>5}",
                 mesh.mean_edge_length(),

@@ -7,8 +7,8 @@
 use appg::curve_adjust::adjust;
 use appg::dfs::{dfs, lfs};
 use appg::graph_gen::{build, TopologyReport};
-use appg::heat_method::{FieldKind, HeatOptions, HeatSolver};
-use appg::mesh::{SourceSelection, SourceSinks};
+use appg::heat_method::{FieldOptions, HeatOptions, HeatSolver};
+use appg::mesh::{EndsOptions, SourceSinks};
 use appg::prototype::{two_branch, PrototypeOptions, Resolution};
 use appg::slicing::{slice, SliceOptions};
 use appg::Mesh;
@@ -37,17 +37,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             ..PrototypeOptions::default()
         };
         let mesh = two_branch(&options)?;
-        let ends = SourceSinks::select(&mesh, &SourceSelection::Auto, None)?;
-        let field = HeatSolver::new(&mesh, &HeatOptions::default())?.layer_field(&ends, FieldKind::Equalised, 20.0)?;
+        let ends = SourceSinks::select(&mesh, &EndsOptions::default())?;
+        let field =
+            HeatSolver::new(&mesh, &HeatOptions::default())?.layer_field(&ends, &FieldOptions::equalised(20.0))?;
         let f = &field.values;
         let runs = 15;
         let (positions, triangles) = (mesh.positions().to_vec(), mesh.triangles().to_vec());
         let mesh_ms = median_ms(runs, || Mesh::from_triangles(positions.clone(), &triangles));
         let slice_options = SliceOptions::default();
-        let layers = slice(&mesh, f, &slice_options)?;
+        let layers = slice(&mesh, f, field.layer_interval, &slice_options)?;
         let graph = build(&mesh, f, &layers)?;
         let order = dfs(&graph, &layers)?;
-        let slice_ms = median_ms(runs, || slice(&mesh, f, &slice_options));
+        let slice_ms = median_ms(runs, || slice(&mesh, f, field.layer_interval, &slice_options));
         let graph_ms = median_ms(runs, || build(&mesh, f, &layers));
         let dfs_ms = median_ms(runs, || dfs(&graph, &layers));
         let lfs_ms = median_ms(runs, || lfs(&graph, &layers));

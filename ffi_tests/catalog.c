@@ -165,20 +165,21 @@ typedef struct {
 static chain build_chain(void) {
     chain c = {0};
     appg_prototype_options po = appg_prototype_options_default();
-    po.resolution = 16;
+    po.resolution.value = 16;
     po.smoothing_rounds = 2;
     OK(appg_prototype_two_branch(&po, &c.mesh, &err));
     OK(appg_mesh_n_vertices(c.mesh, &c.nv, &err));
     OK(appg_ends_select(c.mesh, -1, NULL, 0, NULL, 0, &c.ends, &err));
     appg_heat_options ho = appg_heat_options_default();
     OK(appg_heat_solver_new(c.mesh, &ho, &c.solver, &err));
-    OK(appg_heat_solver_layer_field(c.solver, c.ends, APPG_FIELD_EQUALISED, 20.0, &c.field, &err));
+    appg_field_options fo = appg_field_options_default();
+    OK(appg_heat_solver_layer_field(c.solver, c.ends, &fo, &c.field, &err));
     c.values = malloc(c.nv * sizeof(double));
     CHECK(c.values);
     size_t len = 0;
     OK(appg_layer_field_values(c.field, c.values, c.nv, &len, &err));
     appg_slice_options so = appg_slice_options_default();
-    OK(appg_layers_slice(c.mesh, c.values, c.nv, &so, &c.layers, &err));
+    OK(appg_layers_slice(c.mesh, c.field, &so, &c.layers, &err));
     OK(appg_graph_build(c.mesh, c.values, c.nv, c.layers, &c.graph, &err));
     OK(appg_order_dfs(c.graph, c.layers, &c.order, &err));
     OK(appg_layers_adjust(c.layers, c.graph, c.order, &c.adjusted, &err));
@@ -224,18 +225,38 @@ static void stage_cases(const chain *c) {
          appg_heat_solver_new(c->mesh, &ho, &s, &err));
     ho = appg_heat_options_default();
     ho.boundary = 3;
-    CASE("heat: unknown boundary condition", APPG_STATUS_INVALID_ARGUMENT, "boundary 3", appg_heat_solver_new(c->mesh, &ho, &s, &err));
+    CASE("heat: unknown boundary condition", APPG_STATUS_INVALID_ARGUMENT, "3 is not a known heat boundary condition",
+         appg_heat_solver_new(c->mesh, &ho, &s, &err));
     ho = appg_heat_options_default();
     ho.intrinsic_delaunay = 2;
-    CASE("heat: intrinsic_delaunay neither 0 nor 1", APPG_STATUS_INVALID_ARGUMENT, "intrinsic_delaunay 2",
+    CASE("heat: intrinsic_delaunay neither 0 nor 1", APPG_STATUS_INVALID_ARGUMENT, "2 is neither 0 nor 1",
          appg_heat_solver_new(c->mesh, &ho, &s, &err));
     appg_layer_field *f = NULL;
-    CASE("heat: zero layer interval", APPG_STATUS_INVALID_ARGUMENT, "layer_interval must be a finite number > 0, got 0",
-         appg_heat_solver_layer_field(c->solver, c->ends, APPG_FIELD_GEODESIC, 0.0, &f, &err));
-    CASE("heat: NaN layer interval", APPG_STATUS_INVALID_ARGUMENT, "layer_interval must be a finite number > 0, got NaN",
-         appg_heat_solver_layer_field(c->solver, c->ends, APPG_FIELD_GEODESIC, NAN, &f, &err));
-    CASE("heat: unknown field kind", APPG_STATUS_INVALID_ARGUMENT, "kind 5",
-         appg_heat_solver_layer_field(c->solver, c->ends, 5, 20.0, &f, &err));
+    appg_field_options fo = appg_field_options_default();
+    fo.spacing.value = 0.0;
+    CASE("field: zero layer interval", APPG_STATUS_INVALID_ARGUMENT, "spacing.interval must be a finite number > 0, got 0",
+         appg_heat_solver_layer_field(c->solver, c->ends, &fo, &f, &err));
+    fo.spacing.value = NAN;
+    CASE("field: NaN layer interval", APPG_STATUS_INVALID_ARGUMENT, "layer spacing value NaN is not a finite number",
+         appg_heat_solver_layer_field(c->solver, c->ends, &fo, &f, &err));
+    fo.spacing.value = 1e9;
+    CASE("field: layer interval beyond the farthest sink", APPG_STATUS_INVALID_ARGUMENT, "not shorter than the distance from the source",
+         appg_heat_solver_layer_field(c->solver, c->ends, &fo, &f, &err));
+    fo = appg_field_options_default();
+    fo.kind = 5;
+    CASE("field: unknown field kind", APPG_STATUS_INVALID_ARGUMENT, "5 is not a known field kind",
+         appg_heat_solver_layer_field(c->solver, c->ends, &fo, &f, &err));
+    fo = appg_field_options_default();
+    fo.spacing.kind = APPG_SPACING_COUNT;
+    fo.spacing.value = 1;
+    CASE("field: a layer count of one", APPG_STATUS_INVALID_ARGUMENT, "spacing.count must be at least 2",
+         appg_heat_solver_layer_field(c->solver, c->ends, &fo, &f, &err));
+    fo.spacing.value = 12.5;
+    CASE("field: a layer count that is no whole number", APPG_STATUS_INVALID_ARGUMENT, "12.5",
+         appg_heat_solver_layer_field(c->solver, c->ends, &fo, &f, &err));
+    fo.spacing.kind = 4;
+    CASE("field: unknown spacing kind", APPG_STATUS_INVALID_ARGUMENT, "4 is not a known layer spacing kind",
+         appg_heat_solver_layer_field(c->solver, c->ends, &fo, &f, &err));
     CASE("heat: output buffer too small", APPG_STATUS_BUFFER_TOO_SMALL, "needs",
          appg_heat_solver_distance(c->solver, source, 1, d, 3, &len, &err));
     CHECK(len == c->nv); /* the needed size comes back */
@@ -244,24 +265,23 @@ static void stage_cases(const chain *c) {
     appg_slice_options so = appg_slice_options_default();
     appg_layers *l = NULL;
     CASE("slicing: field shorter than the mesh", APPG_STATUS_INVALID_ARGUMENT, "the field has",
-         appg_layers_slice(c->mesh, c->values, c->nv - 1, &so, &l, &err));
+         appg_layers_slice_values(c->mesh, c->values, c->nv - 1, 20.0, &so, &l, &err));
     double saved = c->values[7];
     c->values[7] = NAN;
-    CASE("slicing: NaN in the field", APPG_STATUS_INVALID_ARGUMENT, "vertex 7", appg_layers_slice(c->mesh, c->values, c->nv, &so, &l, &err));
+    CASE("slicing: NaN in the field", APPG_STATUS_INVALID_ARGUMENT, "vertex 7",
+         appg_layers_slice_values(c->mesh, c->values, c->nv, 20.0, &so, &l, &err));
     c->values[7] = saved;
-    so.layer_interval = -20;
     CASE("slicing: negative layer interval", APPG_STATUS_INVALID_ARGUMENT, "layer interval",
-         appg_layers_slice(c->mesh, c->values, c->nv, &so, &l, &err));
-    so.layer_interval = 1e-9;
+         appg_layers_slice_values(c->mesh, c->values, c->nv, -20.0, &so, &l, &err));
     CASE("slicing: layer interval so small the layers would be countless", APPG_STATUS_INVALID_ARGUMENT, "layers",
-         appg_layers_slice(c->mesh, c->values, c->nv, &so, &l, &err));
-    so.layer_interval = 1e9;
+         appg_layers_slice_values(c->mesh, c->values, c->nv, 1e-9, &so, &l, &err));
     CASE("slicing: layer interval larger than the whole field", APPG_STATUS_INVALID_ARGUMENT, "whole field range",
-         appg_layers_slice(c->mesh, c->values, c->nv, &so, &l, &err));
-    so = appg_slice_options_default();
+         appg_layers_slice_values(c->mesh, c->values, c->nv, 1e9, &so, &l, &err));
     so.saddle_clearance = 0.9;
-    CASE("slicing: saddle clearance out of range", APPG_STATUS_INVALID_ARGUMENT, "saddle clearance",
-         appg_layers_slice(c->mesh, c->values, c->nv, &so, &l, &err));
+    CASE("slicing: saddle clearance out of range", APPG_STATUS_INVALID_ARGUMENT, "saddle_clearance",
+         appg_layers_slice(c->mesh, c->field, &so, &l, &err));
+    so = appg_slice_options_default();
+    CASE("slicing: NULL field", APPG_STATUS_NULL_ARGUMENT, "`field` is NULL", appg_layers_slice(c->mesh, NULL, &so, &l, &err));
 
     appg_graph *g = NULL;
     CASE("graph: NULL layers", APPG_STATUS_NULL_ARGUMENT, "`layers` is NULL", appg_graph_build(c->mesh, c->values, c->nv, NULL, &g, &err));
@@ -307,8 +327,13 @@ static void stage_cases(const chain *c) {
          appg_lattice_build(NULL, c->adjusted, c->graph, c->order, &lo, &lat, &err));
     lo = appg_lattice_options_default();
     lo.offset_mode = 7;
-    CASE("lattice: unknown offset mode", APPG_STATUS_INVALID_ARGUMENT, "offset_mode 7",
+    CASE("lattice: unknown offset mode", APPG_STATUS_INVALID_ARGUMENT, "7 is not a known offset mode",
          appg_lattice_build(NULL, c->adjusted, c->graph, c->order, &lo, &lat, &err));
+    lo = appg_lattice_options_default();
+    lo.strut_diameter = 12;
+    CASE("lattice: strut diameter beyond the shortest strut", APPG_STATUS_INVALID_ARGUMENT, "strut_diameter 12 mm must be below strut_min",
+         appg_lattice_build(NULL, c->adjusted, c->graph, c->order, &lo, &lat, &err));
+    lo = appg_lattice_options_default();
     lo.offset_mode = APPG_OFFSET_SURFACE_NORMAL;
     CASE("lattice: surface-normal offsets without the mesh", APPG_STATUS_INVALID_ARGUMENT, "needs the mesh",
          appg_lattice_build(NULL, c->adjusted, c->graph, c->order, &lo, &lat, &err));
@@ -316,9 +341,8 @@ static void stage_cases(const chain *c) {
 
     appg_path_options pao = appg_path_options_default();
     appg_path *p = NULL;
-    pao.strut_min = 90;
-    CASE("path: min strut length above the max", APPG_STATUS_INVALID_ARGUMENT, "strut_min 90 mm must be below strut_max 80 mm",
-         appg_path_build(c->lattice, c->graph, c->adjusted, &pao, &p, &err));
+    pao.travel_speed = NAN;
+    CASE("path: NaN travel speed", APPG_STATUS_INVALID_ARGUMENT, "travel_speed", appg_path_build(c->lattice, c->graph, c->adjusted, &pao, &p, &err));
     pao = appg_path_options_default();
     pao.max_tilt_deg = 120;
     CASE("path: tilt limit beyond 90 degrees", APPG_STATUS_INVALID_ARGUMENT, "max_tilt_deg",
@@ -329,25 +353,40 @@ static void stage_cases(const chain *c) {
     CASE("path: NULL lattice", APPG_STATUS_NULL_ARGUMENT, "`lattice` is NULL",
          appg_path_build(NULL, c->graph, c->adjusted, &pao, &p, &err));
 
-    CASE("export: unknown format", APPG_STATUS_INVALID_ARGUMENT, "export format 9", appg_path_export(c->path, 9, NULL, 0, &len, &err));
+    appg_export *x = NULL;
+    CASE("export: unknown format", APPG_STATUS_INVALID_ARGUMENT, "format 9 is not an export format", appg_path_export(c->path, 9, NULL, &x, &err));
     double small[8];
     CASE("mesh: positions buffer too small", APPG_STATUS_BUFFER_TOO_SMALL, "`xyz` needs",
          appg_mesh_positions(c->mesh, small, 8, &len, &err));
     CHECK(len == 3 * c->nv); /* the needed size comes back */
-    CASE("export: KRL into a missing directory", APPG_STATUS_IO, "no/such/dir", appg_path_export_krl(c->path, "no/such/dir", &err));
+    OK(appg_path_export(c->path, APPG_EXPORT_KRL, NULL, &x, &err));
+    CASE("export: KRL into a missing directory", APPG_STATUS_IO, "no/such/dir", appg_export_write_dir(x, "no/such/dir", &err));
+    CASE("export: a file index out of range", APPG_STATUS_INVALID_ARGUMENT, "file 999 does not exist",
+         appg_export_file_text(x, 999, NULL, 0, &len, &err));
+    appg_export_free(x);
+    x = NULL;
     CASE("export: misspelt robot setting", APPG_STATUS_INVALID_ARGUMENT, "unknown field `tool_number`",
-         appg_path_export_with_settings(c->path, APPG_EXPORT_RAPID, "{\"rapid\": {\"tool_number\": 1}}", NULL, 0, &len, &err));
+         appg_path_export(c->path, APPG_EXPORT_RAPID, "{\"rapid\": {\"tool_number\": 1}}", &x, &err));
     CASE("export: KRL $OUT beyond the controller", APPG_STATUS_INVALID_ARGUMENT, "$OUT[1..4096], got 5000",
-         appg_path_export_krl_with_settings(c->path, "{\"krl\": {\"extruder_output\": 5000}}", ".", &err));
+         appg_path_export(c->path, APPG_EXPORT_KRL, "{\"krl\": {\"extruder_output\": 5000}}", &x, &err));
     CASE("export: settings that are not JSON", APPG_STATUS_INVALID_ARGUMENT, "export settings",
-         appg_path_export_with_settings(c->path, APPG_EXPORT_GCODE, "tool=3", NULL, 0, &len, &err));
+         appg_path_export(c->path, APPG_EXPORT_GCODE, "tool=3", &x, &err));
+    CASE("export: settings that are a JSON array", APPG_STATUS_INVALID_ARGUMENT, "export settings must be a JSON object",
+         appg_path_export(c->path, APPG_EXPORT_GCODE, "[1, 2]", &x, &err));
+    CHECK(x == NULL);
 
-    CASE("pipeline: malformed JSON options", APPG_STATUS_INVALID_ARGUMENT, "options_json",
-         appg_pipeline_run(c->mesh, "{\"layer_interval\": ", NULL, NULL, &p, &err));
-    CASE("pipeline: unknown option", APPG_STATUS_INVALID_ARGUMENT, "unknown field `layer_spacing`",
-         appg_pipeline_run(c->mesh, "{\"layer_spacing\": 20}", NULL, NULL, &p, &err));
+    CASE("pipeline: malformed JSON options", APPG_STATUS_INVALID_ARGUMENT, "options:",
+         appg_pipeline_run(c->mesh, "{\"field\": ", NULL, NULL, &p, &err));
+    CASE("pipeline: unknown option (the flat options of ABI 2)", APPG_STATUS_INVALID_ARGUMENT, "unknown field `layer_interval`",
+         appg_pipeline_run(c->mesh, "{\"layer_interval\": 20}", NULL, NULL, &p, &err));
+    CASE("pipeline: options that are a JSON array", APPG_STATUS_INVALID_ARGUMENT, "options must be a JSON object",
+         appg_pipeline_run(c->mesh, "[]", NULL, NULL, &p, &err));
+    CASE("pipeline: a stage's options that are no object", APPG_STATUS_INVALID_ARGUMENT, "options.lattice must be a JSON object",
+         appg_pipeline_run(c->mesh, "{\"lattice\": 15}", NULL, NULL, &p, &err));
+    CASE("pipeline: an enum value in the wrong spelling", APPG_STATUS_INVALID_ARGUMENT, "unknown variant `Equalised`",
+         appg_pipeline_run(c->mesh, "{\"field\": {\"kind\": \"Equalised\"}}", NULL, NULL, &p, &err));
     CASE("pipeline: huge layer count", APPG_STATUS_INVALID_ARGUMENT, "layer",
-         appg_pipeline_run(c->mesh, "{\"layer_count\": 4000000000}", NULL, NULL, &p, &err));
+         appg_pipeline_run(c->mesh, "{\"field\": {\"spacing\": {\"count\": 4000000000}}}", NULL, NULL, &p, &err));
     appg_cancel_token *token = NULL;
     OK(appg_cancel_token_new(&token, &err));
     OK(appg_cancel_token_cancel(token, &err));
@@ -356,7 +395,7 @@ static void stage_cases(const chain *c) {
     appg_cancel_token_free(token);
     CHECK(p == NULL);
 
-    CASE("any call: a bug inside the library (forced panic)", APPG_STATUS_PANIC, "appg_debug_panic was called", appg_debug_panic(&err));
+    CASE("any call: a bug inside the library (forced panic)", APPG_STATUS_PANIC, "appg_test_panic was called", appg_test_panic(&err));
 }
 
 int main(int argc, char **argv) {
@@ -386,11 +425,12 @@ int main(int argc, char **argv) {
     appg_lattice_free(NULL);
     appg_path_free(NULL);
     appg_cancel_token_free(NULL);
+    appg_export_free(NULL);
     appg_error_free(NULL);
-    CHECK(appg_debug_panic(NULL) == APPG_STATUS_PANIC);
+    CHECK(appg_test_panic(NULL) == APPG_STATUS_PANIC);
     fprintf(doc, "\nEvery `appg_*_free(NULL)` is a no-op (checked for all %d handle types and the error object); freeing a\n"
                  "handle twice is undefined. A NULL `err` is allowed everywhere: the status is still returned.\n",
-            10);
+            11);
     CHECK(fclose(doc) == 0);
     for (int i = 0; i < n_cases; i++) free(messages[i]);
     CHECK(n_cases >= 30);

@@ -28,8 +28,8 @@ int main(void) {
     appg_error_free(NULL);
 
     /* A panic inside the library comes back as a status; the process goes on. */
-    EXPECT(APPG_STATUS_PANIC, "appg_debug_panic was called", appg_debug_panic(&err));
-    CHECK(appg_debug_panic(NULL) == APPG_STATUS_PANIC);
+    EXPECT(APPG_STATUS_PANIC, "appg_test_panic was called", appg_test_panic(&err));
+    CHECK(appg_test_panic(NULL) == APPG_STATUS_PANIC);
     appg_error *stale = (appg_error *)&stale; /* *err is written, never read */
     size_t n = 0;
     CHECK(appg_mesh_n_vertices(NULL, &n, &stale) == APPG_STATUS_NULL_ARGUMENT);
@@ -37,7 +37,7 @@ int main(void) {
     CHECK(strstr(appg_error_message(stale), "`mesh` is NULL") != NULL);
     appg_error_free(stale);
     for (int i = 0; i < 3; i++) {
-        EXPECT(APPG_STATUS_PANIC, "panic", appg_debug_panic(&err));
+        EXPECT(APPG_STATUS_PANIC, "panic", appg_test_panic(&err));
     }
     puts("core: ok");
     return 0;

@@ -24,9 +24,9 @@ static void check_tube(const appg_mesh *m, size_t loops) {
 
 int main(void) {
     appg_prototype_options o = appg_prototype_options_default();
-    CHECK(o.height == 700.0 && o.resolution_kind == APPG_RESOLUTION_SEGMENTS_AROUND_ROOT && o.resolution == 48.0);
+    CHECK(o.height == 700.0 && o.resolution.kind == APPG_RESOLUTION_SEGMENTS_AROUND_ROOT && o.resolution.value == 48.0);
     CHECK(o.branch_count == 3 && o.blend > 0.0);
-    o.resolution = 16; /* coarse: the harness also runs under valgrind */
+    o.resolution.value = 16; /* coarse: the harness also runs under valgrind */
     o.smoothing_rounds = 2;
 
     appg_mesh *m = NULL;
@@ -70,11 +70,11 @@ int main(void) {
     /* bad options and skeletons */
     appg_mesh *untouched = (appg_mesh *)&untouched, *const sentinel = untouched;
     appg_prototype_options bad = o;
-    bad.resolution_kind = 7;
-    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "resolution_kind 7", appg_prototype_two_branch(&bad, &untouched, &err));
+    bad.resolution.kind = 7;
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "7 is not a known resolution kind", appg_prototype_two_branch(&bad, &untouched, &err));
     bad = o;
-    bad.resolution = 2.5;
-    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "resolution 2.5", appg_prototype_two_branch(&bad, &untouched, &err));
+    bad.resolution.value = 2.5;
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "2.5", appg_prototype_two_branch(&bad, &untouched, &err));
     bad = o;
     bad.height = -700;
     EXPECT(APPG_STATUS_INVALID_ARGUMENT, "height", appg_prototype_two_branch(&bad, &untouched, &err));
@@ -84,8 +84,8 @@ int main(void) {
     bad.branch_count = 9;
     EXPECT(APPG_STATUS_INVALID_ARGUMENT, "9", appg_prototype_multi_branch(&bad, &untouched, &err));
     bad = o;
-    bad.resolution_kind = APPG_RESOLUTION_EDGE_LENGTH;
-    bad.resolution = 60.0; /* 5 edges around the 50 mm leaves */
+    bad.resolution.kind = APPG_RESOLUTION_EDGE_LENGTH;
+    bad.resolution.value = 60.0; /* 5 edges around the 50 mm leaves */
     EXPECT(APPG_STATUS_INVALID_ARGUMENT, "too coarse", appg_prototype_two_branch(&bad, &untouched, &err));
     parents[2] = 3;
     EXPECT(APPG_STATUS_INVALID_ARGUMENT, "node 2 has parent 3", appg_prototype_from_skeleton(nodes, radii, parents, 4, &o, &untouched, &err));

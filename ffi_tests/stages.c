@@ -61,7 +61,7 @@ static void on_progress(void *userdata, uint32_t stage, const char *name) {
 
 int main(void) {
     appg_prototype_options po = appg_prototype_options_default();
-    po.resolution = 16;
+    po.resolution.value = 16;
     po.smoothing_rounds = 2;
     appg_mesh *mesh = NULL;
     OK(appg_prototype_two_branch(&po, &mesh, &err));
@@ -126,7 +126,7 @@ int main(void) {
     appg_heat_solver *no_solver = NULL;
     appg_heat_options bad_ho = ho;
     bad_ho.boundary = 3;
-    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "boundary 3", appg_heat_solver_new(mesh, &bad_ho, &no_solver, &err));
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "3 is not a known heat boundary condition", appg_heat_solver_new(mesh, &bad_ho, &no_solver, &err));
     bad_ho = ho;
     bad_ho.time_step_factor = -1;
     EXPECT(APPG_STATUS_INVALID_ARGUMENT, "time_step_factor", appg_heat_solver_new(mesh, &bad_ho, &no_solver, &err));
@@ -135,7 +135,12 @@ int main(void) {
     CHECK(no_solver == NULL);
 
     appg_layer_field *field = NULL;
-    OK(appg_heat_solver_layer_field(solver, ends, APPG_FIELD_EQUALISED, 20.0, &field, &err));
+    appg_field_options fo = appg_field_options_default();
+    CHECK(fo.kind == APPG_FIELD_EQUALISED && fo.spacing.kind == APPG_SPACING_INTERVAL && fo.spacing.value == 20.0);
+    OK(appg_heat_solver_layer_field(solver, ends, &fo, &field, &err));
+    double interval = 0;
+    OK(appg_layer_field_interval(field, &interval, &err));
+    CHECK(interval == 20.0);
     double sink_values[2];
     uint32_t sink_layers[2];
     OK(appg_layer_field_sink_values(field, sink_values, 2, &len, &err));
@@ -149,18 +154,24 @@ int main(void) {
     double *values = grab_field(field, nv);
     for (size_t i = 0; i < n_source; i++) CHECK_NEAR(values[source[i]], 0.0, 1e-9);
     appg_layer_field *no_field = NULL;
-    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "kind 5", appg_heat_solver_layer_field(solver, ends, 5, 20.0, &no_field, &err));
-    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "layer_interval", appg_heat_solver_layer_field(solver, ends, APPG_FIELD_GEODESIC, 0.0, &no_field, &err));
-    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "layer_interval", appg_heat_solver_layer_field(solver, ends, APPG_FIELD_GEODESIC, NAN, &no_field, &err));
-    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`ends`", appg_heat_solver_layer_field(solver, NULL, APPG_FIELD_GEODESIC, 20.0, &no_field, &err));
+    appg_field_options bad_fo = fo;
+    bad_fo.kind = 5;
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "5 is not a known field kind", appg_heat_solver_layer_field(solver, ends, &bad_fo, &no_field, &err));
+    bad_fo = fo;
+    bad_fo.spacing.value = 0.0;
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "spacing.interval", appg_heat_solver_layer_field(solver, ends, &bad_fo, &no_field, &err));
+    bad_fo.spacing.value = NAN;
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "NaN", appg_heat_solver_layer_field(solver, ends, &bad_fo, &no_field, &err));
+    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`ends`", appg_heat_solver_layer_field(solver, NULL, &fo, &no_field, &err));
+    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`options`", appg_heat_solver_layer_field(solver, ends, NULL, &no_field, &err));
     EXPECT(APPG_STATUS_NULL_ARGUMENT, "`field`", appg_layer_field_values(NULL, values, nv, &len, &err));
     CHECK(no_field == NULL);
 
     /* --- slicing --- */
     appg_slice_options so = appg_slice_options_default();
-    CHECK(so.layer_interval == 20.0 && so.layer_count == 0);
+    CHECK(so.min_loop_length == 0.0 && so.saddle_clearance == 0.05);
     appg_layers *layers = NULL;
-    OK(appg_layers_slice(mesh, values, nv, &so, &layers, &err));
+    OK(appg_layers_slice(mesh, field, &so, &layers, &err));
     size_t n_curves = 0, n_levels = 0;
     OK(appg_layers_n_curves(layers, &n_curves, &err));
     EXPECT(APPG_STATUS_BUFFER_TOO_SMALL, NULL, appg_layers_levels(layers, NULL, 0, &n_levels, &err));
@@ -178,23 +189,28 @@ int main(void) {
     }
     OK(appg_layers_warnings(layers, text, sizeof text, &len, &err));
     appg_layers *no_layers = NULL;
-    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "the field has", appg_layers_slice(mesh, values, nv - 1, &so, &no_layers, &err));
+    /* The same field's values sliced at its interval: the same layers. */
+    appg_layers *again = NULL;
+    OK(appg_layers_slice_values(mesh, values, nv, interval, &so, &again, &err));
+    size_t n_again = 0;
+    OK(appg_layers_n_curves(again, &n_again, &err));
+    CHECK(n_again == n_curves);
+    appg_layers_free(again);
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "the field has", appg_layers_slice_values(mesh, values, nv - 1, 20.0, &so, &no_layers, &err));
     double saved = values[7];
     values[7] = NAN;
-    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "vertex 7", appg_layers_slice(mesh, values, nv, &so, &no_layers, &err));
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "vertex 7", appg_layers_slice_values(mesh, values, nv, 20.0, &so, &no_layers, &err));
     values[7] = saved;
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "layer interval", appg_layers_slice_values(mesh, values, nv, -20.0, &so, &no_layers, &err));
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, NULL, appg_layers_slice_values(mesh, values, nv, 1e-9, &so, &no_layers, &err));
     appg_slice_options bad_so = so;
-    bad_so.layer_interval = -20;
-    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "layer interval", appg_layers_slice(mesh, values, nv, &bad_so, &no_layers, &err));
-    bad_so.layer_interval = 1e-9;
-    EXPECT(APPG_STATUS_INVALID_ARGUMENT, NULL, appg_layers_slice(mesh, values, nv, &bad_so, &no_layers, &err));
-    bad_so = so;
     bad_so.saddle_clearance = 0.9;
-    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "saddle clearance", appg_layers_slice(mesh, values, nv, &bad_so, &no_layers, &err));
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "saddle_clearance", appg_layers_slice(mesh, field, &bad_so, &no_layers, &err));
     bad_so = so;
     bad_so.min_loop_length = NAN;
-    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "min_loop_length", appg_layers_slice(mesh, values, nv, &bad_so, &no_layers, &err));
-    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`field` is NULL", appg_layers_slice(mesh, NULL, nv, &so, &no_layers, &err));
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "min_loop_length must be a number (or 0 for none), got NaN", appg_layers_slice(mesh, field, &bad_so, &no_layers, &err));
+    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`field` is NULL", appg_layers_slice(mesh, NULL, &so, &no_layers, &err));
+    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`values` is NULL", appg_layers_slice_values(mesh, NULL, nv, 20.0, &so, &no_layers, &err));
     EXPECT(APPG_STATUS_NULL_ARGUMENT, "`layers`", appg_layers_n_curves(NULL, &len, &err));
     CHECK(no_layers == NULL);
 
@@ -296,7 +312,8 @@ int main(void) {
 
     /* --- lattice --- */
     appg_lattice_options lo = appg_lattice_options_default();
-    CHECK(lo.offset == 30.0 && lo.offset_mode == APPG_OFFSET_CENTRE_VECTOR && lo.weave_pattern == 0);
+    CHECK(lo.offset == 30.0 && lo.offset_mode == APPG_OFFSET_CENTRE_VECTOR && lo.weave_pattern == APPG_WEAVE_ZERO_ONE);
+    CHECK(lo.strut_min == 10.0 && lo.strut_max == 80.0 && lo.strut_diameter == 2.0);
     appg_lattice *lattice = NULL;
     OK(appg_lattice_build(NULL, adjusted, graph, order, &lo, &lattice, &err));
     size_t n_xyz = 0, n_paths = 0, n_struts2 = 0, n_kinds = 0;
@@ -317,7 +334,10 @@ int main(void) {
     appg_lattice *no_lattice = NULL;
     appg_lattice_options bad_lo = lo;
     bad_lo.offset_mode = 7;
-    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "offset_mode 7", appg_lattice_build(NULL, adjusted, graph, order, &bad_lo, &no_lattice, &err));
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "7 is not a known offset mode", appg_lattice_build(NULL, adjusted, graph, order, &bad_lo, &no_lattice, &err));
+    bad_lo = lo;
+    bad_lo.weave_pattern = 2;
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "2 is not a known weave pattern", appg_lattice_build(NULL, adjusted, graph, order, &bad_lo, &no_lattice, &err));
     bad_lo = lo;
     bad_lo.node_interval = -1;
     EXPECT(APPG_STATUS_INVALID_ARGUMENT, "node_interval", appg_lattice_build(NULL, adjusted, graph, order, &bad_lo, &no_lattice, &err));
@@ -329,7 +349,7 @@ int main(void) {
 
     /* --- path --- */
     appg_path_options pao = appg_path_options_default();
-    CHECK(pao.speed == 0.03 && pao.strut_min == 10.0 && pao.strut_max == 80.0);
+    CHECK(pao.speed == 0.03 && pao.travel_speed == 0.0 && pao.max_tilt_deg == 30.0);
     appg_path *path = NULL;
     OK(appg_path_build(lattice, graph, adjusted, &pao, &path, &err));
     size_t n_v3 = 0, n_a3 = 0, n_vn = 0, n_vk = 0;
@@ -352,21 +372,35 @@ int main(void) {
     CHECK(strstr(report, "\"printability\"") && strstr(report, "\"figures\""));
     appg_path *no_path = NULL;
     appg_path_options bad_pao = pao;
-    bad_pao.strut_min = 90;
-    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "strut_min", appg_path_build(lattice, graph, adjusted, &bad_pao, &no_path, &err));
+    bad_pao.max_tilt_deg = 95;
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "max_tilt_deg", appg_path_build(lattice, graph, adjusted, &bad_pao, &no_path, &err));
+    /* The path checks the lattice's own strut range (issue 11): a narrower range set on the
+       lattice alone reaches the report, nothing to keep equal by hand. */
+    appg_lattice_options narrow_lo = lo;
+    narrow_lo.strut_min = 14;
+    appg_lattice *narrow = NULL;
+    OK(appg_lattice_build(NULL, adjusted, graph, order, &narrow_lo, &narrow, &err));
+    OK(appg_path_build(narrow, graph, adjusted, &pao, &no_path, &err));
+    OK(appg_path_report_json(no_path, report, sizeof report, &len, &err));
+    CHECK(strstr(report, "\"min_mm\":10") == NULL); /* no strut judged against the path's old default range */
+    CHECK(strstr(report, "\"n_violations\":0") != NULL);
+    appg_path_free(no_path);
+    appg_lattice_free(narrow);
+    no_path = NULL;
     EXPECT(APPG_STATUS_NULL_ARGUMENT, "`lattice`", appg_path_build(NULL, graph, adjusted, &pao, &no_path, &err));
 
     /* --- the whole pipeline in one call, with progress --- */
     progress_calls = 0;
-    OK(appg_pipeline_run(mesh, "{\"layer_interval\": 20}", on_progress, &progress_calls, &no_path, &err));
+    OK(appg_pipeline_run(mesh, "{\"field\": {\"spacing\": {\"interval\": 20}}}", on_progress, &progress_calls, &no_path, &err));
     CHECK(progress_calls == 9);
     size_t n_pipe = 0;
     EXPECT(APPG_STATUS_BUFFER_TOO_SMALL, NULL, appg_path_visits_xyz(no_path, NULL, 0, &n_pipe, &err));
     CHECK(n_pipe > 0);
     appg_path_free(no_path);
     no_path = NULL;
-    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "options_json", appg_pipeline_run(mesh, "{\"layer_interval\": ", NULL, NULL, &no_path, &err));
-    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "layer_interval", appg_pipeline_run(mesh, "{\"layer_interval\": -3}", NULL, NULL, &no_path, &err));
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "options:", appg_pipeline_run(mesh, "{\"field\": ", NULL, NULL, &no_path, &err));
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "field.spacing.interval",
+           appg_pipeline_run(mesh, "{\"field\": {\"spacing\": {\"interval\": -3}}}", NULL, NULL, &no_path, &err));
     EXPECT(APPG_STATUS_NULL_ARGUMENT, "`mesh`", appg_pipeline_run(NULL, NULL, NULL, NULL, &no_path, &err));
     CHECK(no_path == NULL);
     appg_path_free(path);

@@ -59,12 +59,13 @@ static int run_chain(void *arg) {
     appg_ends *ends = NULL;
     OK(appg_ends_select(j->mesh, -1, NULL, 0, NULL, 0, &ends, &err));
     appg_layer_field *field = NULL;
-    OK(appg_heat_solver_layer_field(j->solver, ends, APPG_FIELD_EQUALISED, 20.0, &field, &err));
+    appg_field_options fo = appg_field_options_default();
+    OK(appg_heat_solver_layer_field(j->solver, ends, &fo, &field, &err));
     r->field = grab_doubles(field_values, field, &r->n_field);
     CHECK(r->n_field == nv);
     appg_slice_options so = appg_slice_options_default();
     appg_layers *layers = NULL, *adjusted = NULL;
-    OK(appg_layers_slice(j->mesh, r->field, nv, &so, &layers, &err));
+    OK(appg_layers_slice(j->mesh, field, &so, &layers, &err));
     appg_graph *graph = NULL;
     OK(appg_graph_build(j->mesh, r->field, nv, layers, &graph, &err));
     appg_order *order = NULL;
@@ -224,7 +225,7 @@ static void cancellation(const appg_mesh *mesh) {
 
 int main(void) {
     appg_prototype_options po = appg_prototype_options_default();
-    po.resolution = 16;
+    po.resolution.value = 16;
     po.smoothing_rounds = 2;
     appg_mesh *mesh = NULL;
     OK(appg_prototype_two_branch(&po, &mesh, &err));

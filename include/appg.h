@@ -4,7 +4,7 @@
  * Conventions: README.md, section "C API conventions".
  *
  * Threads: every handle (appg_mesh, appg_ends, appg_heat_solver, appg_layer_field, appg_layers,
- * appg_graph, appg_order, appg_lattice, appg_path, appg_error) is immutable once made, so any
+ * appg_graph, appg_order, appg_lattice, appg_path, appg_export, appg_error) is immutable once made, so any
  * number of threads may call functions taking it as `const` at once; results do not depend on
  * the thread count (ffi_tests/threads.c: 8 threads on one mesh and one heat solver, bit-identical).
  * appg_cancel_token_cancel may be called from any thread while runs use the token. Not
@@ -47,6 +47,12 @@
 #define APPG_EXPORT_PLY 4
 
 /**
+ * `appg_path_export` format: KUKA KRL, a main program `.src` + `.dat` and, for long paths,
+ * numbered sub-programs it calls.
+ */
+#define APPG_EXPORT_KRL 5
+
+/**
  * `appg_graph_branch_parents` value of a branch without parent (a root).
  */
 #define APPG_NO_PARENT UINT32_MAX
@@ -67,14 +73,25 @@
 #define APPG_HEAT_BOUNDARY_AVERAGE 2
 
 /**
- * `kind` of `appg_heat_solver_layer_field`: the geodesic distance from the source.
+ * `appg_field_options.kind`: the geodesic distance from the source.
  */
 #define APPG_FIELD_GEODESIC 0
 
 /**
- * `kind` of `appg_heat_solver_layer_field`: every sink an isoline a whole number of layers up.
+ * `appg_field_options.kind`: every sink an isoline a whole number of layers up.
  */
 #define APPG_FIELD_EQUALISED 1
+
+/**
+ * `appg_layer_spacing.kind`: `value` is the distance between layers (mm).
+ */
+#define APPG_SPACING_INTERVAL 0
+
+/**
+ * `appg_layer_spacing.kind`: `value` is the number of levels from the source to the farthest
+ * sink (a whole number >= 2).
+ */
+#define APPG_SPACING_COUNT 1
 
 /**
  * `appg_lattice_options.offset_mode`: external nodes offset from the curve centre through the node.
@@ -117,12 +134,22 @@
 #define APPG_STRUT_TRAVEL 4
 
 /**
- * `appg_prototype_options.resolution_kind`: `resolution` is the number of edges around the root tube.
+ * `appg_lattice_options.weave_pattern`: the paper's {0;1}.
+ */
+#define APPG_WEAVE_ZERO_ONE 0
+
+/**
+ * `appg_lattice_options.weave_pattern`: {1;0}, the zigzags leaning the other way.
+ */
+#define APPG_WEAVE_ONE_ZERO 1
+
+/**
+ * `appg_resolution.kind`: `value` is the number of edges around the root tube (whole, >= 8).
  */
 #define APPG_RESOLUTION_SEGMENTS_AROUND_ROOT 0
 
 /**
- * `appg_prototype_options.resolution_kind`: `resolution` is the target edge length in mm.
+ * `appg_resolution.kind`: `value` is the target edge length in mm.
  */
 #define APPG_RESOLUTION_EDGE_LENGTH 1
 
@@ -131,7 +158,7 @@
  * a `#[repr(C)]` struct changes (structs only gain fields at the end); a host compares it with
  * `appg_abi_version()` at load time and refuses a library of another generation.
  */
-#define APPG_ABI_VERSION 2
+#define APPG_ABI_VERSION 3
 
 /**
  * The outcome of a call. `APPG_STATUS_OK` (0) is success; every other value is a failure whose
@@ -217,6 +244,12 @@ typedef struct appg_ends appg_ends;
 typedef struct appg_error appg_error;
 
 /**
+ * The files of one export of a path, generated once: one file for most formats, a main program
+ * and its parts for KRL. Immutable; shareable between threads.
+ */
+typedef struct appg_export appg_export;
+
+/**
  * The graph of curves (skeleton tree): nodes are curves, edges join curves bounding one band
  * of mesh. Immutable; shareable between threads.
  */
@@ -260,7 +293,8 @@ typedef struct appg_order appg_order;
 typedef struct appg_path appg_path;
 
 /**
- * Options of `appg_heat_solver_new`; start from `appg_heat_options_default()`.
+ * Options of `appg_heat_solver_new`; start from `appg_heat_options_default()`. The heat method
+ * owns these; no later stage asks for them again.
  */
 typedef struct appg_heat_options {
   /**
@@ -279,11 +313,40 @@ typedef struct appg_heat_options {
 } appg_heat_options;
 
 /**
- * Options of `appg_lattice_build`; start from `appg_lattice_options_default()`.
+ * The layer spacing: one value, which the layer field resolves into the interval that it rounds
+ * the sinks to and that `appg_layers_slice` cuts at.
+ */
+typedef struct appg_layer_spacing {
+  /**
+   * `APPG_SPACING_INTERVAL` or `APPG_SPACING_COUNT`.
+   */
+  uint32_t kind;
+  /**
+   * The interval (mm) or the count, by `kind`.
+   */
+  double value;
+} appg_layer_spacing;
+
+/**
+ * Options of `appg_heat_solver_layer_field`; start from `appg_field_options_default()`. The
+ * layer field owns the layer spacing: the layers sliced from the field take its interval.
+ */
+typedef struct appg_field_options {
+  /**
+   * `APPG_FIELD_GEODESIC` or `APPG_FIELD_EQUALISED`.
+   */
+  uint32_t kind;
+  struct appg_layer_spacing spacing;
+} appg_field_options;
+
+/**
+ * Options of `appg_lattice_build`; start from `appg_lattice_options_default()`. The lattice owns
+ * the strut facts: `appg_path_build` checks the struts against this range, and the exports
+ * extrude this diameter, read from the lattice (no later stage asks for them again).
  */
 typedef struct appg_lattice_options {
   /**
-   * Target arc length between nodes of a layer (mm).
+   * Target arc length between nodes of a layer (mm; default 15).
    */
   double node_interval;
   /**
@@ -295,29 +358,25 @@ typedef struct appg_lattice_options {
    */
   uint32_t offset_mode;
   /**
-   * Weaving pattern: 0 = the paper's {0;1}, 1 = {1;0} (zigzags leaning the other way).
+   * `APPG_WEAVE_ZERO_ONE` (the paper's {0;1}) or `APPG_WEAVE_ONE_ZERO`.
    */
   uint32_t weave_pattern;
   /**
    * Printable strut length range (mm; the paper: 10-80): node counts keep struts inside it.
-   * Keep equal to the path options' range.
    */
   double strut_min;
   double strut_max;
+  /**
+   * Diameter of an extruded strut (mm; default 2): the G-code's flow.
+   */
+  double strut_diameter;
 } appg_lattice_options;
 
 /**
- * Options of `appg_layers_slice`; start from `appg_slice_options_default()`.
+ * Options of `appg_layers_slice`; start from `appg_slice_options_default()`. The interval between
+ * levels is not one of them: it comes with the field (`appg_layer_field_interval`).
  */
 typedef struct appg_slice_options {
-  /**
-   * Distance between levels in field units (mm for a distance field).
-   */
-  double layer_interval;
-  /**
-   * When > 0: this many levels spread evenly over the field instead of `layer_interval`.
-   */
-  uint32_t layer_count;
   /**
    * Closed loops shorter than this (mm) are dropped; <= 0: half the layer interval.
    */
@@ -386,7 +445,8 @@ typedef struct appg_boundary_loop {
 } appg_boundary_loop;
 
 /**
- * Options of `appg_path_build`; start from `appg_path_options_default()`.
+ * Options of `appg_path_build`; start from `appg_path_options_default()`. The strut range is
+ * not one of them: the printability report checks the lattice's own (`appg_lattice_options`).
  */
 typedef struct appg_path_options {
   /**
@@ -394,7 +454,7 @@ typedef struct appg_path_options {
    */
   double speed;
   /**
-   * Tool speed of travels (m/s).
+   * Tool speed of travels (m/s); <= 0: the printing speed.
    */
   double travel_speed;
   /**
@@ -405,11 +465,6 @@ typedef struct appg_path_options {
    * Dwell at each node after an extruded strut (s).
    */
   double dwell;
-  /**
-   * Printable strut length range (mm): `strut_min < strut_max`.
-   */
-  double strut_min;
-  double strut_max;
 } appg_path_options;
 
 /**
@@ -432,6 +487,20 @@ typedef void (*appg_stage_progress_fn)(void *userdata,
                                        double fraction);
 
 /**
+ * How fine a prototype mesh is: one value of the kind `kind`.
+ */
+typedef struct appg_resolution {
+  /**
+   * `APPG_RESOLUTION_SEGMENTS_AROUND_ROOT` or `APPG_RESOLUTION_EDGE_LENGTH`.
+   */
+  uint32_t kind;
+  /**
+   * Edges around the root tube, or the edge length in mm, by `kind`.
+   */
+  double value;
+} appg_resolution;
+
+/**
  * Options of the prototype builders; start from `appg_prototype_options_default()`.
  */
 typedef struct appg_prototype_options {
@@ -439,14 +508,7 @@ typedef struct appg_prototype_options {
    * Height of the presets in mm (the paper's prototype: 700); ignored by `from_skeleton`.
    */
   double height;
-  /**
-   * `APPG_RESOLUTION_SEGMENTS_AROUND_ROOT` or `APPG_RESOLUTION_EDGE_LENGTH`.
-   */
-  uint32_t resolution_kind;
-  /**
-   * Edges around the root tube, or the edge length in mm, by `resolution_kind`.
-   */
-  double resolution;
+  struct appg_resolution resolution;
   /**
    * Branch count of `multi_branch` (2..=6).
    */
@@ -569,58 +631,75 @@ const char *appg_error_message(const struct appg_error *error);
 void appg_error_free(struct appg_error *error);
 
 /**
- * For tests of the panic boundary only: panics inside the library and returns what a host gets
- * for an internal bug, `APPG_STATUS_PANIC` with a message; the process keeps running.
+ * Test-only, not part of the supported API (it may change or go without an ABI generation):
+ * panics inside the library and returns what a host gets for an internal bug,
+ * `APPG_STATUS_PANIC` with a message, so a host's tests can check that the process keeps running.
  *
  * Ownership: `*err` (when `err` is not NULL) receives an error the caller frees. Thread-safe.
  */
-appg_status appg_debug_panic(struct appg_error **err);
+appg_status appg_test_panic(struct appg_error **err);
 
 /**
- * Writes `path` in `format` (`APPG_EXPORT_*`, default settings) as NUL-terminated text into
- * `text`; `*len` receives the size needed including the NUL (BUFFER_TOO_SMALL leaves `text`
- * untouched, so `NULL, 0` asks for the size). Nullability: `text` may be NULL when `capacity` is 0.
- * Thread-safe.
+ * Exports `path` in `format` (`APPG_EXPORT_*`) with the robot and printer settings
+ * `settings_json`, a JSON object `{"krl": {...}, "rapid": {...}, "gcode": {...}}` (e.g.
+ * `{"rapid": {"tool": "nozzle", "wobj": "table"}}`; fields missing take their defaults, an
+ * unknown field is INVALID_ARGUMENT naming it), or NULL for the defaults. The G-code extrudes the
+ * strut diameter of the path's lattice. Read the files with `appg_export_n_files`,
+ * `appg_export_file_name` and `appg_export_file_text`, or write them with `appg_export_write_dir`.
+ *
+ * Nullability: `settings_json` may be NULL. Ownership: on success `*out` is new; free it with
+ * `appg_export_free`; on failure `*out` is NULL. Thread-safe.
  */
 appg_status appg_path_export(const struct appg_path *path,
                              uint32_t format,
-                             char *text,
-                             size_t capacity,
-                             size_t *len,
+                             const char *settings_json,
+                             struct appg_export **out,
                              struct appg_error **err);
 
 /**
- * `appg_path_export` with the robot and printer settings `settings_json`, a JSON object
- * `{"krl": {...}, "rapid": {...}, "gcode": {...}}` (e.g. `{"rapid": {"tool": "nozzle", "wobj":
- * "table"}}`; fields missing take their defaults, an unknown field is INVALID_ARGUMENT naming it),
- * or NULL for the defaults. Thread-safe.
+ * Frees an export. NULL is a no-op; freeing twice is undefined.
  */
-appg_status appg_path_export_with_settings(const struct appg_path *path,
-                                           uint32_t format,
-                                           const char *settings_json,
-                                           char *text,
-                                           size_t capacity,
-                                           size_t *len,
-                                           struct appg_error **err);
+void appg_export_free(struct appg_export *export_);
 
 /**
- * Writes `path` as a KUKA KRL program (`appg_print.src` + `.dat`, split into numbered parts
- * called from the main one when large; default settings) into the existing directory `dir`.
- * Nullability: no pointer may be NULL. Thread-safe (distinct directories).
+ * The number of files of the export. Thread-safe.
  */
-appg_status appg_path_export_krl(const struct appg_path *path,
-                                 const char *dir,
-                                 struct appg_error **err);
+appg_status appg_export_n_files(const struct appg_export *export_,
+                                size_t *n,
+                                struct appg_error **err);
 
 /**
- * `appg_path_export_krl` with the settings `settings_json` (see
- * `appg_path_export_with_settings`; its `krl` object sets the program name, base, tool and the
- * extruder's `$OUT`), or NULL for the defaults. Thread-safe (distinct directories).
+ * The name of file `index` (`appg_print.src`, `path.csv`, ...) as a NUL-terminated string into
+ * `name`; `*len` receives its size including the NUL. Thread-safe.
  */
-appg_status appg_path_export_krl_with_settings(const struct appg_path *path,
-                                               const char *settings_json,
-                                               const char *dir,
-                                               struct appg_error **err);
+appg_status appg_export_file_name(const struct appg_export *export_,
+                                  size_t index,
+                                  char *name,
+                                  size_t capacity,
+                                  size_t *len,
+                                  struct appg_error **err);
+
+/**
+ * The text of file `index` as a NUL-terminated string into `text`; `*len` receives its size
+ * including the NUL (BUFFER_TOO_SMALL leaves `text` untouched, so `NULL, 0` asks for the size;
+ * the text is not generated again). Thread-safe.
+ */
+appg_status appg_export_file_text(const struct appg_export *export_,
+                                  size_t index,
+                                  char *text,
+                                  size_t capacity,
+                                  size_t *len,
+                                  struct appg_error **err);
+
+/**
+ * Writes every file of the export into the existing directory `dir` (UTF-8). A KRL export
+ * first removes the part files (`NAME_NNN.src` / `.dat`) an earlier, longer export of the same
+ * program name left there, so the directory holds exactly what the main program calls.
+ * Thread-safe (distinct directories).
+ */
+appg_status appg_export_write_dir(const struct appg_export *export_,
+                                  const char *dir,
+                                  struct appg_error **err);
 
 /**
  * Builds the curve graph of `layers`, sliced from `field` (`n_field` values, one per vertex of
@@ -740,6 +819,11 @@ appg_status appg_graph_warnings(const struct appg_graph *graph,
 struct appg_heat_options appg_heat_options_default(void);
 
 /**
+ * The default field options (equalised, 20 mm layers). Thread-safe.
+ */
+struct appg_field_options appg_field_options_default(void);
+
+/**
  * Builds the operators and factorises the heat and Poisson systems of `mesh` (the expensive
  * step; every later solve reuses it).
  *
@@ -774,19 +858,26 @@ appg_status appg_heat_solver_distance(const struct appg_heat_solver *solver,
                                       struct appg_error **err);
 
 /**
- * The layer field of `kind` (`APPG_FIELD_GEODESIC` or `APPG_FIELD_EQUALISED`) from the source
- * of `ends` towards its sinks, for slicing every `layer_interval` mm.
+ * The layer field of `options.kind` from the source of `ends` towards its sinks, its spacing
+ * resolved into the interval `appg_layer_field_interval` gives (and `appg_layers_slice` uses).
  *
- * Nullability: `solver`, `ends` and `out` must not be NULL; `ends` must come from the solver's
- * mesh. Ownership: on success `*out` is a new field the caller frees with
+ * Nullability: `solver`, `ends`, `options` and `out` must not be NULL; `ends` must come from the
+ * solver's mesh. Ownership: on success `*out` is a new field the caller frees with
  * `appg_layer_field_free`. Thread-safe.
  */
 appg_status appg_heat_solver_layer_field(const struct appg_heat_solver *solver,
                                          const struct appg_ends *ends,
-                                         uint32_t kind,
-                                         double layer_interval,
+                                         const struct appg_field_options *options,
                                          struct appg_layer_field **out,
                                          struct appg_error **err);
+
+/**
+ * The distance between layers (mm) the field's spacing resolved to: its sinks lie on multiples
+ * of it. Thread-safe.
+ */
+appg_status appg_layer_field_interval(const struct appg_layer_field *field,
+                                      double *interval,
+                                      struct appg_error **err);
 
 /**
  * Frees a layer field. NULL is a no-op; freeing twice is undefined.
@@ -795,7 +886,7 @@ void appg_layer_field_free(struct appg_layer_field *field);
 
 /**
  * The field's value per vertex (mm) into `values`; `*len` receives `n_vertices`. This array is
- * what `appg_layers_slice` and `appg_graph_build` take (a host may edit it in between).
+ * what `appg_graph_build` takes (and `appg_layers_slice_values`, for a host that edits it).
  * Nullability: `values` may be NULL when `capacity` is 0. Thread-safe.
  */
 appg_status appg_layer_field_values(const struct appg_layer_field *field,
@@ -835,7 +926,8 @@ appg_status appg_layer_field_warnings(const struct appg_layer_field *field,
                                       struct appg_error **err);
 
 /**
- * The default lattice options (30 mm nodes, 30 mm offset, centre vectors, pattern {0;1}). Thread-safe.
+ * The default lattice options (15 mm nodes, 30 mm offset, centre vectors, pattern {0;1},
+ * struts 10-80 mm of 2 mm diameter). Thread-safe.
  */
 struct appg_lattice_options appg_lattice_options_default(void);
 
@@ -899,7 +991,7 @@ appg_status appg_lattice_strut_kinds(const struct appg_lattice *lattice,
                                      struct appg_error **err);
 
 /**
- * The default slicing options (20 mm layers). Thread-safe.
+ * The default slicing options. Thread-safe.
  */
 struct appg_slice_options appg_slice_options_default(void);
 
@@ -907,14 +999,33 @@ struct appg_slice_options appg_slice_options_default(void);
  * Slices `field` (`n_field` values, one per vertex of `mesh`) into layers.
  *
  * Nullability: `mesh`, `field`, `options` and `out` must not be NULL. Ownership: on success
- * `*out` is new; free it with `appg_layers_free`. Thread-safe.
+ * Slices the layer field `field` into the printing layers: one level every
+ * `appg_layer_field_interval(field)` mm from the source, so every sink of an equalised field is
+ * a level.
+ *
+ * Nullability: no argument but `err` may be NULL; `field` must come from `mesh`. Ownership: on
+ * success `*out` is new; free it with `appg_layers_free`. Thread-safe.
  */
 appg_status appg_layers_slice(const struct appg_mesh *mesh,
-                              const double *field,
-                              size_t n_field,
+                              const struct appg_layer_field *field,
                               const struct appg_slice_options *options,
                               struct appg_layers **out,
                               struct appg_error **err);
+
+/**
+ * Slices any per-vertex scalar field `values` (`n_values` = the mesh's vertex count; e.g. a
+ * layer field a host edited) at every `interval` field units from its minimum.
+ *
+ * Nullability: no pointer but `err` may be NULL. Ownership: on success `*out` is new; free it
+ * with `appg_layers_free`. Thread-safe.
+ */
+appg_status appg_layers_slice_values(const struct appg_mesh *mesh,
+                                     const double *values,
+                                     size_t n_values,
+                                     double interval,
+                                     const struct appg_slice_options *options,
+                                     struct appg_layers **out,
+                                     struct appg_error **err);
 
 /**
  * Frees layers. NULL is a no-op; freeing twice is undefined.
@@ -1213,13 +1324,13 @@ appg_status appg_order_jump_travel(const struct appg_order *order,
                                    struct appg_error **err);
 
 /**
- * The default path options (the paper's: 0.03 m/s, 30 deg, struts 10-80 mm). Thread-safe.
+ * The default path options (the paper's: 0.03 m/s, 30 deg). Thread-safe.
  */
 struct appg_path_options appg_path_options_default(void);
 
 /**
  * Sequences the lattice into node visits with tool axes, speeds and travels, and checks
- * printability (strut lengths, tilts).
+ * printability (strut lengths against the lattice's range, supports, tilts).
  *
  * Nullability: no argument but `err` may be NULL; the handles must belong together.
  * Ownership: on success `*out` is new; free it with `appg_path_free`. Thread-safe.
@@ -1282,9 +1393,11 @@ appg_status appg_path_report_json(const struct appg_path *path,
 
 /**
  * Runs the whole pipeline on `mesh` (source/sinks, heat method, slicing, graph, order, curve
- * adjust, lattice, path) for hosts that want one step. `options_json` is a JSON object of
- * pipeline options (fields missing take their defaults; e.g. `{"layer_interval": 15}` or
- * `{"heat": {"intrinsic_delaunay": true}}`), or NULL for all defaults. `progress` (may be NULL) is called on the calling thread as each stage starts.
+ * adjust, lattice, path) for hosts that want one step. `options_json` is a JSON object of the
+ * stages' options, nested by stage as docs/options.md lists them (fields missing take their
+ * defaults, unknown ones are INVALID_ARGUMENT; e.g. `{"field": {"spacing": {"interval": 15}}}`
+ * or `{"lattice": {"strut_min": 14}, "heat": {"intrinsic_delaunay": true}}`), or NULL for all
+ * defaults. `progress` (may be NULL) is called on the calling thread as each stage starts.
  *
  * Ownership: on success `*out` is the path; free it with `appg_path_free`. Thread-safe: several
  * threads may run pipelines on one mesh at once, with bit-identical results.
@@ -1346,7 +1459,7 @@ appg_status appg_pipeline_run_monitored(const struct appg_mesh *mesh,
                                         struct appg_error **err);
 
 /**
- * The default prototype options (700 mm high). Thread-safe.
+ * The default prototype options (700 mm high, 48 edges around the root). Thread-safe.
  */
 struct appg_prototype_options appg_prototype_options_default(void);
 

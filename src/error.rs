@@ -52,11 +52,9 @@ impl fmt::Display for Error {
 impl std::error::Error for Error {}
 
 /// Shorthand for `Err(Error::InvalidArgument(format!(...)))`.
-#[allow(unused_macros)]
 macro_rules! invalid_arg {
     ($($t:tt)*) => { Err($crate::error::Error::InvalidArgument(format!($($t)*))) };
 }
-#[allow(unused_imports)]
 pub(crate) use invalid_arg;
 
 /// Checks that a parameter is finite and strictly positive.

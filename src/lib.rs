@@ -15,6 +15,7 @@ pub mod heat_method;
 pub mod lattice;
 pub mod mesh;
 pub mod monitor;
+pub mod options;
 pub mod path;
 pub mod pipeline;
 pub mod prototype;

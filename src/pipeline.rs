@@ -1,128 +1,71 @@
 //! The whole workflow of the paper (Fig. 3) in one call: source/sinks -> HeatMethod -> Slicing ->
 //! GraphGen -> DFS -> CurveAdjust -> Lattice -> Path, each stage timed.
 //!
-//! [`PipelineOptions`] holds the user's parameters with the paper's defaults; it is what
-//! `appg run` flags and a host's JSON options string set. Each stage's own option struct is
-//! built from it on top of that stage's defaults.
+//! [`PipelineOptions`] holds each stage's own options struct, as the stage declares it: what
+//! `appg run` flags, a host's JSON options string and the ABI's option structs set. Nothing is
+//! copied between them: a quantity two stages need is owned by the earlier one and read from its
+//! result (the layer interval from the layer field, the strut range from the lattice).
 
 use crate::curve_adjust;
-use crate::dfs::{self, Order};
-use crate::error::{require_positive, Error, Result};
-use crate::export::json::{MeshSummary, ResultDocument, StageTiming};
+use crate::dfs::{self, Order, OrderKind};
+use crate::error::{Error, Result};
 use crate::graph_gen::{self, CurveGraph, TopologyReport};
-use crate::heat_method::{FieldKind, HeatOptions, HeatSolver, LayerField};
+use crate::heat_method::{FieldOptions, HeatOptions, HeatSolver, LayerField};
 use crate::lattice::{Lattice, LatticeOptions};
-use crate::mesh::{Mesh, SourceSelection, SourceSinks};
+use crate::mesh::{EndsOptions, Mesh, SourceSinks};
 use crate::monitor::Monitor;
 use crate::path::{Figures, Path, PathOptions};
 use crate::slicing::{self, Layers, SliceOptions};
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
-/// Which traversal orders the layers (paper 3.3).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum OrderKind {
-    /// Depth-first: one branch finished before the next (the paper's choice).
-    #[default]
-    Dfs,
-    /// Layer-first: by height over all branches.
-    Lfs,
-}
-
-/// The user's parameters. Defaults are the paper's: 30 mm offset, 30 deg tilt, 0.03 m/s,
-/// struts 10-80 mm, DFS order; the layer and node intervals default to the stages' own.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// The options of every stage (in JSON, fields missing take their defaults: the paper's 30 mm
+/// offset, 30 deg tilt, 0.03 m/s, struts 10-80 mm and DFS order). The field reference is
+/// docs/options.md.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(default, deny_unknown_fields)]
 pub struct PipelineOptions {
-    pub source: SourceSelection,
-    /// Explicit sink vertices (split into loops); `None`: every other boundary loop.
-    pub sinks: Option<Vec<u32>>,
-    pub field: FieldKind,
-    /// Distance between layers along the field (mm).
-    pub layer_interval: f64,
-    /// A layer count instead of the interval (`None`: use the interval).
-    pub layer_count: Option<u32>,
-    /// Target distance between nodes along a layer (mm).
-    pub node_interval: f64,
-    /// Printable distance of the external nodes (mm).
-    pub offset: f64,
-    /// Largest nozzle tilt from gravity (deg).
-    pub max_tilt_deg: f64,
-    /// Printing speed (m/s).
-    pub speed: f64,
-    /// Dwell at each node after a strut (s).
-    pub dwell: f64,
-    pub strut_min: f64,
-    pub strut_max: f64,
-    pub order: OrderKind,
-    /// The heat method's time step factor, boundary condition and intrinsic Delaunay switch.
+    /// The source (printing base) and the sinks.
+    pub ends: EndsOptions,
     pub heat: HeatOptions,
-}
-
-impl Default for PipelineOptions {
-    fn default() -> Self {
-        let slice = SliceOptions::default();
-        let lattice = LatticeOptions::default();
-        let path = PathOptions::default();
-        PipelineOptions {
-            source: SourceSelection::Auto,
-            sinks: None,
-            field: FieldKind::default(),
-            layer_interval: slice.layer_interval,
-            layer_count: None,
-            node_interval: lattice.node_interval,
-            offset: lattice.offset,
-            max_tilt_deg: path.max_tilt_deg,
-            speed: path.speed,
-            dwell: path.dwell,
-            strut_min: path.strut_min,
-            strut_max: path.strut_max,
-            order: OrderKind::Dfs,
-            heat: HeatOptions::default(),
-        }
-    }
+    /// The layer field and the layer spacing.
+    pub field: FieldOptions,
+    pub slice: SliceOptions,
+    pub order: OrderKind,
+    pub lattice: LatticeOptions,
+    pub path: PathOptions,
 }
 
 impl PipelineOptions {
-    /// Refuses parameters no stage could use, naming the parameter.
+    /// Parses a JSON options document (see [`crate::options::from_json`]) and validates it.
+    pub fn from_json(text: &str) -> Result<PipelineOptions> {
+        let options: PipelineOptions = crate::options::from_json("options", text)?;
+        options.validate()?;
+        Ok(options)
+    }
+
+    /// Refuses parameters no stage could use before any stage runs, naming the parameter by its
+    /// place in the options (`lattice.node_interval`).
     pub fn validate(&self) -> Result<()> {
-        require_positive("layer_interval", self.layer_interval)?;
-        require_positive("node_interval", self.node_interval)?;
-        require_positive("offset", self.offset)?;
-        require_positive("heat.time_step_factor", self.heat.time_step_factor)?;
-        if self.layer_count == Some(0) {
-            return Err(Error::InvalidArgument("layer count must be >= 1".into()));
-        }
-        self.path_options().validate()
+        let within = |section: &str, checked: Result<()>| {
+            checked.map_err(|e| match e {
+                Error::InvalidArgument(m) => Error::InvalidArgument(format!("{section}.{m}")),
+                other => other,
+            })
+        };
+        within("heat", self.heat.validate())?;
+        within("field", self.field.validate())?;
+        within("slice", self.slice.validate())?;
+        within("lattice", self.lattice.validate())?;
+        within("path", self.path.validate())
     }
+}
 
-    fn slice_options(&self) -> SliceOptions {
-        SliceOptions {
-            layer_interval: self.layer_interval,
-            layer_count: self.layer_count.unwrap_or(0),
-            ..SliceOptions::default()
-        }
-    }
-
-    fn lattice_options(&self) -> LatticeOptions {
-        LatticeOptions {
-            node_interval: self.node_interval,
-            offset: self.offset,
-            ..LatticeOptions::default()
-        }
-    }
-
-    fn path_options(&self) -> PathOptions {
-        PathOptions {
-            speed: self.speed,
-            travel_speed: self.speed,
-            max_tilt_deg: self.max_tilt_deg,
-            dwell: self.dwell,
-            strut_min: self.strut_min,
-            strut_max: self.strut_max,
-        }
-    }
+/// Wall-clock time of one stage.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StageTiming {
+    pub stage: String,
+    pub seconds: f64,
 }
 
 /// Everything a run produced.
@@ -219,10 +162,11 @@ struct Skeleton {
 }
 
 fn skeleton(mesh: &Mesh, options: &PipelineOptions, st: &mut Stages) -> Result<Skeleton> {
-    let source_sinks = st.run(|_| SourceSinks::select(mesh, &options.source, options.sinks.as_deref()))?;
+    let source_sinks = st.run(|_| SourceSinks::select(mesh, &options.ends))?;
     let solver = st.run(|m| HeatSolver::new_monitored(mesh, &options.heat, m))?;
-    let field = st.run(|m| solver.layer_field_monitored(&source_sinks, options.field, options.layer_interval, m))?;
-    let layers = st.run(|m| slicing::slice_monitored(mesh, &field.values, &options.slice_options(), m))?;
+    let field = st.run(|m| solver.layer_field_monitored(&source_sinks, &options.field, m))?;
+    let interval = field.layer_interval;
+    let layers = st.run(|m| slicing::slice_monitored(mesh, &field.values, interval, &options.slice, m))?;
     let graph = st.run(|_| graph_gen::build(mesh, &field.values, &layers))?;
     Ok(Skeleton {
         source_sinks,
@@ -300,13 +244,10 @@ pub fn run_monitored(
         layers: raw_layers,
         graph,
     } = skeleton(mesh, options, &mut st)?;
-    let order = st.run(|_| match options.order {
-        OrderKind::Dfs => dfs::dfs(&graph, &raw_layers),
-        OrderKind::Lfs => dfs::lfs(&graph, &raw_layers),
-    })?;
+    let order = st.run(|_| dfs::order(&graph, &raw_layers, options.order))?;
     let layers = st.run(|_| curve_adjust::adjust(&raw_layers, &graph, &order))?;
-    let lattice = st.run(|m| Lattice::build_monitored(&layers, &graph, &order, &options.lattice_options(), m))?;
-    let path = st.run(|m| Path::build_monitored(&lattice, &graph, &layers, &options.path_options(), m))?;
+    let lattice = st.run(|m| Lattice::build_monitored(Some(mesh), &layers, &graph, &order, &options.lattice, m))?;
+    let path = st.run(|m| Path::build_monitored(&lattice, &graph, &layers, &options.path, m))?;
     let timings = st.timings;
     let topology = TopologyReport::new(&graph);
     let mut figures = Figures::compute(&lattice, &path, &layers);
@@ -328,29 +269,6 @@ pub fn run_monitored(
         timings,
         warnings,
     })
-}
-
-impl PipelineResult {
-    /// The `result.json` document of this run.
-    pub fn document<'a>(&'a self, mesh: &Mesh, options: &PipelineOptions) -> ResultDocument<'a> {
-        ResultDocument {
-            options: serde_json::to_value(options).ok(),
-            mesh: Some(MeshSummary::of(mesh)),
-            source_sinks: Some(&self.source_sinks),
-            field: Some(&self.field.values),
-            layers: Some(&self.layers),
-            graph: Some(&self.graph),
-            topology: Some(&self.topology),
-            order: Some(&self.order),
-            lattice: Some(&self.lattice),
-            visits: Some(&self.path.visits),
-            printability: Some(&self.path.report),
-            figures: Some(&self.figures),
-            timings: self.timings.clone(),
-            warnings: self.warnings.clone(),
-            ..ResultDocument::new()
-        }
-    }
 }
 
 #[cfg(test)]
@@ -381,60 +299,62 @@ mod tests {
     #[test]
     fn defaults_are_the_papers() {
         let o = PipelineOptions::default();
-        assert_eq!((o.offset, o.max_tilt_deg, o.speed), (30.0, 30.0, 0.03));
-        assert_eq!((o.strut_min, o.strut_max), (10.0, 80.0));
+        assert_eq!(
+            (o.lattice.offset, o.path.max_tilt_deg, o.path.speed),
+            (30.0, 30.0, 0.03)
+        );
+        assert_eq!((o.lattice.strut_min, o.lattice.strut_max), (10.0, 80.0));
         assert_eq!(o.order, OrderKind::Dfs);
-        assert_eq!(o.source, SourceSelection::Auto);
+        assert_eq!(o.ends.source, crate::mesh::SourceSelection::Auto);
         assert!(o.validate().is_ok());
     }
 
     #[test]
     fn options_from_partial_json() {
-        let json = r#"{"offset": 25, "order": "lfs", "heat": {"intrinsic_delaunay": true}}"#;
-        let o: PipelineOptions = serde_json::from_str(json).unwrap();
-        assert_eq!(o.offset, 25.0);
+        let json = r#"{"lattice": {"offset": 25, "weave_pattern": "one_zero"}, "order": "lfs",
+            "field": {"spacing": {"count": 30}}, "ends": {"source": {"loop": 1}},
+            "heat": {"intrinsic_delaunay": true}}"#;
+        let o = PipelineOptions::from_json(json).unwrap();
+        assert_eq!(o.lattice.offset, 25.0);
+        assert_eq!(o.lattice.weave_pattern, crate::lattice::WeavePattern::OneZero);
+        assert_eq!(o.lattice.node_interval, LatticeOptions::default().node_interval);
         assert_eq!(o.order, OrderKind::Lfs);
-        assert_eq!(o.speed, PipelineOptions::default().speed);
+        assert_eq!(o.field.spacing, crate::heat_method::LayerSpacing::Count(30));
+        assert_eq!(o.ends.source, crate::mesh::SourceSelection::Loop(1));
+        assert_eq!(o.path, PathOptions::default());
         assert!(o.heat.intrinsic_delaunay);
         assert_eq!(o.heat.time_step_factor, HeatOptions::default().time_step_factor);
-        let e = serde_json::from_str::<PipelineOptions>(r#"{"heat": {"boundary": "dirichlet", "m": 2}}"#);
-        assert!(e.unwrap_err().to_string().contains("unknown field `m`"));
         let back: PipelineOptions = serde_json::from_value(serde_json::to_value(&o).unwrap()).unwrap();
         assert_eq!(back, o);
+        for (bad, says) in [
+            (r#"{"heat": {"boundary": "dirichlet", "m": 2}}"#, "unknown field `m`"),
+            (r#"{"strut_min": 14}"#, "unknown field `strut_min`"),
+            (r#"{"field": {"kind": "Equalised"}}"#, "unknown variant `Equalised`"),
+            ("[]", "options must be a JSON object"),
+            (r#"{"lattice": [15, 30]}"#, "options.lattice must be a JSON object"),
+            (
+                r#"{"lattice": {"strut_min": 90}}"#,
+                "lattice.strut_min 90 mm must be below strut_max",
+            ),
+        ] {
+            let e = PipelineOptions::from_json(bad).unwrap_err().to_string();
+            assert!(e.contains(says), "{bad}: {e}");
+        }
     }
 
     #[test]
     fn impossible_options_name_the_parameter() {
-        let bad = [
-            PipelineOptions {
-                layer_interval: f64::NAN,
-                ..PipelineOptions::default()
-            },
-            PipelineOptions {
-                node_interval: 0.0,
-                ..PipelineOptions::default()
-            },
-            PipelineOptions {
-                strut_min: 90.0,
-                ..PipelineOptions::default()
-            },
-            PipelineOptions {
-                layer_count: Some(0),
-                ..PipelineOptions::default()
-            },
-            PipelineOptions {
-                heat: HeatOptions {
-                    time_step_factor: -2.0,
-                    ..HeatOptions::default()
-                },
-                ..PipelineOptions::default()
-            },
-        ];
+        let mut bad = vec![PipelineOptions::default(); 5];
+        bad[0].field.spacing = crate::heat_method::LayerSpacing::Interval(f64::NAN);
+        bad[1].lattice.node_interval = 0.0;
+        bad[2].lattice.strut_min = 90.0;
+        bad[3].field.spacing = crate::heat_method::LayerSpacing::Count(0);
+        bad[4].heat.time_step_factor = -2.0;
         for (o, name) in bad.iter().zip([
-            "layer_interval",
-            "node_interval",
-            "strut_min",
-            "layer count",
+            "field.spacing.interval",
+            "lattice.node_interval",
+            "lattice.strut_min",
+            "field.spacing.count",
             "heat.time_step_factor",
         ]) {
             let e = run(&cylinder(), o).unwrap_err().to_string();
@@ -443,7 +363,7 @@ mod tests {
     }
 
     #[test]
-    fn run_times_every_stage_and_exports_the_document() {
+    fn run_times_every_stage() {
         let mesh = cylinder();
         let mut seen = Vec::new();
         let r = run_with_progress(&mesh, &PipelineOptions::default(), &mut |i, name| {
@@ -460,10 +380,6 @@ mod tests {
         assert!(r.figures.ct_s >= staged, "CT covers every stage");
         assert_eq!(r.topology.n_branches, 1);
         assert!(!r.path.visits.is_empty());
-        let doc = serde_json::to_value(r.document(&mesh, &PipelineOptions::default())).unwrap();
-        assert_eq!(doc["mesh"]["n_vertices"], mesh.n_vertices());
-        assert_eq!(doc["visits"].as_array().unwrap().len(), r.path.visits.len());
-        assert_eq!(doc["options"]["offset"], 30.0);
     }
 
     #[test]

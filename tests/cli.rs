@@ -144,13 +144,35 @@ fn impossible_parameters_are_one_line() {
     let dir = tmp("parameters");
     let mesh = cylinder_obj(&dir);
     let m = mesh.to_str().unwrap();
+    // Each names the field and the flag that set it.
     for (flag, value, needle) in [
-        ("--offset", "-5", "offset"),
-        ("--speed", "0", "speed"),
-        ("--layer-interval", "nan", "layer_interval"),
-        ("--node-interval", "-1", "node_interval"),
-        ("--max-tilt", "120", "max_tilt"),
-        ("--layers", "0", "layer count"),
+        (
+            "--offset",
+            "-5",
+            "lattice.offset must be a finite number > 0, got -5 (set by --offset)",
+        ),
+        (
+            "--speed",
+            "0",
+            "path.speed must be a finite number > 0, got 0 (set by --speed)",
+        ),
+        (
+            "--layer-interval",
+            "nan",
+            "--layer-interval must be a finite number, got NaN",
+        ),
+        ("--node-interval", "-1", "lattice.node_interval"),
+        (
+            "--max-tilt",
+            "120",
+            "path.max_tilt_deg must be in (0, 90] degrees, got 120 (set by --max-tilt)",
+        ),
+        ("--layers", "0", "field.spacing.count must be at least 2"),
+        (
+            "--strut-min",
+            "90",
+            "lattice.strut_min 90 mm must be below strut_max 80 mm (set by --strut-min)",
+        ),
         ("--source", "loop:99", "loop 99"),
     ] {
         assert_one_line_error(&appg(&["run", m, flag, value, "-o", dir.to_str().unwrap()]), 1, needle);
@@ -247,7 +269,7 @@ fn topology_json_has_the_counts() {
     assert_eq!(json["joints"], 0);
     assert_eq!(json["leaves"], 1);
     assert_eq!(json["cycles"], 0);
-    assert_eq!(json["class"], "SingleTube");
+    assert_eq!(json["class"], "single_tube");
 }
 
 #[test]
@@ -361,5 +383,87 @@ fn demo_writes_everything_and_the_table() {
             "{picture}.png is not blank: {inked} pixels drawn"
         );
         assert!(out.join(format!("{picture}.svg")).is_file());
+    }
+}
+
+#[test]
+fn flags_and_the_options_file_write_the_same_nested_fields() {
+    let dir = tmp("options-file");
+    let mesh = cylinder_obj(&dir);
+    let (out, file) = (dir.join("out"), dir.join("options.json"));
+    std::fs::write(
+        &file,
+        r#"{"lattice": {"strut_min": 12, "node_interval": 20}, "field": {"spacing": {"count": 8}}, "order": "lfs"}"#,
+    )
+    .unwrap();
+    let (m, o, f) = (mesh.to_str().unwrap(), out.to_str().unwrap(), file.to_str().unwrap());
+    let run = appg(&[
+        "run",
+        m,
+        "-o",
+        o,
+        "--options",
+        f,
+        "--strut-min",
+        "14",
+        "--weave-pattern",
+        "one_zero",
+        "--json",
+    ]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("result.json")).unwrap()).unwrap();
+    let options = &doc["options"];
+    assert_eq!(options["lattice"]["strut_min"], 14.0, "the flag overrides the file");
+    assert_eq!(
+        options["lattice"]["node_interval"], 20.0,
+        "the file's other fields stay"
+    );
+    assert_eq!(options["lattice"]["weave_pattern"], "one_zero");
+    assert_eq!(options["field"]["spacing"]["count"], 8);
+    assert_eq!(options["order"], "lfs");
+    assert_eq!(
+        doc["layers"]["levels"].as_array().unwrap().len(),
+        8,
+        "the count reached the field and the slicer"
+    );
+    let lengths = doc["printability"]["strut_lengths_mm"].as_array().unwrap();
+    assert!(
+        lengths.iter().all(|l| l.as_f64().unwrap() >= 14.0),
+        "the strut range reached the lattice"
+    );
+    // The old flat spelling is refused, naming the field.
+    std::fs::write(&file, r#"{"strut_min": 14}"#).unwrap();
+    assert_one_line_error(
+        &appg(&["run", m, "-o", o, "--options", f]),
+        1,
+        "unknown field `strut_min`",
+    );
+    std::fs::write(&file, "[]").unwrap();
+    assert_one_line_error(&appg(&["run", m, "-o", o, "--options", f]), 1, "must be a JSON object");
+}
+
+#[test]
+fn run_help_shows_every_option_flag_with_the_librarys_default() {
+    let help = appg(&["run", "--help"]);
+    let text = String::from_utf8_lossy(&help.stdout);
+    for (flag, default) in [
+        ("--layer-interval", "[default: 20.0]"),
+        ("--node-interval", "[default: 15.0]"),
+        ("--offset ", "[default: 30.0]"),
+        ("--max-tilt", "[default: 30.0]"),
+        ("--speed", "[default: 0.03]"),
+        ("--field", "[default: equalised]"),
+        ("--strut-min", "[default: 10.0]"),
+        ("--strut-max", "[default: 80.0]"),
+        ("--dwell", "[default: 0.0]"),
+        ("--order", "[default: dfs]"),
+    ] {
+        let line = text
+            .lines()
+            .position(|l| l.contains(flag))
+            .unwrap_or_else(|| panic!("no {flag} in\n{text}"));
+        let entry: String = text.lines().skip(line).take(3).collect();
+        assert!(entry.contains(default), "{flag}: {entry}");
     }
 }

@@ -6,7 +6,7 @@ mod common;
 
 use appg::export::gcode::{self, GcodeOptions};
 use appg::export::json::{ResultDocument, SCHEMA_VERSION};
-use appg::export::krl::{KrlFile, KrlOptions, KrlProgram};
+use appg::export::krl::{KrlOptions, KrlProgram};
 use appg::export::rapid::{self, RapidOptions};
 use appg::path::Visit;
 use nalgebra::{Point3, Quaternion, Rotation3, UnitQuaternion, Vector3};
@@ -128,15 +128,7 @@ fn read_krl(files: &HashMap<String, String>, name: &str, out: u32) -> Vec<Move> 
 
 fn krl_files(visits: &[Visit], options: &KrlOptions) -> HashMap<String, String> {
     let program = KrlProgram::new(visits, options).unwrap();
-    program
-        .files()
-        .into_iter()
-        .map(|f: KrlFile| {
-            let mut buf = Vec::new();
-            program.write(f, &mut buf).unwrap();
-            (program.file_name(f), String::from_utf8(buf).unwrap())
-        })
-        .collect()
+    program.files().unwrap().into_iter().map(|f| (f.name, f.text)).collect()
 }
 
 #[test]
@@ -173,7 +165,8 @@ fn krl_writes_its_files_to_a_directory() {
         max_moves_per_file: 300,
         ..KrlOptions::default()
     };
-    let written = KrlProgram::new(&visits, &options).unwrap().write_dir(&dir).unwrap();
+    let files = KrlProgram::new(&visits, &options).unwrap().files().unwrap();
+    let written = appg::export::write_files(&dir, &files).unwrap();
     let files: HashMap<String, String> = written
         .iter()
         .map(|p| {
@@ -268,7 +261,7 @@ fn gcode_reads_back_as_the_path() {
     let visits = path();
     let options = GcodeOptions::default();
     let mut buf = Vec::new();
-    gcode::write(&visits, &options, &mut buf).unwrap();
+    gcode::write(&visits, 2.0, &options, &mut buf).unwrap();
     let text = String::from_utf8(buf).unwrap();
     let mut moves: Vec<Move> = Vec::new();
     let mut filament = Vec::new();
@@ -303,7 +296,7 @@ fn gcode_reads_back_as_the_path() {
     for (i, pair) in visits.windows(2).enumerate() {
         let strut = (pair[1].position - pair[0].position).norm();
         let expected = if pair[1].extrude {
-            strut * options.e_per_mm()
+            strut * options.e_per_mm(2.0)
         } else {
             0.0
         };

@@ -1,8 +1,8 @@
 //! The heat method on the paper's prototypes: distances agree with a reference geodesic and with
 //! the skeleton, and the layer fields have the properties the slicer relies on.
 
-use appg::heat_method::{FieldKind, HeatOptions, HeatSolver};
-use appg::mesh::{SourceSelection, SourceSinks};
+use appg::heat_method::{FieldOptions, HeatOptions, HeatSolver};
+use appg::mesh::{EndsOptions, SourceSinks};
 use appg::prototype::{self, two_branch_skeleton, PrototypeOptions, Resolution, Skeleton};
 
 #[path = "support/steiner.rs"]
@@ -30,7 +30,7 @@ fn two_branch_sink_distances_match_the_geodesic_and_the_skeleton() {
     };
     let mesh = prototype::two_branch(&options).unwrap();
     let skeleton = two_branch_skeleton(options.height).unwrap();
-    let ends = SourceSinks::select(&mesh, &SourceSelection::Auto, None).unwrap();
+    let ends = SourceSinks::select(&mesh, &EndsOptions::default()).unwrap();
     let solver = HeatSolver::new(&mesh, &HeatOptions::default()).unwrap();
     let heat = solver.distance(&ends.source).unwrap();
     let coarse = steiner::SteinerGraph::new(&mesh, COARSE_POINTS_PER_EDGE).distance(&ends.source);
@@ -128,7 +128,7 @@ fn slender_two_branch_sinks_are_within_one_percent_of_the_skeleton() {
         ..PrototypeOptions::default()
     };
     let mesh = prototype::from_skeleton(&slender, &options).unwrap();
-    let ends = SourceSinks::select(&mesh, &SourceSelection::Auto, None).unwrap();
+    let ends = SourceSinks::select(&mesh, &EndsOptions::default()).unwrap();
     let d = HeatSolver::new(&mesh, &HeatOptions::default())
         .unwrap()
         .distance(&ends.source)
@@ -225,7 +225,7 @@ fn the_prototypes_are_already_intrinsic_delaunay() {
         ("multi-branch", prototype::multi_branch(&options).unwrap()),
         ("multi-level", prototype::multi_level(&options).unwrap()),
     ] {
-        let ends = SourceSinks::select(&mesh, &SourceSelection::Auto, None).unwrap();
+        let ends = SourceSinks::select(&mesh, &EndsOptions::default()).unwrap();
         let own = HeatSolver::new(&mesh, &HeatOptions::default()).unwrap();
         let flipped = HeatSolver::new(&mesh, &intrinsic).unwrap();
         assert_eq!(flipped.intrinsic_flips(), 0, "{name}");
@@ -256,10 +256,10 @@ fn equalised_field_on_the_prototypes_has_iso_sinks_whole_layers_and_no_extra_ext
         ("two-branch", prototype::two_branch(&options).unwrap()),
         ("multi-level", prototype::multi_level(&options).unwrap()),
     ] {
-        let ends = SourceSinks::select(&mesh, &SourceSelection::Auto, None).unwrap();
+        let ends = SourceSinks::select(&mesh, &EndsOptions::default()).unwrap();
         let solver = HeatSolver::new(&mesh, &HeatOptions::default()).unwrap();
         let interval = 7.0;
-        let f = solver.layer_field(&ends, FieldKind::Equalised, interval).unwrap();
+        let f = solver.layer_field(&ends, &FieldOptions::equalised(interval)).unwrap();
         assert!(f.warnings.is_empty(), "{name}: {:?}", f.warnings);
         for (i, sink) in ends.sinks.iter().enumerate() {
             assert!(

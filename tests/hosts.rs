@@ -8,6 +8,7 @@
 
 use appg::lattice::StrutKind;
 use appg::mesh::Mesh;
+use appg::options::Vocabulary;
 use appg::pipeline::{self, PipelineOptions};
 use appg::prototype::{self, PrototypeOptions, Resolution};
 use std::fmt::Write as _;
@@ -176,7 +177,23 @@ fn chain_reference(r: &mut Reference) {
     let mut csv = Vec::new();
     appg::export::csv::write(&result.path.visits, &mut csv).expect("CSV export");
     r.put("chain.csv_bytes", [csv.len()]);
+    // Issue 11's two regressions, for the hosts to see through the ABI: a count resolved by the
+    // field, and the lattice's strut range reaching the path's report.
+    let mut counted = PipelineOptions::default();
+    counted.field.spacing = appg::heat_method::LayerSpacing::Count(COUNT_LEVELS);
+    let counted = pipeline::run(&mesh, &counted).expect("pipeline with a layer count");
+    r.put("count.levels", [COUNT_LEVELS]);
+    r.put_bits("count.interval", [counted.field.layer_interval]);
+    let mut narrow = PipelineOptions::default();
+    narrow.lattice.strut_min = STRUT_MIN;
+    let narrow = pipeline::run(&mesh, &narrow).expect("pipeline with a narrow strut range");
+    r.put("strut14.min", [STRUT_MIN]);
+    r.put("strut14.violations", [narrow.path.report.violations.len()]);
 }
+
+/// The layer count and strut minimum of issue 11's regressions.
+const COUNT_LEVELS: u32 = 30;
+const STRUT_MIN: f64 = 14.0;
 
 /// The ABI's `APPG_NO_PARENT` for a root branch.
 fn branch_parent(b: &appg::graph_gen::Branch) -> u32 {

@@ -2,10 +2,10 @@
 
 use appg::dfs::Order;
 use appg::graph_gen::CurveGraph;
-use appg::heat_method::{FieldKind, HeatOptions, HeatSolver};
+use appg::heat_method::{FieldOptions, HeatOptions, HeatSolver};
 use appg::lattice::StrutKind;
 use appg::lattice::{node_division, Lattice, LatticeOptions};
-use appg::mesh::{SourceSelection, SourceSinks};
+use appg::mesh::{EndsOptions, SourceSinks};
 use appg::path::{Figures, Path, PathOptions};
 use appg::prototype::{self, PrototypeOptions};
 use appg::slicing::{self, Layers, SliceOptions};
@@ -22,18 +22,10 @@ struct Built {
 
 fn pipeline(mesh: &Mesh) -> Built {
     let interval = LatticeOptions::PAPER_LAYER_INTERVAL;
-    let ends = SourceSinks::select(mesh, &SourceSelection::Auto, None).unwrap();
+    let ends = SourceSinks::select(mesh, &EndsOptions::default()).unwrap();
     let solver = HeatSolver::new(mesh, &HeatOptions::default()).unwrap();
-    let field = solver.layer_field(&ends, FieldKind::Equalised, interval).unwrap();
-    let sliced = slicing::slice(
-        mesh,
-        &field.values,
-        &SliceOptions {
-            layer_interval: interval,
-            ..Default::default()
-        },
-    );
-    let sliced = sliced.unwrap();
+    let field = solver.layer_field(&ends, &FieldOptions::equalised(interval)).unwrap();
+    let sliced = slicing::slice(mesh, &field.values, field.layer_interval, &SliceOptions::default()).unwrap();
     let graph = graph_gen::build(mesh, &field.values, &sliced).unwrap();
     let order = dfs::dfs(&graph, &sliced).unwrap();
     let layers = curve_adjust::adjust(&sliced, &graph, &order).unwrap();
@@ -180,10 +172,8 @@ fn random_trees_are_printable() {
 fn absurdly_many_nodes_are_refused_before_they_are_built() {
     // 0.05 mm layers on the 700 mm prototype: some 14,000 levels, over a million nodes.
     let mesh = prototype::two_branch(&PrototypeOptions::default()).unwrap();
-    let options = appg::pipeline::PipelineOptions {
-        layer_interval: 0.05,
-        ..Default::default()
-    };
+    let mut options = appg::pipeline::PipelineOptions::default();
+    options.field.spacing = appg::heat_method::LayerSpacing::Interval(0.05);
     let e = appg::pipeline::run(&mesh, &options).unwrap_err();
     assert!(matches!(e, appg::Error::InvalidArgument(_)), "{e}");
     assert!(e.to_string().contains("more than the maximum of 1000000"), "{e}");

@@ -1,6 +1,6 @@
 //! Mesh files as users have them: a Rhino-style OBJ tube with compas_slicer boundary files.
 
-use appg::mesh::{io, SourceSelection, SourceSinks};
+use appg::mesh::{io, EndsOptions, SourceSelection, SourceSinks};
 use appg::Mesh;
 use std::path::{Path, PathBuf};
 
@@ -15,8 +15,15 @@ fn rhino_obj_with_compas_slicer_boundaries() {
     assert_eq!(mesh.topology().genus(), 0);
     let low = io::read_vertex_set_json(data("boundaryLOW.json")).unwrap();
     let high = io::read_vertex_set_json(data("boundaryHIGH.json")).unwrap();
-    let chosen = SourceSinks::select(&mesh, &SourceSelection::Vertices(low.clone()), Some(&high)).unwrap();
-    let auto = SourceSinks::select(&mesh, &SourceSelection::Auto, None).unwrap();
+    let chosen = SourceSinks::select(
+        &mesh,
+        &EndsOptions {
+            source: SourceSelection::Vertices(low.clone()),
+            sinks: Some(high.clone()),
+        },
+    )
+    .unwrap();
+    let auto = SourceSinks::select(&mesh, &EndsOptions::default()).unwrap();
     // The user's files and the automatic choice agree: base at z = 0, one sink at the top.
     assert_eq!(chosen.source_loop, auto.source_loop);
     assert_eq!(chosen.sink_loops, auto.sink_loops);

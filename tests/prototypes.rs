@@ -1,7 +1,7 @@
 //! The prototype meshes: the paper's three inputs and random skeletons build into open, manifold,
 //! genus-0 tubes whose boundary loops lie where the skeleton says.
 
-use appg::mesh::{SourceSelection, SourceSinks};
+use appg::mesh::{EndsOptions, SourceSinks};
 use appg::prototype::{self, PrototypeOptions, Resolution, Skeleton, TubeEnd};
 use appg::Mesh;
 
@@ -11,7 +11,7 @@ fn check_against_skeleton(mesh: &Mesh, skeleton: &Skeleton, what: &str) {
     let ends = skeleton.ends();
     let loops = mesh.boundary_loops();
     assert_eq!(loops.len(), ends.len(), "{what}: one boundary loop per tube end");
-    let ss = SourceSinks::select(mesh, &SourceSelection::Auto, None).unwrap();
+    let ss = SourceSinks::select(mesh, &EndsOptions::default()).unwrap();
     assert_eq!(ss.sinks.len(), ends.len() - 1, "{what}: sinks");
     let source = &loops[ss.source_loop.unwrap()];
     assert!(
@@ -198,7 +198,7 @@ fn prototypes_round_trip_through_obj() {
         // Full-precision coordinates: the same positions, bit for bit.
         assert_eq!(back.positions(), mesh.positions(), "{name}");
         assert_eq!(back.topology().genus(), 0, "{name}");
-        let ss = SourceSinks::select(&back, &SourceSelection::Auto, None).unwrap();
+        let ss = SourceSinks::select(&back, &EndsOptions::default()).unwrap();
         assert_eq!(ss.sinks.len(), sinks, "{name}");
         assert!(ss.warnings.is_empty(), "{name}: {:?}", ss.warnings);
     }

@@ -8,8 +8,8 @@ mod test_meshes;
 use appg::curve_adjust::adjust;
 use appg::dfs::{self, Order};
 use appg::graph_gen::{self, CurveGraph, TopologyClass, TopologyReport};
-use appg::heat_method::{FieldKind, HeatOptions, HeatSolver, LayerField};
-use appg::mesh::{SourceSelection, SourceSinks};
+use appg::heat_method::{FieldOptions, HeatOptions, HeatSolver, LayerField};
+use appg::mesh::{EndsOptions, SourceSinks};
 use appg::prototype::{self, PrototypeOptions, Resolution, Skeleton};
 use appg::slicing::{self, Layers, SliceOptions};
 use appg::Mesh;
@@ -32,14 +32,10 @@ struct Run {
 }
 
 fn run(mesh: Mesh) -> Run {
-    let ends = SourceSinks::select(&mesh, &SourceSelection::Auto, None).unwrap();
+    let ends = SourceSinks::select(&mesh, &EndsOptions::default()).unwrap();
     let solver = HeatSolver::new(&mesh, &HeatOptions::default()).unwrap();
-    let field = solver.layer_field(&ends, FieldKind::Equalised, INTERVAL).unwrap();
-    let options = SliceOptions {
-        layer_interval: INTERVAL,
-        ..SliceOptions::default()
-    };
-    let layers = slicing::slice(&mesh, &field.values, &options).unwrap();
+    let field = solver.layer_field(&ends, &FieldOptions::equalised(INTERVAL)).unwrap();
+    let layers = slicing::slice(&mesh, &field.values, field.layer_interval, &SliceOptions::default()).unwrap();
     let graph = graph_gen::build(&mesh, &field.values, &layers).unwrap();
     let report = TopologyReport::new(&graph);
     let dfs = dfs::dfs(&graph, &layers).unwrap();

@@ -19,7 +19,7 @@ import os
 import sys
 from ctypes import POINTER, byref, c_char, c_char_p, c_double, c_int32, c_int64, c_size_t, c_uint32, c_void_p
 
-ABI_VERSION = 2
+ABI_VERSION = 3
 
 
 class Status(enum.IntEnum):
@@ -83,13 +83,24 @@ class HeatOptions(_Options):
     _fields_ = [("time_step_factor", c_double), ("boundary", c_uint32), ("intrinsic_delaunay", c_uint32)]
 
 
+class LayerSpacing(ctypes.Structure):
+    """appg_layer_spacing: `kind` a SpacingKind, `value` the interval (mm) or the count."""
+
+    _fields_ = [("kind", c_uint32), ("value", c_double)]
+
+
+class FieldOptions(_Options):
+    """appg_field_options (the layer field owns the layer spacing); start from FieldOptions.default()."""
+
+    _default = "appg_field_options_default"
+    _fields_ = [("kind", c_uint32), ("spacing", LayerSpacing)]
+
+
 class SliceOptions(_Options):
-    """appg_slice_options; start from SliceOptions.default()."""
+    """appg_slice_options (the interval comes with the layer field); start from SliceOptions.default()."""
 
     _default = "appg_slice_options_default"
     _fields_ = [
-        ("layer_interval", c_double),
-        ("layer_count", c_uint32),
         ("min_loop_length", c_double),
         ("saddle_clearance", c_double),
         ("max_layers", c_size_t),
@@ -97,7 +108,7 @@ class SliceOptions(_Options):
 
 
 class LatticeOptions(_Options):
-    """appg_lattice_options; start from LatticeOptions.default()."""
+    """appg_lattice_options (the lattice owns the strut range and diameter); start from LatticeOptions.default()."""
 
     _default = "appg_lattice_options_default"
     _fields_ = [
@@ -107,11 +118,12 @@ class LatticeOptions(_Options):
         ("weave_pattern", c_uint32),
         ("strut_min", c_double),
         ("strut_max", c_double),
+        ("strut_diameter", c_double),
     ]
 
 
 class PathOptions(_Options):
-    """appg_path_options; start from PathOptions.default()."""
+    """appg_path_options; start from PathOptions.default(). travel_speed <= 0: the printing speed."""
 
     _default = "appg_path_options_default"
     _fields_ = [
@@ -119,9 +131,13 @@ class PathOptions(_Options):
         ("travel_speed", c_double),
         ("max_tilt_deg", c_double),
         ("dwell", c_double),
-        ("strut_min", c_double),
-        ("strut_max", c_double),
     ]
+
+
+class Resolution(ctypes.Structure):
+    """appg_resolution: `kind` a ResolutionKind, `value` the segment count or the edge length (mm)."""
+
+    _fields_ = [("kind", c_uint32), ("value", c_double)]
 
 
 class PrototypeOptions(_Options):
@@ -130,8 +146,7 @@ class PrototypeOptions(_Options):
     _default = "appg_prototype_options_default"
     _fields_ = [
         ("height", c_double),
-        ("resolution_kind", c_uint32),
-        ("resolution", c_double),
+        ("resolution", Resolution),
         ("branch_count", c_uint32),
         ("blend", c_double),
         ("smoothing_rounds", c_uint32),
@@ -150,17 +165,57 @@ class CurveInfo(ctypes.Structure):
     ]
 
 
-FIELD_GEODESIC, FIELD_EQUALISED = 0, 1
-RESOLUTION_SEGMENTS_AROUND_ROOT, RESOLUTION_EDGE_LENGTH = 0, 1
 NO_PARENT = 0xFFFFFFFF
 
 
+# The ABI's numbered lists (APPG_*), each checked against include/appg.h by tests/binding_lists.rs.
 class StrutKind(enum.IntEnum):
     HORIZONTAL_ZIGZAG = 0
     HORIZONTAL = 1
     VERTICAL_ZIGZAG = 2
     INCLINED_ZIGZAG = 3
     TRAVEL = 4
+
+
+class ExportFormat(enum.IntEnum):
+    RAPID = 0
+    GCODE = 1
+    CSV = 2
+    OBJ = 3
+    PLY = 4
+    KRL = 5
+
+
+class HeatBoundary(enum.IntEnum):
+    NEUMANN = 0
+    DIRICHLET = 1
+    AVERAGE = 2
+
+
+class FieldKind(enum.IntEnum):
+    GEODESIC = 0
+    EQUALISED = 1
+
+
+class SpacingKind(enum.IntEnum):
+    INTERVAL = 0
+    COUNT = 1
+
+
+class OffsetMode(enum.IntEnum):
+    CENTRE_VECTOR = 0
+    SURFACE_NORMAL = 1
+    CURVE_NORMAL = 2
+
+
+class WeavePattern(enum.IntEnum):
+    ZERO_ONE = 0
+    ONE_ZERO = 1
+
+
+class ResolutionKind(enum.IntEnum):
+    SEGMENTS_AROUND_ROOT = 0
+    EDGE_LENGTH = 1
 
 
 _ERR = POINTER(POINTER(_Error))
@@ -176,20 +231,17 @@ def _handle_type(name):
 
 _ENDS, _SOLVER, _FIELD, _LAYERS = (_handle_type(n) for n in ("_Ends", "_Solver", "_Field", "_Layers"))
 _GRAPH, _ORDER, _LATTICE, _PATH = (_handle_type(n) for n in ("_Graph", "_Order", "_Lattice", "_Path"))
-_TOKEN = _handle_type("_CancelToken")
+_TOKEN, _EXPORT = _handle_type("_CancelToken"), _handle_type("_Export")
 _TEXT = POINTER(c_char)
 PROGRESS_FN = ctypes.CFUNCTYPE(None, c_void_p, c_uint32, c_char_p)
 STAGE_PROGRESS_FN = ctypes.CFUNCTYPE(None, c_void_p, c_uint32, c_char_p, c_double)
-
-# APPG_EXPORT_*: the formats of Path.export.
-EXPORT_RAPID, EXPORT_GCODE, EXPORT_CSV, EXPORT_OBJ, EXPORT_PLY = range(5)
 
 # name: (restype, argtypes) for every function the binding calls.
 _SIGNATURES = {
     "appg_error_status": (c_int32, [POINTER(_Error)]),
     "appg_error_message": (c_char_p, [POINTER(_Error)]),
     "appg_error_free": (None, [POINTER(_Error)]),
-    "appg_debug_panic": (c_int32, [_ERR]),
+    "appg_test_panic": (c_int32, [_ERR]),
     "appg_status_str": (c_char_p, [c_int32]),
     "appg_version": (c_char_p, []),
     "appg_abi_version": (c_uint32, []),
@@ -222,14 +274,17 @@ _SIGNATURES = {
     "appg_heat_solver_new": (c_int32, [_MESH, POINTER(HeatOptions), POINTER(_SOLVER), _ERR]),
     "appg_heat_solver_free": (None, [_SOLVER]),
     "appg_heat_solver_distance": (c_int32, [_SOLVER, _U, c_size_t, _D, c_size_t, _SZ, _ERR]),
-    "appg_heat_solver_layer_field": (c_int32, [_SOLVER, _ENDS, c_uint32, c_double, POINTER(_FIELD), _ERR]),
+    "appg_field_options_default": (FieldOptions, []),
+    "appg_heat_solver_layer_field": (c_int32, [_SOLVER, _ENDS, POINTER(FieldOptions), POINTER(_FIELD), _ERR]),
+    "appg_layer_field_interval": (c_int32, [_FIELD, POINTER(c_double), _ERR]),
     "appg_layer_field_free": (None, [_FIELD]),
     "appg_layer_field_values": (c_int32, [_FIELD, _D, c_size_t, _SZ, _ERR]),
     "appg_layer_field_sink_values": (c_int32, [_FIELD, _D, c_size_t, _SZ, _ERR]),
     "appg_layer_field_sink_layers": (c_int32, [_FIELD, _U, c_size_t, _SZ, _ERR]),
     "appg_layer_field_warnings": (c_int32, [_FIELD, _TEXT, c_size_t, _SZ, _ERR]),
     "appg_slice_options_default": (SliceOptions, []),
-    "appg_layers_slice": (c_int32, [_MESH, _D, c_size_t, POINTER(SliceOptions), POINTER(_LAYERS), _ERR]),
+    "appg_layers_slice": (c_int32, [_MESH, _FIELD, POINTER(SliceOptions), POINTER(_LAYERS), _ERR]),
+    "appg_layers_slice_values": (c_int32, [_MESH, _D, c_size_t, c_double, POINTER(SliceOptions), POINTER(_LAYERS), _ERR]),
     "appg_layers_free": (None, [_LAYERS]),
     "appg_layers_n_curves": (c_int32, [_LAYERS, _SZ, _ERR]),
     "appg_layers_levels": (c_int32, [_LAYERS, _D, c_size_t, _SZ, _ERR]),
@@ -270,10 +325,12 @@ _SIGNATURES = {
     "appg_path_visit_axes": (c_int32, [_PATH, _D, c_size_t, _SZ, _ERR]),
     "appg_path_visits": (c_int32, [_PATH, _U, c_size_t, _SZ, _U, c_size_t, _SZ, _ERR]),
     "appg_path_report_json": (c_int32, [_PATH, _TEXT, c_size_t, _SZ, _ERR]),
-    "appg_path_export": (c_int32, [_PATH, c_uint32, _TEXT, c_size_t, _SZ, _ERR]),
-    "appg_path_export_krl": (c_int32, [_PATH, c_char_p, _ERR]),
-    "appg_path_export_with_settings": (c_int32, [_PATH, c_uint32, c_char_p, _TEXT, c_size_t, _SZ, _ERR]),
-    "appg_path_export_krl_with_settings": (c_int32, [_PATH, c_char_p, c_char_p, _ERR]),
+    "appg_path_export": (c_int32, [_PATH, c_uint32, c_char_p, POINTER(_EXPORT), _ERR]),
+    "appg_export_free": (None, [_EXPORT]),
+    "appg_export_n_files": (c_int32, [_EXPORT, _SZ, _ERR]),
+    "appg_export_file_name": (c_int32, [_EXPORT, c_size_t, _TEXT, c_size_t, _SZ, _ERR]),
+    "appg_export_file_text": (c_int32, [_EXPORT, c_size_t, _TEXT, c_size_t, _SZ, _ERR]),
+    "appg_export_write_dir": (c_int32, [_EXPORT, c_char_p, _ERR]),
     "appg_pipeline_run": (c_int32, [_MESH, c_char_p, PROGRESS_FN, c_void_p, POINTER(_PATH), _ERR]),
     "appg_cancel_token_new": (c_int32, [POINTER(_TOKEN), _ERR]),
     "appg_cancel_token_cancel": (c_int32, [_TOKEN, _ERR]),
@@ -339,9 +396,9 @@ def status_name(status):
     return load().appg_status_str(int(status)).decode("utf-8")
 
 
-def debug_panic():
+def test_panic():
     """For tests of the panic boundary: raises the AppgError (PANIC) an internal bug gives."""
-    _call("appg_debug_panic")
+    _call("appg_test_panic")
 
 
 # ---- arrays -------------------------------------------------------------------------------------
@@ -610,11 +667,11 @@ class HeatSolver(_Handle):
         _call("appg_heat_solver_distance", self, s, ns, buf, self._n, byref(n))
         return data[: n.value]
 
-    def layer_field(self, ends, kind=FIELD_EQUALISED, layer_interval=None):
-        """The field from `ends`' source to its sinks (default: equalised, as the pipeline);
-        `layer_interval` None: the slicing default."""
-        interval = SliceOptions.default().layer_interval if layer_interval is None else layer_interval
-        return _make(LayerField, _FIELD, "appg_heat_solver_layer_field", self, ends, kind, interval, keep=(ends,))
+    def layer_field(self, ends, options=None):
+        """The field from `ends`' source to its sinks (FieldOptions; default: equalised, 20 mm
+        layers, as the pipeline)."""
+        options = options or FieldOptions.default()
+        return _make(LayerField, _FIELD, "appg_heat_solver_layer_field", self, ends, byref(options), keep=(ends,))
 
 
 class LayerField(_Handle):
@@ -634,6 +691,13 @@ class LayerField(_Handle):
     def warnings(self):
         return _text("appg_layer_field_warnings", self)
 
+    @property
+    def interval(self):
+        """The distance between layers (mm) the spacing resolved to: the sinks sit on its multiples."""
+        v = c_double()
+        _call("appg_layer_field_interval", self, byref(v))
+        return v.value
+
 
 class Layers(_Handle):
     """Printing layers, iso-curves of a field (appg_layers). Layers.slice(mesh, field) makes them."""
@@ -642,10 +706,16 @@ class Layers(_Handle):
 
     @classmethod
     def slice(cls, mesh, field, options=None):
-        """`field`: one value per vertex (a LayerField's values(), possibly edited)."""
+        """The layers of a LayerField, at the interval it resolved."""
         options = options or SliceOptions.default()
-        f, nf = _doubles(field)
-        return _make(cls, _LAYERS, "appg_layers_slice", mesh, f, nf, byref(options), keep=(mesh,))
+        return _make(cls, _LAYERS, "appg_layers_slice", mesh, field, byref(options), keep=(mesh, field))
+
+    @classmethod
+    def slice_values(cls, mesh, values, interval, options=None):
+        """The layers of any per-vertex field `values` (e.g. an edited LayerField.values()) every `interval`."""
+        options = options or SliceOptions.default()
+        f, nf = _doubles(values)
+        return _make(cls, _LAYERS, "appg_layers_slice_values", mesh, f, nf, interval, byref(options), keep=(mesh,))
 
     @property
     def n_curves(self):
@@ -839,20 +909,11 @@ class Path(_Handle):
         return path
 
     def export(self, fmt, settings=None):
-        """The path as text in an EXPORT_* format (RAPID, G-code, CSV, OBJ, PLY). `settings`: the robot
-        and printer settings, a dict or JSON text {"krl": {...}, "rapid": {...}, "gcode": {...}}; None
-        for the defaults."""
-        if settings is None:
-            return _text("appg_path_export", self, fmt)
-        return _text("appg_path_export_with_settings", self, fmt, _settings_json(settings))
-
-    def export_krl(self, directory, settings=None):
-        """Writes a KUKA KRL program (NAME.src + .dat, split into parts when large) into the existing
-        `directory`; `settings` as for export (its "krl" object: name, base, tool, extruder_output, ...)."""
-        if settings is None:
-            _call("appg_path_export_krl", self, os.fsencode(directory))
-        else:
-            _call("appg_path_export_krl_with_settings", self, _settings_json(settings), os.fsencode(directory))
+        """The path exported in an ExportFormat, as an Export (its files: name and text). `settings`:
+        the robot and printer settings, a dict or JSON text {"krl": {...}, "rapid": {...}, "gcode":
+        {...}}; None for the defaults."""
+        text = None if settings is None else _settings_json(settings)
+        return _make(Export, _EXPORT, "appg_path_export", self, int(fmt), text)
 
     def visits_xyz(self):
         return points(_read("appg_path_visits_xyz", self, "d", c_double))
@@ -868,6 +929,26 @@ class Path(_Handle):
     def report(self):
         """{"printability": ..., "figures": ...}"""
         return json.loads(_text("appg_path_report_json", self))
+
+
+class Export(_Handle):
+    """The files of one export (appg_export), generated once: files() gives (name, text) pairs,
+    write(directory) writes them (a KRL export removes the stale part files of a longer one)."""
+
+    _free = "appg_export_free"
+
+    def files(self):
+        n = c_size_t()
+        _call("appg_export_n_files", self, byref(n))
+        return [(_text("appg_export_file_name", self, i), _text("appg_export_file_text", self, i)) for i in range(n.value)]
+
+    def text(self):
+        """The text of a one-file export."""
+        (_, text), = self.files()
+        return text
+
+    def write(self, directory):
+        _call("appg_export_write_dir", self, os.fsencode(directory))
 
 
 class CancelToken(_Handle):

@@ -16,7 +16,7 @@ import unittest
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import appg  # noqa: E402
-from appg import AppgError, Ends, Graph, HeatSolver, Lattice, Layers, Mesh, Order, Path, Status, StrutKind  # noqa: E402
+from appg import AppgError, Ends, ExportFormat, Graph, HeatSolver, Lattice, Layers, Mesh, Order, Path, Status, StrutKind  # noqa: E402
 
 
 def read_reference(path):
@@ -69,7 +69,7 @@ class Core(BindingTest):
         self.assertEqual(appg.status_name(Status.TOPOLOGY), "APPG_STATUS_TOPOLOGY")
 
     def test_panic_comes_back_as_status(self):
-        self.assertRaisesAppg(Status.PANIC, "appg_debug_panic was called", appg.debug_panic)
+        self.assertRaisesAppg(Status.PANIC, "appg_test_panic was called", appg.test_panic)
         self.assertEqual(appg.version(), appg.version())  # the process goes on
 
 
@@ -132,8 +132,8 @@ class MeshTest(BindingTest):
 
 def chain_prototype():
     options = appg.PrototypeOptions.default()
-    options.resolution_kind = appg.RESOLUTION_SEGMENTS_AROUND_ROOT
-    options.resolution = one("chain.segments")
+    options.resolution.kind = appg.ResolutionKind.SEGMENTS_AROUND_ROOT
+    options.resolution.value = one("chain.segments")
     return Mesh.two_branch(options)
 
 
@@ -147,8 +147,9 @@ class ChainTest(BindingTest):
         cls.mesh = chain_prototype()
         cls.ends = Ends(cls.mesh)
         cls.solver = HeatSolver(cls.mesh)
-        cls.field = cls.solver.layer_field(cls.ends).values()
-        cls.layers = Layers.slice(cls.mesh, cls.field)
+        cls.layer_field = cls.solver.layer_field(cls.ends)
+        cls.field = cls.layer_field.values()
+        cls.layers = Layers.slice(cls.mesh, cls.layer_field)
         cls.graph = Graph(cls.mesh, cls.field, cls.layers)
         cls.order = Order.dfs(cls.graph, cls.layers)
 
@@ -173,11 +174,25 @@ class ChainTest(BindingTest):
             change = max(abs(a - b) for a, b in zip(flipped.distance(ints("chain.source")), source_distance))
         self.assertLess(change, 0.01 * max(source_distance))
         options.intrinsic_delaunay = 2
-        with self.assertRaisesRegex(AppgError, "intrinsic_delaunay 2"):
+        with self.assertRaisesRegex(AppgError, "2 is neither 0 nor 1"):
             HeatSolver(self.mesh, options)
-        with self.solver.layer_field(self.ends, appg.FIELD_EQUALISED) as f:
+        field_options = appg.FieldOptions.default()
+        self.assertEqual((field_options.kind, field_options.spacing.kind), (appg.FieldKind.EQUALISED, appg.SpacingKind.INTERVAL))
+        with self.solver.layer_field(self.ends, field_options) as f:
             self.assertEqual(len(f.sink_layers()), one("chain.n_sinks"))
             self.assertEqual(len(f.sink_values()), one("chain.n_sinks"))
+            self.assertEqual(f.interval, field_options.spacing.value)
+
+    def test_a_layer_count_puts_every_sink_on_a_slicing_level(self):
+        options = appg.FieldOptions.default()
+        options.spacing.kind, options.spacing.value = appg.SpacingKind.COUNT, one("count.levels")
+        with self.solver.layer_field(self.ends, options) as f, Layers.slice(self.mesh, f) as layers:
+            self.assertEqual(f.interval, exact("count.interval")[0])
+            levels = layers.levels()
+            for v in f.sink_values():
+                self.assertLess(min(abs(level - v) for level in levels), 1e-9 * max(levels))
+        options.spacing.value = 1
+        self.assertRaisesAppg(Status.INVALID_ARGUMENT, "spacing.count must be at least 2", self.solver.layer_field, self.ends, options)
 
     def mesh_height(self):
         return max(self.mesh.positions()[2::3]) - min(self.mesh.positions()[2::3])
@@ -199,7 +214,7 @@ class ChainTest(BindingTest):
         self.assertEqual(self.graph.cycles(), [])
         report = self.graph.report()
         self.assertEqual(report["n_curves"], one("chain.n_curves"))
-        self.assertEqual(report["class"], "TwoBranch")
+        self.assertEqual(report["class"], "two_branch")
 
     def test_order_and_validation(self):
         curves = list(self.order.curves())
@@ -231,6 +246,11 @@ class ChainTest(BindingTest):
                     figures = path.report()["figures"]
                     self.assertEqual(figures["n_node"], one("chain.n_nodes"))
                     self.assertEqual(figures["n_strut"], one("chain.n_struts"))
+            narrow = appg.LatticeOptions.default()
+            narrow.strut_min = one("strut14.min")
+            with Lattice(adjusted, self.graph, self.order, narrow) as lattice, Path(lattice, self.graph, adjusted) as path:
+                # The path checks the lattice's own strut range: nothing to keep equal by hand.
+                self.assertEqual(path.report()["figures"]["n_violations"], one("strut14.violations"))
 
     def test_pipeline_with_progress(self):
         stages = []
@@ -245,34 +265,41 @@ class ChainTest(BindingTest):
 
         with self.assertRaises(KeyboardInterrupt):  # the callback's exception comes back to the caller
             Path.pipeline(self.mesh, progress=cancel)
-        self.assertRaisesAppg(Status.INVALID_ARGUMENT, "layer_interval must be a finite number > 0, got -1", Path.pipeline, self.mesh, {"layer_interval": -1})
+        self.assertRaisesAppg(
+            Status.INVALID_ARGUMENT, "field.spacing.interval must be a finite number > 0, got -1", Path.pipeline, self.mesh, {"field": {"spacing": {"interval": -1}}}
+        )
+        self.assertRaisesAppg(Status.INVALID_ARGUMENT, "unknown field `layer_interval`", Path.pipeline, self.mesh, {"layer_interval": 20})
 
     def test_visits_and_exports_match_rust(self):
         with self.layers.adjust(self.graph, self.order) as adjusted, Lattice(adjusted, self.graph, self.order) as lattice:
             with Path(lattice, self.graph, adjusted) as path:
                 self.assertEqual([c for p in path.visits_xyz() for c in p], exact("chain.visit_xyz"))
                 self.assertEqual([c for p in path.visit_axes() for c in p], exact("chain.visit_axes"))
-                self.assertEqual(len(path.export(appg.EXPORT_CSV).encode("utf-8")), one("chain.csv_bytes"))
-                self.assertIn("MoveL", path.export(appg.EXPORT_RAPID))
-                self.assertIn("G1", path.export(appg.EXPORT_GCODE))
-                self.assertTrue(path.export(appg.EXPORT_PLY).startswith("ply"))
-                self.assertIn("v ", path.export(appg.EXPORT_OBJ))
-                self.assertRaisesAppg(Status.INVALID_ARGUMENT, "export format 9", path.export, 9)
+                text = lambda fmt, settings=None: path.export(fmt, settings).text()  # noqa: E731
+                self.assertEqual(len(text(ExportFormat.CSV).encode("utf-8")), one("chain.csv_bytes"))
+                self.assertIn("MoveL", text(ExportFormat.RAPID))
+                self.assertIn("G1", text(ExportFormat.GCODE))
+                self.assertTrue(text(ExportFormat.PLY).startswith("ply"))
+                self.assertIn("v ", text(ExportFormat.OBJ))
+                self.assertRaisesAppg(Status.INVALID_ARGUMENT, "format 9 is not an export format", path.export, 9)
                 with tempfile.TemporaryDirectory() as d:
-                    path.export_krl(d)
-                    self.assertTrue(os.path.isfile(os.path.join(d, "appg_print.src")))
-                    path.export_krl(d, {"krl": {"name": "tube", "tool": 3, "extruder_output": 17}})
+                    with path.export(ExportFormat.KRL) as krl:
+                        krl.write(d)
+                        (name, main), *_ = krl.files()
+                    with open(os.path.join(d, name)) as src:
+                        self.assertEqual(src.read(), main, "KRL text in memory equals the file")
+                    path.export(ExportFormat.KRL, {"krl": {"name": "tube", "tool": 3, "extruder_output": 17}}).write(d)
                     with open(os.path.join(d, "tube.src")) as src:
-                        text = src.read()
-                    self.assertIn("$TOOL = TOOL_DATA[3]", text)
-                    self.assertIn("$OUT[17]", text)
+                        content = src.read()
+                    self.assertIn("$TOOL = TOOL_DATA[3]", content)
+                    self.assertIn("$OUT[17]", content)
                     missing = os.path.join(d, "missing")
-                self.assertRaisesAppg(Status.IO, "missing", path.export_krl, missing)
-                rapid = path.export(appg.EXPORT_RAPID, '{"rapid": {"tool": "nozzle", "wobj": "table"}}')
+                self.assertRaisesAppg(Status.IO, "missing", path.export(ExportFormat.KRL).write, missing)
+                rapid = text(ExportFormat.RAPID, '{"rapid": {"tool": "nozzle", "wobj": "table"}}')
                 self.assertIn("nozzle \\WObj:=table", rapid)
-                self.assertEqual(path.export(appg.EXPORT_CSV, {}), path.export(appg.EXPORT_CSV))
+                self.assertEqual(text(ExportFormat.CSV, {}), text(ExportFormat.CSV))
                 self.assertRaisesAppg(
-                    Status.INVALID_ARGUMENT, "unknown field `tool_number`", path.export, appg.EXPORT_RAPID, {"rapid": {"tool_number": 1}}
+                    Status.INVALID_ARGUMENT, "unknown field `tool_number`", path.export, ExportFormat.RAPID, {"rapid": {"tool_number": 1}}
                 )
 
     def test_mesh_file_round_trip(self):
@@ -326,11 +353,11 @@ class ChainTest(BindingTest):
         self.assertRaisesAppg(Status.INVALID_ARGUMENT, "source loop 99 does not exist: the mesh has 3 boundary loops", Ends, self.mesh, 99)
         self.assertRaisesAppg(Status.INVALID_ARGUMENT, f"source vertex {n} does not exist: the mesh has {n} vertices", self.solver.distance, [n])
         short = self.field[:-1]
-        self.assertRaisesAppg(Status.INVALID_ARGUMENT, f"the field has {n - 1} values, but the mesh has {n} vertices", Layers.slice, self.mesh, short)
+        self.assertRaisesAppg(Status.INVALID_ARGUMENT, f"the field has {n - 1} values, but the mesh has {n} vertices", Layers.slice_values, self.mesh, short, 20.0)
         self.assertRaisesAppg(Status.INVALID_ARGUMENT, f"the field has {n - 1} values, but the mesh has {n} vertices", Graph, self.mesh, short, self.layers)
         with self.assertRaises(ctypes.ArgumentError):  # a Layers where a Graph belongs never reaches the library
             Order.validate(self.layers, list(self.order.curves()))
-        closed = Layers.slice(self.mesh, self.field)
+        closed = Layers.slice(self.mesh, self.layer_field)
         closed.close()
         self.assertRaisesAppg(Status.NULL_ARGUMENT, "is NULL", Graph, self.mesh, self.field, closed)
 

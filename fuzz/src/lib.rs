@@ -1,10 +1,14 @@
 //! Checks shared by the fuzz targets and by the main crate's regression replay
 //! (`tests/fuzz_regressions.rs` includes this file).
 
-use appg::heat_method::{HeatBoundary, HeatOptions};
+use appg::dfs::OrderKind;
+use appg::heat_method::{FieldKind, FieldOptions, HeatBoundary, HeatOptions, LayerSpacing};
+use appg::lattice::{LatticeOptions, OffsetMode, WeavePattern};
 use appg::mesh::io::{self, PolygonSoup};
-use appg::mesh::{SourceSelection, SourceSinks};
-use appg::pipeline::{self, OrderKind, PipelineOptions};
+use appg::mesh::{EndsOptions, SourceSelection, SourceSinks};
+use appg::options::Vocabulary;
+use appg::path::PathOptions;
+use appg::pipeline::{self, PipelineOptions};
 use appg::prototype::{self, PrototypeOptions, Resolution};
 use appg::{Mesh, Result};
 use std::sync::OnceLock;
@@ -104,7 +108,7 @@ fn check_mesh(mesh: Result<Mesh>, indices: &[u32], sizes: &[u32]) {
     let area = mesh.area();
     assert!(area > 0.0 && area.is_finite(), "area {area}");
     assert!(mesh.mean_edge_length() > 0.0);
-    let _ = SourceSinks::select(&mesh, &SourceSelection::Auto, None);
+    let _ = SourceSinks::select(&mesh, &EndsOptions::default());
 }
 
 /// The whole pipeline on a fuzzed mesh with fuzzed parameters: byte 0 picks the mesh (a coarse
@@ -140,39 +144,48 @@ pub fn pipeline(data: &[u8]) {
         1e-3,
         1e9,
     ];
+    let count = [None, None, Some(0), Some(1), Some(2), Some(7), Some(1_000_000)][byte(8) as usize % 7];
     let options = PipelineOptions {
-        layer_interval: pick(0, &lengths),
-        node_interval: pick(1, &lengths),
-        offset: pick(2, &[30.0, 10.0, 0.5, 200.0, 0.0, -1.0, f64::NAN, 1e12]),
-        max_tilt_deg: pick(3, &[30.0, 0.0, 60.0, 90.0, 180.0, -10.0, f64::NAN]),
-        speed: pick(4, &[0.03, 1.0, 0.0, -1.0, f64::NAN, 1e9]),
-        dwell: pick(5, &[0.0, 0.5, -1.0, f64::NAN, 1e12]),
-        strut_min: pick(6, &[10.0, 0.0, 1.0, 100.0, -1.0, f64::NAN]),
-        strut_max: pick(7, &[80.0, 5.0, 1000.0, 0.0, f64::NAN, f64::INFINITY]),
-        layer_count: [None, None, Some(0), Some(1), Some(2), Some(7), Some(1_000_000)][byte(8) as usize % 7],
-        field: if byte(9) % 2 == 0 {
-            appg::heat_method::FieldKind::Geodesic
-        } else {
-            appg::heat_method::FieldKind::Equalised
+        field: FieldOptions {
+            kind: [FieldKind::Geodesic, FieldKind::Equalised][byte(9) as usize % 2],
+            spacing: match count {
+                Some(n) => LayerSpacing::Count(n),
+                None => LayerSpacing::Interval(pick(0, &lengths)),
+            },
         },
-        order: if byte(10) % 2 == 0 {
-            OrderKind::Dfs
-        } else {
-            OrderKind::Lfs
+        lattice: LatticeOptions {
+            node_interval: pick(1, &lengths),
+            offset: pick(2, &[30.0, 10.0, 0.5, 200.0, 0.0, -1.0, f64::NAN, 1e12]),
+            strut_min: pick(6, &[10.0, 0.0, 1.0, 100.0, -1.0, f64::NAN]),
+            strut_max: pick(7, &[80.0, 5.0, 1000.0, 0.0, f64::NAN, f64::INFINITY]),
+            // The high bits of the offset and strut bytes: the lattice's vocabulary.
+            offset_mode: OffsetMode::ALL[byte(2) as usize / 8 % 3],
+            weave_pattern: WeavePattern::ALL[byte(6) as usize / 8 % 2],
+            ..LatticeOptions::default()
         },
-        source: match byte(11) % 4 {
-            0 | 1 => SourceSelection::Auto,
-            2 => SourceSelection::Loop(byte(11) as usize / 4 % 5),
-            _ => SourceSelection::Vertices(vec![byte(11) as u32, 0, 1]),
+        path: PathOptions {
+            max_tilt_deg: pick(3, &[30.0, 0.0, 60.0, 90.0, 180.0, -10.0, f64::NAN]),
+            speed: pick(4, &[0.03, 1.0, 0.0, -1.0, f64::NAN, 1e9]),
+            dwell: pick(5, &[0.0, 0.5, -1.0, f64::NAN, 1e12]),
+            ..PathOptions::default()
+        },
+        order: OrderKind::ALL[byte(10) as usize % 2],
+        ends: EndsOptions {
+            source: match byte(11) % 4 {
+                0 | 1 => SourceSelection::Auto,
+                2 => SourceSelection::Loop(byte(11) as usize / 4 % 5),
+                _ => SourceSelection::Vertices(vec![byte(11) as u32, 0, 1]),
+            },
+            sinks: None,
         },
         // The high bits of the field and order bytes (0: the defaults, so older inputs keep their
         // meaning).
         heat: HeatOptions {
             time_step_factor: [2.0, 1.0, 0.0, -1.0, f64::NAN, 1e-9, 1e9][byte(10) as usize / 2 % 7],
-            boundary: [HeatBoundary::Neumann, HeatBoundary::Dirichlet, HeatBoundary::Average][byte(9) as usize / 4 % 3],
+            boundary: HeatBoundary::ALL[byte(9) as usize / 4 % 3],
             intrinsic_delaunay: byte(9) & 2 != 0,
         },
-        ..PipelineOptions::default()
+        slice: Default::default(),
     };
     let Ok(result) = pipeline::run(&mesh, &options) else {
         return;

@@ -1,8 +1,7 @@
 //! `appg distance`: the heat method alone, for benchmarking against other implementations.
 
-use super::heat_args::HeatArgs;
-use appg::heat_method::timed_distance;
-use appg::mesh::{SourceSelection, SourceSinks};
+use appg::heat_method::{timed_distance, HeatOptions};
+use appg::mesh::{EndsOptions, SourceSinks};
 use appg::{Error, Mesh, Result};
 use clap::Args;
 use std::io::Write;
@@ -18,18 +17,16 @@ pub struct DistanceArgs {
     /// Output file: one distance per vertex per line.
     #[arg(short, long)]
     out: PathBuf,
-    #[command(flatten)]
-    heat: HeatArgs,
 }
 
-pub fn run(args: &DistanceArgs) -> Result<()> {
+pub fn run(args: &DistanceArgs, heat: &HeatOptions) -> Result<()> {
     let mesh = Mesh::load(&args.mesh)?;
     let sources = if args.sources == "auto" {
-        SourceSinks::select(&mesh, &SourceSelection::Auto, None)?.source
+        SourceSinks::select(&mesh, &EndsOptions::default())?.source
     } else {
         appg::mesh::io::read_vertex_set_json(&args.sources)?
     };
-    let d = timed_distance(&mesh, &sources, &args.heat.options())?;
+    let d = timed_distance(&mesh, &sources, heat)?;
     let io_err = |e: std::io::Error| Error::Io {
         path: args.out.display().to_string(),
         message: e.to_string(),

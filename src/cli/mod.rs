@@ -3,7 +3,7 @@
 //! panic message.
 
 mod distance;
-mod heat_args;
+mod option_flags;
 mod outputs;
 mod progress;
 mod prototype;
@@ -12,10 +12,12 @@ mod summary;
 mod topology;
 
 use appg::export::settings::ExportSettings;
-use appg::heat_method::FieldKind;
 use appg::mesh::SourceSelection;
-use appg::pipeline::{OrderKind, PipelineOptions};
-use clap::{Args, Parser, Subcommand, ValueEnum};
+use appg::pipeline::PipelineOptions;
+use appg::{Error, Result};
+use clap::{ArgMatches, Args, CommandFactory, FromArgMatches, Parser, Subcommand};
+use option_flags::Group;
+use serde_json::Value;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -56,61 +58,35 @@ enum Command {
     Topology(TopologyArgs),
 }
 
-#[derive(Clone, Copy, ValueEnum)]
-enum FieldArg {
-    Geodesic,
-    Equalised,
-}
+/// Which option flags each command takes (added to the parser by [`option_flags::add`]).
+const COMMAND_FLAGS: [(&str, &[Group]); 3] = [
+    ("run", &[Group::Heat, Group::Layers, Group::Print]),
+    ("topology", &[Group::Heat, Group::Layers]),
+    ("distance", &[Group::Heat]),
+];
 
-#[derive(Clone, Copy, ValueEnum)]
-enum OrderArg {
-    Dfs,
-    Lfs,
-}
-
-/// The parameters `run` and `topology` share: source, sinks, field and layers.
+/// The parameters `run` and `topology` share besides the option flags: the mesh, the source and
+/// sinks, an options file.
 #[derive(Args)]
 struct StageArgs {
     /// Mesh file (.obj, .ply, .stl).
     mesh: PathBuf,
-    /// The source (printing base): auto (lowest boundary loop), loop:N, or vertices:FILE (JSON list).
-    #[arg(long, default_value = "auto", value_parser = parse_source)]
-    source: SourceArg,
-    /// Sink vertices as a JSON list file (default: every other boundary loop).
+    /// Pipeline options as a JSON file (docs/options.md); the flags below override its fields.
+    #[arg(long)]
+    options: Option<PathBuf>,
+    /// The source (printing base): auto (lowest boundary loop), loop:N, or vertices:FILE (JSON
+    /// list) [default: auto].
+    #[arg(long, value_parser = parse_source)]
+    source: Option<SourceArg>,
+    /// Sink vertices as a JSON list file [default: every other boundary loop].
     #[arg(long)]
     sinks: Option<PathBuf>,
-    /// Layer field: geodesic (even spacing) or equalised (every sink an isoline).
-    #[arg(long, value_enum)]
-    field: Option<FieldArg>,
-    /// Distance between layers (mm).
-    #[arg(long, conflicts_with = "layers")]
-    layer_interval: Option<f64>,
-    /// Number of layers instead of an interval.
-    #[arg(long)]
-    layers: Option<u32>,
-    #[command(flatten)]
-    heat: heat_args::HeatArgs,
 }
 
 #[derive(Args)]
 struct RunArgs {
     #[command(flatten)]
     stages: StageArgs,
-    /// Target distance between nodes along a layer (mm).
-    #[arg(long)]
-    node_interval: Option<f64>,
-    /// Printable distance of the external nodes (mm).
-    #[arg(long)]
-    offset: Option<f64>,
-    /// Largest nozzle tilt from gravity (deg).
-    #[arg(long)]
-    max_tilt: Option<f64>,
-    /// Printing speed (m/s).
-    #[arg(long)]
-    speed: Option<f64>,
-    /// Layer order.
-    #[arg(long, value_enum)]
-    order: Option<OrderArg>,
     /// Robot and printer settings of the exports: a JSON file `{"krl": {...}, "rapid": {...},
     /// "gcode": {...}}` (KRL tool, base, extruder_output; RAPID tool, wobj, extruder_signal; ...).
     #[arg(long)]
@@ -139,7 +115,7 @@ enum SourceArg {
     Vertices(PathBuf),
 }
 
-fn parse_source(s: &str) -> Result<SourceArg, String> {
+fn parse_source(s: &str) -> std::result::Result<SourceArg, String> {
     if s == "auto" {
         Ok(SourceArg::Auto)
     } else if let Some(n) = s.strip_prefix("loop:") {
@@ -153,59 +129,61 @@ fn parse_source(s: &str) -> Result<SourceArg, String> {
     }
 }
 
+/// A JSON file's document, for `--options`.
+fn read_json(path: &std::path::Path) -> Result<Value> {
+    let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
+        path: path.display().to_string(),
+        message: format!("cannot read the options: {e}"),
+    })?;
+    serde_json::from_str(&text).map_err(|e| Error::InvalidArgument(format!("{}: {e}", path.display())))
+}
+
 impl StageArgs {
-    /// The pipeline options these flags set, on top of the defaults.
-    fn options(&self) -> appg::Result<PipelineOptions> {
-        let mut o = PipelineOptions {
-            source: match &self.source {
+    /// The pipeline options: the options file (or the defaults), its source and sinks replaced
+    /// by `--source` / `--sinks`, then the option flags of `groups` in `matches`.
+    fn options(&self, matches: &ArgMatches, groups: &[Group]) -> Result<PipelineOptions> {
+        let mut value = match &self.options {
+            Some(file) => read_json(file)?,
+            None => Value::Object(Default::default()),
+        };
+        if let Some(source) = &self.source {
+            let selection = match source {
                 SourceArg::Auto => SourceSelection::Auto,
                 SourceArg::Loop(i) => SourceSelection::Loop(*i),
                 SourceArg::Vertices(f) => SourceSelection::Vertices(appg::mesh::io::read_vertex_set_json(f)?),
-            },
-            sinks: self
-                .sinks
-                .as_ref()
-                .map(appg::mesh::io::read_vertex_set_json)
-                .transpose()?,
-            layer_count: self.layers,
-            heat: self.heat.options(),
-            ..PipelineOptions::default()
-        };
-        if let Some(f) = self.field {
-            o.field = match f {
-                FieldArg::Geodesic => FieldKind::Geodesic,
-                FieldArg::Equalised => FieldKind::Equalised,
             };
+            if let Some(e) = ends(&mut value) {
+                e.insert("source".into(), serde_json::to_value(selection).unwrap_or_default());
+            }
         }
-        if let Some(i) = self.layer_interval {
-            o.layer_interval = i;
+        if let Some(file) = &self.sinks {
+            let sinks = appg::mesh::io::read_vertex_set_json(file)?;
+            if let Some(e) = ends(&mut value) {
+                e.insert("sinks".into(), Value::from(sinks));
+            }
         }
-        o.validate()?;
-        Ok(o)
+        option_flags::apply(value, matches, groups)
     }
 }
 
-impl RunArgs {
-    fn options(&self) -> appg::Result<PipelineOptions> {
-        let mut o = self.stages.options()?;
-        let set = |slot: &mut f64, v: Option<f64>| {
-            if let Some(v) = v {
-                *slot = v;
-            }
-        };
-        set(&mut o.node_interval, self.node_interval);
-        set(&mut o.offset, self.offset);
-        set(&mut o.max_tilt_deg, self.max_tilt);
-        set(&mut o.speed, self.speed);
-        if let Some(order) = self.order {
-            o.order = match order {
-                OrderArg::Dfs => OrderKind::Dfs,
-                OrderArg::Lfs => OrderKind::Lfs,
-            };
-        }
-        o.validate()?;
-        Ok(o)
-    }
+/// The `ends` object of an options document, made if missing.
+fn ends(value: &mut Value) -> Option<&mut serde_json::Map<String, Value>> {
+    let map = value.as_object_mut()?;
+    map.entry("ends")
+        .or_insert_with(|| Value::Object(Default::default()))
+        .as_object_mut()
+}
+
+/// The command line parser: the derived commands with the option flags added.
+fn command() -> clap::Command {
+    COMMAND_FLAGS.iter().fold(Cli::command(), |c, (name, groups)| {
+        c.mut_subcommand(*name, |sub| option_flags::add(sub, groups))
+    })
+}
+
+/// The option flag groups of the command `name`.
+fn groups(name: &str) -> &'static [Group] {
+    COMMAND_FLAGS.iter().find(|(n, _)| *n == name).map_or(&[], |(_, g)| g)
 }
 
 /// Parses the arguments, runs the command and turns any failure into one line and an exit code.
@@ -220,8 +198,11 @@ pub fn main() -> ExitCode {
             .unwrap_or_else(|| "unknown".into());
         eprintln!("appg: internal error: {msg} (please report this)");
     }));
-    let cli = match Cli::try_parse() {
-        Ok(cli) => cli,
+    let parsed = command()
+        .try_get_matches()
+        .and_then(|m| Cli::from_arg_matches(&m).map(|cli| (cli, m)));
+    let (cli, matches) = match parsed {
+        Ok(parsed) => parsed,
         Err(e) if !e.use_stderr() => {
             // --help and --version.
             print!("{e}");
@@ -238,20 +219,23 @@ pub fn main() -> ExitCode {
         }
     };
     let progress = progress::Progress::new(cli.quiet);
+    let (name, sub) = matches.subcommand().unwrap_or(("", &matches));
+    let groups = groups(name);
     let result = match cli.command {
         Command::Demo { out } => run::demo(&out, &progress),
         Command::Prototype(args) => prototype::run(&args),
-        Command::Run(args) => args.options().and_then(|o| {
+        Command::Run(args) => args.stages.options(sub, groups).and_then(|o| {
             let settings = match &args.export_settings {
                 Some(file) => ExportSettings::load(file)?,
                 None => ExportSettings::default(),
             };
             run::run(&args.stages.mesh, &o, &settings, &args.out, args.json, &progress)
         }),
-        Command::Distance(args) => distance::run(&args),
+        Command::Distance(args) => option_flags::apply(Value::Object(Default::default()), sub, groups)
+            .and_then(|o| distance::run(&args, &o.heat)),
         Command::Topology(args) => args
             .stages
-            .options()
+            .options(sub, groups)
             .and_then(|o| topology::run(&args.stages.mesh, &o, args.json)),
     };
     // Ends an open stage line, so an error message starts on its own line.

@@ -1,8 +1,9 @@
 //! Writes every export and picture of a run into one directory.
 
-use appg::export::krl::KrlProgram;
+use appg::export::json::ResultDocument;
 use appg::export::settings::ExportSettings;
-use appg::export::{csv, gcode, obj, ply, rapid};
+use appg::export::{ExportFormat, ExportInput};
+use appg::options::Vocabulary;
 use appg::pipeline::{PipelineOptions, PipelineResult};
 use appg::render::{field_picture, lattice_picture, skeleton_picture, Picture};
 use appg::{Error, Mesh, Result};
@@ -43,37 +44,20 @@ pub fn write_all(
     })?;
     let visits = &r.path.visits;
     let mut written = Vec::new();
-    let doc = r.document(mesh, options);
+    let doc = ResultDocument::of_run(r, mesh, options);
     written.push((
         "result (JSON)".to_string(),
         vec![write_file(&dir.join("result.json"), |w| doc.write(w))?],
     ));
-    let krl = KrlProgram::new(visits, &settings.krl)?;
-    written.push(("KUKA KRL".into(), krl.write_dir(dir)?));
-    let rapid_path = dir.join(format!("{}.mod", settings.rapid.module));
-    written.push((
-        "ABB RAPID".into(),
-        vec![write_file(&rapid_path, |w| rapid::write(visits, &settings.rapid, w))?],
-    ));
-    written.push((
-        "G-code (5-axis, RTCP)".into(),
-        vec![write_file(&dir.join("appg_print.gcode"), |w| {
-            gcode::write(visits, &settings.gcode, w)
-        })?],
-    ));
-    written.push((
-        "path visits (CSV)".into(),
-        vec![write_file(&dir.join("path.csv"), |w| csv::write(visits, w))?],
-    ));
-    written.push((
-        "struts and layers (OBJ, PLY)".into(),
-        vec![
-            write_file(&dir.join("lattice.obj"), |w| {
-                obj::write(visits, Some(&r.layers), Some(&r.graph), w)
-            })?,
-            write_file(&dir.join("lattice.ply"), |w| ply::write(visits, Some(&r.layers), w))?,
-        ],
-    ));
+    let input = ExportInput {
+        path: &r.path,
+        layers: Some(&r.layers),
+        graph: Some(&r.graph),
+    };
+    for &format in ExportFormat::ALL {
+        let files = format.files(input, settings)?;
+        written.push((format.title().to_string(), format.write_dir(&files, settings, dir)?));
+    }
     written.push((
         "lattice picture (Fig. 12)".into(),
         pictures(dir, "lattice", &lattice_picture(visits)?)?.to_vec(),

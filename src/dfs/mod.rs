@@ -20,8 +20,33 @@ pub use validate::{validate, validate_flagged, OrderViolation};
 
 use crate::error::{Error, Result};
 use crate::graph_gen::CurveGraph;
+use crate::options::Vocabulary;
 use crate::slicing::Layers;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
+
+/// Which traversal orders the layers (paper 3.3).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum OrderKind {
+    /// Depth-first: one branch finished before the next (the paper's choice).
+    #[default]
+    Dfs,
+    /// Layer-first: by height over all branches.
+    Lfs,
+}
+
+impl Vocabulary for OrderKind {
+    const ALL: &'static [Self] = &[OrderKind::Dfs, OrderKind::Lfs];
+    const WHAT: &'static str = "order kind";
+}
+
+/// The order of `kind` over `graph` and `layers`.
+pub fn order(graph: &CurveGraph, layers: &Layers, kind: OrderKind) -> Result<Order> {
+    match kind {
+        OrderKind::Dfs => dfs(graph, layers),
+        OrderKind::Lfs => lfs(graph, layers),
+    }
+}
 
 /// A printing order of the curves.
 #[derive(Debug, Clone, Serialize)]

@@ -7,6 +7,7 @@ use std::fmt;
 
 /// Why an order is not a valid printing order; positions index the order.
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
 pub enum OrderViolation {
     /// The order does not list as many curves as the graph has.
     WrongLength { expected: usize, got: usize },

@@ -30,8 +30,6 @@ pub struct GcodeOptions {
     pub tool_axis: ToolAxisOutput,
     /// Filament diameter (mm).
     pub filament_diameter: f64,
-    /// Diameter of the extruded strut (mm): its cross-section sets E per mm of strut.
-    pub strut_diameter: f64,
     /// Extrusion multiplier.
     pub flow: f64,
     /// Emit `G4` for visits with a dwell.
@@ -43,7 +41,6 @@ impl Default for GcodeOptions {
         GcodeOptions {
             tool_axis: ToolAxisOutput::AbAngles,
             filament_diameter: 1.75,
-            strut_diameter: 2.0,
             flow: 1.0,
             dwell: true,
         }
@@ -51,23 +48,23 @@ impl Default for GcodeOptions {
 }
 
 impl GcodeOptions {
-    /// Filament length per mm of strut.
-    pub fn e_per_mm(&self) -> f64 {
-        self.flow * (self.strut_diameter / self.filament_diameter).powi(2)
+    /// Filament length per mm of a strut of `strut_diameter` mm.
+    pub fn e_per_mm(&self, strut_diameter: f64) -> f64 {
+        self.flow * (strut_diameter / self.filament_diameter).powi(2)
     }
 
     pub(crate) fn check(&self) -> Result<()> {
         require_positive("G-code filament_diameter", self.filament_diameter)?;
-        require_positive("G-code strut_diameter", self.strut_diameter)?;
         require_positive("G-code flow", self.flow)
     }
 }
 
-/// Writes the G-code program for `visits`.
-pub fn write(visits: &[Visit], options: &GcodeOptions, out: &mut dyn Write) -> Result<()> {
+/// Writes the G-code program for `visits`, struts of `strut_diameter` mm (the lattice's).
+pub fn write(visits: &[Visit], strut_diameter: f64, options: &GcodeOptions, out: &mut dyn Write) -> Result<()> {
     check_visits(visits)?;
     options.check()?;
-    let e_per_mm = options.e_per_mm();
+    require_positive("strut_diameter", strut_diameter)?;
+    let e_per_mm = options.e_per_mm(strut_diameter);
     let mut s = format!(
         "; appg {} G-code for a 5-axis spatial printer\n",
         env!("CARGO_PKG_VERSION")
@@ -82,7 +79,7 @@ pub fn write(visits: &[Visit], options: &GcodeOptions, out: &mut dyn Write) -> R
     s += &format!(
         "; E: {} mm filament per mm of strut ({} mm strut, {} mm filament, flow {})\n",
         fixed(e_per_mm, 5),
-        options.strut_diameter,
+        strut_diameter,
         options.filament_diameter,
         options.flow
     );
@@ -129,13 +126,18 @@ mod tests {
     fn header_and_moves() {
         let v = visits();
         let mut buf = Vec::new();
-        write(&v, &GcodeOptions::default(), &mut buf).unwrap();
+        write(&v, 2.0, &GcodeOptions::default(), &mut buf).unwrap();
         let s = String::from_utf8(buf).unwrap();
         assert!(s.contains("G21") && s.contains("G90") && s.contains("M83") && s.contains("RTCP"));
         assert_eq!(s.lines().filter(|l| l.starts_with("G1 ")).count(), 5);
         assert_eq!(s.lines().filter(|l| l.starts_with("G0 ")).count(), 2);
         assert!(s.contains("G4 P500"));
         assert!(s.contains("F1800.0"), "0.03 m/s is 1800 mm/min");
+        // E per mm: (2 / 1.75)^2 = 1.30612.
+        assert!(
+            s.contains("; E: 1.30612 mm filament per mm of strut (2 mm strut"),
+            "{s}"
+        );
     }
 
     #[test]
@@ -145,10 +147,11 @@ mod tests {
             ..GcodeOptions::default()
         };
         let mut buf = Vec::new();
-        write(&visits(), &o, &mut buf).unwrap();
+        write(&visits(), 2.0, &o, &mut buf).unwrap();
         let s = String::from_utf8(buf).unwrap();
         assert!(!s.lines().any(|l| l.starts_with("G1") && l.contains(" A")));
         assert!(s.contains(" axis "));
-        assert!(write(&visits(), &GcodeOptions { flow: 0.0, ..o }, &mut Vec::new()).is_err());
+        assert!(write(&visits(), 2.0, &GcodeOptions { flow: 0.0, ..o }, &mut Vec::new()).is_err());
+        assert!(write(&visits(), f64::NAN, &o, &mut Vec::new()).is_err());
     }
 }

@@ -12,6 +12,7 @@ use crate::graph_gen::{CurveGraph, TopologyReport};
 use crate::lattice::Lattice;
 use crate::mesh::{Mesh, SourceSinks};
 use crate::path::{Figures, PrintabilityReport, Visit};
+use crate::pipeline::{PipelineOptions, PipelineResult, StageTiming};
 use crate::slicing::Layers;
 use nalgebra::Point3;
 use serde::{Deserialize, Serialize};
@@ -20,7 +21,9 @@ use std::io::Write;
 /// The value of the document's `schema` key.
 pub const SCHEMA: &str = "appg.result";
 /// The value of the document's `schema_version` key.
-pub const SCHEMA_VERSION: u32 = 1;
+/// 2: every enum value snake_case (`"horizontal_zigzag"`, `{"loop": 2}`), the options nested
+/// by stage.
+pub const SCHEMA_VERSION: u32 = 2;
 
 /// What the document says about the input mesh.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -51,13 +54,6 @@ impl MeshSummary {
             bbox_max,
         }
     }
-}
-
-/// Wall-clock time of one stage.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct StageTiming {
-    pub stage: String,
-    pub seconds: f64,
 }
 
 /// The whole document. Build it with [`ResultDocument::new`] and fill what the run produced.
@@ -119,6 +115,27 @@ impl<'a> ResultDocument<'a> {
             figures: None,
             timings: Vec::new(),
             warnings: Vec::new(),
+        }
+    }
+
+    /// The document of a whole pipeline run on `mesh` with `options`.
+    pub fn of_run(result: &'a PipelineResult, mesh: &Mesh, options: &PipelineOptions) -> Self {
+        ResultDocument {
+            options: serde_json::to_value(options).ok(),
+            mesh: Some(MeshSummary::of(mesh)),
+            source_sinks: Some(&result.source_sinks),
+            field: Some(&result.field.values),
+            layers: Some(&result.layers),
+            graph: Some(&result.graph),
+            topology: Some(&result.topology),
+            order: Some(&result.order),
+            lattice: Some(&result.lattice),
+            visits: Some(&result.path.visits),
+            printability: Some(&result.path.report),
+            figures: Some(&result.figures),
+            timings: result.timings.clone(),
+            warnings: result.warnings.clone(),
+            ..ResultDocument::new()
         }
     }
 

@@ -8,12 +8,11 @@
 //! speed changes; `WAIT SEC` dwells. An axis-specific PTP to a home position fixes the robot's
 //! configuration (S/T) before the first LIN, since LIN keeps whatever configuration it starts in.
 
-use super::{check_identifier, check_visits, fixed, parts, rotation, write_error};
+use super::{check_identifier, check_visits, fixed, parts, rotation, ExportFile};
 use crate::error::{Error, Result};
 use crate::path::Visit;
 use serde::{Deserialize, Serialize};
-use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// KRL export settings.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -87,7 +86,7 @@ impl KrlOptions {
 
 /// One file of a KRL program.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum KrlFile {
+enum KrlFile {
     /// The main program's `.src` (file 0) and `.dat`.
     MainSrc,
     MainDat,
@@ -96,7 +95,7 @@ pub enum KrlFile {
     PartDat(usize),
 }
 
-/// A planned KRL program: which visits go in which file. Write each file with [`KrlProgram::write`].
+/// A planned KRL program: which visits go in which file; [`KrlProgram::files`] generates them.
 pub struct KrlProgram<'a> {
     visits: &'a [Visit],
     options: KrlOptions,
@@ -127,17 +126,25 @@ impl<'a> KrlProgram<'a> {
         })
     }
 
-    /// Every file of the program, main program first.
-    pub fn files(&self) -> Vec<KrlFile> {
+    /// Every file of the program, main program first, each generated once.
+    pub fn files(&self) -> Result<Vec<ExportFile>> {
         let mut files = vec![KrlFile::MainSrc, KrlFile::MainDat];
         for p in 0..self.parts.len() {
             files.extend([KrlFile::PartSrc(p), KrlFile::PartDat(p)]);
         }
         files
+            .into_iter()
+            .map(|f| {
+                Ok(ExportFile {
+                    name: self.file_name(f),
+                    text: self.text(f)?,
+                })
+            })
+            .collect()
     }
 
     /// The file name of `file` (the controller requires it to match the DEF/DEFDAT name).
-    pub fn file_name(&self, file: KrlFile) -> String {
+    fn file_name(&self, file: KrlFile) -> String {
         match file {
             KrlFile::MainSrc => format!("{}.src", self.options.name),
             KrlFile::MainDat => format!("{}.dat", self.options.name),
@@ -150,32 +157,13 @@ impl<'a> KrlProgram<'a> {
         format!("{}_{:03}", self.options.name, p + 1)
     }
 
-    /// Writes one file of the program.
-    pub fn write(&self, file: KrlFile, out: &mut dyn Write) -> Result<()> {
-        let target = self.file_name(file);
-        let text = match file {
+    fn text(&self, file: KrlFile) -> Result<String> {
+        match file {
             KrlFile::MainSrc => self.main_src(),
             KrlFile::MainDat => self.main_dat(),
             KrlFile::PartSrc(p) => self.part_src(p),
             KrlFile::PartDat(p) => self.part_dat(p),
-        }?;
-        out.write_all(text.as_bytes()).map_err(write_error(&target))
-    }
-
-    /// Writes every file into `dir` and returns their paths, main program first.
-    pub fn write_dir(&self, dir: &Path) -> Result<Vec<PathBuf>> {
-        self.files()
-            .into_iter()
-            .map(|f| {
-                let path = dir.join(self.file_name(f));
-                let mut file = std::fs::File::create(&path).map_err(|e| Error::Io {
-                    path: path.display().to_string(),
-                    message: format!("cannot create: {e}"),
-                })?;
-                self.write(f, &mut file)?;
-                Ok(path)
-            })
-            .collect()
+        }
     }
 
     fn main_src(&self) -> Result<String> {
@@ -292,22 +280,48 @@ impl<'a> KrlProgram<'a> {
     }
 }
 
+/// Removes `NAME_NNN.src` / `.dat` files in `dir` that `files` does not hold: an earlier, longer
+/// export's parts, which the new main program no longer calls.
+pub(crate) fn remove_stale_parts(dir: &Path, name: &str, files: &[ExportFile]) -> Result<()> {
+    let listing = std::fs::read_dir(dir).map_err(|e| Error::Io {
+        path: dir.display().to_string(),
+        message: format!("cannot list the directory: {e}"),
+    })?;
+    for entry in listing.flatten() {
+        let file = entry.file_name().to_string_lossy().into_owned();
+        let part = file
+            .strip_prefix(name)
+            .and_then(|r| r.strip_prefix('_'))
+            .and_then(|r| r.strip_suffix(".src").or_else(|| r.strip_suffix(".dat")))
+            .is_some_and(|n| n.len() == 3 && n.bytes().all(|b| b.is_ascii_digit()));
+        if part && !files.iter().any(|f| f.name == file) {
+            std::fs::remove_file(entry.path()).map_err(|e| Error::Io {
+                path: entry.path().display().to_string(),
+                message: format!("cannot remove a stale part file: {e}"),
+            })?;
+        }
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::export::test_data::visits;
 
     fn text(p: &KrlProgram, f: KrlFile) -> String {
-        let mut buf = Vec::new();
-        p.write(f, &mut buf).unwrap();
-        String::from_utf8(buf).unwrap()
+        p.text(f).unwrap()
+    }
+
+    fn names(p: &KrlProgram) -> Vec<String> {
+        p.files().unwrap().into_iter().map(|f| f.name).collect()
     }
 
     #[test]
     fn small_path_stays_in_one_program() {
         let v = visits();
         let p = KrlProgram::new(&v, &KrlOptions::default()).unwrap();
-        assert_eq!(p.files(), vec![KrlFile::MainSrc, KrlFile::MainDat]);
+        assert_eq!(names(&p), ["appg_print.src", "appg_print.dat"]);
         let src = text(&p, KrlFile::MainSrc);
         assert!(src.starts_with("DEF appg_print()\n"));
         assert_eq!(src.matches("\n  LIN ").count(), v.len());
@@ -327,7 +341,7 @@ mod tests {
             ..KrlOptions::default()
         };
         let p = KrlProgram::new(&v, &o).unwrap();
-        assert_eq!(p.files().len(), 2 + 2 * 3);
+        assert_eq!(names(&p).len(), 2 + 2 * 3);
         let main = text(&p, KrlFile::MainSrc);
         assert!(main.contains("  appg_print_001()\n  appg_print_002()\n  appg_print_003()\n"));
         assert!(!main.contains("\n  LIN "));
@@ -342,7 +356,43 @@ mod tests {
             .unwrap()
             .contains("$VEL.CP"));
         assert_eq!(p.file_name(KrlFile::PartDat(2)), "appg_print_003.dat");
-        assert!(p.write(KrlFile::PartSrc(3), &mut Vec::new()).is_err());
+        assert!(p.text(KrlFile::PartSrc(3)).is_err());
+    }
+
+    #[test]
+    fn a_shorter_re_export_leaves_no_stale_parts() {
+        let dir = std::env::temp_dir().join(format!("appg_krl_stale_{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let v = visits();
+        let split = |n| KrlOptions {
+            max_moves_per_file: n,
+            ..KrlOptions::default()
+        };
+        let write = |o: &KrlOptions| {
+            let files = KrlProgram::new(&v, o).unwrap().files().unwrap();
+            remove_stale_parts(&dir, &o.name, &files).unwrap();
+            crate::export::write_files(&dir, &files).unwrap()
+        };
+        let long = write(&split(1));
+        assert_eq!(long.len(), 2 + 2 * v.len());
+        std::fs::write(dir.join("other_001.src"), "DEF other_001()\nEND\n").unwrap();
+        let short = write(&split(3));
+        let mut left: Vec<String> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        left.sort();
+        let mut expected: Vec<String> = short
+            .iter()
+            .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
+            .chain(["other_001.src".to_string()])
+            .collect();
+        expected.sort();
+        assert_eq!(
+            left, expected,
+            "parts 004.. of the longer program are gone, other programs stay"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]

@@ -14,9 +14,134 @@ pub mod rotation;
 pub mod settings;
 
 use crate::error::{Error, Result};
+use crate::graph_gen::CurveGraph;
 use crate::lattice::StrutKind;
-use crate::path::Visit;
+use crate::options::Vocabulary;
+use crate::path::{Path, Visit};
+use crate::slicing::Layers;
+use serde::{Deserialize, Serialize};
+use settings::ExportSettings;
 use std::ops::Range;
+
+/// The file formats a path is exported in. One list: its order gives each format its number in
+/// the ABI (`APPG_EXPORT_*`, appended only) and the bindings' enums; the CLI writes every one.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ExportFormat {
+    /// ABB RAPID module (MoveL, quaternions w-first, SetDO).
+    Rapid,
+    /// G-code for 5-axis printers (tool axis as A/B, RTCP assumed).
+    Gcode,
+    /// CSV of the path visits, one per line.
+    Csv,
+    /// OBJ polylines of the struts grouped by strut type (and the layer curves when given).
+    Obj,
+    /// ASCII PLY of the struts as edges with a kind property (and the layer curves when given).
+    Ply,
+    /// KUKA KRL: a main program `.src` + `.dat`, and numbered sub-programs when long.
+    Krl,
+}
+
+impl Vocabulary for ExportFormat {
+    const ALL: &'static [Self] = &[
+        ExportFormat::Rapid,
+        ExportFormat::Gcode,
+        ExportFormat::Csv,
+        ExportFormat::Obj,
+        ExportFormat::Ply,
+        ExportFormat::Krl,
+    ];
+    const WHAT: &'static str = "export format";
+}
+
+/// One file of an export: its name and its text.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExportFile {
+    pub name: String,
+    pub text: String,
+}
+
+/// What an export reads: the path, and for the geometry formats the layers and graph to add.
+#[derive(Clone, Copy)]
+pub struct ExportInput<'a> {
+    pub path: &'a Path,
+    pub layers: Option<&'a Layers>,
+    pub graph: Option<&'a CurveGraph>,
+}
+
+impl ExportFormat {
+    /// What the format is, for listings.
+    pub fn title(self) -> &'static str {
+        match self {
+            ExportFormat::Rapid => "ABB RAPID",
+            ExportFormat::Gcode => "G-code (5-axis, RTCP)",
+            ExportFormat::Csv => "path visits (CSV)",
+            ExportFormat::Obj => "struts and layers (OBJ)",
+            ExportFormat::Ply => "struts and layers (PLY)",
+            ExportFormat::Krl => "KUKA KRL",
+        }
+    }
+
+    /// The files of `input` in this format, with `settings`; generated once, whatever a caller
+    /// then does with them (write them, copy them to a host).
+    pub fn files(self, input: ExportInput, settings: &ExportSettings) -> Result<Vec<ExportFile>> {
+        settings.validate()?;
+        let visits = &input.path.visits;
+        let one = |name: String, write: &dyn Fn(&mut Vec<u8>) -> Result<()>| -> Result<Vec<ExportFile>> {
+            let mut bytes = Vec::new();
+            write(&mut bytes)?;
+            let text = String::from_utf8(bytes)
+                .map_err(|_| Error::InvalidArgument(format!("the {} export wrote non-UTF-8 text", self.name())))?;
+            Ok(vec![ExportFile { name, text }])
+        };
+        match self {
+            ExportFormat::Rapid => one(format!("{}.mod", settings.rapid.module), &|w| {
+                rapid::write(visits, &settings.rapid, w)
+            }),
+            ExportFormat::Gcode => one("appg_print.gcode".into(), &|w| {
+                gcode::write(visits, input.path.lattice_options.strut_diameter, &settings.gcode, w)
+            }),
+            ExportFormat::Csv => one("path.csv".into(), &|w| csv::write(visits, w)),
+            ExportFormat::Obj => one("lattice.obj".into(), &|w| {
+                obj::write(visits, input.layers, input.graph, w)
+            }),
+            ExportFormat::Ply => one("lattice.ply".into(), &|w| ply::write(visits, input.layers, w)),
+            ExportFormat::Krl => krl::KrlProgram::new(visits, &settings.krl)?.files(),
+        }
+    }
+}
+
+impl ExportFormat {
+    /// Writes `files` (this format's, made with `settings`) into the existing directory `dir`
+    /// and returns their paths; a KRL export first removes the part files an earlier, longer
+    /// one left.
+    pub fn write_dir(
+        self,
+        files: &[ExportFile],
+        settings: &ExportSettings,
+        dir: &std::path::Path,
+    ) -> Result<Vec<std::path::PathBuf>> {
+        if self == ExportFormat::Krl {
+            krl::remove_stale_parts(dir, &settings.krl.name, files)?;
+        }
+        write_files(dir, files)
+    }
+}
+
+/// Writes `files` into the existing directory `dir`; returns their paths.
+pub fn write_files(dir: &std::path::Path, files: &[ExportFile]) -> Result<Vec<std::path::PathBuf>> {
+    files
+        .iter()
+        .map(|f| {
+            let path = dir.join(&f.name);
+            std::fs::write(&path, &f.text).map_err(|e| Error::Io {
+                path: path.display().to_string(),
+                message: format!("cannot write: {e}"),
+            })?;
+            Ok(path)
+        })
+        .collect()
+}
 
 /// The path as polylines: runs of consecutive moves of one kind (the move into visit `i` goes
 /// from visit `i - 1` and has visit `i`'s kind).

@@ -6,6 +6,7 @@ use super::{check_visits, kind_runs, layer_name, write_error};
 use crate::error::Result;
 use crate::graph_gen::CurveGraph;
 use crate::lattice::StrutKind;
+use crate::options::Vocabulary;
 use crate::path::Visit;
 use crate::slicing::Layers;
 use nalgebra::Point3;
@@ -34,7 +35,7 @@ pub fn write(visits: &[Visit], layers: Option<&Layers>, graph: Option<&CurveGrap
         n_vertices += points.len();
     };
     let runs = kind_runs(visits);
-    for kind in StrutKind::ALL {
+    for &kind in StrutKind::ALL {
         let mut first = true;
         for (i, (_, points)) in runs.iter().enumerate().filter(|(_, r)| r.0 == kind) {
             if first {

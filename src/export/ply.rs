@@ -4,6 +4,7 @@
 use super::{check_visits, kind_runs, write_error};
 use crate::error::Result;
 use crate::lattice::StrutKind;
+use crate::options::Vocabulary;
 use crate::path::Visit;
 use crate::slicing::Layers;
 use std::io::Write;
@@ -37,7 +38,7 @@ pub fn write(visits: &[Visit], layers: Option<&Layers>, out: &mut dyn Write) -> 
     }
     let mut s = String::from("ply\nformat ascii 1.0\n");
     s += &format!("comment appg {}: struts and layer curves\n", env!("CARGO_PKG_VERSION"));
-    for k in StrutKind::ALL {
+    for &k in StrutKind::ALL {
         s += &format!("comment kind {} = {}\n", k.code(), k.name());
     }
     s += &format!("comment kind {LAYER_KIND} = layer\n");

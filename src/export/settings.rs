@@ -22,8 +22,7 @@ pub struct ExportSettings {
 impl ExportSettings {
     /// Parses the settings document (see the module documentation).
     pub fn from_json(text: &str) -> Result<Self> {
-        let settings: Self =
-            serde_json::from_str(text).map_err(|e| Error::InvalidArgument(format!("export settings: {e}")))?;
+        let settings: Self = crate::options::from_json("export settings", text)?;
         settings.validate()?;
         Ok(settings)
     }

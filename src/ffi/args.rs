@@ -3,7 +3,8 @@
 
 use super::error::{Failure, FfiResult};
 use super::status::appg_status;
-use std::ffi::{c_char, CStr};
+use libc::c_char;
+use std::ffi::CStr;
 use std::mem::MaybeUninit;
 
 fn null(name: &str) -> Failure {

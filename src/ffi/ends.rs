@@ -5,8 +5,8 @@ use super::args::{fill, fill2, fill_str, flatten, input, output, put_handle, sli
 use super::error::{appg_error, free_handle, guard, Failure};
 use super::mesh::appg_mesh;
 use super::status::appg_status;
-use crate::mesh::{SourceSelection, SourceSinks};
-use std::ffi::c_char;
+use crate::mesh::{EndsOptions, SourceSelection, SourceSinks};
+use libc::c_char;
 
 /// The chosen source and sinks as vertex sets. Immutable; shareable between threads.
 pub struct appg_ends {
@@ -49,11 +49,14 @@ pub unsafe extern "C" fn appg_ends_select(
                 ))
             }
         };
-        let sinks = (!sink_vertices.is_empty()).then_some(sink_vertices);
+        let options = EndsOptions {
+            source: selection,
+            sinks: (!sink_vertices.is_empty()).then(|| sink_vertices.to_vec()),
+        };
         put_handle(
             out,
             appg_ends {
-                ends: SourceSinks::select(&mesh.mesh, &selection, sinks)?,
+                ends: SourceSinks::select(&mesh.mesh, &options)?,
             },
         );
         Ok(())

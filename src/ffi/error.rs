@@ -2,8 +2,9 @@
 
 use super::status::appg_status;
 use crate::error::Error;
+use libc::c_char;
 use std::any::Any;
-use std::ffi::{c_char, CString};
+use std::ffi::CString;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::ptr;
 
@@ -126,11 +127,12 @@ pub unsafe extern "C" fn appg_error_free(error: *mut appg_error) {
     free_handle(error)
 }
 
-/// For tests of the panic boundary only: panics inside the library and returns what a host gets
-/// for an internal bug, `APPG_STATUS_PANIC` with a message; the process keeps running.
+/// Test-only, not part of the supported API (it may change or go without an ABI generation):
+/// panics inside the library and returns what a host gets for an internal bug,
+/// `APPG_STATUS_PANIC` with a message, so a host's tests can check that the process keeps running.
 ///
 /// Ownership: `*err` (when `err` is not NULL) receives an error the caller frees. Thread-safe.
 #[no_mangle]
-pub unsafe extern "C" fn appg_debug_panic(err: *mut *mut appg_error) -> appg_status {
-    guard(err, || panic!("appg_debug_panic was called"))
+pub unsafe extern "C" fn appg_test_panic(err: *mut *mut appg_error) -> appg_status {
+    guard(err, || panic!("appg_test_panic was called"))
 }

@@ -1,13 +1,15 @@
-//! Robot and file exports of a path through the ABI: into a caller buffer, or (KRL, several
-//! files) into a directory.
+//! Exports of a path through the ABI: every format's files generated once into an export handle,
+//! then copied to the host (text in memory) or written into a directory.
 
-use super::args::{self, fill_str, input, Buffer};
-use super::error::{appg_error, guard, Failure, FfiResult};
+use super::args::{self, fill_str, input, output, put_handle, Buffer};
+use super::error::{appg_error, free_handle, guard, Failure, FfiResult};
+use super::mirror::codes;
 use super::path::appg_path;
 use super::status::appg_status;
 use crate::export::settings::ExportSettings;
-use crate::export::{csv, gcode, krl, obj, ply, rapid};
-use std::ffi::c_char;
+use crate::export::{ExportFile, ExportFormat, ExportInput};
+use crate::options::Vocabulary;
+use libc::c_char;
 
 /// `appg_path_export` format: ABB RAPID module (MoveL, quaternions w-first, SetDO).
 pub const APPG_EXPORT_RAPID: u32 = 0;
@@ -19,90 +21,159 @@ pub const APPG_EXPORT_CSV: u32 = 2;
 pub const APPG_EXPORT_OBJ: u32 = 3;
 /// `appg_path_export` format: ascii PLY of the struts as edges.
 pub const APPG_EXPORT_PLY: u32 = 4;
+/// `appg_path_export` format: KUKA KRL, a main program `.src` + `.dat` and, for long paths,
+/// numbered sub-programs it calls.
+pub const APPG_EXPORT_KRL: u32 = 5;
+codes!(ExportFormat {
+    APPG_EXPORT_RAPID => ExportFormat::Rapid,
+    APPG_EXPORT_GCODE => ExportFormat::Gcode,
+    APPG_EXPORT_CSV => ExportFormat::Csv,
+    APPG_EXPORT_OBJ => ExportFormat::Obj,
+    APPG_EXPORT_PLY => ExportFormat::Ply,
+    APPG_EXPORT_KRL => ExportFormat::Krl,
+});
 
-/// Writes `path` in `format` (`APPG_EXPORT_*`, default settings) as NUL-terminated text into
-/// `text`; `*len` receives the size needed including the NUL (BUFFER_TOO_SMALL leaves `text`
-/// untouched, so `NULL, 0` asks for the size). Nullability: `text` may be NULL when `capacity` is 0.
-/// Thread-safe.
+/// The files of one export of a path, generated once: one file for most formats, a main program
+/// and its parts for KRL. Immutable; shareable between threads.
+pub struct appg_export {
+    format: ExportFormat,
+    settings: ExportSettings,
+    files: Vec<ExportFile>,
+}
+
+/// Exports `path` in `format` (`APPG_EXPORT_*`) with the robot and printer settings
+/// `settings_json`, a JSON object `{"krl": {...}, "rapid": {...}, "gcode": {...}}` (e.g.
+/// `{"rapid": {"tool": "nozzle", "wobj": "table"}}`; fields missing take their defaults, an
+/// unknown field is INVALID_ARGUMENT naming it), or NULL for the defaults. The G-code extrudes the
+/// strut diameter of the path's lattice. Read the files with `appg_export_n_files`,
+/// `appg_export_file_name` and `appg_export_file_text`, or write them with `appg_export_write_dir`.
+///
+/// Nullability: `settings_json` may be NULL. Ownership: on success `*out` is new; free it with
+/// `appg_export_free`; on failure `*out` is NULL. Thread-safe.
 #[no_mangle]
 pub unsafe extern "C" fn appg_path_export(
     path: *const appg_path,
     format: u32,
-    text: *mut c_char,
-    capacity: usize,
-    len: *mut usize,
-    err: *mut *mut appg_error,
-) -> appg_status {
-    appg_path_export_with_settings(path, format, std::ptr::null(), text, capacity, len, err)
-}
-
-/// `appg_path_export` with the robot and printer settings `settings_json`, a JSON object
-/// `{"krl": {...}, "rapid": {...}, "gcode": {...}}` (e.g. `{"rapid": {"tool": "nozzle", "wobj":
-/// "table"}}`; fields missing take their defaults, an unknown field is INVALID_ARGUMENT naming it),
-/// or NULL for the defaults. Thread-safe.
-#[no_mangle]
-pub unsafe extern "C" fn appg_path_export_with_settings(
-    path: *const appg_path,
-    format: u32,
     settings_json: *const c_char,
-    text: *mut c_char,
-    capacity: usize,
-    len: *mut usize,
+    out: *mut *mut appg_export,
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
         let path = input(path, "path")?;
+        let format = ExportFormat::from_code(format).ok_or_else(|| {
+            Failure::new(
+                appg_status::InvalidArgument,
+                format!(
+                    "format {format} is not an export format: give one of {}",
+                    ExportFormat::listing()
+                ),
+            )
+        })?;
         let settings = settings(settings_json)?;
-        let out = Buffer::new(text, capacity, len, "text")?;
-        let visits = &path.path.visits;
-        let mut bytes = Vec::new();
-        match format {
-            APPG_EXPORT_RAPID => rapid::write(visits, &settings.rapid, &mut bytes)?,
-            APPG_EXPORT_GCODE => gcode::write(visits, &settings.gcode, &mut bytes)?,
-            APPG_EXPORT_CSV => csv::write(visits, &mut bytes)?,
-            APPG_EXPORT_OBJ => obj::write(visits, None, None, &mut bytes)?,
-            APPG_EXPORT_PLY => ply::write(visits, None, &mut bytes)?,
-            f => {
-                return Err(Failure::new(
-                    appg_status::InvalidArgument,
-                    format!("export format {f} is not one of APPG_EXPORT_RAPID .. APPG_EXPORT_PLY (0..4)"),
-                ))
-            }
-        }
-        let text = String::from_utf8(bytes)
-            .map_err(|_| Failure::new(appg_status::InvalidArgument, "an export wrote non-UTF-8 text"))?;
-        fill_str(out, &text)
+        let out = output(out, "out")?;
+        let input = ExportInput {
+            path: &path.path,
+            layers: None,
+            graph: None,
+        };
+        let files = format.files(input, &settings)?;
+        put_handle(
+            out,
+            appg_export {
+                format,
+                settings,
+                files,
+            },
+        );
+        Ok(())
     })
 }
 
-/// Writes `path` as a KUKA KRL program (`appg_print.src` + `.dat`, split into numbered parts
-/// called from the main one when large; default settings) into the existing directory `dir`.
-/// Nullability: no pointer may be NULL. Thread-safe (distinct directories).
+/// Frees an export. NULL is a no-op; freeing twice is undefined.
 #[no_mangle]
-pub unsafe extern "C" fn appg_path_export_krl(
-    path: *const appg_path,
-    dir: *const c_char,
-    err: *mut *mut appg_error,
-) -> appg_status {
-    appg_path_export_krl_with_settings(path, std::ptr::null(), dir, err)
+pub unsafe extern "C" fn appg_export_free(export: *mut appg_export) {
+    free_handle(export)
 }
 
-/// `appg_path_export_krl` with the settings `settings_json` (see
-/// `appg_path_export_with_settings`; its `krl` object sets the program name, base, tool and the
-/// extruder's `$OUT`), or NULL for the defaults. Thread-safe (distinct directories).
+/// The number of files of the export. Thread-safe.
 #[no_mangle]
-pub unsafe extern "C" fn appg_path_export_krl_with_settings(
-    path: *const appg_path,
-    settings_json: *const c_char,
+pub unsafe extern "C" fn appg_export_n_files(
+    export: *const appg_export,
+    n: *mut usize,
+    err: *mut *mut appg_error,
+) -> appg_status {
+    guard(err, || {
+        let export = input(export, "export")?;
+        output(n, "n")?.write(export.files.len());
+        Ok(())
+    })
+}
+
+fn file(export: &appg_export, index: usize) -> FfiResult<&ExportFile> {
+    export.files.get(index).ok_or_else(|| {
+        Failure::new(
+            appg_status::InvalidArgument,
+            format!(
+                "file {index} does not exist: the export has {} files",
+                export.files.len()
+            ),
+        )
+    })
+}
+
+/// The name of file `index` (`appg_print.src`, `path.csv`, ...) as a NUL-terminated string into
+/// `name`; `*len` receives its size including the NUL. Thread-safe.
+#[no_mangle]
+pub unsafe extern "C" fn appg_export_file_name(
+    export: *const appg_export,
+    index: usize,
+    name: *mut c_char,
+    capacity: usize,
+    len: *mut usize,
+    err: *mut *mut appg_error,
+) -> appg_status {
+    guard(err, || {
+        let export = input(export, "export")?;
+        let out = Buffer::new(name, capacity, len, "name")?;
+        fill_str(out, &file(export, index)?.name)
+    })
+}
+
+/// The text of file `index` as a NUL-terminated string into `text`; `*len` receives its size
+/// including the NUL (BUFFER_TOO_SMALL leaves `text` untouched, so `NULL, 0` asks for the size;
+/// the text is not generated again). Thread-safe.
+#[no_mangle]
+pub unsafe extern "C" fn appg_export_file_text(
+    export: *const appg_export,
+    index: usize,
+    text: *mut c_char,
+    capacity: usize,
+    len: *mut usize,
+    err: *mut *mut appg_error,
+) -> appg_status {
+    guard(err, || {
+        let export = input(export, "export")?;
+        let out = Buffer::new(text, capacity, len, "text")?;
+        fill_str(out, &file(export, index)?.text)
+    })
+}
+
+/// Writes every file of the export into the existing directory `dir` (UTF-8). A KRL export
+/// first removes the part files (`NAME_NNN.src` / `.dat`) an earlier, longer export of the same
+/// program name left there, so the directory holds exactly what the main program calls.
+/// Thread-safe (distinct directories).
+#[no_mangle]
+pub unsafe extern "C" fn appg_export_write_dir(
+    export: *const appg_export,
     dir: *const c_char,
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
-        let path = input(path, "path")?;
-        let settings = settings(settings_json)?;
+        let export = input(export, "export")?;
         let dir = args::string(dir, "dir")?;
-        let program = krl::KrlProgram::new(&path.path.visits, &settings.krl)?;
-        program.write_dir(std::path::Path::new(dir))?;
+        export
+            .format
+            .write_dir(&export.files, &export.settings, std::path::Path::new(dir))?;
         Ok(())
     })
 }

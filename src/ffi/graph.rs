@@ -6,7 +6,7 @@ use super::layers::appg_layers;
 use super::mesh::appg_mesh;
 use super::status::appg_status;
 use crate::graph_gen::{self, CurveGraph, TopologyReport};
-use std::ffi::c_char;
+use libc::c_char;
 
 /// `appg_graph_branch_parents` value of a branch without parent (a root).
 pub const APPG_NO_PARENT: u32 = u32::MAX;

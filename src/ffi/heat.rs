@@ -2,11 +2,13 @@
 
 use super::args::{fill, fill_str, input, output, put_handle, slice, Buffer};
 use super::ends::appg_ends;
-use super::error::{appg_error, free_handle, guard, guard_options, Failure, FfiResult};
+use super::error::{appg_error, free_handle, guard, guard_options};
 use super::mesh::appg_mesh;
+use super::mirror::{code, codes, flag, tagged, Mirror, Tagged};
 use super::status::appg_status;
-use crate::heat_method::{FieldKind, HeatBoundary, HeatOptions, HeatSolver, LayerField};
-use std::ffi::c_char;
+use crate::heat_method::{FieldKind, FieldOptions, HeatBoundary, HeatOptions, HeatSolver, LayerField};
+use libc::c_char;
+use serde::{Deserialize, Serialize};
 
 /// `appg_heat_options.boundary`: no heat flux through the boundary.
 pub const APPG_HEAT_BOUNDARY_NEUMANN: u32 = 0;
@@ -14,71 +16,99 @@ pub const APPG_HEAT_BOUNDARY_NEUMANN: u32 = 0;
 pub const APPG_HEAT_BOUNDARY_DIRICHLET: u32 = 1;
 /// `appg_heat_options.boundary`: the mean of the Neumann and Dirichlet solutions.
 pub const APPG_HEAT_BOUNDARY_AVERAGE: u32 = 2;
+codes!(HeatBoundary {
+    APPG_HEAT_BOUNDARY_NEUMANN => HeatBoundary::Neumann,
+    APPG_HEAT_BOUNDARY_DIRICHLET => HeatBoundary::Dirichlet,
+    APPG_HEAT_BOUNDARY_AVERAGE => HeatBoundary::Average,
+});
 
-/// `kind` of `appg_heat_solver_layer_field`: the geodesic distance from the source.
+/// `appg_field_options.kind`: the geodesic distance from the source.
 pub const APPG_FIELD_GEODESIC: u32 = 0;
-/// `kind` of `appg_heat_solver_layer_field`: every sink an isoline a whole number of layers up.
+/// `appg_field_options.kind`: every sink an isoline a whole number of layers up.
 pub const APPG_FIELD_EQUALISED: u32 = 1;
+codes!(FieldKind {
+    APPG_FIELD_GEODESIC => FieldKind::Geodesic,
+    APPG_FIELD_EQUALISED => FieldKind::Equalised,
+});
 
-/// Options of `appg_heat_solver_new`; start from `appg_heat_options_default()`.
+/// `appg_layer_spacing.kind`: `value` is the distance between layers (mm).
+pub const APPG_SPACING_INTERVAL: u32 = 0;
+/// `appg_layer_spacing.kind`: `value` is the number of levels from the source to the farthest
+/// sink (a whole number >= 2).
+pub const APPG_SPACING_COUNT: u32 = 1;
+
+/// Options of `appg_heat_solver_new`; start from `appg_heat_options_default()`. The heat method
+/// owns these; no later stage asks for them again.
 #[repr(C)]
-#[derive(Debug, Clone, Copy, Default)]
+#[derive(Debug, Clone, Copy, Default, Serialize, Deserialize)]
 pub struct appg_heat_options {
     /// `m` in the heat time step `t = m h^2` (h: mean edge length); > 0.
     pub time_step_factor: f64,
     /// One of `APPG_HEAT_BOUNDARY_*`.
+    #[serde(serialize_with = "code::serialize::<HeatBoundary, _>")]
+    #[serde(deserialize_with = "code::deserialize::<HeatBoundary, _>")]
     pub boundary: u32,
     /// 1: solve on the intrinsic Delaunay triangulation (for meshes with obtuse or sliver
     /// triangles); 0 (the default): on the mesh's own triangles.
+    #[serde(with = "flag")]
     pub intrinsic_delaunay: u32,
 }
 
-impl appg_heat_options {
-    fn checked(&self) -> FfiResult<HeatOptions> {
-        let boundary = match self.boundary {
-            APPG_HEAT_BOUNDARY_NEUMANN => HeatBoundary::Neumann,
-            APPG_HEAT_BOUNDARY_DIRICHLET => HeatBoundary::Dirichlet,
-            APPG_HEAT_BOUNDARY_AVERAGE => HeatBoundary::Average,
-            b => {
-                return Err(Failure::new(
-                    appg_status::InvalidArgument,
-                    format!("boundary {b} is not an APPG_HEAT_BOUNDARY_* value (0, 1 or 2)"),
-                ))
-            }
-        };
-        let intrinsic_delaunay = match self.intrinsic_delaunay {
-            0 => false,
-            1 => true,
-            x => {
-                return Err(Failure::new(
-                    appg_status::InvalidArgument,
-                    format!("intrinsic_delaunay {x} is neither 0 nor 1"),
-                ))
-            }
-        };
-        Ok(HeatOptions {
-            time_step_factor: self.time_step_factor,
-            boundary,
-            intrinsic_delaunay,
-        })
-    }
+impl Mirror for appg_heat_options {
+    type Options = HeatOptions;
+    const NAME: &'static str = "appg_heat_options";
 }
 
 /// The default heat options. Thread-safe.
 #[no_mangle]
 pub extern "C" fn appg_heat_options_default() -> appg_heat_options {
-    guard_options(|| {
-        let o = HeatOptions::default();
-        appg_heat_options {
-            time_step_factor: o.time_step_factor,
-            boundary: match o.boundary {
-                HeatBoundary::Neumann => APPG_HEAT_BOUNDARY_NEUMANN,
-                HeatBoundary::Dirichlet => APPG_HEAT_BOUNDARY_DIRICHLET,
-                HeatBoundary::Average => APPG_HEAT_BOUNDARY_AVERAGE,
-            },
-            intrinsic_delaunay: u32::from(o.intrinsic_delaunay),
-        }
-    })
+    guard_options(appg_heat_options::defaults)
+}
+
+/// The layer spacing: one value, which the layer field resolves into the interval that it rounds
+/// the sinks to and that `appg_layers_slice` cuts at.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default)]
+pub struct appg_layer_spacing {
+    /// `APPG_SPACING_INTERVAL` or `APPG_SPACING_COUNT`.
+    pub kind: u32,
+    /// The interval (mm) or the count, by `kind`.
+    pub value: f64,
+}
+
+impl Tagged for appg_layer_spacing {
+    const KINDS: &'static [(u32, &'static str)] = &[(APPG_SPACING_INTERVAL, "interval"), (APPG_SPACING_COUNT, "count")];
+    const WHAT: &'static str = "layer spacing";
+    fn parts(&self) -> (u32, f64) {
+        (self.kind, self.value)
+    }
+    fn from_parts(kind: u32, value: f64) -> Self {
+        appg_layer_spacing { kind, value }
+    }
+}
+
+/// Options of `appg_heat_solver_layer_field`; start from `appg_field_options_default()`. The
+/// layer field owns the layer spacing: the layers sliced from the field take its interval.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default, Serialize, Deserialize)]
+pub struct appg_field_options {
+    /// `APPG_FIELD_GEODESIC` or `APPG_FIELD_EQUALISED`.
+    #[serde(serialize_with = "code::serialize::<FieldKind, _>")]
+    #[serde(deserialize_with = "code::deserialize::<FieldKind, _>")]
+    pub kind: u32,
+    #[serde(with = "tagged")]
+    pub spacing: appg_layer_spacing,
+}
+
+impl Mirror for appg_field_options {
+    type Options = FieldOptions;
+    const NAME: &'static str = "appg_field_options";
+}
+
+/// The default field options (equalised, 20 mm layers). Thread-safe.
+#[no_mangle]
+pub extern "C" fn appg_field_options_default() -> appg_field_options {
+    guard_options(appg_field_options::defaults)
 }
 
 /// A heat-method solver factorised for one mesh. Immutable: any number of threads may solve on
@@ -89,7 +119,7 @@ pub struct appg_heat_solver {
 
 /// A layer field: one value per vertex (mm, 0 on the source) with per-sink figures. Immutable.
 pub struct appg_layer_field {
-    field: LayerField,
+    pub(crate) field: LayerField,
 }
 
 /// Builds the operators and factorises the heat and Poisson systems of `mesh` (the expensive
@@ -150,41 +180,46 @@ pub unsafe extern "C" fn appg_heat_solver_distance(
     })
 }
 
-/// The layer field of `kind` (`APPG_FIELD_GEODESIC` or `APPG_FIELD_EQUALISED`) from the source
-/// of `ends` towards its sinks, for slicing every `layer_interval` mm.
+/// The layer field of `options.kind` from the source of `ends` towards its sinks, its spacing
+/// resolved into the interval `appg_layer_field_interval` gives (and `appg_layers_slice` uses).
 ///
-/// Nullability: `solver`, `ends` and `out` must not be NULL; `ends` must come from the solver's
-/// mesh. Ownership: on success `*out` is a new field the caller frees with
+/// Nullability: `solver`, `ends`, `options` and `out` must not be NULL; `ends` must come from the
+/// solver's mesh. Ownership: on success `*out` is a new field the caller frees with
 /// `appg_layer_field_free`. Thread-safe.
 #[no_mangle]
 pub unsafe extern "C" fn appg_heat_solver_layer_field(
     solver: *const appg_heat_solver,
     ends: *const appg_ends,
-    kind: u32,
-    layer_interval: f64,
+    options: *const appg_field_options,
     out: *mut *mut appg_layer_field,
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
         let solver = input(solver, "solver")?;
         let ends = input(ends, "ends")?;
+        let options = input(options, "options")?.checked()?;
         let out = output(out, "out")?;
-        let kind = match kind {
-            APPG_FIELD_GEODESIC => FieldKind::Geodesic,
-            APPG_FIELD_EQUALISED => FieldKind::Equalised,
-            k => {
-                return Err(Failure::new(
-                    appg_status::InvalidArgument,
-                    format!("kind {k} is neither APPG_FIELD_GEODESIC (0) nor APPG_FIELD_EQUALISED (1)"),
-                ))
-            }
-        };
         put_handle(
             out,
             appg_layer_field {
-                field: solver.solver.layer_field(&ends.ends, kind, layer_interval)?,
+                field: solver.solver.layer_field(&ends.ends, &options)?,
             },
         );
+        Ok(())
+    })
+}
+
+/// The distance between layers (mm) the field's spacing resolved to: its sinks lie on multiples
+/// of it. Thread-safe.
+#[no_mangle]
+pub unsafe extern "C" fn appg_layer_field_interval(
+    field: *const appg_layer_field,
+    interval: *mut f64,
+    err: *mut *mut appg_error,
+) -> appg_status {
+    guard(err, || {
+        let field = input(field, "field")?;
+        output(interval, "interval")?.write(field.field.layer_interval);
         Ok(())
     })
 }
@@ -196,7 +231,7 @@ pub unsafe extern "C" fn appg_layer_field_free(field: *mut appg_layer_field) {
 }
 
 /// The field's value per vertex (mm) into `values`; `*len` receives `n_vertices`. This array is
-/// what `appg_layers_slice` and `appg_graph_build` take (a host may edit it in between).
+/// what `appg_graph_build` takes (and `appg_layers_slice_values`, for a host that edits it).
 /// Nullability: `values` may be NULL when `capacity` is 0. Thread-safe.
 #[no_mangle]
 pub unsafe extern "C" fn appg_layer_field_values(

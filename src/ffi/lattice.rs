@@ -1,13 +1,17 @@
 //! Lattice through the ABI: nodes `{branch; layer; k}` and woven struts over adjusted layers.
 
 use super::args::{fill, input, output, put_handle, Buffer};
-use super::error::{appg_error, free_handle, guard, guard_options, Failure, FfiResult};
+use super::error::{appg_error, free_handle, guard, guard_options};
 use super::graph::appg_graph;
 use super::layers::appg_layers;
 use super::mesh::appg_mesh;
+use super::mirror::{code, codes, Mirror};
 use super::order::appg_order;
 use super::status::appg_status;
-use crate::lattice::{Lattice, LatticeOptions, OffsetMode, StrutKind};
+use crate::lattice::{Lattice, LatticeOptions, OffsetMode, StrutKind, WeavePattern};
+use crate::monitor::Monitor;
+use crate::options::Vocabulary;
+use serde::{Deserialize, Serialize};
 
 /// `appg_lattice_options.offset_mode`: external nodes offset from the curve centre through the node.
 pub const APPG_OFFSET_CENTRE_VECTOR: u32 = 0;
@@ -27,80 +31,64 @@ pub const APPG_STRUT_INCLINED_ZIGZAG: u32 = 3;
 /// Extruder off: a move between separate parts of the path.
 pub const APPG_STRUT_TRAVEL: u32 = 4;
 
-// The numbers are `StrutKind::code()`: a kind added there without its constant here fails to build.
-const _: () = {
-    assert!(APPG_STRUT_HORIZONTAL_ZIGZAG == StrutKind::HorizontalZigzag.code());
-    assert!(APPG_STRUT_HORIZONTAL == StrutKind::Horizontal.code());
-    assert!(APPG_STRUT_VERTICAL_ZIGZAG == StrutKind::VerticalZigzag.code());
-    assert!(APPG_STRUT_INCLINED_ZIGZAG == StrutKind::InclinedZigzag.code());
-    assert!(APPG_STRUT_TRAVEL == StrutKind::Travel.code());
-    assert!(StrutKind::ALL.len() == 5);
-};
+codes!(StrutKind {
+    APPG_STRUT_HORIZONTAL_ZIGZAG => StrutKind::HorizontalZigzag,
+    APPG_STRUT_HORIZONTAL => StrutKind::Horizontal,
+    APPG_STRUT_VERTICAL_ZIGZAG => StrutKind::VerticalZigzag,
+    APPG_STRUT_INCLINED_ZIGZAG => StrutKind::InclinedZigzag,
+    APPG_STRUT_TRAVEL => StrutKind::Travel,
+});
 
-/// Options of `appg_lattice_build`; start from `appg_lattice_options_default()`.
+codes!(OffsetMode {
+    APPG_OFFSET_CENTRE_VECTOR => OffsetMode::CentreVector,
+    APPG_OFFSET_SURFACE_NORMAL => OffsetMode::SurfaceNormal,
+    APPG_OFFSET_CURVE_NORMAL => OffsetMode::CurveNormal,
+});
+
+/// `appg_lattice_options.weave_pattern`: the paper's {0;1}.
+pub const APPG_WEAVE_ZERO_ONE: u32 = 0;
+/// `appg_lattice_options.weave_pattern`: {1;0}, the zigzags leaning the other way.
+pub const APPG_WEAVE_ONE_ZERO: u32 = 1;
+codes!(WeavePattern {
+    APPG_WEAVE_ZERO_ONE => WeavePattern::ZeroOne,
+    APPG_WEAVE_ONE_ZERO => WeavePattern::OneZero,
+});
+
+/// Options of `appg_lattice_build`; start from `appg_lattice_options_default()`. The lattice owns
+/// the strut facts: `appg_path_build` checks the struts against this range, and the exports
+/// extrude this diameter, read from the lattice (no later stage asks for them again).
 #[repr(C)]
-#[derive(Debug, Clone, Copy, Default)]
+#[derive(Debug, Clone, Copy, Default, Serialize, Deserialize)]
 pub struct appg_lattice_options {
-    /// Target arc length between nodes of a layer (mm).
+    /// Target arc length between nodes of a layer (mm; default 15).
     pub node_interval: f64,
     /// Distance of the external nodes from the internal ones (mm; the paper: 30).
     pub offset: f64,
     /// `APPG_OFFSET_CENTRE_VECTOR`, `APPG_OFFSET_SURFACE_NORMAL` or `APPG_OFFSET_CURVE_NORMAL`.
+    #[serde(serialize_with = "code::serialize::<OffsetMode, _>")]
+    #[serde(deserialize_with = "code::deserialize::<OffsetMode, _>")]
     pub offset_mode: u32,
-    /// Weaving pattern: 0 = the paper's {0;1}, 1 = {1;0} (zigzags leaning the other way).
+    /// `APPG_WEAVE_ZERO_ONE` (the paper's {0;1}) or `APPG_WEAVE_ONE_ZERO`.
+    #[serde(serialize_with = "code::serialize::<WeavePattern, _>")]
+    #[serde(deserialize_with = "code::deserialize::<WeavePattern, _>")]
     pub weave_pattern: u32,
     /// Printable strut length range (mm; the paper: 10-80): node counts keep struts inside it.
-    /// Keep equal to the path options' range.
     pub strut_min: f64,
     pub strut_max: f64,
+    /// Diameter of an extruded strut (mm; default 2): the G-code's flow.
+    pub strut_diameter: f64,
 }
 
-impl appg_lattice_options {
-    fn checked(&self) -> FfiResult<LatticeOptions> {
-        let bad = |what: &str, v: u32| {
-            Failure::new(
-                appg_status::InvalidArgument,
-                format!("{what} {v} is not one of the documented values"),
-            )
-        };
-        Ok(LatticeOptions {
-            node_interval: self.node_interval,
-            offset: self.offset,
-            offset_mode: match self.offset_mode {
-                APPG_OFFSET_CENTRE_VECTOR => OffsetMode::CentreVector,
-                APPG_OFFSET_SURFACE_NORMAL => OffsetMode::SurfaceNormal,
-                APPG_OFFSET_CURVE_NORMAL => OffsetMode::CurveNormal,
-                m => return Err(bad("offset_mode", m)),
-            },
-            weave_pattern: match self.weave_pattern {
-                0 => [0, 1],
-                1 => [1, 0],
-                w => return Err(bad("weave_pattern", w)),
-            },
-            strut_min: self.strut_min,
-            strut_max: self.strut_max,
-        })
-    }
+impl Mirror for appg_lattice_options {
+    type Options = LatticeOptions;
+    const NAME: &'static str = "appg_lattice_options";
 }
 
-/// The default lattice options (30 mm nodes, 30 mm offset, centre vectors, pattern {0;1}). Thread-safe.
+/// The default lattice options (15 mm nodes, 30 mm offset, centre vectors, pattern {0;1},
+/// struts 10-80 mm of 2 mm diameter). Thread-safe.
 #[no_mangle]
 pub extern "C" fn appg_lattice_options_default() -> appg_lattice_options {
-    guard_options(|| {
-        let o = LatticeOptions::default();
-        appg_lattice_options {
-            node_interval: o.node_interval,
-            offset: o.offset,
-            offset_mode: match o.offset_mode {
-                OffsetMode::CentreVector => APPG_OFFSET_CENTRE_VECTOR,
-                OffsetMode::SurfaceNormal => APPG_OFFSET_SURFACE_NORMAL,
-                OffsetMode::CurveNormal => APPG_OFFSET_CURVE_NORMAL,
-            },
-            weave_pattern: u32::from(o.weave_pattern != [0, 1]),
-            strut_min: o.strut_min,
-            strut_max: o.strut_max,
-        }
-    })
+    guard_options(appg_lattice_options::defaults)
 }
 
 /// The woven lattice. Immutable; shareable between threads.
@@ -128,10 +116,7 @@ pub unsafe extern "C" fn appg_lattice_build(
         let options = input(options, "options")?.checked()?;
         let out = output(out, "out")?;
         let (l, g, o) = (&layers.layers, &graph.graph, &order.order);
-        let lattice = match mesh.as_ref() {
-            Some(m) => Lattice::build_on_mesh(&m.mesh, l, g, o, &options)?,
-            None => Lattice::build(l, g, o, &options)?,
-        };
+        let lattice = Lattice::build_monitored(mesh.as_ref().map(|m| &m.mesh), l, g, o, &options, &Monitor::none())?;
         put_handle(out, appg_lattice { lattice });
         Ok(())
     })

@@ -1,21 +1,22 @@
 //! Slicing through the ABI: a per-vertex field cut into the printing layers (iso-curves).
 
 use super::args::{self, fill, fill2, fill_str, flatten, input, output, put_handle, slice, Buffer};
-use super::error::{appg_error, free_handle, guard, guard_options, Failure, FfiResult};
+use super::error::{appg_error, free_handle, guard, guard_options};
+use super::heat::appg_layer_field;
 use super::mesh::appg_mesh;
+use super::mirror::{zero_is_none, Mirror};
 use super::status::appg_status;
 use crate::slicing::{self, Layers, SliceOptions};
-use std::ffi::c_char;
+use libc::c_char;
+use serde::{Deserialize, Serialize};
 
-/// Options of `appg_layers_slice`; start from `appg_slice_options_default()`.
+/// Options of `appg_layers_slice`; start from `appg_slice_options_default()`. The interval between
+/// levels is not one of them: it comes with the field (`appg_layer_field_interval`).
 #[repr(C)]
-#[derive(Debug, Clone, Copy, Default)]
+#[derive(Debug, Clone, Copy, Default, Serialize, Deserialize)]
 pub struct appg_slice_options {
-    /// Distance between levels in field units (mm for a distance field).
-    pub layer_interval: f64,
-    /// When > 0: this many levels spread evenly over the field instead of `layer_interval`.
-    pub layer_count: u32,
     /// Closed loops shorter than this (mm) are dropped; <= 0: half the layer interval.
+    #[serde(with = "zero_is_none")]
     pub min_loop_length: f64,
     /// Levels keep at least this fraction of the interval away from saddle values (0 .. 0.25].
     pub saddle_clearance: f64,
@@ -23,34 +24,15 @@ pub struct appg_slice_options {
     pub max_layers: usize,
 }
 
-impl appg_slice_options {
-    fn checked(&self) -> FfiResult<SliceOptions> {
-        if self.min_loop_length.is_nan() {
-            return Err(Failure::new(appg_status::InvalidArgument, "min_loop_length is NaN"));
-        }
-        Ok(SliceOptions {
-            layer_interval: self.layer_interval,
-            layer_count: self.layer_count,
-            min_loop_length: (self.min_loop_length > 0.0).then_some(self.min_loop_length),
-            saddle_clearance: self.saddle_clearance,
-            max_layers: self.max_layers,
-        })
-    }
+impl Mirror for appg_slice_options {
+    type Options = SliceOptions;
+    const NAME: &'static str = "appg_slice_options";
 }
 
-/// The default slicing options (20 mm layers). Thread-safe.
+/// The default slicing options. Thread-safe.
 #[no_mangle]
 pub extern "C" fn appg_slice_options_default() -> appg_slice_options {
-    guard_options(|| {
-        let o = SliceOptions::default();
-        appg_slice_options {
-            layer_interval: o.layer_interval,
-            layer_count: o.layer_count,
-            min_loop_length: o.min_loop_length.unwrap_or(0.0),
-            saddle_clearance: o.saddle_clearance,
-            max_layers: o.max_layers,
-        }
-    })
+    guard_options(appg_slice_options::defaults)
 }
 
 /// One iso-curve of the layers.
@@ -74,30 +56,53 @@ pub struct appg_layers {
     pub(crate) layers: Layers,
 }
 
-/// Slices `field` (`n_field` values, one per vertex of `mesh`) into layers.
+/// Slices the layer field `field` into the printing layers: one level every
+/// `appg_layer_field_interval(field)` mm from the source, so every sink of an equalised field is
+/// a level.
 ///
-/// Nullability: `mesh`, `field`, `options` and `out` must not be NULL. Ownership: on success
-/// `*out` is new; free it with `appg_layers_free`. Thread-safe.
+/// Nullability: no argument but `err` may be NULL; `field` must come from `mesh`. Ownership: on
+/// success `*out` is new; free it with `appg_layers_free`. Thread-safe.
 #[no_mangle]
 pub unsafe extern "C" fn appg_layers_slice(
     mesh: *const appg_mesh,
-    field: *const f64,
-    n_field: usize,
+    field: *const appg_layer_field,
     options: *const appg_slice_options,
     out: *mut *mut appg_layers,
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
         let mesh = input(mesh, "mesh")?;
-        let field = slice(field, n_field, "field")?;
+        let field = &input(field, "field")?.field;
         let options = input(options, "options")?.checked()?;
         let out = output(out, "out")?;
-        put_handle(
-            out,
-            appg_layers {
-                layers: slicing::slice(&mesh.mesh, field, &options)?,
-            },
-        );
+        let layers = slicing::slice(&mesh.mesh, &field.values, field.layer_interval, &options)?;
+        put_handle(out, appg_layers { layers });
+        Ok(())
+    })
+}
+
+/// Slices any per-vertex scalar field `values` (`n_values` = the mesh's vertex count; e.g. a
+/// layer field a host edited) at every `interval` field units from its minimum.
+///
+/// Nullability: no pointer but `err` may be NULL. Ownership: on success `*out` is new; free it
+/// with `appg_layers_free`. Thread-safe.
+#[no_mangle]
+pub unsafe extern "C" fn appg_layers_slice_values(
+    mesh: *const appg_mesh,
+    values: *const f64,
+    n_values: usize,
+    interval: f64,
+    options: *const appg_slice_options,
+    out: *mut *mut appg_layers,
+    err: *mut *mut appg_error,
+) -> appg_status {
+    guard(err, || {
+        let mesh = input(mesh, "mesh")?;
+        let values = slice(values, n_values, "values")?;
+        let options = input(options, "options")?.checked()?;
+        let out = output(out, "out")?;
+        let layers = slicing::slice(&mesh.mesh, values, interval, &options)?;
+        put_handle(out, appg_layers { layers });
         Ok(())
     })
 }

@@ -4,7 +4,7 @@ use super::args::{self, fill, fill2, flatten, input, output, put_handle, slice, 
 use super::error::{appg_error, free_handle, guard, Failure};
 use super::status::appg_status;
 use crate::mesh::{io, Mesh};
-use std::ffi::c_char;
+use libc::c_char;
 
 /// A validated, open, oriented triangle mesh. Immutable once made: every function taking a
 /// `const appg_mesh *` may run on one mesh from several threads at once.

@@ -27,6 +27,7 @@ mod heat;
 mod lattice;
 mod layers;
 mod mesh;
+mod mirror;
 mod order;
 mod path;
 mod pipeline;

@@ -6,54 +6,38 @@ use super::error::{appg_error, free_handle, guard, guard_options};
 use super::graph::appg_graph;
 use super::lattice::appg_lattice;
 use super::layers::appg_layers;
+use super::mirror::{zero_is_none, Mirror};
 use super::status::appg_status;
+use crate::options::Vocabulary;
 use crate::path::{Figures, Path, PathOptions};
-use std::ffi::c_char;
+use libc::c_char;
+use serde::{Deserialize, Serialize};
 
-/// Options of `appg_path_build`; start from `appg_path_options_default()`.
+/// Options of `appg_path_build`; start from `appg_path_options_default()`. The strut range is
+/// not one of them: the printability report checks the lattice's own (`appg_lattice_options`).
 #[repr(C)]
-#[derive(Debug, Clone, Copy, Default)]
+#[derive(Debug, Clone, Copy, Default, Serialize, Deserialize)]
 pub struct appg_path_options {
     /// Tool speed while extruding (m/s; the paper: 0.03).
     pub speed: f64,
-    /// Tool speed of travels (m/s).
+    /// Tool speed of travels (m/s); <= 0: the printing speed.
+    #[serde(with = "zero_is_none")]
     pub travel_speed: f64,
     /// Largest angle between the nozzle axis and gravity (degrees, (0, 90]).
     pub max_tilt_deg: f64,
     /// Dwell at each node after an extruded strut (s).
     pub dwell: f64,
-    /// Printable strut length range (mm): `strut_min < strut_max`.
-    pub strut_min: f64,
-    pub strut_max: f64,
 }
 
-impl appg_path_options {
-    fn core(&self) -> PathOptions {
-        PathOptions {
-            speed: self.speed,
-            travel_speed: self.travel_speed,
-            max_tilt_deg: self.max_tilt_deg,
-            dwell: self.dwell,
-            strut_min: self.strut_min,
-            strut_max: self.strut_max,
-        }
-    }
+impl Mirror for appg_path_options {
+    type Options = PathOptions;
+    const NAME: &'static str = "appg_path_options";
 }
 
-/// The default path options (the paper's: 0.03 m/s, 30 deg, struts 10-80 mm). Thread-safe.
+/// The default path options (the paper's: 0.03 m/s, 30 deg). Thread-safe.
 #[no_mangle]
 pub extern "C" fn appg_path_options_default() -> appg_path_options {
-    guard_options(|| {
-        let o = PathOptions::default();
-        appg_path_options {
-            speed: o.speed,
-            travel_speed: o.travel_speed,
-            max_tilt_deg: o.max_tilt_deg,
-            dwell: o.dwell,
-            strut_min: o.strut_min,
-            strut_max: o.strut_max,
-        }
-    })
+    guard_options(appg_path_options::defaults)
 }
 
 /// The printing path with its printability report and figures. Immutable; shareable between threads.
@@ -63,7 +47,7 @@ pub struct appg_path {
 }
 
 /// Sequences the lattice into node visits with tool axes, speeds and travels, and checks
-/// printability (strut lengths, tilts).
+/// printability (strut lengths against the lattice's range, supports, tilts).
 ///
 /// Nullability: no argument but `err` may be NULL; the handles must belong together.
 /// Ownership: on success `*out` is new; free it with `appg_path_free`. Thread-safe.
@@ -82,7 +66,7 @@ pub unsafe extern "C" fn appg_path_build(
             input(graph, "graph")?,
             input(layers, "layers")?,
         );
-        let options = input(options, "options")?.core();
+        let options = input(options, "options")?.checked()?;
         let out = output(out, "out")?;
         let path = Path::build(&lattice.lattice, &graph.graph, &layers.layers, &options)?;
         let figures = Figures::compute(&lattice.lattice, &path, &layers.layers);

@@ -2,21 +2,24 @@
 //! one step.
 
 use super::args::{self, input, output, put_handle};
-use super::error::{appg_error, free_handle, guard, Failure};
+use super::error::{appg_error, free_handle, guard};
 use super::mesh::appg_mesh;
 use super::path::appg_path;
 use super::status::appg_status;
 use crate::pipeline::{self, PipelineOptions, Progress};
-use std::ffi::{c_char, c_void, CString};
+use libc::{c_char, c_void};
+use std::ffi::CString;
 
 /// Called as each pipeline stage starts: `userdata` as given, the stage index (0-based) and its
 /// NUL-terminated name (valid during the call only).
 pub type appg_progress_fn = Option<unsafe extern "C" fn(userdata: *mut c_void, stage: u32, name: *const c_char)>;
 
 /// Runs the whole pipeline on `mesh` (source/sinks, heat method, slicing, graph, order, curve
-/// adjust, lattice, path) for hosts that want one step. `options_json` is a JSON object of
-/// pipeline options (fields missing take their defaults; e.g. `{"layer_interval": 15}` or
-/// `{"heat": {"intrinsic_delaunay": true}}`), or NULL for all defaults. `progress` (may be NULL) is called on the calling thread as each stage starts.
+/// adjust, lattice, path) for hosts that want one step. `options_json` is a JSON object of the
+/// stages' options, nested by stage as docs/options.md lists them (fields missing take their
+/// defaults, unknown ones are INVALID_ARGUMENT; e.g. `{"field": {"spacing": {"interval": 15}}}`
+/// or `{"lattice": {"strut_min": 14}, "heat": {"intrinsic_delaunay": true}}`), or NULL for all
+/// defaults. `progress` (may be NULL) is called on the calling thread as each stage starts.
 ///
 /// Ownership: on success `*out` is the path; free it with `appg_path_free`. Thread-safe: several
 /// threads may run pipelines on one mesh at once, with bit-identical results.
@@ -143,11 +146,10 @@ unsafe fn pipeline_run(
 ) -> appg_status {
     guard(err, || {
         let mesh = input(mesh, "mesh")?;
-        let options: PipelineOptions = if options_json.is_null() {
+        let options = if options_json.is_null() {
             PipelineOptions::default()
         } else {
-            serde_json::from_str(args::string(options_json, "options_json")?)
-                .map_err(|e| Failure::new(appg_status::InvalidArgument, format!("options_json: {e}")))?
+            PipelineOptions::from_json(args::string(options_json, "options_json")?)?
         };
         let out = output(out, "out")?;
         let cancel = if cancel.is_null() {

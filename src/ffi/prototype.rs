@@ -2,28 +2,52 @@
 //! user skeleton, generated in code.
 
 use super::args::{input, output, put_handle, slice};
-use super::error::{appg_error, guard, guard_options, Failure, FfiResult};
+use super::error::{appg_error, guard, guard_options, Failure};
 use super::mesh::appg_mesh;
+use super::mirror::{tagged, Mirror, Tagged};
 use super::status::appg_status;
 use crate::mesh::Mesh;
-use crate::prototype::{self, PrototypeOptions, Resolution, Skeleton};
+use crate::prototype::{self, PrototypeOptions, Skeleton};
 use nalgebra::Point3;
+use serde::{Deserialize, Serialize};
 
-/// `appg_prototype_options.resolution_kind`: `resolution` is the number of edges around the root tube.
+/// `appg_resolution.kind`: `value` is the number of edges around the root tube (whole, >= 8).
 pub const APPG_RESOLUTION_SEGMENTS_AROUND_ROOT: u32 = 0;
-/// `appg_prototype_options.resolution_kind`: `resolution` is the target edge length in mm.
+/// `appg_resolution.kind`: `value` is the target edge length in mm.
 pub const APPG_RESOLUTION_EDGE_LENGTH: u32 = 1;
+
+/// How fine a prototype mesh is: one value of the kind `kind`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default)]
+pub struct appg_resolution {
+    /// `APPG_RESOLUTION_SEGMENTS_AROUND_ROOT` or `APPG_RESOLUTION_EDGE_LENGTH`.
+    pub kind: u32,
+    /// Edges around the root tube, or the edge length in mm, by `kind`.
+    pub value: f64,
+}
+
+impl Tagged for appg_resolution {
+    const KINDS: &'static [(u32, &'static str)] = &[
+        (APPG_RESOLUTION_SEGMENTS_AROUND_ROOT, "segments_around_root"),
+        (APPG_RESOLUTION_EDGE_LENGTH, "edge_length"),
+    ];
+    const WHAT: &'static str = "resolution";
+    fn parts(&self) -> (u32, f64) {
+        (self.kind, self.value)
+    }
+    fn from_parts(kind: u32, value: f64) -> Self {
+        appg_resolution { kind, value }
+    }
+}
 
 /// Options of the prototype builders; start from `appg_prototype_options_default()`.
 #[repr(C)]
-#[derive(Debug, Clone, Copy, Default)]
+#[derive(Debug, Clone, Copy, Default, Serialize, Deserialize)]
 pub struct appg_prototype_options {
     /// Height of the presets in mm (the paper's prototype: 700); ignored by `from_skeleton`.
     pub height: f64,
-    /// `APPG_RESOLUTION_SEGMENTS_AROUND_ROOT` or `APPG_RESOLUTION_EDGE_LENGTH`.
-    pub resolution_kind: u32,
-    /// Edges around the root tube, or the edge length in mm, by `resolution_kind`.
-    pub resolution: f64,
+    #[serde(with = "tagged")]
+    pub resolution: appg_resolution,
     /// Branch count of `multi_branch` (2..=6).
     pub branch_count: u32,
     /// Blend width of the joints as a fraction of the thinnest radius (0 = sharp crease).
@@ -32,58 +56,15 @@ pub struct appg_prototype_options {
     pub smoothing_rounds: u32,
 }
 
-impl From<&PrototypeOptions> for appg_prototype_options {
-    fn from(o: &PrototypeOptions) -> Self {
-        let (resolution_kind, resolution) = match o.resolution {
-            Resolution::SegmentsAroundRoot(n) => (APPG_RESOLUTION_SEGMENTS_AROUND_ROOT, n as f64),
-            Resolution::EdgeLength(h) => (APPG_RESOLUTION_EDGE_LENGTH, h),
-        };
-        appg_prototype_options {
-            height: o.height,
-            resolution_kind,
-            resolution,
-            branch_count: o.branch_count as u32,
-            blend: o.blend,
-            smoothing_rounds: o.smoothing_rounds as u32,
-        }
-    }
+impl Mirror for appg_prototype_options {
+    type Options = PrototypeOptions;
+    const NAME: &'static str = "appg_prototype_options";
 }
 
-impl appg_prototype_options {
-    fn checked(&self) -> FfiResult<PrototypeOptions> {
-        let o = self;
-        let resolution = match o.resolution_kind {
-            APPG_RESOLUTION_SEGMENTS_AROUND_ROOT => {
-                if !(o.resolution >= 3.0 && o.resolution <= u32::MAX as f64 && o.resolution.fract() == 0.0) {
-                    return Err(Failure::new(
-                        appg_status::InvalidArgument,
-                        format!("resolution {} is not a whole number of segments >= 3", o.resolution),
-                    ));
-                }
-                Resolution::SegmentsAroundRoot(o.resolution as u32)
-            }
-            APPG_RESOLUTION_EDGE_LENGTH => Resolution::EdgeLength(o.resolution),
-            k => {
-                return Err(Failure::new(
-                    appg_status::InvalidArgument,
-                    format!("resolution_kind {k} is neither APPG_RESOLUTION_SEGMENTS_AROUND_ROOT (0) nor APPG_RESOLUTION_EDGE_LENGTH (1)"),
-                ))
-            }
-        };
-        Ok(PrototypeOptions {
-            height: o.height,
-            resolution,
-            branch_count: o.branch_count as usize,
-            blend: o.blend,
-            smoothing_rounds: o.smoothing_rounds as usize,
-        })
-    }
-}
-
-/// The default prototype options (700 mm high). Thread-safe.
+/// The default prototype options (700 mm high, 48 edges around the root). Thread-safe.
 #[no_mangle]
 pub extern "C" fn appg_prototype_options_default() -> appg_prototype_options {
-    guard_options(|| appg_prototype_options::from(&PrototypeOptions::default()))
+    guard_options(appg_prototype_options::defaults)
 }
 
 /// Runs a preset builder on checked options.

@@ -2,7 +2,7 @@
 //! is never renumbered or reused; new codes are appended.
 
 use crate::error::Error;
-use std::ffi::c_char;
+use libc::c_char;
 
 /// The outcome of a call. `APPG_STATUS_OK` (0) is success; every other value is a failure whose
 /// details are in the `appg_error` the call returned through its `err` parameter.

@@ -1,12 +1,12 @@
 //! Library and ABI versions.
 
 use super::error::guard_value;
-use std::ffi::c_char;
+use libc::c_char;
 
 /// The ABI generation of this header. It grows whenever a function signature, a status number or
 /// a `#[repr(C)]` struct changes (structs only gain fields at the end); a host compares it with
 /// `appg_abi_version()` at load time and refuses a library of another generation.
-pub const APPG_ABI_VERSION: u32 = 2;
+pub const APPG_ABI_VERSION: u32 = 3;
 
 const VERSION: &str = concat!(env!("CARGO_PKG_VERSION"), "\0");
 

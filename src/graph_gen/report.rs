@@ -5,6 +5,7 @@ use serde::Serialize;
 
 /// The topological type of a branching tube, read off its branch tree.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
 pub enum TopologyClass {
     /// One branch, no joint.
     SingleTube,

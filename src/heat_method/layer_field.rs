@@ -27,6 +27,7 @@ use super::HeatSolver;
 use crate::error::{require_positive, Error, Result};
 use crate::mesh::SourceSinks;
 use crate::monitor::Monitor;
+use crate::options::Vocabulary;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
@@ -36,12 +37,67 @@ const MIN_BLEND_LAYERS: f64 = 4.0;
 
 /// Which field to slice.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
 pub enum FieldKind {
     /// Distance from the source: constant spacing, more layers on longer branches.
     Geodesic,
     /// Every sink loop an isoline a whole number of layers up, even spacing per branch.
     #[default]
     Equalised,
+}
+
+impl Vocabulary for FieldKind {
+    const ALL: &'static [Self] = &[FieldKind::Geodesic, FieldKind::Equalised];
+    const WHAT: &'static str = "field kind";
+}
+
+/// How far apart the printing layers are: one value, which the layer field resolves into the one
+/// interval that it rounds the sinks to and that the slicer cuts at ([`LayerField::layer_interval`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LayerSpacing {
+    /// This distance between layers along the field (mm).
+    Interval(f64),
+    /// This many levels from the source (level 0) to the farthest sink, or to the field's maximum
+    /// for the geodesic field; at least 2.
+    Count(u32),
+}
+
+impl Default for LayerSpacing {
+    /// 20 mm: 36 levels on the 700 mm two-branch prototype (the paper's 31 layers need 22 mm,
+    /// `LatticeOptions::PAPER_LAYER_INTERVAL`).
+    fn default() -> Self {
+        LayerSpacing::Interval(20.0)
+    }
+}
+
+/// Options of [`HeatSolver::layer_field`] (in JSON, fields missing take their defaults).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(default, deny_unknown_fields)]
+pub struct FieldOptions {
+    pub kind: FieldKind,
+    pub spacing: LayerSpacing,
+}
+
+impl FieldOptions {
+    /// The equalised field with layers every `interval` mm.
+    pub fn equalised(interval: f64) -> Self {
+        FieldOptions {
+            kind: FieldKind::Equalised,
+            spacing: LayerSpacing::Interval(interval),
+        }
+    }
+
+    /// Refuses a spacing no field could be sliced at, naming it.
+    pub fn validate(&self) -> Result<()> {
+        match self.spacing {
+            LayerSpacing::Interval(i) => require_positive("spacing.interval", i),
+            LayerSpacing::Count(n) if n < 2 => Err(Error::InvalidArgument(format!(
+                "spacing.count must be at least 2 (the source and the farthest sink), got {n}"
+            ))),
+            LayerSpacing::Count(_) => Ok(()),
+        }
+    }
 }
 
 /// A scalar field per vertex (mm, 0 on the source) with its gradient per triangle.
@@ -60,16 +116,18 @@ pub struct LayerField {
     pub sink_distances: Vec<f64>,
     /// The geodesic distance from the source (equal to `values` for `Geodesic`).
     pub source_distance: Vec<f64>,
+    /// The distance between layers the spacing resolved to: the field's sinks sit on multiples of
+    /// it, and the slicer cuts at its multiples.
     pub layer_interval: f64,
     /// Findings a user should see (a branch too short to blend, interior extrema, ...).
     pub warnings: Vec<String>,
 }
 
 impl HeatSolver {
-    /// The layer field of `kind` from `ends.source` towards `ends.sinks`, for slicing every
-    /// `layer_interval` mm.
-    pub fn layer_field(&self, ends: &SourceSinks, kind: FieldKind, layer_interval: f64) -> Result<LayerField> {
-        self.layer_field_monitored(ends, kind, layer_interval, &Monitor::none())
+    /// The layer field of `options.kind` from `ends.source` towards `ends.sinks`, its spacing
+    /// resolved into [`LayerField::layer_interval`].
+    pub fn layer_field(&self, ends: &SourceSinks, options: &FieldOptions) -> Result<LayerField> {
+        self.layer_field_monitored(ends, options, &Monitor::none())
     }
 
     /// [`HeatSolver::layer_field`] reporting to and cancelled through `monitor` (polled before
@@ -77,11 +135,11 @@ impl HeatSolver {
     pub fn layer_field_monitored(
         &self,
         ends: &SourceSinks,
-        kind: FieldKind,
-        layer_interval: f64,
+        options: &FieldOptions,
         monitor: &Monitor,
     ) -> Result<LayerField> {
-        require_positive("layer_interval", layer_interval)?;
+        options.validate()?;
+        let kind = options.kind;
         if ends.sinks.is_empty() {
             return Err(Error::Topology("no sink to print towards".into()));
         }
@@ -109,6 +167,7 @@ impl HeatSolver {
         if let Some(i) = sink_distances.iter().position(|&d| d.is_nan() || d <= 0.0) {
             return Err(Error::Topology(format!("sink {i} is at distance 0 from the source")));
         }
+        let layer_interval = resolve_spacing(options, &d0, &sink_distances)?;
         let mut warnings = Vec::new();
         let (values, sink_values) = match kind {
             FieldKind::Geodesic => (d0.clone(), sink_distances.clone()),
@@ -247,6 +306,24 @@ impl HeatSolver {
     }
 }
 
+/// The interval `options.spacing` gives: the geodesic field spans the largest source distance, the
+/// equalised one the farthest sink's (it rounds every sink to the interval, the farthest exactly
+/// onto the last of `Count` levels). Refuses an interval that leaves no layer above the source.
+fn resolve_spacing(options: &FieldOptions, d0: &[f64], sink_distances: &[f64]) -> Result<f64> {
+    let (span, to) = match options.kind {
+        FieldKind::Geodesic => (d0.iter().copied().fold(0.0, f64::max), "the farthest vertex"),
+        FieldKind::Equalised => (sink_distances.iter().copied().fold(0.0, f64::max), "the farthest sink"),
+    };
+    match options.spacing {
+        LayerSpacing::Count(n) => Ok(span / f64::from(n - 1)),
+        LayerSpacing::Interval(i) if i < span => Ok(i),
+        LayerSpacing::Interval(i) => Err(Error::InvalidArgument(format!(
+            "layer interval {i} mm is not shorter than the distance from the source to {to} ({span:.3} mm): no \
+             layer would lie above the source"
+        ))),
+    }
+}
+
 fn mean_over(f: &[f64], set: &[u32]) -> f64 {
     set.iter().map(|&v| f[v as usize]).sum::<f64>() / set.len() as f64
 }
@@ -255,13 +332,17 @@ fn mean_over(f: &[f64], set: &[u32]) -> f64 {
 mod tests {
     use super::*;
     use crate::heat_method::{analytic, HeatOptions};
-    use crate::mesh::SourceSelection;
+    use crate::mesh::EndsOptions;
 
     fn solve(a: &analytic::Analytic, kind: FieldKind, interval: f64) -> (SourceSinks, LayerField) {
-        let ends = SourceSinks::select(&a.mesh, &SourceSelection::Auto, None).unwrap();
+        let ends = SourceSinks::select(&a.mesh, &EndsOptions::default()).unwrap();
         assert_eq!(ends.source.len(), a.source.len());
         let solver = HeatSolver::new(&a.mesh, &HeatOptions::default()).unwrap();
-        let field = solver.layer_field(&ends, kind, interval).unwrap();
+        let options = FieldOptions {
+            kind,
+            spacing: LayerSpacing::Interval(interval),
+        };
+        let field = solver.layer_field(&ends, &options).unwrap();
         (ends, field)
     }
 
@@ -308,26 +389,61 @@ mod tests {
     #[test]
     fn bad_layer_requests_are_errors() {
         let a = analytic::cylinder(1.0, 1.0, 0.2).unwrap();
-        let ends = SourceSinks::select(&a.mesh, &SourceSelection::Auto, None).unwrap();
+        let ends = SourceSinks::select(&a.mesh, &EndsOptions::default()).unwrap();
         let solver = HeatSolver::new(&a.mesh, &HeatOptions::default()).unwrap();
-        for interval in [0.0, -1.0, f64::NAN] {
-            assert!(matches!(
-                solver.layer_field(&ends, FieldKind::Equalised, interval),
-                Err(Error::InvalidArgument(_))
-            ));
+        let spaced = |kind, spacing| FieldOptions { kind, spacing };
+        for spacing in [0.0, -1.0, f64::NAN, 1.5]
+            .map(LayerSpacing::Interval)
+            .into_iter()
+            .chain([LayerSpacing::Count(1)])
+        {
+            let e = solver.layer_field(&ends, &spaced(FieldKind::Equalised, spacing));
+            assert!(matches!(e, Err(Error::InvalidArgument(_))), "{spacing:?}: {e:?}");
         }
+        let e = solver
+            .layer_field(&ends, &spaced(FieldKind::Equalised, LayerSpacing::Interval(1.5)))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("farthest sink (1.000 mm)"),
+            "names the distance, not the interval: {e}"
+        );
         let mut no_sink = ends.clone();
         no_sink.sinks.clear();
         assert!(matches!(
-            solver.layer_field(&no_sink, FieldKind::Geodesic, 0.1),
+            solver.layer_field(&no_sink, &spaced(FieldKind::Geodesic, LayerSpacing::Interval(0.1))),
             Err(Error::Topology(_))
         ));
         let mut bad = ends.clone();
         bad.sinks[0].push(u32::MAX);
         let msg = solver
-            .layer_field(&bad, FieldKind::Geodesic, 0.1)
+            .layer_field(&bad, &spaced(FieldKind::Geodesic, LayerSpacing::Interval(0.1)))
             .unwrap_err()
             .to_string();
         assert!(msg.contains("does not exist"), "{msg}");
+    }
+
+    #[test]
+    fn a_count_resolves_to_the_interval_that_puts_the_farthest_sink_on_the_last_level() {
+        let a = analytic::cylinder(1.0, 2.0, 0.05).unwrap();
+        let ends = SourceSinks::select(&a.mesh, &EndsOptions::default()).unwrap();
+        let solver = HeatSolver::new(&a.mesh, &HeatOptions::default()).unwrap();
+        for kind in [FieldKind::Equalised, FieldKind::Geodesic] {
+            let options = FieldOptions {
+                kind,
+                spacing: LayerSpacing::Count(9),
+            };
+            let f = solver.layer_field(&ends, &options).unwrap();
+            let top = f.values.iter().copied().fold(0.0, f64::max);
+            assert!(
+                (top - 8.0 * f.layer_interval).abs() < 1e-12 * top,
+                "{kind:?}: {top} vs {}",
+                f.layer_interval
+            );
+            if kind == FieldKind::Equalised {
+                assert_eq!(f.sink_layers, vec![8]);
+                assert!((f.layer_interval - f.sink_distances[0] / 8.0).abs() < 1e-15);
+            }
+        }
     }
 }

@@ -15,12 +15,13 @@ mod solver;
 mod time_step;
 
 pub use gradient::scaled_unit;
-pub use layer_field::{FieldKind, LayerField};
+pub use layer_field::{FieldKind, FieldOptions, LayerField, LayerSpacing};
 pub use solver::HeatSolver;
 pub use time_step::MAX_DECAY;
 
 use crate::error::Result;
 use crate::mesh::Mesh;
+use crate::options::Vocabulary;
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
@@ -60,6 +61,18 @@ pub struct HeatOptions {
     /// turn negative; see `intrinsic_delaunay.rs` for the measured effect. Off by default: on the
     /// remeshed prototypes it flips few edges and changes little.
     pub intrinsic_delaunay: bool,
+}
+
+impl HeatOptions {
+    /// Refuses values no solver could use, naming the field.
+    pub fn validate(&self) -> Result<()> {
+        crate::error::require_positive("time_step_factor", self.time_step_factor)
+    }
+}
+
+impl Vocabulary for HeatBoundary {
+    const ALL: &'static [Self] = &[HeatBoundary::Neumann, HeatBoundary::Dirichlet, HeatBoundary::Average];
+    const WHAT: &'static str = "heat boundary condition";
 }
 
 impl Default for HeatOptions {

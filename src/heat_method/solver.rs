@@ -11,7 +11,7 @@ use super::intrinsic_delaunay::IntrinsicTriangulation;
 use super::operators::{edge_lengths, Operators, Pattern};
 use super::time_step::time_step;
 use super::{HeatBoundary, HeatOptions};
-use crate::error::{require_positive, Error, Result};
+use crate::error::{Error, Result};
 use crate::mesh::Mesh;
 use crate::monitor::{CancelToken, Monitor};
 use nalgebra::Point3;
@@ -62,7 +62,7 @@ impl HeatSolver {
     /// [`HeatSolver::new`] reporting to and cancelled through `monitor` between its steps (the
     /// factorisations themselves cannot be interrupted).
     pub fn new_monitored(mesh: &Mesh, options: &HeatOptions, monitor: &Monitor) -> Result<HeatSolver> {
-        require_positive("time_step_factor", options.time_step_factor)?;
+        options.validate()?;
         let n = mesh.n_vertices();
         let edges = mesh.topology().edges().to_vec();
         let lengths = edge_lengths(mesh);

@@ -24,12 +24,32 @@ use crate::error::{invalid_arg, require_positive, Error, Result};
 use crate::graph_gen::CurveGraph;
 use crate::mesh::Mesh;
 use crate::monitor::Monitor;
+use crate::options::Vocabulary;
 use crate::slicing::Layers;
 use nalgebra::Point3;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
-/// Parameters of the lattice.
-#[derive(Debug, Clone, Serialize, serde::Deserialize)]
+/// The order in which the weave takes one node from each of two node lists (paper Fig. 8).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum WeavePattern {
+    /// The paper's {0;1}.
+    #[default]
+    ZeroOne,
+    /// {1;0}: the zigzags lean the other way (columns walked against the curve orientation).
+    OneZero,
+}
+
+impl Vocabulary for WeavePattern {
+    const ALL: &'static [Self] = &[WeavePattern::ZeroOne, WeavePattern::OneZero];
+    const WHAT: &'static str = "weave pattern";
+}
+
+/// Options of the lattice (in JSON, fields missing take their defaults). The lattice owns the
+/// strut facts: the path, its printability report, the exports and the later checks read the
+/// strut range and diameter from the lattice they are given.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct LatticeOptions {
     /// Target arc length between consecutive nodes of a layer (mm). Node counts change only
     /// gradually within a branch and add up at joints, so actual spacings vary around this target.
@@ -37,13 +57,17 @@ pub struct LatticeOptions {
     /// Printable distance of the external nodes from the internal ones (mm); the paper uses 30.
     pub offset: f64,
     pub offset_mode: OffsetMode,
-    /// Weaving pattern: `[0, 1]` (the paper's {0;1}) or `[1, 0]` (zigzags leaning the other way).
-    pub weave_pattern: [u8; 2],
-    /// Printable strut length range (mm), as in `PathOptions`: node counts keep the ring spacing at
-    /// least `strut_min` and the external spacing at most `EXT_SPACING_SHARE * strut_max`, so
-    /// that ring struts and the zigzag diagonals over them stay printable.
+    pub weave_pattern: WeavePattern,
+    /// Printable strut length range (mm; the paper's tool prints 10 to 80): node counts keep the
+    /// ring spacing at least `strut_min` and the external spacing at most `EXT_SPACING_SHARE *
+    /// strut_max`, so that ring struts and the zigzag diagonals over them stay printable; the
+    /// path's printability report checks every strut against it.
     pub strut_min: f64,
     pub strut_max: f64,
+    /// Diameter of an extruded strut (mm): the G-code's flow reads it (and the checks of the
+    /// printed struts will). 2 mm lies between FrameFab's 1.5 mm PLA struts (its strut radius
+    /// 0.75 mm, shared/reference/robot-cell.md) and the 3 mm Choreo prints with.
+    pub strut_diameter: f64,
 }
 
 impl LatticeOptions {
@@ -55,6 +79,30 @@ impl LatticeOptions {
     /// More nodes than this is refused as absurd parameters: a million nodes is about 4 million
     /// struts, some fifty days of printing at the paper's speed, and gigabytes of path.
     pub const MAX_NODES: usize = 1_000_000;
+
+    /// Refuses values no lattice could be built with, naming the field.
+    pub fn validate(&self) -> Result<()> {
+        require_positive("node_interval", self.node_interval)?;
+        require_positive("offset", self.offset)?;
+        require_positive("strut_min", self.strut_min)?;
+        require_positive("strut_max", self.strut_max)?;
+        require_positive("strut_diameter", self.strut_diameter)?;
+        if self.strut_min >= self.strut_max {
+            return invalid_arg!(
+                "strut_min {} mm must be below strut_max {} mm",
+                self.strut_min,
+                self.strut_max
+            );
+        }
+        if self.strut_diameter >= self.strut_min {
+            return invalid_arg!(
+                "strut_diameter {} mm must be below strut_min {} mm: a strut is longer than it is thick",
+                self.strut_diameter,
+                self.strut_min
+            );
+        }
+        Ok(())
+    }
 }
 
 impl Default for LatticeOptions {
@@ -63,9 +111,10 @@ impl Default for LatticeOptions {
             node_interval: 15.0,
             offset: 30.0,
             offset_mode: OffsetMode::CentreVector,
-            weave_pattern: [0, 1],
+            weave_pattern: WeavePattern::ZeroOne,
             strut_min: 10.0,
             strut_max: 80.0,
+            strut_diameter: 2.0,
         }
     }
 }
@@ -114,24 +163,10 @@ pub struct Lattice {
 }
 
 impl Lattice {
-    /// Builds the lattice with centre-vector offsets. For [`OffsetMode::SurfaceNormal`] use
-    /// [`Lattice::build_on_mesh`], which has the mesh the normals come from.
+    /// Builds the lattice. For [`OffsetMode::SurfaceNormal`] use [`Lattice::build_on_mesh`], which
+    /// has the mesh the normals come from.
     pub fn build(layers: &Layers, graph: &CurveGraph, order: &Order, options: &LatticeOptions) -> Result<Lattice> {
-        Self::build_monitored(layers, graph, order, options, &Monitor::none())
-    }
-
-    /// [`Lattice::build`] reporting to and cancelled through `monitor` after each curve's nodes.
-    pub fn build_monitored(
-        layers: &Layers,
-        graph: &CurveGraph,
-        order: &Order,
-        options: &LatticeOptions,
-        monitor: &Monitor,
-    ) -> Result<Lattice> {
-        if options.offset_mode == OffsetMode::SurfaceNormal {
-            return invalid_arg!("offset mode SurfaceNormal needs the mesh: call Lattice::build_on_mesh");
-        }
-        build(layers, graph, order, options, None, monitor)
+        Self::build_monitored(None, layers, graph, order, options, &Monitor::none())
     }
 
     /// Builds the lattice; with [`OffsetMode::SurfaceNormal`] the offsets follow the normals of the
@@ -143,7 +178,23 @@ impl Lattice {
         order: &Order,
         options: &LatticeOptions,
     ) -> Result<Lattice> {
-        build(layers, graph, order, options, Some(mesh), &Monitor::none())
+        Self::build_monitored(Some(mesh), layers, graph, order, options, &Monitor::none())
+    }
+
+    /// [`Lattice::build_on_mesh`] (or, without a mesh, [`Lattice::build`]) reporting to and
+    /// cancelled through `monitor` after each curve's nodes.
+    pub fn build_monitored(
+        mesh: Option<&Mesh>,
+        layers: &Layers,
+        graph: &CurveGraph,
+        order: &Order,
+        options: &LatticeOptions,
+        monitor: &Monitor,
+    ) -> Result<Lattice> {
+        if options.offset_mode == OffsetMode::SurfaceNormal && mesh.is_none() {
+            return invalid_arg!("offset_mode surface_normal needs the mesh the layers were sliced from");
+        }
+        build(layers, graph, order, options, mesh, monitor)
     }
 
     /// Node positions as `x, y, z` triples.
@@ -179,24 +230,6 @@ impl Lattice {
     pub fn strut_length(&self, s: &Strut) -> f64 {
         (self.nodes[s.b as usize].position - self.nodes[s.a as usize].position).norm()
     }
-}
-
-fn validate_options(o: &LatticeOptions) -> Result<()> {
-    require_positive("node_interval", o.node_interval)?;
-    require_positive("offset", o.offset)?;
-    require_positive("strut_min", o.strut_min)?;
-    require_positive("strut_max", o.strut_max)?;
-    if o.strut_min >= o.strut_max {
-        return invalid_arg!(
-            "strut_min {} mm must be below strut_max {} mm",
-            o.strut_min,
-            o.strut_max
-        );
-    }
-    if o.weave_pattern != [0, 1] && o.weave_pattern != [1, 0] {
-        return invalid_arg!("weave_pattern must be [0, 1] or [1, 0], got {:?}", o.weave_pattern);
-    }
-    Ok(())
 }
 
 /// Checks the stage inputs agree with each other; returns each curve's `(branch, layer)`.
@@ -301,7 +334,7 @@ fn build(
     mesh: Option<&Mesh>,
     monitor: &Monitor,
 ) -> Result<Lattice> {
-    validate_options(options)?;
+    options.validate()?;
     let place = validate_inputs(layers, graph, order)?;
     let curves = &layers.curves;
     node_division::top_down_order(graph)?;
@@ -434,7 +467,7 @@ fn build(
         beneath: &beneath,
         positions: &positions,
         order: &order.curves,
-        reverse: options.weave_pattern == [1, 0],
+        reverse: options.weave_pattern == WeavePattern::OneZero,
     });
     if struts.is_empty() {
         return Err(Error::EmptyResult("the weave produced no strut".into()));
@@ -568,7 +601,7 @@ mod tests {
             }
             curve.length *= scale;
         }
-        for pattern in [[0, 1], [1, 0]] {
+        for pattern in WeavePattern::ALL.iter().copied() {
             let options = LatticeOptions {
                 weave_pattern: pattern,
                 ..Default::default()
@@ -614,8 +647,8 @@ mod tests {
                 n,
             )
         };
-        assert_eq!(lean([0, 1]).0, 1);
-        let (back, n) = lean([1, 0]);
+        assert_eq!(lean(WeavePattern::ZeroOne).0, 1);
+        let (back, n) = lean(WeavePattern::OneZero);
         assert_eq!(back, n - 1, "pattern {{1;0}} leans back by one column");
     }
 
@@ -681,7 +714,7 @@ mod tests {
                 ..Default::default()
             },
             LatticeOptions {
-                weave_pattern: [0, 0],
+                strut_diameter: 12.0,
                 ..Default::default()
             },
             LatticeOptions {

@@ -5,15 +5,18 @@ use super::articulation::{newell_normal, RingPositions};
 use super::node_division::CurveParam;
 use crate::error::{Error, Result};
 use crate::mesh::Mesh;
+use crate::options::Vocabulary;
 use crate::slicing::Curve;
 use nalgebra::{Point3, Vector3};
 
 /// Direction along which external nodes are offset.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
 pub enum OffsetMode {
     /// From the curve centre through the node, as the paper does, within the curve's mean plane:
     /// near a joint the curves are far from planar (the crotch points rise above the centre) and
     /// the unprojected vector would throw those external nodes up into the crotch.
+    #[default]
     CentreVector,
     /// The mesh normal at the node, turned to point away from the curve centre.
     SurfaceNormal,
@@ -21,6 +24,15 @@ pub enum OffsetMode {
     /// chord from the previous to the next node): on non-convex curves, such as the waisted curves
     /// just below a joint, centre vectors of neighbouring nodes cross and external nodes bunch up.
     CurveNormal,
+}
+
+impl Vocabulary for OffsetMode {
+    const ALL: &'static [Self] = &[
+        OffsetMode::CentreVector,
+        OffsetMode::SurfaceNormal,
+        OffsetMode::CurveNormal,
+    ];
+    const WHAT: &'static str = "offset mode";
 }
 
 /// The external position of each internal node of `curve`.

@@ -1,8 +1,9 @@
 //! The strut kinds the weave makes (paper Fig. 8), plus the travel move the path adds between
-//! separate parts. One list, [`StrutKind::ALL`]: its order gives every kind its number in the ABI
-//! (`APPG_STRUT_*`), the PLY `kind` property and the bindings' enums, and its names the CSV, OBJ
-//! and G-code labels. A new kind is one variant here; tests check every host against this list.
+//! separate parts. One list, [`Vocabulary::ALL`]: its order gives every kind its number in the
+//! ABI (`APPG_STRUT_*`), the PLY `kind` property and the bindings' enums, and its names the CSV,
+//! OBJ and G-code labels. A new kind is one variant here; tests check every host against this list.
 
+use crate::options::Vocabulary;
 use serde::{Deserialize, Serialize};
 
 /// What a move of the printing path lays down.
@@ -21,22 +22,20 @@ pub enum StrutKind {
     Travel,
 }
 
-impl StrutKind {
-    /// Every kind, in the order of their numbers.
-    pub const ALL: [StrutKind; 5] = [
+impl Vocabulary for StrutKind {
+    const ALL: &'static [Self] = &[
         StrutKind::HorizontalZigzag,
         StrutKind::Horizontal,
         StrutKind::VerticalZigzag,
         StrutKind::InclinedZigzag,
         StrutKind::Travel,
     ];
+    const WHAT: &'static str = "strut kind";
+}
 
-    /// The kind's number: its index in [`StrutKind::ALL`].
-    pub const fn code(self) -> u32 {
-        self as u32
-    }
-
-    /// The snake-case name (as in JSON, CSV columns, OBJ groups and PLY comments).
+impl StrutKind {
+    /// The snake-case name (as in JSON, CSV columns, OBJ groups and PLY comments), without the
+    /// allocation of [`Vocabulary::name`].
     pub const fn name(self) -> &'static str {
         match self {
             StrutKind::HorizontalZigzag => "horizontal_zigzag",
@@ -56,7 +55,7 @@ mod tests {
     fn codes_are_positions_and_names_are_the_json_spelling() {
         for (i, k) in StrutKind::ALL.iter().enumerate() {
             assert_eq!(k.code() as usize, i);
-            assert_eq!(serde_json::to_value(k).unwrap(), k.name());
+            assert_eq!(Vocabulary::name(*k), k.name());
         }
     }
 }

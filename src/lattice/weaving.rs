@@ -48,6 +48,7 @@ pub struct Strut {
 
 /// The layer beneath a curve's layer step.
 #[derive(Debug, Clone, Serialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Beneath {
     /// First layer of a root branch: on the build plate.
     Plate,

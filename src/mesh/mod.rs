@@ -11,13 +11,14 @@ mod source_sinks;
 mod topology;
 
 pub use boundary::BoundaryLoop;
-pub use source_sinks::{SourceSelection, SourceSinks};
+pub use source_sinks::{EndsOptions, SourceSelection, SourceSinks};
 pub use topology::Topology;
 
 use nalgebra::{Point3, Vector3};
 
 /// A non-fatal finding of mesh construction.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
 pub enum MeshWarning {
     /// Vertices no face uses; they are kept (indices stay valid) but ignored by every stage.
     UnreferencedVertices { count: usize, first: u32 },

@@ -9,15 +9,27 @@ const FACING_DOWN_TOLERANCE_DEG: f64 = 10.0;
 /// A loop whose plane deviation exceeds this fraction of its radius is reported as far from planar.
 const PLANARITY_TOLERANCE: f64 = 0.05;
 
-/// How the source is chosen.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// How the source is chosen (JSON: `"auto"`, `{"loop": 2}`, `{"vertices": [0, 1, 2]}`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
 pub enum SourceSelection {
     /// The boundary loop with the lowest mean z (the paper: the base sits on the platform).
+    #[default]
     Auto,
     /// A boundary loop by index into [`Mesh::boundary_loops`].
     Loop(usize),
     /// An explicit vertex set (compas_slicer's `boundaryLOW.json`).
     Vertices(Vec<u32>),
+}
+
+/// Options of [`SourceSinks::select`] (in JSON, fields missing take their defaults).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(default, deny_unknown_fields)]
+pub struct EndsOptions {
+    pub source: SourceSelection,
+    /// Explicit sink vertices, split by the boundary loop each lies on (compas_slicer's
+    /// `boundaryHIGH.json`); `None`: every boundary loop but the source.
+    pub sinks: Option<Vec<u32>>,
 }
 
 /// The chosen source and sinks, as vertex sets, with the loops they came from.
@@ -35,11 +47,11 @@ pub struct SourceSinks {
 }
 
 impl SourceSinks {
-    /// Chooses the source by `source`; the sinks are the other boundary loops, or the vertex
-    /// sets in `sinks` when given (compas_slicer's `boundaryHIGH.json`, split into loops).
-    pub fn select(mesh: &Mesh, source: &SourceSelection, sinks: Option<&[u32]>) -> Result<SourceSinks> {
+    /// Chooses the source by `options.source`; the sinks are the other boundary loops, or the
+    /// vertex sets `options.sinks` when given.
+    pub fn select(mesh: &Mesh, options: &EndsOptions) -> Result<SourceSinks> {
         let loops = mesh.boundary_loops();
-        let (source_vertices, source_loop) = match source {
+        let (source_vertices, source_loop) = match &options.source {
             SourceSelection::Auto => {
                 let i = (0..loops.len())
                     .min_by(|&a, &b| loops[a].mean_z.total_cmp(&loops[b].mean_z))
@@ -60,7 +72,7 @@ impl SourceSinks {
                 (v.clone(), loop_of_set(mesh, v))
             }
         };
-        let (sink_sets, sink_loops) = match sinks {
+        let (sink_sets, sink_loops) = match options.sinks.as_deref() {
             None => {
                 let others: Vec<usize> = (0..loops.len()).filter(|&i| Some(i) != source_loop).collect();
                 let sets = others.iter().map(|&i| loops[i].vertices.clone()).collect();

@@ -12,11 +12,11 @@ pub use printability::{PrintabilityReport, Violation, ViolationKind};
 
 use crate::error::{invalid_arg, require_positive, Result};
 use crate::graph_gen::CurveGraph;
-use crate::lattice::{Lattice, StrutKind};
+use crate::lattice::{Lattice, LatticeOptions, StrutKind};
 use crate::monitor::Monitor;
 use crate::slicing::Layers;
 use nalgebra::{Point3, Vector3};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// One node visit of the printing path: the move from the previous visit ends here.
 #[derive(Debug, Clone, Serialize)]
@@ -37,55 +37,52 @@ pub struct Visit {
     pub dwell: f64,
 }
 
-/// Parameters of the printing path and its printability check.
-#[derive(Debug, Clone, Serialize, serde::Deserialize)]
+/// Options of the printing path and its printability check (in JSON, fields missing take their
+/// defaults). The strut range is not one of them: the report checks the lattice's own
+/// ([`LatticeOptions::strut_min`]), the range the lattice was built for.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct PathOptions {
     /// Tool speed while extruding (m/s); the paper prints at 0.03.
     pub speed: f64,
-    /// Tool speed of travels (m/s); defaults to the printing speed, as the paper gives one speed.
-    pub travel_speed: f64,
+    /// Tool speed of travels (m/s); `None`: the printing speed, as the paper gives one speed.
+    pub travel_speed: Option<f64>,
     /// Largest angle between the nozzle axis and gravity (degrees); the paper's empirical 30.
     pub max_tilt_deg: f64,
     /// Dwell at each node after an extruded strut (s), to let the node set.
     pub dwell: f64,
-    /// Printable strut length range (mm); the paper's tool prints 10 to 80.
-    pub strut_min: f64,
-    pub strut_max: f64,
 }
 
 impl Default for PathOptions {
     fn default() -> Self {
         PathOptions {
             speed: 0.03,
-            travel_speed: 0.03,
+            travel_speed: None,
             max_tilt_deg: 30.0,
             dwell: 0.0,
-            strut_min: 10.0,
-            strut_max: 80.0,
         }
     }
 }
 
 impl PathOptions {
+    /// Refuses values no path could use, naming the field.
     pub fn validate(&self) -> Result<()> {
         require_positive("speed", self.speed)?;
-        require_positive("travel_speed", self.travel_speed)?;
-        require_positive("strut_min", self.strut_min)?;
-        require_positive("strut_max", self.strut_max)?;
+        if let Some(t) = self.travel_speed {
+            require_positive("travel_speed", t)?;
+        }
         if !(self.max_tilt_deg > 0.0 && self.max_tilt_deg <= 90.0) {
             return invalid_arg!("max_tilt_deg must be in (0, 90] degrees, got {}", self.max_tilt_deg);
         }
         if !(self.dwell.is_finite() && self.dwell >= 0.0) {
             return invalid_arg!("dwell must be a finite number >= 0 s, got {}", self.dwell);
         }
-        if self.strut_min >= self.strut_max {
-            return invalid_arg!(
-                "strut_min {} mm must be below strut_max {} mm",
-                self.strut_min,
-                self.strut_max
-            );
-        }
         Ok(())
+    }
+
+    /// The speed of travels (m/s).
+    pub fn travel_speed(&self) -> f64 {
+        self.travel_speed.unwrap_or(self.speed)
     }
 }
 
@@ -99,6 +96,9 @@ pub struct Path {
     pub curve_axes: Vec<Vector3<f64>>,
     pub report: PrintabilityReport,
     pub options: PathOptions,
+    /// The options of the lattice this path prints: its strut range (what the report checked) and
+    /// strut diameter (what the exports extrude).
+    pub lattice_options: LatticeOptions,
 }
 
 impl Path {
@@ -134,6 +134,7 @@ impl Path {
             curve_axes,
             report,
             options: options.clone(),
+            lattice_options: lattice.options.clone(),
         })
     }
 
@@ -212,12 +213,10 @@ mod tests {
     fn the_report_finds_long_struts_floating_starts_repeats_and_tilts() {
         let (_, _, _, lattice, path) = build_y();
         // Strut range too tight: every strut longer than 15 mm is reported with its nodes.
-        let tight = PathOptions {
-            strut_min: 1.0,
-            strut_max: 15.0,
-            ..Default::default()
-        };
-        let report = PrintabilityReport::check(&lattice, &path.visits, &path.visit_strut, &tight);
+        let mut tight = lattice.clone();
+        tight.options.strut_min = 1.0;
+        tight.options.strut_max = 15.0;
+        let report = PrintabilityReport::check(&tight, &path.visits, &path.visit_strut, &PathOptions::default());
         let long = report.strut_lengths_mm.iter().filter(|&&l| l > 15.0).count();
         assert!(long > 0);
         assert_eq!(
@@ -267,7 +266,7 @@ mod tests {
                 ..Default::default()
             },
             PathOptions {
-                strut_min: 90.0,
+                travel_speed: Some(0.0),
                 ..Default::default()
             },
         ];

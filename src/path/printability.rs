@@ -13,6 +13,7 @@ const TILT_TOLERANCE_DEG: f64 = 1e-6;
 
 /// What is wrong.
 #[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
 pub enum ViolationKind {
     /// The strut is shorter or longer than the printable range.
     LengthOutOfRange { length_mm: f64, min_mm: f64, max_mm: f64 },
@@ -58,9 +59,11 @@ impl PrintabilityReport {
         self.violations.iter().filter(|v| matches(&v.kind)).count()
     }
 
-    /// Checks `visits` (with `visit_strut`, the strut each visit's move prints) over `lattice`.
+    /// Checks `visits` (with `visit_strut`, the strut each visit's move prints) over `lattice`,
+    /// whose options give the strut range.
     pub fn check(lattice: &Lattice, visits: &[Visit], visit_strut: &[Option<u32>], options: &PathOptions) -> Self {
         let mut report = PrintabilityReport::default();
+        let (strut_min, strut_max) = (lattice.options.strut_min, lattice.options.strut_max);
         for (i, s) in lattice.struts.iter().enumerate() {
             let d = lattice.nodes[s.b as usize].position - lattice.nodes[s.a as usize].position;
             let length = d.norm();
@@ -71,12 +74,12 @@ impl PrintabilityReport {
                 0.0
             };
             report.strut_angles_deg.push(angle);
-            if !(length >= options.strut_min && length <= options.strut_max) {
+            if !(length >= strut_min && length <= strut_max) {
                 report.violations.push(Violation {
                     kind: ViolationKind::LengthOutOfRange {
                         length_mm: length,
-                        min_mm: options.strut_min,
-                        max_mm: options.strut_max,
+                        min_mm: strut_min,
+                        max_mm: strut_max,
                     },
                     strut: Some(i as u32),
                     visit: None,

@@ -48,7 +48,7 @@ fn visit(lattice: &Lattice, node: u32, tool_axis: Vector3<f64>, kind: StrutKind,
         tool_axis,
         kind,
         extrude,
-        speed: if extrude { options.speed } else { options.travel_speed },
+        speed: if extrude { options.speed } else { options.travel_speed() },
         dwell: if extrude { options.dwell } else { 0.0 },
     }
 }

@@ -43,6 +43,7 @@ const CUT_ROUNDS: usize = 3;
 
 /// How fine the mesh is.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Resolution {
     /// Target edge length in mm.
     EdgeLength(f64),
@@ -52,6 +53,7 @@ pub enum Resolution {
 
 /// Options of the prototype builders.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct PrototypeOptions {
     /// Height of the presets (mm; the paper's Table 1 prototype is 700 mm). The presets scale
     /// uniformly with it; `from_skeleton` ignores it (the skeleton gives the size).

@@ -23,35 +23,17 @@ pub struct Plan {
     pub interval: f64,
 }
 
-/// Chooses the levels; `warnings` receives every level that was moved.
-pub fn plan(mesh: &Mesh, field: &[f64], options: &SliceOptions, warnings: &mut Vec<String>) -> Result<Plan> {
+/// Chooses the levels every `interval` (options already validated); `warnings` receives every
+/// level that was moved.
+pub fn plan(
+    mesh: &Mesh,
+    field: &[f64],
+    interval: f64,
+    options: &SliceOptions,
+    warnings: &mut Vec<String>,
+) -> Result<Plan> {
+    crate::error::require_positive("layer interval", interval)?;
     let (lo, hi) = field_range(mesh, field)?;
-    let span = hi - lo;
-    let interval = if options.layer_count > 0 {
-        if options.layer_count as usize > options.max_layers {
-            return Err(Error::InvalidArgument(format!(
-                "layer count {} exceeds the maximum of {} layers",
-                options.layer_count, options.max_layers
-            )));
-        }
-        span / (options.layer_count.max(2) - 1) as f64
-    } else {
-        crate::error::require_positive("layer interval", options.layer_interval)?;
-        options.layer_interval
-    };
-    if !(options.saddle_clearance.is_finite() && (0.0..=0.25).contains(&options.saddle_clearance)) {
-        return Err(Error::InvalidArgument(format!(
-            "saddle clearance must be in [0, 0.25] (a fraction of the interval), got {}",
-            options.saddle_clearance
-        )));
-    }
-    if let Some(m) = options.min_loop_length {
-        if !(m.is_finite() && m >= 0.0) {
-            return Err(Error::InvalidArgument(format!(
-                "minimum loop length must be a finite number >= 0, got {m}"
-            )));
-        }
-    }
     let levels = even_levels(lo, hi, interval, options)?;
     let levels = nudge_off_saddles(mesh, field, levels, options.saddle_clearance * interval, warnings);
     Ok(Plan { levels, interval })
@@ -74,10 +56,10 @@ fn field_range(mesh: &Mesh, field: &[f64]) -> Result<(f64, f64)> {
 }
 
 fn even_levels(lo: f64, hi: f64, interval: f64, options: &SliceOptions) -> Result<Vec<f64>> {
-    if options.layer_count == 1 || hi == lo {
+    if hi == lo {
         return Ok(vec![lo]);
     }
-    if options.layer_count == 0 && interval >= hi - lo {
+    if interval >= hi - lo {
         return Err(Error::InvalidArgument(format!(
             "layer interval {interval} is not shorter than the whole field range {lo} .. {hi}: no layer would lie \
              above the source"

@@ -58,13 +58,12 @@ pub struct Layers {
     pub warnings: Vec<String>,
 }
 
-/// Parameters of [`slice`].
+/// Options of [`slice`] (in JSON, fields missing take their defaults). The interval between
+/// levels is not one of them: it comes with the field ([`crate::heat_method::LayerField::layer_interval`]),
+/// which rounds its sinks to the same interval.
 #[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct SliceOptions {
-    /// Distance between levels, in field units (mm for a distance field).
-    pub layer_interval: f64,
-    /// When > 0, the number of levels instead: spread evenly from the field's minimum to its maximum.
-    pub layer_count: u32,
     /// Closed loops shorter than this (mm) are dropped; `None`: half the layer interval.
     pub min_loop_length: Option<f64>,
     /// Levels are kept at least this fraction of the interval away from saddle values (0 .. 0.25].
@@ -76,12 +75,33 @@ pub struct SliceOptions {
 impl Default for SliceOptions {
     fn default() -> Self {
         SliceOptions {
-            layer_interval: 20.0,
-            layer_count: 0,
             min_loop_length: None,
             saddle_clearance: 0.05,
             max_layers: 100_000,
         }
+    }
+}
+
+impl SliceOptions {
+    /// Refuses values no slicing could use, naming the field.
+    pub fn validate(&self) -> Result<()> {
+        if !(self.saddle_clearance.is_finite() && (0.0..=0.25).contains(&self.saddle_clearance)) {
+            return Err(Error::InvalidArgument(format!(
+                "saddle_clearance must be in [0, 0.25] (a fraction of the interval), got {}",
+                self.saddle_clearance
+            )));
+        }
+        if let Some(m) = self.min_loop_length {
+            if !(m.is_finite() && m >= 0.0) {
+                return Err(Error::InvalidArgument(format!(
+                    "min_loop_length must be a finite number >= 0, got {m}"
+                )));
+            }
+        }
+        if self.max_layers == 0 {
+            return Err(Error::InvalidArgument("max_layers must be >= 1".into()));
+        }
+        Ok(())
     }
 }
 
@@ -103,16 +123,24 @@ pub(crate) fn check_field(mesh: &Mesh, field: &[f64]) -> Result<()> {
     Ok(())
 }
 
-/// Slices `field` (one value per vertex) into the printing layers.
-pub fn slice(mesh: &Mesh, field: &[f64], options: &SliceOptions) -> Result<Layers> {
-    slice_monitored(mesh, field, options, &Monitor::none())
+/// Slices `field` (one value per vertex) into the printing layers, one level every `interval`
+/// from the field's minimum (for a layer field: its `values` and `layer_interval`).
+pub fn slice(mesh: &Mesh, field: &[f64], interval: f64, options: &SliceOptions) -> Result<Layers> {
+    slice_monitored(mesh, field, interval, options, &Monitor::none())
 }
 
 /// [`slice`] reporting to and cancelled through `monitor` after each level.
-pub fn slice_monitored(mesh: &Mesh, field: &[f64], options: &SliceOptions, monitor: &Monitor) -> Result<Layers> {
+pub fn slice_monitored(
+    mesh: &Mesh,
+    field: &[f64],
+    interval: f64,
+    options: &SliceOptions,
+    monitor: &Monitor,
+) -> Result<Layers> {
+    options.validate()?;
     check_field(mesh, field)?;
     let mut warnings = Vec::new();
-    let plan = levels::plan(mesh, field, options, &mut warnings)?;
+    let plan = levels::plan(mesh, field, interval, options, &mut warnings)?;
     let set = marching::LevelSet::new(mesh, field, &plan.levels);
     let min_length = options.min_loop_length.unwrap_or(0.5 * plan.interval);
     let mut curves = Vec::new();
@@ -179,18 +207,11 @@ pub(crate) mod test_support {
         mesh.positions().iter().map(|p| p.z).collect()
     }
 
-    pub fn options(interval: f64) -> SliceOptions {
-        SliceOptions {
-            layer_interval: interval,
-            ..SliceOptions::default()
-        }
-    }
-
     /// The mesh, its z field and its layers at `interval`.
     pub fn sliced(q: &Quads, interval: f64) -> (Mesh, Vec<f64>, Layers) {
         let mesh = mesh_of(q);
         let field = z_field(&mesh);
-        let layers = slice(&mesh, &field, &options(interval)).expect("slice");
+        let layers = slice(&mesh, &field, interval, &SliceOptions::default()).expect("slice");
         (mesh, field, layers)
     }
 }
@@ -198,7 +219,7 @@ pub(crate) mod test_support {
 #[cfg(test)]
 mod tests {
     use super::test_meshes::{cylinder, ring_tube};
-    use super::test_support::{mesh_of, options, z_field};
+    use super::test_support::{mesh_of, z_field};
     use super::*;
 
     /// Field at each curve point, interpolated from its edge and parameter, against the level.
@@ -226,7 +247,7 @@ mod tests {
     fn cylinder_rings_on_levels_become_layers_including_both_ends() {
         let mesh = mesh_of(&cylinder(10.0, 100.0, 24, 10));
         let field = z_field(&mesh);
-        let layers = slice(&mesh, &field, &options(10.0)).unwrap();
+        let layers = slice(&mesh, &field, 10.0, &SliceOptions::default()).unwrap();
         assert_eq!(layers.levels.len(), 11);
         assert_eq!(layers.curves.len(), 11, "{:?}", layers.warnings);
         for (k, c) in layers.curves.iter().enumerate() {
@@ -244,7 +265,7 @@ mod tests {
     fn curves_between_rings_lie_on_their_level_and_turn_the_same_way() {
         let mesh = mesh_of(&cylinder(10.0, 100.0, 24, 10));
         let field = z_field(&mesh);
-        let layers = slice(&mesh, &field, &options(7.0)).unwrap();
+        let layers = slice(&mesh, &field, 7.0, &SliceOptions::default()).unwrap();
         assert_eq!(layers.curves.len(), 15);
         assert_on_level(&mesh, &field, &layers);
         let sign = layers.curves[0].area_vector().z.signum();
@@ -252,37 +273,23 @@ mod tests {
     }
 
     #[test]
-    fn layer_count_spans_the_field_range() {
-        let mesh = mesh_of(&cylinder(10.0, 100.0, 24, 10));
-        let layers = slice(
-            &mesh,
-            &z_field(&mesh),
-            &SliceOptions {
-                layer_count: 5,
-                ..options(1.0)
-            },
-        )
-        .unwrap();
-        assert_eq!(layers.levels, vec![0.0, 25.0, 50.0, 75.0, 100.0]);
-        assert_eq!(layers.curves.len(), 5);
-    }
-
-    #[test]
     fn bad_fields_and_intervals_are_refused() {
         let mesh = mesh_of(&cylinder(10.0, 100.0, 24, 10));
         let mut field = z_field(&mesh);
         assert!(matches!(
-            slice(&mesh, &field[1..], &options(10.0)),
+            slice(&mesh, &field[1..], 10.0, &SliceOptions::default()),
             Err(Error::InvalidArgument(_))
         ));
-        let err = slice(&mesh, &field, &options(1e9)).unwrap_err().to_string();
+        let err = slice(&mesh, &field, 1e9, &SliceOptions::default())
+            .unwrap_err()
+            .to_string();
         assert!(err.contains("not shorter than the whole field range 0 .. 100"), "{err}");
         for bad in [0.0, -1.0, f64::NAN, 1e-9] {
-            let err = slice(&mesh, &field, &options(bad)).unwrap_err();
+            let err = slice(&mesh, &field, bad, &SliceOptions::default()).unwrap_err();
             assert!(matches!(err, Error::InvalidArgument(_)), "{bad}: {err}");
         }
         field[7] = f64::NAN;
-        let err = slice(&mesh, &field, &options(10.0)).unwrap_err();
+        let err = slice(&mesh, &field, 10.0, &SliceOptions::default()).unwrap_err();
         assert!(err.to_string().contains("vertex 7"), "{err}");
     }
 
@@ -291,7 +298,7 @@ mod tests {
         let mesh = mesh_of(&cylinder(10.0, 100.0, 24, 10));
         // Tilted: the bottom and top rings are no isolines.
         let field: Vec<f64> = mesh.positions().iter().map(|p| p.z + 0.3 * p.x).collect();
-        let layers = slice(&mesh, &field, &options(2.0)).unwrap();
+        let layers = slice(&mesh, &field, 2.0, &SliceOptions::default()).unwrap();
         let open: Vec<&Curve> = layers.curves.iter().filter(|c| !c.closed).collect();
         assert!(open.len() >= 4, "{} open curves", open.len());
         let topo = mesh.topology();
@@ -316,9 +323,9 @@ mod tests {
         let field = z_field(&mesh);
         let opts = SliceOptions {
             min_loop_length: Some(1000.0),
-            ..options(10.0)
+            ..SliceOptions::default()
         };
-        assert!(matches!(slice(&mesh, &field, &opts), Err(Error::EmptyResult(_))));
+        assert!(matches!(slice(&mesh, &field, 10.0, &opts), Err(Error::EmptyResult(_))));
         // A cone: the rings shrink towards the top, the smallest fall below the tolerance.
         let mut q = cylinder(10.0, 100.0, 24, 10);
         for p in &mut q.positions {
@@ -330,9 +337,10 @@ mod tests {
         let layers = slice(
             &mesh,
             &z_field(&mesh),
+            10.0,
             &SliceOptions {
                 min_loop_length: Some(10.0),
-                ..options(10.0)
+                ..SliceOptions::default()
             },
         )
         .unwrap();
@@ -349,7 +357,7 @@ mod tests {
     fn u_tube_splits_into_two_and_ends_on_both_sink_loops() {
         let mesh = mesh_of(&ring_tube(100.0, 20.0, 31, 16, false));
         let field = z_field(&mesh);
-        let layers = slice(&mesh, &field, &options(10.0)).unwrap();
+        let layers = slice(&mesh, &field, 10.0, &SliceOptions::default()).unwrap();
         let per_level = |k: usize| layers.curves.iter().filter(|c| c.level_index as usize == k).count();
         assert_eq!(per_level(0), 1);
         assert_eq!(
@@ -370,7 +378,7 @@ mod tests {
         // The inner bottom of the ring, where the tube splits: 4 vertices at this height.
         let (du, dv) = (2.0 * PI / nu as f64, 2.0 * PI / nv as f64);
         let saddle = -(big - small * (dv / 2.0).cos()) * (du / 2.0).cos();
-        let layers = slice(&mesh, &field, &options((saddle - lo) / 3.0)).unwrap();
+        let layers = slice(&mesh, &field, (saddle - lo) / 3.0, &SliceOptions::default()).unwrap();
         let clearance = 0.05 * (saddle - lo) / 3.0;
         assert!(
             (layers.levels[3] - saddle).abs() >= clearance * 0.999,

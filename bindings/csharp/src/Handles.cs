@@ -101,4 +101,13 @@ namespace Appg
             return true;
         }
     }
+
+    public sealed class ExportHandle : AppgHandle
+    {
+        protected override bool ReleaseHandle()
+        {
+            Native.appg_export_free(handle);
+            return true;
+        }
+    }
 }

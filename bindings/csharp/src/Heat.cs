@@ -27,20 +27,13 @@ namespace Appg
             return d;
         }
 
-        /// <summary>The layer field from `ends`; kind 0 = geodesic, 1 = equalised (the pipeline's).</summary>
-        public LayerField Field(Ends ends, uint kind, double layerInterval)
+        /// <summary>The layer field from `ends` (FieldOptions.Default: equalised, 20 mm layers, the pipeline's).</summary>
+        public LayerField Field(Ends ends, FieldOptions options)
         {
             LayerFieldHandle field;
             IntPtr err;
-            Errors.Check(Native.appg_heat_solver_layer_field(Handle, ends.Handle, kind, layerInterval, out field, out err), err);
+            Errors.Check(Native.appg_heat_solver_layer_field(Handle, ends.Handle, ref options, out field, out err), err);
             return new LayerField(field);
-        }
-
-        /// <summary>The values of <see cref="Field"/>: one per vertex (mm).</summary>
-        public double[] LayerField(Ends ends, uint kind, double layerInterval)
-        {
-            using (LayerField f = Field(ends, kind, layerInterval))
-                return f.Values();
         }
 
         public void Dispose() => Handle.Dispose();
@@ -66,6 +59,18 @@ namespace Appg
 
         public string Warnings() =>
             Utf8.FromBuffer(Buffers.Read((byte[] b, UIntPtr c, out UIntPtr l, out IntPtr e) => Native.appg_layer_field_warnings(Handle, b, c, out l, out e)));
+
+        /// <summary>The distance between layers (mm) the spacing resolved to: the sinks sit on its multiples.</summary>
+        public double Interval
+        {
+            get
+            {
+                double v;
+                IntPtr err;
+                Errors.Check(Native.appg_layer_field_interval(Handle, out v, out err), err);
+                return v;
+            }
+        }
 
         public void Dispose() => Handle.Dispose();
     }

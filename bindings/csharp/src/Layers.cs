@@ -16,11 +16,21 @@ namespace Appg
             this.keep = keep;
         }
 
-        public static Layers Slice(Mesh mesh, double[] field, SliceOptions options)
+        /// <summary>The layers of a layer field, at the interval it resolved.</summary>
+        public static Layers Slice(Mesh mesh, LayerField field, SliceOptions options)
         {
             LayersHandle h;
             IntPtr err;
-            Errors.Check(Native.appg_layers_slice(mesh.Handle, field, Buffers.Size(field), ref options, out h, out err), err);
+            Errors.Check(Native.appg_layers_slice(mesh.Handle, field.Handle, ref options, out h, out err), err);
+            return new Layers(h, mesh, field);
+        }
+
+        /// <summary>The layers of any per-vertex field `values` (e.g. an edited LayerField.Values()) every `interval`.</summary>
+        public static Layers SliceValues(Mesh mesh, double[] values, double interval, SliceOptions options)
+        {
+            LayersHandle h;
+            IntPtr err;
+            Errors.Check(Native.appg_layers_slice_values(mesh.Handle, values, Buffers.Size(values), interval, ref options, out h, out err), err);
             return new Layers(h, mesh);
         }
 

@@ -72,10 +72,10 @@ namespace Appg
         public static string StatusName(Status status) => Utf8.FromNative(Native.appg_status_str((int)status));
 
         /// <summary>For tests of the panic boundary: throws the AppgException (Status.Panic) an internal bug gives.</summary>
-        public static void DebugPanic()
+        public static void TestPanic()
         {
             IntPtr err;
-            Errors.Check(Native.appg_debug_panic(out err), err);
+            Errors.Check(Native.appg_test_panic(out err), err);
         }
 
         [MethodImpl(MethodImplOptions.NoInlining)]

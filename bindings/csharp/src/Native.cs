@@ -30,13 +30,13 @@ namespace Appg
         private const CallingConvention Cdecl = CallingConvention.Cdecl;
 
         /// <summary>The APPG_ABI_VERSION this binding was written against.</summary>
-        internal const uint AbiVersion = 2;
+        internal const uint AbiVersion = 3;
 
         // errors, status, version
         [DllImport(Lib, CallingConvention = Cdecl)] internal static extern int appg_error_status(IntPtr error);
         [DllImport(Lib, CallingConvention = Cdecl)] internal static extern IntPtr appg_error_message(IntPtr error);
         [DllImport(Lib, CallingConvention = Cdecl)] internal static extern void appg_error_free(IntPtr error);
-        [DllImport(Lib, CallingConvention = Cdecl)] internal static extern int appg_debug_panic(out IntPtr err);
+        [DllImport(Lib, CallingConvention = Cdecl)] internal static extern int appg_test_panic(out IntPtr err);
         [DllImport(Lib, CallingConvention = Cdecl)] internal static extern IntPtr appg_status_str(int status);
         [DllImport(Lib, CallingConvention = Cdecl)] internal static extern IntPtr appg_version();
         [DllImport(Lib, CallingConvention = Cdecl)] internal static extern uint appg_abi_version();

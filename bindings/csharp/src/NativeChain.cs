@@ -4,12 +4,59 @@ using System.Runtime.InteropServices;
 
 namespace Appg
 {
+    // The ABI's numbered lists of the options (APPG_*), each checked against include/appg.h by
+    // tests/binding_lists.rs.
+    public enum HeatBoundary : uint
+    {
+        Neumann = 0,
+        Dirichlet = 1,
+        Average = 2,
+    }
+
+    public enum FieldKind : uint
+    {
+        Geodesic = 0,
+        Equalised = 1,
+    }
+
+    public enum SpacingKind : uint
+    {
+        Interval = 0,
+        Count = 1,
+    }
+
+    public enum OffsetMode : uint
+    {
+        CentreVector = 0,
+        SurfaceNormal = 1,
+        CurveNormal = 2,
+    }
+
+    public enum WeavePattern : uint
+    {
+        ZeroOne = 0,
+        OneZero = 1,
+    }
+
+    public enum ResolutionKind : uint
+    {
+        SegmentsAroundRoot = 0,
+        EdgeLength = 1,
+    }
+
+    /// <summary>appg_resolution: how fine a prototype is, one value of the kind.</summary>
+    [StructLayout(LayoutKind.Sequential)]
+    public struct Resolution
+    {
+        public ResolutionKind Kind;
+        public double Value;
+    }
+
     [StructLayout(LayoutKind.Sequential)]
     public struct PrototypeOptions
     {
         public double Height;
-        public uint ResolutionKind;
-        public double Resolution;
+        public Resolution Resolution;
         public uint BranchCount;
         public double Blend;
         public uint SmoothingRounds;
@@ -21,18 +68,38 @@ namespace Appg
     public struct HeatOptions
     {
         public double TimeStepFactor;
-        public uint Boundary;
+        public HeatBoundary Boundary;
         /// <summary>1: solve on the intrinsic Delaunay triangulation; 0: on the mesh's triangles.</summary>
         public uint IntrinsicDelaunay;
 
         public static HeatOptions Default => Native.appg_heat_options_default();
     }
 
+    /// <summary>appg_layer_spacing: the distance between layers (mm) or the number of levels.</summary>
+    [StructLayout(LayoutKind.Sequential)]
+    public struct LayerSpacing
+    {
+        public SpacingKind Kind;
+        public double Value;
+
+        public static LayerSpacing Interval(double mm) => new LayerSpacing { Kind = SpacingKind.Interval, Value = mm };
+        public static LayerSpacing Count(uint levels) => new LayerSpacing { Kind = SpacingKind.Count, Value = levels };
+    }
+
+    /// <summary>appg_field_options: the layer field owns the layer spacing; the layers sliced from it take its interval.</summary>
+    [StructLayout(LayoutKind.Sequential)]
+    public struct FieldOptions
+    {
+        public FieldKind Kind;
+        public LayerSpacing Spacing;
+
+        public static FieldOptions Default => Native.appg_field_options_default();
+    }
+
+    /// <summary>appg_slice_options: the interval is not one of them, it comes with the layer field.</summary>
     [StructLayout(LayoutKind.Sequential)]
     public struct SliceOptions
     {
-        public double LayerInterval;
-        public uint LayerCount;
         public double MinLoopLength;
         public double SaddleClearance;
         public UIntPtr MaxLayers;
@@ -40,19 +107,22 @@ namespace Appg
         public static SliceOptions Default => Native.appg_slice_options_default();
     }
 
+    /// <summary>appg_lattice_options: the lattice owns the strut range and diameter the path and exports read.</summary>
     [StructLayout(LayoutKind.Sequential)]
     public struct LatticeOptions
     {
         public double NodeInterval;
         public double Offset;
-        public uint OffsetMode;
-        public uint WeavePattern;
+        public OffsetMode OffsetMode;
+        public WeavePattern WeavePattern;
         public double StrutMin;
         public double StrutMax;
+        public double StrutDiameter;
 
         public static LatticeOptions Default => Native.appg_lattice_options_default();
     }
 
+    /// <summary>appg_path_options: TravelSpeed <= 0 is the printing speed.</summary>
     [StructLayout(LayoutKind.Sequential)]
     public struct PathOptions
     {
@@ -60,8 +130,6 @@ namespace Appg
         public double TravelSpeed;
         public double MaxTiltDeg;
         public double Dwell;
-        public double StrutMin;
-        public double StrutMax;
 
         public static PathOptions Default => Native.appg_path_options_default();
     }
@@ -90,17 +158,23 @@ namespace Appg
         [DllImport(Lib, CallingConvention = Cdecl)]
         internal static extern int appg_heat_solver_new(MeshHandle mesh, ref HeatOptions options, out HeatSolverHandle solver, out IntPtr err);
         [DllImport(Lib, CallingConvention = Cdecl)] internal static extern void appg_heat_solver_free(IntPtr solver);
+        [DllImport(Lib, CallingConvention = Cdecl)] internal static extern FieldOptions appg_field_options_default();
         [DllImport(Lib, CallingConvention = Cdecl)]
-        internal static extern int appg_heat_solver_layer_field(HeatSolverHandle solver, EndsHandle ends, uint kind, double layerInterval,
+        internal static extern int appg_heat_solver_layer_field(HeatSolverHandle solver, EndsHandle ends, ref FieldOptions options,
             out LayerFieldHandle field, out IntPtr err);
+        [DllImport(Lib, CallingConvention = Cdecl)]
+        internal static extern int appg_layer_field_interval(LayerFieldHandle field, out double interval, out IntPtr err);
         [DllImport(Lib, CallingConvention = Cdecl)] internal static extern void appg_layer_field_free(IntPtr field);
         [DllImport(Lib, CallingConvention = Cdecl)]
         internal static extern int appg_layer_field_values(LayerFieldHandle field, double[] v, UIntPtr capacity, out UIntPtr len, out IntPtr err);
 
         [DllImport(Lib, CallingConvention = Cdecl)] internal static extern SliceOptions appg_slice_options_default();
         [DllImport(Lib, CallingConvention = Cdecl)]
-        internal static extern int appg_layers_slice(MeshHandle mesh, double[] field, UIntPtr nField, ref SliceOptions options,
+        internal static extern int appg_layers_slice(MeshHandle mesh, LayerFieldHandle field, ref SliceOptions options,
             out LayersHandle layers, out IntPtr err);
+        [DllImport(Lib, CallingConvention = Cdecl)]
+        internal static extern int appg_layers_slice_values(MeshHandle mesh, double[] values, UIntPtr nValues, double interval,
+            ref SliceOptions options, out LayersHandle layers, out IntPtr err);
         [DllImport(Lib, CallingConvention = Cdecl)] internal static extern void appg_layers_free(IntPtr layers);
         [DllImport(Lib, CallingConvention = Cdecl)] internal static extern int appg_layers_n_curves(LayersHandle layers, out UIntPtr n, out IntPtr err);
         [DllImport(Lib, CallingConvention = Cdecl)]

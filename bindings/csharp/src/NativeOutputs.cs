@@ -96,14 +96,16 @@ namespace Appg
         internal static extern int appg_path_visits(PathHandle path, uint[] nodes, UIntPtr nc, out UIntPtr nl, uint[] kinds, UIntPtr kc,
             out UIntPtr kl, out IntPtr err);
         [DllImport(Lib, CallingConvention = Cdecl)]
-        internal static extern int appg_path_export(PathHandle path, uint format, byte[] text, UIntPtr capacity, out UIntPtr len, out IntPtr err);
+        internal static extern int appg_path_export(PathHandle path, uint format, byte[] settingsJson, out ExportHandle export, out IntPtr err);
+        [DllImport(Lib, CallingConvention = Cdecl)] internal static extern void appg_export_free(IntPtr export);
+        [DllImport(Lib, CallingConvention = Cdecl)] internal static extern int appg_export_n_files(ExportHandle export, out UIntPtr n, out IntPtr err);
         [DllImport(Lib, CallingConvention = Cdecl)]
-        internal static extern int appg_path_export_krl(PathHandle path, byte[] dir, out IntPtr err);
+        internal static extern int appg_export_file_name(ExportHandle export, UIntPtr index, byte[] name, UIntPtr capacity, out UIntPtr len,
+            out IntPtr err);
         [DllImport(Lib, CallingConvention = Cdecl)]
-        internal static extern int appg_path_export_with_settings(PathHandle path, uint format, byte[] settingsJson, byte[] text,
-            UIntPtr capacity, out UIntPtr len, out IntPtr err);
-        [DllImport(Lib, CallingConvention = Cdecl)]
-        internal static extern int appg_path_export_krl_with_settings(PathHandle path, byte[] settingsJson, byte[] dir, out IntPtr err);
+        internal static extern int appg_export_file_text(ExportHandle export, UIntPtr index, byte[] text, UIntPtr capacity, out UIntPtr len,
+            out IntPtr err);
+        [DllImport(Lib, CallingConvention = Cdecl)] internal static extern int appg_export_write_dir(ExportHandle export, byte[] dir, out IntPtr err);
 
         [DllImport(Lib, CallingConvention = Cdecl)] internal static extern int appg_cancel_token_new(out CancelTokenHandle token, out IntPtr err);
         [DllImport(Lib, CallingConvention = Cdecl)] internal static extern int appg_cancel_token_cancel(CancelTokenHandle token, out IntPtr err);

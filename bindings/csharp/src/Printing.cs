@@ -23,6 +23,50 @@ namespace Appg
         Csv = 2,
         Obj = 3,
         Ply = 4,
+        Krl = 5,
+    }
+
+    /// <summary>One file of an export: its name and its text.</summary>
+    public struct ExportFile
+    {
+        public string Name;
+        public string Text;
+    }
+
+    /// <summary>The files of one export of a path (appg_export), generated once.</summary>
+    public sealed class Export : IDisposable
+    {
+        internal readonly ExportHandle Handle;
+
+        internal Export(ExportHandle handle) { Handle = handle; }
+
+        /// <summary>Every file (one for most formats; the main program and its parts for KRL).</summary>
+        public ExportFile[] Files()
+        {
+            UIntPtr n;
+            IntPtr err;
+            Errors.Check(Native.appg_export_n_files(Handle, out n, out err), err);
+            return Enumerable.Range(0, Buffers.Length(n)).Select(i => new ExportFile
+            {
+                Name = Utf8.FromBuffer(Buffers.Read((byte[] b, UIntPtr c, out UIntPtr l, out IntPtr e) =>
+                    Native.appg_export_file_name(Handle, (UIntPtr)i, b, c, out l, out e))),
+                Text = Utf8.FromBuffer(Buffers.Read((byte[] b, UIntPtr c, out UIntPtr l, out IntPtr e) =>
+                    Native.appg_export_file_text(Handle, (UIntPtr)i, b, c, out l, out e))),
+            }).ToArray();
+        }
+
+        /// <summary>The text of a one-file export.</summary>
+        public string Text() => Files().Single().Text;
+
+        /// <summary>Writes every file into the existing `directory` (a KRL export removes the stale parts of a longer one).</summary>
+        public void WriteTo(string directory)
+        {
+            if (directory == null) throw new ArgumentNullException(nameof(directory));
+            IntPtr err;
+            Errors.Check(Native.appg_export_write_dir(Handle, Utf8.ToNative(directory), out err), err);
+        }
+
+        public void Dispose() => Handle.Dispose();
     }
 
     /// <summary>The woven lattice (appg_lattice).</summary>
@@ -173,36 +217,15 @@ namespace Appg
         public string ReportJson() =>
             Utf8.FromBuffer(Buffers.Read((byte[] b, UIntPtr c, out UIntPtr l, out IntPtr e) => Native.appg_path_report_json(Handle, b, c, out l, out e)));
 
-        /// <summary>The path as a robot program or file (default settings) in `format`.</summary>
-        public string Export(ExportFormat format) =>
-            Utf8.FromBuffer(Buffers.Read((byte[] b, UIntPtr c, out UIntPtr l, out IntPtr e) => Native.appg_path_export(Handle, (uint)format, b, c, out l, out e)));
-
-        /// <summary>The path in `format` with the robot and printer settings `settingsJson`:
-        /// {"krl": {...}, "rapid": {...}, "gcode": {...}}, fields missing take their defaults.</summary>
-        public string Export(ExportFormat format, string settingsJson)
+        /// <summary>The path exported in `format` with the robot and printer settings `settingsJson`
+        /// ({"krl": {...}, "rapid": {...}, "gcode": {...}}, fields missing take their defaults; null: the defaults).</summary>
+        public Export Export(ExportFormat format, string settingsJson = null)
         {
-            if (settingsJson == null) throw new ArgumentNullException(nameof(settingsJson));
-            byte[] settings = Utf8.ToNative(settingsJson);
-            return Utf8.FromBuffer(Buffers.Read((byte[] b, UIntPtr c, out UIntPtr l, out IntPtr e) =>
-                Native.appg_path_export_with_settings(Handle, (uint)format, settings, b, c, out l, out e)));
-        }
-
-        /// <summary>Writes a KUKA KRL program with the settings `settingsJson` (its "krl" object: name,
-        /// base, tool, extruder_output, ...) into the existing `directory`.</summary>
-        public void ExportKrl(string directory, string settingsJson)
-        {
-            if (directory == null) throw new ArgumentNullException(nameof(directory));
-            if (settingsJson == null) throw new ArgumentNullException(nameof(settingsJson));
+            ExportHandle h;
             IntPtr err;
-            Errors.Check(Native.appg_path_export_krl_with_settings(Handle, Utf8.ToNative(settingsJson), Utf8.ToNative(directory), out err), err);
-        }
-
-        /// <summary>Writes a KUKA KRL program (appg_print.src + .dat, split into parts when large) into the existing `directory`.</summary>
-        public void ExportKrl(string directory)
-        {
-            if (directory == null) throw new ArgumentNullException(nameof(directory));
-            IntPtr err;
-            Errors.Check(Native.appg_path_export_krl(Handle, Utf8.ToNative(directory), out err), err);
+            byte[] settings = settingsJson == null ? null : Utf8.ToNative(settingsJson);
+            Errors.Check(Native.appg_path_export(Handle, (uint)format, settings, out h, out err), err);
+            return new Export(h);
         }
 
         public void Dispose() => Handle.Dispose();

@@ -10,8 +10,7 @@ namespace Appg.Tests
         internal static void Run(Reference r)
         {
             PrototypeOptions proto = PrototypeOptions.Default;
-            proto.ResolutionKind = 0; // APPG_RESOLUTION_SEGMENTS_AROUND_ROOT
-            proto.Resolution = r.Double("chain.segments");
+            proto.Resolution = new Resolution { Kind = ResolutionKind.SegmentsAroundRoot, Value = r.Double("chain.segments") };
             using (Mesh mesh = Mesh.TwoBranch(proto))
             using (var ends = new Ends(mesh))
             using (var solver = new HeatSolver(mesh, HeatOptions.Default))
@@ -22,15 +21,31 @@ namespace Appg.Tests
                 Check.That(ends.SourceLoop >= 0, "the source is a boundary loop");
                 Check.Equal("", ends.Warnings(), "no findings about the ends");
                 SliceOptions slice = SliceOptions.Default;
-                double[] field = solver.LayerField(ends, 1, slice.LayerInterval);
-                Check.Equal(mesh.VertexCount, field.Length, "one field value per vertex");
-                using (LayerField f = solver.Field(ends, 1, slice.LayerInterval))
+                FieldOptions fieldOptions = FieldOptions.Default;
+                Check.That(fieldOptions.Kind == FieldKind.Equalised && fieldOptions.Spacing.Kind == SpacingKind.Interval, "field defaults");
+                using (LayerField f = solver.Field(ends, fieldOptions))
                 {
-                    Check.Sequence(field, f.Values(), "field values");
                     Check.Sequence(r.Exact("chain.sink_values"), f.SinkValues(), "sink values");
                     Check.Sequence(r.UInts("chain.sink_layers"), f.SinkLayers(), "sink layers");
+                    Check.Equal(fieldOptions.Spacing.Value, f.Interval, "an interval spacing is the field's interval");
                     f.Warnings();
                 }
+                FieldOptions counted = fieldOptions;
+                counted.Spacing = LayerSpacing.Count(r.UInts("count.levels").Single());
+                using (LayerField f = solver.Field(ends, counted))
+                using (Layers levels = Layers.Slice(mesh, f, slice))
+                {
+                    Check.Equal(r.Exact("count.interval").Single(), f.Interval, "a count resolves to the library's interval");
+                    double[] onLevels = levels.Levels();
+                    foreach (double v in f.SinkValues())
+                        Check.That(onLevels.Any(l => Math.Abs(l - v) < 1e-9 * onLevels.Max()), "every sink on a slicing level");
+                }
+                counted.Spacing = LayerSpacing.Count(1);
+                Check.Throws(Status.InvalidArgument, "spacing.count must be at least 2", () => solver.Field(ends, counted).Dispose(),
+                    "a count of one level");
+                LayerField layerField = solver.Field(ends, fieldOptions);
+                double[] field = layerField.Values();
+                Check.Equal(mesh.VertexCount, field.Length, "one field value per vertex");
                 double[] distance = solver.Distance(ends.Source());
                 Check.That(distance.Length == mesh.VertexCount && distance.Max() > 500.0, "geodesic distance up the prototype");
                 HeatOptions intrinsic = HeatOptions.Default;
@@ -43,15 +58,18 @@ namespace Appg.Tests
                     Check.That(change < 0.01 * distance.Max(), "intrinsic Delaunay: close on a well-shaped prototype");
                 }
                 intrinsic.IntrinsicDelaunay = 2;
-                Check.Throws(Status.InvalidArgument, "intrinsic_delaunay 2 is neither 0 nor 1",
+                Check.Throws(Status.InvalidArgument, "2 is neither 0 nor 1",
                     () => new HeatSolver(mesh, intrinsic).Dispose(), "an intrinsic_delaunay flag out of range");
-                using (Layers layers = Layers.Slice(mesh, field, slice))
+                using (layerField)
+                using (Layers layers = Layers.Slice(mesh, layerField, slice))
                 using (var graph = new Graph(mesh, field, layers))
                 using (Order order = Order.Dfs(graph, layers))
                 using (Layers adjusted = layers.Adjust(graph, order))
                 using (var lattice = new Lattice(adjusted, graph, order, LatticeOptions.Default))
                 using (var path = new PrintPath(lattice, graph, adjusted, PathOptions.Default))
                 {
+                    Check.Sequence(Point3.ToXyz(Layers.SliceValues(mesh, field, layerField.Interval, slice).Points().SelectMany(p => p).ToArray()),
+                        Point3.ToXyz(layers.Points().SelectMany(p => p).ToArray()), "slicing the values at the field's interval gives the same layers");
                     Check.Equal(r.Int("chain.n_curves"), layers.CurveCount, "curve count");
                     Check.Sequence(r.Exact("chain.levels"), layers.Levels(), "levels");
                     Check.Equal(r.Int("chain.n_curves"), layers.Points().Length, "points per curve");
@@ -102,36 +120,55 @@ namespace Appg.Tests
                     Check.Equal(r.Int("chain.n_visits"), visitNodes.Length, "visit nodes");
                     Check.That(path.ReportJson().Contains("\"n_strut\":" + r.Int("chain.n_struts")), "report JSON figures");
                     Exports(r, path);
+                    LatticeOptions narrow = LatticeOptions.Default;
+                    narrow.StrutMin = r.Double("strut14.min");
+                    using (var narrowLattice = new Lattice(adjusted, graph, order, narrow))
+                    using (var narrowPath = new PrintPath(narrowLattice, graph, adjusted, PathOptions.Default))
+                        Check.That(narrowPath.ReportJson().Contains("\"n_violations\":" + r.Int("strut14.violations")),
+                            "the path checks the lattice's own strut range");
                 }
                 int n = mesh.VertexCount;
                 Check.Throws(Status.InvalidArgument, "source loop 99 does not exist: the mesh has 3 boundary loops",
                     () => new Ends(mesh, 99), "a bad source loop");
                 Check.Throws(Status.InvalidArgument, "the field has " + (n - 1) + " values, but the mesh has " + n + " vertices",
-                    () => Layers.Slice(mesh, field.Take(n - 1).ToArray(), SliceOptions.Default), "a short field");
+                    () => Layers.SliceValues(mesh, field.Take(n - 1).ToArray(), 20.0, SliceOptions.Default), "a short field");
                 Pipeline(r, mesh);
             }
         }
 
+        private static string Text(PrintPath path, ExportFormat format, string settings = null)
+        {
+            using (Export e = path.Export(format, settings))
+                return e.Text();
+        }
+
         private static void Exports(Reference r, PrintPath path)
         {
-            string csv = path.Export(ExportFormat.Csv);
+            string csv = Text(path, ExportFormat.Csv);
             Check.Equal(r.Int("chain.csv_bytes"), System.Text.Encoding.UTF8.GetByteCount(csv), "CSV export size");
-            Check.That(path.Export(ExportFormat.Rapid).Contains("MoveL"), "RAPID export");
-            Check.That(path.Export(ExportFormat.Gcode).Contains("G1"), "G-code export");
-            Check.That(path.Export(ExportFormat.Obj).Contains("v "), "OBJ export");
-            Check.That(path.Export(ExportFormat.Ply).StartsWith("ply"), "PLY export");
-            Check.Throws(Status.InvalidArgument, "export format 9", () => path.Export((ExportFormat)9), "an unknown export format");
-            Check.That(path.Export(ExportFormat.Rapid, "{\"rapid\": {\"tool\": \"nozzle\", \"wobj\": \"table\"}}").Contains("nozzle \\WObj:=table"),
+            Check.That(Text(path, ExportFormat.Rapid).Contains("MoveL"), "RAPID export");
+            Check.That(Text(path, ExportFormat.Gcode).Contains("G1"), "G-code export");
+            Check.That(Text(path, ExportFormat.Obj).Contains("v "), "OBJ export");
+            Check.That(Text(path, ExportFormat.Ply).StartsWith("ply"), "PLY export");
+            Check.Throws(Status.InvalidArgument, "format 9 is not an export format", () => path.Export((ExportFormat)9).Dispose(),
+                "an unknown export format");
+            Check.That(Text(path, ExportFormat.Rapid, "{\"rapid\": {\"tool\": \"nozzle\", \"wobj\": \"table\"}}").Contains("nozzle \\WObj:=table"),
                 "RAPID settings reach the module");
             Check.Throws(Status.InvalidArgument, "unknown field `tool_number`",
-                () => path.Export(ExportFormat.Rapid, "{\"rapid\": {\"tool_number\": 1}}"), "a misspelt robot setting");
+                () => path.Export(ExportFormat.Rapid, "{\"rapid\": {\"tool_number\": 1}}").Dispose(), "a misspelt robot setting");
             string dir = System.IO.Path.Combine(System.IO.Path.GetTempPath(), "appg-krl-" + System.Diagnostics.Process.GetCurrentProcess().Id);
             System.IO.Directory.CreateDirectory(dir);
             try
             {
-                path.ExportKrl(dir);
-                Check.That(System.IO.File.Exists(System.IO.Path.Combine(dir, "appg_print.src")), "KRL program written");
-                path.ExportKrl(dir, "{\"krl\": {\"name\": \"tube\", \"tool\": 3, \"extruder_output\": 17}}");
+                using (Export krl = path.Export(ExportFormat.Krl))
+                {
+                    krl.WriteTo(dir);
+                    ExportFile[] files = krl.Files();
+                    Check.Equal("appg_print.src", files[0].Name, "the KRL main program first");
+                    Check.Equal(files[0].Text, System.IO.File.ReadAllText(System.IO.Path.Combine(dir, "appg_print.src")), "KRL in memory = on disk");
+                }
+                using (Export krl = path.Export(ExportFormat.Krl, "{\"krl\": {\"name\": \"tube\", \"tool\": 3, \"extruder_output\": 17}}"))
+                    krl.WriteTo(dir);
                 string src = System.IO.File.ReadAllText(System.IO.Path.Combine(dir, "tube.src"));
                 Check.That(src.Contains("$TOOL = TOOL_DATA[3]") && src.Contains("$OUT[17]"), "KRL settings reach the program");
             }
@@ -139,7 +176,8 @@ namespace Appg.Tests
             {
                 System.IO.Directory.Delete(dir, true);
             }
-            Check.Throws(Status.Io, "", () => path.ExportKrl(dir), "KRL into a missing directory");
+            using (Export krl = path.Export(ExportFormat.Krl))
+                Check.Throws(Status.Io, "", () => krl.WriteTo(dir), "KRL into a missing directory");
         }
 
         private static void Pipeline(Reference r, Mesh mesh)
@@ -160,15 +198,17 @@ namespace Appg.Tests
                 threw = true;
             }
             Check.That(threw, "the callback's exception comes back to the caller");
-            Check.Throws(Status.InvalidArgument, "layer_interval must be a finite number > 0, got -1",
-                () => PrintPath.Pipeline(mesh, "{\"layer_interval\": -1}", null), "bad pipeline options");
+            Check.Throws(Status.InvalidArgument, "field.spacing.interval must be a finite number > 0, got -1",
+                () => PrintPath.Pipeline(mesh, "{\"field\": {\"spacing\": {\"interval\": -1}}}", null), "bad pipeline options");
+            Check.Throws(Status.InvalidArgument, "unknown field `layer_interval`",
+                () => PrintPath.Pipeline(mesh, "{\"layer_interval\": 20}", null), "the flat options of ABI 2");
             Cancellation(r, mesh);
         }
 
         private static void Cancellation(Reference r, Mesh mesh)
         {
             var reports = new List<KeyValuePair<uint, double>>();
-            using (PrintPath path = PrintPath.Pipeline(mesh, "{\"layer_interval\": 20}", (i, name, f) => reports.Add(new KeyValuePair<uint, double>(i, f)), null))
+            using (PrintPath path = PrintPath.Pipeline(mesh, "{\"field\": {\"spacing\": {\"interval\": 20}}}", (i, name, f) => reports.Add(new KeyValuePair<uint, double>(i, f)), null))
                 Check.Equal(r.Int("chain.n_visits"), path.Visits().Length, "monitored pipeline visits");
             Check.That(reports.Count(p => p.Value > 0 && p.Value < 1) >= 10, "within-stage fractions");
             Check.That(reports.Zip(reports.Skip(1), (a, b) => a.Key < b.Key || (a.Key == b.Key && a.Value < b.Value)).All(x => x), "reports in order");

@@ -40,7 +40,7 @@ namespace Appg.Tests
         {
             Check.Equal(r.Double("abi_version"), (double)Library.AbiVersion, "ABI version");
             Check.Equal("APPG_STATUS_TOPOLOGY", Library.StatusName(Status.Topology), "status name");
-            Check.Throws(Status.Panic, "panic", Library.DebugPanic, "a panic behind the ABI");
+            Check.Throws(Status.Panic, "panic", Library.TestPanic, "a panic behind the ABI");
             MeshTests.Run(r);
             ChainTests.Run(r);
         }
