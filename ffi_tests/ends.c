@@ -23,7 +23,7 @@ int main(void) {
     size_t nv, ni, nf;
     cylinder(16, 4, &xyz, &nv, &idx, &ni, &sizes, &nf);
     appg_mesh *m = NULL;
-    OK(appg_mesh_new(xyz, nv, idx, ni, sizes, nf, &m, &err));
+    OK(appg_mesh_new(xyz, nv, idx, ni, sizes, nf, NULL, &m, &err));
     uint32_t bottom = bottom_loop(m);
 
     /* automatic: the lowest loop is the source, the other the only sink */
@@ -73,7 +73,7 @@ int main(void) {
     appg_ends_free(e);
 
     /* bad selections */
-    appg_ends *untouched = (appg_ends *)&untouched, *const sentinel = untouched;
+    appg_ends *untouched = (appg_ends *)&untouched; /* not NULL: every failed call must clear it */
     EXPECT(APPG_STATUS_INVALID_ARGUMENT, "source loop 5 does not exist", appg_ends_select(m, 5, NULL, 0, NULL, 0, &untouched, &err));
     EXPECT(APPG_STATUS_INVALID_ARGUMENT, "source_loop -2", appg_ends_select(m, -2, NULL, 0, NULL, 0, &untouched, &err));
     EXPECT(APPG_STATUS_INVALID_ARGUMENT, "source_loop 0", appg_ends_select(m, 0, low, 16, NULL, 0, &untouched, &err));
@@ -83,7 +83,7 @@ int main(void) {
     EXPECT(APPG_STATUS_NULL_ARGUMENT, "`source_vertices` is NULL but its length is 4", appg_ends_select(m, -1, NULL, 4, NULL, 0, &untouched, &err));
     EXPECT(APPG_STATUS_NULL_ARGUMENT, "`mesh`", appg_ends_select(NULL, -1, NULL, 0, NULL, 0, &untouched, &err));
     EXPECT(APPG_STATUS_NULL_ARGUMENT, "`out`", appg_ends_select(m, -1, NULL, 0, NULL, 0, NULL, &err));
-    CHECK(untouched == sentinel);
+    CHECK(untouched == NULL); /* the failed calls cleared the output */
     EXPECT(APPG_STATUS_NULL_ARGUMENT, "`ends`", appg_ends_source(NULL, NULL, 0, &len, &err));
     EXPECT(APPG_STATUS_NULL_ARGUMENT, "`ends`", appg_ends_source_loop(NULL, &loop, &err));
     EXPECT(APPG_STATUS_NULL_ARGUMENT, "`ends`", appg_ends_sinks(NULL, NULL, 0, &len, NULL, 0, &olen, &err));
@@ -93,7 +93,7 @@ int main(void) {
     const double tri_xyz[] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
     const uint32_t tri[] = {0, 1, 2}, three[] = {3};
     appg_mesh *disk = NULL;
-    OK(appg_mesh_new(tri_xyz, 3, tri, 3, three, 1, &disk, &err));
+    OK(appg_mesh_new(tri_xyz, 3, tri, 3, three, 1, NULL, &disk, &err));
     EXPECT(APPG_STATUS_TOPOLOGY, "no sink", appg_ends_select(disk, -1, NULL, 0, NULL, 0, &untouched, &err));
     appg_mesh_free(disk);
 

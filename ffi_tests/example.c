@@ -11,7 +11,7 @@ int main(void) {
 
     appg_mesh *mesh = NULL;
     appg_error *err = NULL;
-    if (appg_mesh_new(xyz, 8, quads, 16, sizes, 4, &mesh, &err) != APPG_STATUS_OK) {
+    if (appg_mesh_new(xyz, 8, quads, 16, sizes, 4, NULL, &mesh, &err) != APPG_STATUS_OK) {
         fprintf(stderr, "appg: %s\n", appg_error_message(err));
         appg_error_free(err);
         return 1;

@@ -45,9 +45,9 @@ static char *read_file(const char *name) {
 }
 
 /* Progress callback that cancels the run as stage 3 (slicing) starts. */
-static void cancel_at_slicing(void *userdata, uint32_t stage, const char *name) {
+static void cancel_at_slicing(void *userdata, uint32_t stage, const char *name, double fraction) {
     (void)name;
-    if (stage == 3) {
+    if (stage == 3 && fraction == 0.0) {
         OK(appg_cancel_token_cancel((const appg_cancel_token *)userdata, &err));
     }
 }
@@ -56,9 +56,9 @@ int main(int argc, char **argv) {
     CHECK(argc == 2);
     appg_prototype_options po = appg_prototype_options_default();
     appg_mesh *mesh = NULL;
-    OK(appg_prototype_two_branch(&po, &mesh, &err));
+    OK(appg_prototype_build(APPG_PROTOTYPE_TWO_BRANCH, &po, NULL, &mesh, &err));
     appg_path *path = NULL;
-    OK(appg_pipeline_run(mesh, NULL, NULL, NULL, &path, &err));
+    OK(appg_pipeline_run(mesh, NULL, NULL, &path, &err));
 
     size_t n_xyz = 0;
     EXPECT(APPG_STATUS_BUFFER_TOO_SMALL, NULL, appg_path_visits_xyz(path, NULL, 0, &n_xyz, &err));
@@ -149,20 +149,20 @@ int main(int argc, char **argv) {
            appg_path_export(path, APPG_EXPORT_KRL, "{\"krl\": {\"tool\": 40}}", &export, &err));
     CHECK(export == NULL);
 
-    /* Cancellation: CANCELLED at the next stage, `*out` untouched, nothing leaked (valgrind run). */
+    /* Cancellation: CANCELLED at the next stage, `*out` NULL, nothing leaked (valgrind run). */
     appg_cancel_token *token = NULL;
     OK(appg_cancel_token_new(&token, &err));
     appg_path *cancelled = NULL;
-    EXPECT(APPG_STATUS_CANCELLED, "cancelled",
-           appg_pipeline_run_cancellable(mesh, NULL, cancel_at_slicing, token, token, &cancelled, &err));
+    appg_monitor monitor = {cancel_at_slicing, token, token};
+    EXPECT(APPG_STATUS_CANCELLED, "cancelled", appg_pipeline_run(mesh, NULL, &monitor, &cancelled, &err));
     CHECK(cancelled == NULL);
     EXPECT(APPG_STATUS_NULL_ARGUMENT, "`token`", appg_cancel_token_cancel(NULL, &err));
     appg_cancel_token_free(token);
     appg_cancel_token_free(NULL);
-    OK(appg_pipeline_run_cancellable(mesh, "{\"field\": {\"spacing\": {\"interval\": 25}}}", NULL, NULL, NULL, &cancelled, &err));
+    OK(appg_pipeline_run(mesh, "{\"field\": {\"spacing\": {\"interval\": 25}}}", NULL, &cancelled, &err));
     CHECK(cancelled != NULL);
     appg_path_free(cancelled);
-    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "unknown field", appg_pipeline_run(mesh, "{\"field\": {\"spacng\": 25}}", NULL, NULL, &cancelled, &err));
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "unknown field", appg_pipeline_run(mesh, "{\"field\": {\"spacng\": 25}}", NULL, &cancelled, &err));
 
     free(small);
     free(rapid);

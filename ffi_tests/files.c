@@ -18,7 +18,7 @@ static void write_text(const char *path, const char *text) {
 static void round_trip(const appg_mesh *m, const char *path, const double *xyz, size_t nv) {
     OK(appg_mesh_save(m, path, &err));
     appg_mesh *back = NULL;
-    OK(appg_mesh_load(path, &back, &err));
+    OK(appg_mesh_load(path, NULL, &back, &err));
     size_t n = 0, len = 0;
     OK(appg_mesh_n_vertices(back, &n, &err));
     CHECK(n == nv);
@@ -48,28 +48,28 @@ int main(int argc, char **argv) {
     size_t nv, ni, nf;
     cylinder(16, 4, &xyz, &nv, &idx, &ni, &sizes, &nf);
     appg_mesh *m = NULL;
-    OK(appg_mesh_new(xyz, nv, idx, ni, sizes, nf, &m, &err));
+    OK(appg_mesh_new(xyz, nv, idx, ni, sizes, nf, NULL, &m, &err));
 
     round_trip(m, in_scratch(dir, "cylinder.obj"), xyz, nv);
     round_trip(m, in_scratch(dir, "cylinder.ply"), xyz, nv);
     round_trip(m, in_scratch(dir, "cylinder.STL"), xyz, nv);
 
-    appg_mesh *out = (appg_mesh *)&out, *const sentinel = out;
-    EXPECT(APPG_STATUS_IO, "no-such-file.obj", appg_mesh_load(in_scratch(dir, "no-such-file.obj"), &out, &err));
+    appg_mesh *out = (appg_mesh *)&out; /* not NULL: every failed call must clear it */
+    EXPECT(APPG_STATUS_IO, "no-such-file.obj", appg_mesh_load(in_scratch(dir, "no-such-file.obj"), NULL, &out, &err));
     write_text(in_scratch(dir, "short.obj"), "v 0 0 0\nv 1 0\nf 1 2 3\n");
-    EXPECT(APPG_STATUS_PARSE, "line 2", appg_mesh_load(path_buf, &out, &err));
+    EXPECT(APPG_STATUS_PARSE, "line 2", appg_mesh_load(path_buf, NULL, &out, &err));
     write_text(in_scratch(dir, "range.obj"), "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");
-    EXPECT(APPG_STATUS_PARSE, "line 4", appg_mesh_load(path_buf, &out, &err));
+    EXPECT(APPG_STATUS_PARSE, "line 4", appg_mesh_load(path_buf, NULL, &out, &err));
     write_text(in_scratch(dir, "closed.obj"),
                "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 2 3 4\nf 1 4 3\n");
-    EXPECT(APPG_STATUS_INVALID_MESH, "closed.obj", appg_mesh_load(path_buf, &out, &err));
+    EXPECT(APPG_STATUS_INVALID_MESH, "closed.obj", appg_mesh_load(path_buf, NULL, &out, &err));
     write_text(in_scratch(dir, "bad.ply"), "ply\nformat ascii 1.0\nelement vertex 2\nend_header\n0 0\n");
-    EXPECT(APPG_STATUS_PARSE, "bad.ply", appg_mesh_load(path_buf, &out, &err));
-    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "unknown mesh file type", appg_mesh_load(in_scratch(dir, "mesh.xyz"), &out, &err));
-    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "not valid UTF-8", appg_mesh_load("\xff.obj", &out, &err));
-    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`path`", appg_mesh_load(NULL, &out, &err));
-    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`out`", appg_mesh_load(in_scratch(dir, "cylinder.obj"), NULL, &err));
-    CHECK(out == sentinel);
+    EXPECT(APPG_STATUS_PARSE, "bad.ply", appg_mesh_load(path_buf, NULL, &out, &err));
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "unknown mesh file type", appg_mesh_load(in_scratch(dir, "mesh.xyz"), NULL, &out, &err));
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "not valid UTF-8", appg_mesh_load("\xff.obj", NULL, &out, &err));
+    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`path`", appg_mesh_load(NULL, NULL, &out, &err));
+    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`out`", appg_mesh_load(in_scratch(dir, "cylinder.obj"), NULL, NULL, &err));
+    CHECK(out == NULL); /* the failed calls cleared the output */
 
     EXPECT(APPG_STATUS_IO, "no-such-dir", appg_mesh_save(m, in_scratch(dir, "no-such-dir/x.obj"), &err));
     EXPECT(APPG_STATUS_INVALID_ARGUMENT, "unknown mesh file type", appg_mesh_save(m, in_scratch(dir, "x.dxf"), &err));

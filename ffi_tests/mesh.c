@@ -7,7 +7,7 @@ static size_t nv, ni, nf;
 
 static appg_mesh *make(void) {
     appg_mesh *m = NULL;
-    OK(appg_mesh_new(xyz, nv, idx, ni, sizes, nf, &m, &err));
+    OK(appg_mesh_new(xyz, nv, idx, ni, sizes, nf, NULL, &m, &err));
     CHECK(m != NULL);
     return m;
 }
@@ -104,67 +104,66 @@ static void null_arguments(const appg_mesh *m) {
 
 /* Malformed input through appg_mesh_new: each case gets its status and a message naming the element. */
 static void malformed(void) {
-    appg_mesh *m = (appg_mesh *)&m; /* must stay untouched on failure */
-    appg_mesh *const sentinel = m;
+    appg_mesh *m = (appg_mesh *)&m; /* not NULL: every failed call must clear it */
     EXPECT(APPG_STATUS_NULL_ARGUMENT, "`xyz` is NULL but its length is 240",
-           appg_mesh_new(NULL, nv, idx, ni, sizes, nf, &m, &err));
-    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`indices`", appg_mesh_new(xyz, nv, NULL, ni, sizes, nf, &m, &err));
-    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`face_sizes`", appg_mesh_new(xyz, nv, idx, ni, NULL, nf, &m, &err));
-    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`out`", appg_mesh_new(xyz, nv, idx, ni, sizes, nf, NULL, &err));
-    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "larger than any array", appg_mesh_new(xyz, SIZE_MAX / 2, idx, ni, sizes, nf, &m, &err));
-    EXPECT(APPG_STATUS_INVALID_MESH, "no vertices", appg_mesh_new(NULL, 0, idx, ni, sizes, nf, &m, &err));
-    EXPECT(APPG_STATUS_INVALID_MESH, "no faces", appg_mesh_new(xyz, nv, NULL, 0, NULL, 0, &m, &err));
+           appg_mesh_new(NULL, nv, idx, ni, sizes, nf, NULL, &m, &err));
+    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`indices`", appg_mesh_new(xyz, nv, NULL, ni, sizes, nf, NULL, &m, &err));
+    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`face_sizes`", appg_mesh_new(xyz, nv, idx, ni, NULL, nf, NULL, &m, &err));
+    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`out`", appg_mesh_new(xyz, nv, idx, ni, sizes, nf, NULL, NULL, &err));
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "larger than any array", appg_mesh_new(xyz, SIZE_MAX / 2, idx, ni, sizes, nf, NULL, &m, &err));
+    EXPECT(APPG_STATUS_INVALID_MESH, "no vertices", appg_mesh_new(NULL, 0, idx, ni, sizes, nf, NULL, &m, &err));
+    EXPECT(APPG_STATUS_INVALID_MESH, "no faces", appg_mesh_new(xyz, nv, NULL, 0, NULL, 0, NULL, &m, &err));
     EXPECT(APPG_STATUS_INVALID_MESH, "add up to 256 indices, but 255",
-           appg_mesh_new(xyz, nv, idx, ni - 1, sizes, nf, &m, &err));
+           appg_mesh_new(xyz, nv, idx, ni - 1, sizes, nf, NULL, &m, &err));
 
     uint32_t saved = idx[17];
     idx[17] = 9001;
     EXPECT(APPG_STATUS_INVALID_MESH, "face 4 uses vertex 9001, but the mesh has 80 vertices",
-           appg_mesh_new(xyz, nv, idx, ni, sizes, nf, &m, &err));
+           appg_mesh_new(xyz, nv, idx, ni, sizes, nf, NULL, &m, &err));
     idx[17] = idx[16];
-    EXPECT(APPG_STATUS_INVALID_MESH, "face 4 uses vertex", appg_mesh_new(xyz, nv, idx, ni, sizes, nf, &m, &err));
+    EXPECT(APPG_STATUS_INVALID_MESH, "face 4 uses vertex", appg_mesh_new(xyz, nv, idx, ni, sizes, nf, NULL, &m, &err));
     idx[17] = saved;
 
     double z = xyz[3 * 5 + 1];
     xyz[3 * 5 + 1] = NAN;
-    EXPECT(APPG_STATUS_INVALID_MESH, "vertex 5 has a non-finite", appg_mesh_new(xyz, nv, idx, ni, sizes, nf, &m, &err));
+    EXPECT(APPG_STATUS_INVALID_MESH, "vertex 5 has a non-finite", appg_mesh_new(xyz, nv, idx, ni, sizes, nf, NULL, &m, &err));
     xyz[3 * 5 + 1] = INFINITY;
-    EXPECT(APPG_STATUS_INVALID_MESH, "vertex 5 has a non-finite", appg_mesh_new(xyz, nv, idx, ni, sizes, nf, &m, &err));
+    EXPECT(APPG_STATUS_INVALID_MESH, "vertex 5 has a non-finite", appg_mesh_new(xyz, nv, idx, ni, sizes, nf, NULL, &m, &err));
     xyz[3 * 5 + 1] = z;
 
     uint32_t first[4];
     memcpy(first, idx, sizeof first);
     for (int k = 0; k < 4; k++) idx[k] = first[3 - k]; /* face 0 flipped */
-    EXPECT(APPG_STATUS_INVALID_MESH, "inconsistent orientation", appg_mesh_new(xyz, nv, idx, ni, sizes, nf, &m, &err));
+    EXPECT(APPG_STATUS_INVALID_MESH, "inconsistent orientation", appg_mesh_new(xyz, nv, idx, ni, sizes, nf, NULL, &m, &err));
     memcpy(idx, first, sizeof first);
 
     sizes[0] = 2;
     sizes[1] = 6;
-    EXPECT(APPG_STATUS_INVALID_MESH, "face 0 has 2 vertices", appg_mesh_new(xyz, nv, idx, ni, sizes, nf, &m, &err));
+    EXPECT(APPG_STATUS_INVALID_MESH, "face 0 has 2 vertices", appg_mesh_new(xyz, nv, idx, ni, sizes, nf, NULL, &m, &err));
     sizes[0] = sizes[1] = 4;
 
     /* zero-area triangle: three collinear points */
     const double line[] = {0, 0, 0, 1, 0, 0, 2, 0, 0};
     const uint32_t tri[] = {0, 1, 2}, three[] = {3};
-    EXPECT(APPG_STATUS_INVALID_MESH, "zero area", appg_mesh_new(line, 3, tri, 3, three, 1, &m, &err));
+    EXPECT(APPG_STATUS_INVALID_MESH, "zero area", appg_mesh_new(line, 3, tri, 3, three, 1, NULL, &m, &err));
 
     /* closed surface: a tetrahedron */
     const double tet[] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
     const uint32_t tet_idx[] = {0, 2, 1, 0, 1, 3, 1, 2, 3, 0, 3, 2}, tet_sizes[] = {3, 3, 3, 3};
-    EXPECT(APPG_STATUS_INVALID_MESH, "closed", appg_mesh_new(tet, 4, tet_idx, 12, tet_sizes, 4, &m, &err));
+    EXPECT(APPG_STATUS_INVALID_MESH, "closed", appg_mesh_new(tet, 4, tet_idx, 12, tet_sizes, 4, NULL, &m, &err));
 
     /* non-manifold edge: three triangles on edge (0, 1) */
     const double fan[] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, -1, 0, 0, 0, 1};
     const uint32_t fan_idx[] = {0, 1, 2, 1, 0, 3, 0, 1, 4}, fan_sizes[] = {3, 3, 3};
-    EXPECT(APPG_STATUS_INVALID_MESH, "non-manifold edge (0, 1)", appg_mesh_new(fan, 5, fan_idx, 9, fan_sizes, 3, &m, &err));
+    EXPECT(APPG_STATUS_INVALID_MESH, "non-manifold edge (0, 1)", appg_mesh_new(fan, 5, fan_idx, 9, fan_sizes, 3, NULL, &m, &err));
 
     /* two components: two separate triangles */
     const double two[] = {0, 0, 0, 1, 0, 0, 0, 1, 0, 5, 0, 0, 6, 0, 0, 5, 1, 0};
     const uint32_t two_idx[] = {0, 1, 2, 3, 4, 5}, two_sizes[] = {3, 3};
-    EXPECT(APPG_STATUS_INVALID_MESH, "2 connected components", appg_mesh_new(two, 6, two_idx, 6, two_sizes, 2, &m, &err));
+    EXPECT(APPG_STATUS_INVALID_MESH, "2 connected components", appg_mesh_new(two, 6, two_idx, 6, two_sizes, 2, NULL, &m, &err));
 
-    CHECK(appg_mesh_new(xyz, nv, idx, ni - 1, sizes, nf, &m, NULL) == APPG_STATUS_INVALID_MESH);
-    CHECK(m == sentinel);
+    CHECK(appg_mesh_new(xyz, nv, idx, ni - 1, sizes, nf, NULL, &m, NULL) == APPG_STATUS_INVALID_MESH);
+    CHECK(m == NULL); /* the failed calls cleared the output */
 }
 
 /* An unreferenced vertex is kept and reported as a warning. */
@@ -174,7 +173,7 @@ static void warnings(void) {
     memcpy(more, xyz, 3 * nv * sizeof(double));
     more[3 * nv] = more[3 * nv + 1] = more[3 * nv + 2] = 9.0;
     appg_mesh *m = NULL;
-    OK(appg_mesh_new(more, nv + 1, idx, ni, sizes, nf, &m, &err));
+    OK(appg_mesh_new(more, nv + 1, idx, ni, sizes, nf, NULL, &m, &err));
     size_t len = 0;
     EXPECT(APPG_STATUS_BUFFER_TOO_SMALL, "`text` needs", appg_mesh_warnings(m, NULL, 0, &len, &err));
     char *text = malloc(len);
@@ -201,7 +200,7 @@ int main(void) {
     /* A success writes NULL into *err even when it held something. */
     appg_error *err = (appg_error *)&err;
     appg_mesh *m2 = NULL;
-    CHECK(appg_mesh_new(xyz, nv, idx, ni, sizes, nf, &m2, &err) == APPG_STATUS_OK && err == NULL);
+    CHECK(appg_mesh_new(xyz, nv, idx, ni, sizes, nf, NULL, &m2, &err) == APPG_STATUS_OK && err == NULL);
     appg_mesh_free(m2);
 
     free(xyz);

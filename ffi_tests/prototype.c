@@ -30,7 +30,7 @@ int main(void) {
     o.smoothing_rounds = 2;
 
     appg_mesh *m = NULL;
-    OK(appg_prototype_two_branch(&o, &m, &err));
+    OK(appg_prototype_build(APPG_PROTOTYPE_TWO_BRANCH, &o, NULL, &m, &err));
     check_tube(m, 3);
     double lo[3] = {INFINITY, INFINITY, INFINITY}, hi[3] = {-INFINITY, -INFINITY, -INFINITY};
     size_t nv = 0, len = 0;
@@ -47,15 +47,15 @@ int main(void) {
     free(xyz);
     appg_mesh_free(m);
 
-    OK(appg_prototype_multi_branch(&o, &m, &err));
+    OK(appg_prototype_build(APPG_PROTOTYPE_MULTI_BRANCH, &o, NULL, &m, &err));
     check_tube(m, 4);
     appg_mesh_free(m);
     o.branch_count = 4;
-    OK(appg_prototype_multi_branch(&o, &m, &err));
+    OK(appg_prototype_build(APPG_PROTOTYPE_MULTI_BRANCH, &o, NULL, &m, &err));
     check_tube(m, 5);
     appg_mesh_free(m);
     o.branch_count = 3;
-    OK(appg_prototype_multi_level(&o, &m, &err));
+    OK(appg_prototype_build(APPG_PROTOTYPE_MULTI_LEVEL, &o, NULL, &m, &err));
     check_tube(m, 4);
     appg_mesh_free(m);
 
@@ -63,43 +63,43 @@ int main(void) {
     const double nodes[] = {0, 0, 0, 0, 0, 200, 120, 0, 400, -120, 0, 400};
     const double radii[] = {40, 40, 30, 30};
     uint32_t parents[] = {UINT32_MAX, 0, 1, 1};
-    OK(appg_prototype_from_skeleton(nodes, radii, parents, 4, &o, &m, &err));
+    OK(appg_prototype_from_skeleton(nodes, radii, parents, 4, &o, NULL, &m, &err));
     check_tube(m, 3);
     appg_mesh_free(m);
 
     /* bad options and skeletons */
-    appg_mesh *untouched = (appg_mesh *)&untouched, *const sentinel = untouched;
+    appg_mesh *untouched = (appg_mesh *)&untouched; /* not NULL: every failed call must clear it */
     appg_prototype_options bad = o;
     bad.resolution.kind = 7;
-    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "7 is not a known resolution kind", appg_prototype_two_branch(&bad, &untouched, &err));
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "7 is not a known resolution kind", appg_prototype_build(APPG_PROTOTYPE_TWO_BRANCH, &bad, NULL, &untouched, &err));
     bad = o;
     bad.resolution.value = 2.5;
-    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "2.5", appg_prototype_two_branch(&bad, &untouched, &err));
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "2.5", appg_prototype_build(APPG_PROTOTYPE_TWO_BRANCH, &bad, NULL, &untouched, &err));
     bad = o;
     bad.height = -700;
-    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "height", appg_prototype_two_branch(&bad, &untouched, &err));
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "height", appg_prototype_build(APPG_PROTOTYPE_TWO_BRANCH, &bad, NULL, &untouched, &err));
     bad.height = NAN;
-    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "height", appg_prototype_multi_level(&bad, &untouched, &err));
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "height", appg_prototype_build(APPG_PROTOTYPE_MULTI_LEVEL, &bad, NULL, &untouched, &err));
     bad = o;
     bad.branch_count = 9;
-    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "9", appg_prototype_multi_branch(&bad, &untouched, &err));
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "9", appg_prototype_build(APPG_PROTOTYPE_MULTI_BRANCH, &bad, NULL, &untouched, &err));
     bad = o;
     bad.resolution.kind = APPG_RESOLUTION_EDGE_LENGTH;
     bad.resolution.value = 60.0; /* 5 edges around the 50 mm leaves */
-    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "too coarse", appg_prototype_two_branch(&bad, &untouched, &err));
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "too coarse", appg_prototype_build(APPG_PROTOTYPE_TWO_BRANCH, &bad, NULL, &untouched, &err));
     parents[2] = 3;
-    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "node 2 has parent 3", appg_prototype_from_skeleton(nodes, radii, parents, 4, &o, &untouched, &err));
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "node 2 has parent 3", appg_prototype_from_skeleton(nodes, radii, parents, 4, &o, NULL, &untouched, &err));
     parents[2] = 1;
     const double bad_radii[] = {40, 40, NAN, 30};
-    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "node 2 has radius", appg_prototype_from_skeleton(nodes, bad_radii, parents, 4, &o, &untouched, &err));
-    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "at least 2 nodes", appg_prototype_from_skeleton(nodes, radii, parents, 1, &o, &untouched, &err));
-    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`radii`", appg_prototype_from_skeleton(nodes, NULL, parents, 4, &o, &untouched, &err));
-    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`options`", appg_prototype_from_skeleton(nodes, radii, parents, 4, NULL, &untouched, &err));
-    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`options`", appg_prototype_two_branch(NULL, &untouched, &err));
-    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`options`", appg_prototype_multi_branch(NULL, &untouched, &err));
-    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`options`", appg_prototype_multi_level(NULL, &untouched, &err));
-    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`out`", appg_prototype_two_branch(&o, NULL, &err));
-    CHECK(untouched == sentinel);
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "node 2 has radius", appg_prototype_from_skeleton(nodes, bad_radii, parents, 4, &o, NULL, &untouched, &err));
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "at least 2 nodes", appg_prototype_from_skeleton(nodes, radii, parents, 1, &o, NULL, &untouched, &err));
+    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`radii`", appg_prototype_from_skeleton(nodes, NULL, parents, 4, &o, NULL, &untouched, &err));
+    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`options`", appg_prototype_from_skeleton(nodes, radii, parents, 4, NULL, NULL, &untouched, &err));
+    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`options`", appg_prototype_build(APPG_PROTOTYPE_TWO_BRANCH, NULL, NULL, &untouched, &err));
+    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`options`", appg_prototype_build(APPG_PROTOTYPE_MULTI_BRANCH, NULL, NULL, &untouched, &err));
+    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`options`", appg_prototype_build(APPG_PROTOTYPE_MULTI_LEVEL, NULL, NULL, &untouched, &err));
+    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`out`", appg_prototype_build(APPG_PROTOTYPE_TWO_BRANCH, &o, NULL, NULL, &err));
+    CHECK(untouched == NULL); /* the failed calls cleared the output */
     puts("prototype: ok");
     return 0;
 }

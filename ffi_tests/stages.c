@@ -53,10 +53,14 @@ static double seam_steps(const appg_layers *layers, const uint32_t *branch_curve
 
 static int progress_calls;
 
-static void on_progress(void *userdata, uint32_t stage, const char *name) {
+/* Counts the stage starts (fraction 0), which come in order. */
+static void on_progress(void *userdata, uint32_t stage, const char *name, double fraction) {
     int *calls = userdata;
-    CHECK(stage == (uint32_t)*calls && name != NULL && strlen(name) > 0); /* stages in order */
-    (*calls)++;
+    CHECK(name != NULL && strlen(name) > 0 && fraction >= 0.0 && fraction <= 1.0);
+    if (fraction == 0.0) {
+        CHECK(stage == (uint32_t)*calls); /* stages in order */
+        (*calls)++;
+    }
 }
 
 int main(void) {
@@ -64,7 +68,7 @@ int main(void) {
     po.resolution.value = 16;
     po.smoothing_rounds = 2;
     appg_mesh *mesh = NULL;
-    OK(appg_prototype_two_branch(&po, &mesh, &err));
+    OK(appg_prototype_build(APPG_PROTOTYPE_TWO_BRANCH, &po, NULL, &mesh, &err));
     size_t nv = 0, len = 0;
     OK(appg_mesh_n_vertices(mesh, &nv, &err));
     appg_ends *ends = NULL;
@@ -79,7 +83,7 @@ int main(void) {
     appg_heat_options ho = appg_heat_options_default();
     CHECK(ho.time_step_factor > 0.0 && ho.boundary <= APPG_HEAT_BOUNDARY_AVERAGE);
     appg_heat_solver *solver = NULL;
-    OK(appg_heat_solver_new(mesh, &ho, &solver, &err));
+    OK(appg_heat_solver_new(mesh, &ho, NULL, &solver, &err));
     double *dist = malloc(nv * sizeof(double));
     CHECK(dist);
     EXPECT(APPG_STATUS_BUFFER_TOO_SMALL, "needs", appg_heat_solver_distance(solver, source, n_source, dist, nv - 1, &len, &err));
@@ -95,7 +99,7 @@ int main(void) {
     appg_heat_options intrinsic_ho = ho;
     intrinsic_ho.intrinsic_delaunay = 1;
     appg_heat_solver *intrinsic_solver = NULL;
-    OK(appg_heat_solver_new(mesh, &intrinsic_ho, &intrinsic_solver, &err));
+    OK(appg_heat_solver_new(mesh, &intrinsic_ho, NULL, &intrinsic_solver, &err));
     double *intrinsic_dist = malloc(nv * sizeof(double));
     CHECK(intrinsic_dist);
     OK(appg_heat_solver_distance(intrinsic_solver, source, n_source, intrinsic_dist, nv, &len, &err));
@@ -126,18 +130,18 @@ int main(void) {
     appg_heat_solver *no_solver = NULL;
     appg_heat_options bad_ho = ho;
     bad_ho.boundary = 3;
-    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "3 is not a known heat boundary condition", appg_heat_solver_new(mesh, &bad_ho, &no_solver, &err));
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "3 is not a known heat boundary condition", appg_heat_solver_new(mesh, &bad_ho, NULL, &no_solver, &err));
     bad_ho = ho;
     bad_ho.time_step_factor = -1;
-    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "time_step_factor", appg_heat_solver_new(mesh, &bad_ho, &no_solver, &err));
-    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`options`", appg_heat_solver_new(mesh, NULL, &no_solver, &err));
-    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`mesh`", appg_heat_solver_new(NULL, &ho, &no_solver, &err));
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "time_step_factor", appg_heat_solver_new(mesh, &bad_ho, NULL, &no_solver, &err));
+    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`options`", appg_heat_solver_new(mesh, NULL, NULL, &no_solver, &err));
+    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`mesh`", appg_heat_solver_new(NULL, &ho, NULL, &no_solver, &err));
     CHECK(no_solver == NULL);
 
     appg_layer_field *field = NULL;
     appg_field_options fo = appg_field_options_default();
     CHECK(fo.kind == APPG_FIELD_EQUALISED && fo.spacing.kind == APPG_SPACING_INTERVAL && fo.spacing.value == 20.0);
-    OK(appg_heat_solver_layer_field(solver, ends, &fo, &field, &err));
+    OK(appg_heat_solver_layer_field(solver, ends, &fo, NULL, &field, &err));
     double interval = 0;
     OK(appg_layer_field_interval(field, &interval, &err));
     CHECK(interval == 20.0);
@@ -156,14 +160,14 @@ int main(void) {
     appg_layer_field *no_field = NULL;
     appg_field_options bad_fo = fo;
     bad_fo.kind = 5;
-    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "5 is not a known field kind", appg_heat_solver_layer_field(solver, ends, &bad_fo, &no_field, &err));
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "5 is not a known field kind", appg_heat_solver_layer_field(solver, ends, &bad_fo, NULL, &no_field, &err));
     bad_fo = fo;
     bad_fo.spacing.value = 0.0;
-    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "spacing.interval", appg_heat_solver_layer_field(solver, ends, &bad_fo, &no_field, &err));
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "spacing.interval", appg_heat_solver_layer_field(solver, ends, &bad_fo, NULL, &no_field, &err));
     bad_fo.spacing.value = NAN;
-    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "NaN", appg_heat_solver_layer_field(solver, ends, &bad_fo, &no_field, &err));
-    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`ends`", appg_heat_solver_layer_field(solver, NULL, &fo, &no_field, &err));
-    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`options`", appg_heat_solver_layer_field(solver, ends, NULL, &no_field, &err));
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "NaN", appg_heat_solver_layer_field(solver, ends, &bad_fo, NULL, &no_field, &err));
+    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`ends`", appg_heat_solver_layer_field(solver, NULL, &fo, NULL, &no_field, &err));
+    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`options`", appg_heat_solver_layer_field(solver, ends, NULL, NULL, &no_field, &err));
     EXPECT(APPG_STATUS_NULL_ARGUMENT, "`field`", appg_layer_field_values(NULL, values, nv, &len, &err));
     CHECK(no_field == NULL);
 
@@ -171,7 +175,7 @@ int main(void) {
     appg_slice_options so = appg_slice_options_default();
     CHECK(so.min_loop_length == 0.0 && so.saddle_clearance == 0.05);
     appg_layers *layers = NULL;
-    OK(appg_layers_slice(mesh, field, &so, &layers, &err));
+    OK(appg_layers_slice(mesh, field, &so, NULL, &layers, &err));
     size_t n_curves = 0, n_levels = 0;
     OK(appg_layers_n_curves(layers, &n_curves, &err));
     EXPECT(APPG_STATUS_BUFFER_TOO_SMALL, NULL, appg_layers_levels(layers, NULL, 0, &n_levels, &err));
@@ -191,26 +195,26 @@ int main(void) {
     appg_layers *no_layers = NULL;
     /* The same field's values sliced at its interval: the same layers. */
     appg_layers *again = NULL;
-    OK(appg_layers_slice_values(mesh, values, nv, interval, &so, &again, &err));
+    OK(appg_layers_slice_values(mesh, values, nv, interval, &so, NULL, &again, &err));
     size_t n_again = 0;
     OK(appg_layers_n_curves(again, &n_again, &err));
     CHECK(n_again == n_curves);
     appg_layers_free(again);
-    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "the field has", appg_layers_slice_values(mesh, values, nv - 1, 20.0, &so, &no_layers, &err));
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "the field has", appg_layers_slice_values(mesh, values, nv - 1, 20.0, &so, NULL, &no_layers, &err));
     double saved = values[7];
     values[7] = NAN;
-    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "vertex 7", appg_layers_slice_values(mesh, values, nv, 20.0, &so, &no_layers, &err));
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "vertex 7", appg_layers_slice_values(mesh, values, nv, 20.0, &so, NULL, &no_layers, &err));
     values[7] = saved;
-    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "layer interval", appg_layers_slice_values(mesh, values, nv, -20.0, &so, &no_layers, &err));
-    EXPECT(APPG_STATUS_INVALID_ARGUMENT, NULL, appg_layers_slice_values(mesh, values, nv, 1e-9, &so, &no_layers, &err));
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "layer interval", appg_layers_slice_values(mesh, values, nv, -20.0, &so, NULL, &no_layers, &err));
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, NULL, appg_layers_slice_values(mesh, values, nv, 1e-9, &so, NULL, &no_layers, &err));
     appg_slice_options bad_so = so;
     bad_so.saddle_clearance = 0.9;
-    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "saddle_clearance", appg_layers_slice(mesh, field, &bad_so, &no_layers, &err));
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "saddle_clearance", appg_layers_slice(mesh, field, &bad_so, NULL, &no_layers, &err));
     bad_so = so;
     bad_so.min_loop_length = NAN;
-    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "min_loop_length must be a number (or 0 for none), got NaN", appg_layers_slice(mesh, field, &bad_so, &no_layers, &err));
-    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`field` is NULL", appg_layers_slice(mesh, NULL, &so, &no_layers, &err));
-    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`values` is NULL", appg_layers_slice_values(mesh, NULL, nv, 20.0, &so, &no_layers, &err));
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "min_loop_length must be a number (or 0 for none), got NaN", appg_layers_slice(mesh, field, &bad_so, NULL, &no_layers, &err));
+    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`field` is NULL", appg_layers_slice(mesh, NULL, &so, NULL, &no_layers, &err));
+    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`values` is NULL", appg_layers_slice_values(mesh, NULL, nv, 20.0, &so, NULL, &no_layers, &err));
     EXPECT(APPG_STATUS_NULL_ARGUMENT, "`layers`", appg_layers_n_curves(NULL, &len, &err));
     CHECK(no_layers == NULL);
 
@@ -263,7 +267,7 @@ int main(void) {
     CHECK(seq);
     OK(appg_order_curves(order, seq, n_curves, &len, &err));
     CHECK(len == n_curves);
-    OK(appg_order_validate(graph, seq, n_curves, &err));
+    OK(appg_order_validate(graph, seq, n_curves, APPG_ORDER_RULES_PAPER, &err));
     size_t n_jumps = 0, n_lfs_jumps = 0;
     uint32_t jumps[64];
     OK(appg_order_jumps(order, jumps, 64, &n_jumps, &err));
@@ -278,14 +282,14 @@ int main(void) {
     uint32_t *edited = malloc(n_curves * sizeof(uint32_t));
     CHECK(edited);
     for (size_t i = 0; i < n_curves; i++) edited[i] = seq[n_curves - 1 - i];
-    EXPECT(APPG_STATUS_TOPOLOGY, "Criteria 2", appg_order_validate(graph, edited, n_curves, &err));
+    EXPECT(APPG_STATUS_TOPOLOGY, "Criteria 2", appg_order_validate(graph, edited, n_curves, APPG_ORDER_RULES_PAPER, &err));
     appg_order *reversed = NULL;
     OK(appg_order_new(graph, layers, edited, n_curves, &reversed, &err));
     memcpy(edited, seq, n_curves * sizeof(uint32_t));
     edited[n_curves - 1] = edited[0];
-    EXPECT(APPG_STATUS_TOPOLOGY, "already printed", appg_order_validate(graph, edited, n_curves, &err));
-    EXPECT(APPG_STATUS_TOPOLOGY, "lists", appg_order_validate(graph, seq, n_curves - 1, &err));
-    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`curves`", appg_order_validate(graph, NULL, n_curves, &err));
+    EXPECT(APPG_STATUS_TOPOLOGY, "already printed", appg_order_validate(graph, edited, n_curves, APPG_ORDER_RULES_PAPER, &err));
+    EXPECT(APPG_STATUS_TOPOLOGY, "lists", appg_order_validate(graph, seq, n_curves - 1, APPG_ORDER_RULES_PAPER, &err));
+    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`curves`", appg_order_validate(graph, NULL, n_curves, APPG_ORDER_RULES_PAPER, &err));
     appg_order *same = NULL;
     OK(appg_order_new(graph, layers, seq, n_curves, &same, &err));
     size_t n_same_jumps = 0;
@@ -315,7 +319,7 @@ int main(void) {
     CHECK(lo.offset == 30.0 && lo.offset_mode == APPG_OFFSET_CENTRE_VECTOR && lo.weave_pattern == APPG_WEAVE_ZERO_ONE);
     CHECK(lo.strut_min == 10.0 && lo.strut_max == 80.0 && lo.strut_diameter == 2.0);
     appg_lattice *lattice = NULL;
-    OK(appg_lattice_build(NULL, adjusted, graph, order, &lo, &lattice, &err));
+    OK(appg_lattice_build(NULL, adjusted, graph, order, &lo, NULL, &lattice, &err));
     size_t n_xyz = 0, n_paths = 0, n_struts2 = 0, n_kinds = 0;
     EXPECT(APPG_STATUS_BUFFER_TOO_SMALL, NULL, appg_lattice_nodes(lattice, NULL, 0, &n_xyz, &err));
     EXPECT(APPG_STATUS_BUFFER_TOO_SMALL, NULL, appg_lattice_node_paths(lattice, NULL, 0, &n_paths, &err));
@@ -334,24 +338,24 @@ int main(void) {
     appg_lattice *no_lattice = NULL;
     appg_lattice_options bad_lo = lo;
     bad_lo.offset_mode = 7;
-    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "7 is not a known offset mode", appg_lattice_build(NULL, adjusted, graph, order, &bad_lo, &no_lattice, &err));
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "7 is not a known offset mode", appg_lattice_build(NULL, adjusted, graph, order, &bad_lo, NULL, &no_lattice, &err));
     bad_lo = lo;
     bad_lo.weave_pattern = 2;
-    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "2 is not a known weave pattern", appg_lattice_build(NULL, adjusted, graph, order, &bad_lo, &no_lattice, &err));
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "2 is not a known weave pattern", appg_lattice_build(NULL, adjusted, graph, order, &bad_lo, NULL, &no_lattice, &err));
     bad_lo = lo;
     bad_lo.node_interval = -1;
-    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "node_interval", appg_lattice_build(NULL, adjusted, graph, order, &bad_lo, &no_lattice, &err));
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "node_interval", appg_lattice_build(NULL, adjusted, graph, order, &bad_lo, NULL, &no_lattice, &err));
     bad_lo = lo;
     bad_lo.offset_mode = APPG_OFFSET_SURFACE_NORMAL;
-    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "needs the mesh", appg_lattice_build(NULL, adjusted, graph, order, &bad_lo, &no_lattice, &err));
-    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`order`", appg_lattice_build(NULL, adjusted, graph, NULL, &lo, &no_lattice, &err));
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "needs the mesh", appg_lattice_build(NULL, adjusted, graph, order, &bad_lo, NULL, &no_lattice, &err));
+    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`order`", appg_lattice_build(NULL, adjusted, graph, NULL, &lo, NULL, &no_lattice, &err));
     CHECK(no_lattice == NULL);
 
     /* --- path --- */
     appg_path_options pao = appg_path_options_default();
     CHECK(pao.speed == 0.03 && pao.travel_speed == 0.0 && pao.max_tilt_deg == 30.0);
     appg_path *path = NULL;
-    OK(appg_path_build(lattice, graph, adjusted, &pao, &path, &err));
+    OK(appg_path_build(lattice, graph, adjusted, &pao, NULL, &path, &err));
     size_t n_v3 = 0, n_a3 = 0, n_vn = 0, n_vk = 0;
     EXPECT(APPG_STATUS_BUFFER_TOO_SMALL, NULL, appg_path_visits_xyz(path, NULL, 0, &n_v3, &err));
     EXPECT(APPG_STATUS_BUFFER_TOO_SMALL, NULL, appg_path_visit_axes(path, NULL, 0, &n_a3, &err));
@@ -373,35 +377,36 @@ int main(void) {
     appg_path *no_path = NULL;
     appg_path_options bad_pao = pao;
     bad_pao.max_tilt_deg = 95;
-    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "max_tilt_deg", appg_path_build(lattice, graph, adjusted, &bad_pao, &no_path, &err));
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "max_tilt_deg", appg_path_build(lattice, graph, adjusted, &bad_pao, NULL, &no_path, &err));
     /* The path checks the lattice's own strut range (issue 11): a narrower range set on the
        lattice alone reaches the report, nothing to keep equal by hand. */
     appg_lattice_options narrow_lo = lo;
     narrow_lo.strut_min = 14;
     appg_lattice *narrow = NULL;
-    OK(appg_lattice_build(NULL, adjusted, graph, order, &narrow_lo, &narrow, &err));
-    OK(appg_path_build(narrow, graph, adjusted, &pao, &no_path, &err));
+    OK(appg_lattice_build(NULL, adjusted, graph, order, &narrow_lo, NULL, &narrow, &err));
+    OK(appg_path_build(narrow, graph, adjusted, &pao, NULL, &no_path, &err));
     OK(appg_path_report_json(no_path, report, sizeof report, &len, &err));
     CHECK(strstr(report, "\"min_mm\":10") == NULL); /* no strut judged against the path's old default range */
     CHECK(strstr(report, "\"n_violations\":0") != NULL);
     appg_path_free(no_path);
     appg_lattice_free(narrow);
     no_path = NULL;
-    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`lattice`", appg_path_build(NULL, graph, adjusted, &pao, &no_path, &err));
+    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`lattice`", appg_path_build(NULL, graph, adjusted, &pao, NULL, &no_path, &err));
 
     /* --- the whole pipeline in one call, with progress --- */
     progress_calls = 0;
-    OK(appg_pipeline_run(mesh, "{\"field\": {\"spacing\": {\"interval\": 20}}}", on_progress, &progress_calls, &no_path, &err));
+    appg_monitor counting = {on_progress, &progress_calls, NULL};
+    OK(appg_pipeline_run(mesh, "{\"field\": {\"spacing\": {\"interval\": 20}}}", &counting, &no_path, &err));
     CHECK(progress_calls == 9);
     size_t n_pipe = 0;
     EXPECT(APPG_STATUS_BUFFER_TOO_SMALL, NULL, appg_path_visits_xyz(no_path, NULL, 0, &n_pipe, &err));
     CHECK(n_pipe > 0);
     appg_path_free(no_path);
     no_path = NULL;
-    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "options:", appg_pipeline_run(mesh, "{\"field\": ", NULL, NULL, &no_path, &err));
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "options:", appg_pipeline_run(mesh, "{\"field\": ", NULL, &no_path, &err));
     EXPECT(APPG_STATUS_INVALID_ARGUMENT, "field.spacing.interval",
-           appg_pipeline_run(mesh, "{\"field\": {\"spacing\": {\"interval\": -3}}}", NULL, NULL, &no_path, &err));
-    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`mesh`", appg_pipeline_run(NULL, NULL, NULL, NULL, &no_path, &err));
+           appg_pipeline_run(mesh, "{\"field\": {\"spacing\": {\"interval\": -3}}}", NULL, &no_path, &err));
+    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`mesh`", appg_pipeline_run(NULL, NULL, NULL, &no_path, &err));
     CHECK(no_path == NULL);
     appg_path_free(path);
     appg_lattice_free(lattice);

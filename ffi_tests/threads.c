@@ -60,12 +60,12 @@ static int run_chain(void *arg) {
     OK(appg_ends_select(j->mesh, -1, NULL, 0, NULL, 0, &ends, &err));
     appg_layer_field *field = NULL;
     appg_field_options fo = appg_field_options_default();
-    OK(appg_heat_solver_layer_field(j->solver, ends, &fo, &field, &err));
+    OK(appg_heat_solver_layer_field(j->solver, ends, &fo, NULL, &field, &err));
     r->field = grab_doubles(field_values, field, &r->n_field);
     CHECK(r->n_field == nv);
     appg_slice_options so = appg_slice_options_default();
     appg_layers *layers = NULL, *adjusted = NULL;
-    OK(appg_layers_slice(j->mesh, field, &so, &layers, &err));
+    OK(appg_layers_slice(j->mesh, field, &so, NULL, &layers, &err));
     appg_graph *graph = NULL;
     OK(appg_graph_build(j->mesh, r->field, nv, layers, &graph, &err));
     appg_order *order = NULL;
@@ -73,11 +73,11 @@ static int run_chain(void *arg) {
     OK(appg_layers_adjust(layers, graph, order, &adjusted, &err));
     appg_lattice_options lo = appg_lattice_options_default();
     appg_lattice *lattice = NULL;
-    OK(appg_lattice_build(NULL, adjusted, graph, order, &lo, &lattice, &err));
+    OK(appg_lattice_build(NULL, adjusted, graph, order, &lo, NULL, &lattice, &err));
     r->nodes = grab_doubles(lattice_nodes, lattice, &r->n_nodes);
     appg_path_options po = appg_path_options_default();
     appg_path *path = NULL;
-    OK(appg_path_build(lattice, graph, adjusted, &po, &path, &err));
+    OK(appg_path_build(lattice, graph, adjusted, &po, NULL, &path, &err));
     r->visits = grab_doubles(path_xyz, path, &r->n_visits);
     r->axes = grab_doubles(path_axes, path, &len);
     CHECK(len == r->n_visits);
@@ -89,7 +89,7 @@ static int run_chain(void *arg) {
     OK(appg_path_visits(path, visit_nodes, n_nodes, &len, r->kinds, r->n_kinds, &len, &err));
     free(visit_nodes);
     appg_path *whole = NULL;
-    OK(appg_pipeline_run(j->mesh, NULL, NULL, NULL, &whole, &err)); /* the defaults: equalised field, 20 mm */
+    OK(appg_pipeline_run(j->mesh, NULL, NULL, &whole, &err)); /* the defaults: equalised field, 20 mm */
     r->pipeline_visits = grab_doubles(path_xyz, whole, &r->n_pipeline_visits);
     appg_path_free(whole);
     appg_path_free(path);
@@ -184,8 +184,9 @@ static void cancellation(const appg_mesh *mesh) {
     /* uncancelled: every long stage reports within-stage fractions */
     watch w = {0};
     w.cancel_stage = UINT32_MAX;
-    appg_path *path = NULL, *untouched = (appg_path *)&w;
-    OK(appg_pipeline_run_monitored(mesh, NULL, cancel_within, &w, NULL, &path, &err));
+    appg_monitor watching = {cancel_within, &w, NULL};
+    appg_path *path = NULL, *cleared = (appg_path *)&w;
+    OK(appg_pipeline_run(mesh, NULL, &watching, &path, &err));
     CHECK(w.last_stage == 8 && w.within_reports >= 10);
     appg_path_free(path);
 
@@ -197,9 +198,10 @@ static void cancellation(const appg_mesh *mesh) {
         watch c = {0};
         c.token = token;
         c.cancel_stage = stages[i];
-        EXPECT(APPG_STATUS_CANCELLED, "cancelled",
-               appg_pipeline_run_monitored(mesh, NULL, cancel_within, &c, token, &untouched, &err));
-        CHECK(untouched == (appg_path *)&w);
+        appg_monitor cancelling = {cancel_within, &c, token};
+        cleared = (appg_path *)&w;
+        EXPECT(APPG_STATUS_CANCELLED, "cancelled", appg_pipeline_run(mesh, NULL, &cancelling, &cleared, &err));
+        CHECK(cleared == NULL);
         /* the run stopped at that report: nothing after it */
         CHECK(c.last_stage == stages[i] && c.last_fraction > 0.0 && c.last_fraction < 1.0);
         appg_cancel_token_free(token);
@@ -210,17 +212,110 @@ static void cancellation(const appg_mesh *mesh) {
     OK(appg_cancel_token_new(&token, &err));
     watch far = {0};
     far.token = token;
+    appg_monitor afar = {cancel_from_afar, &far, token};
     thrd_t t;
     CHECK(thrd_create(&t, canceller, &far) == thrd_success);
-    EXPECT(APPG_STATUS_CANCELLED, "cancelled",
-           appg_pipeline_run_monitored(mesh, NULL, cancel_from_afar, &far, token, &untouched, &err));
+    cleared = (appg_path *)&w;
+    EXPECT(APPG_STATUS_CANCELLED, "cancelled", appg_pipeline_run(mesh, NULL, &afar, &cleared, &err));
     double took = now_ms() - far.cancelled_ms;
     int rc = -1;
     CHECK(thrd_join(t, &rc) == thrd_success && rc == APPG_STATUS_OK);
-    CHECK(untouched == (appg_path *)&w && far.last_stage == 1);
+    CHECK(cleared == NULL && far.last_stage == 1);
     printf("threads: cross-thread cancel returned CANCELLED in stage 1, %.2f ms after the cancel\n", took);
     appg_cancel_token_free(token);
     appg_cancel_token_free(NULL);
+}
+
+/* Each long stage called alone takes the same monitor: it reports its fractions (stage 0, its
+   name) and a cancel from the callback at its first within-stage report stops it there. */
+typedef struct {
+    appg_cancel_token *token;
+    int reports;
+    double last;
+    const char *name;
+} alone;
+
+static void cancel_alone(void *userdata, uint32_t stage, const char *name, double fraction) {
+    alone *a = userdata;
+    CHECK(stage == 0 && strcmp(name, a->name) == 0 && (a->reports == 0 || fraction > a->last));
+    a->reports++;
+    a->last = fraction;
+    if (fraction > 0.0) OK(appg_cancel_token_cancel(a->token, &err));
+}
+
+static appg_monitor alone_monitor(alone *a, const char *name) {
+    a->reports = 0;
+    a->last = 0.0;
+    a->name = name;
+    appg_cancel_token_free(a->token);
+    a->token = NULL;
+    OK(appg_cancel_token_new(&a->token, &err));
+    return (appg_monitor){cancel_alone, a, a->token};
+}
+
+/* The cancelled call returned CANCELLED at a within-stage report and cleared its output. */
+#define CANCELLED_ALONE(a, out, call)                                             \
+    do {                                                                          \
+        out = (void *)&a;                                                         \
+        EXPECT(APPG_STATUS_CANCELLED, "cancelled", call);                         \
+        CHECK(out == NULL && a.reports >= 2 && a.last > 0.0 && a.last < 1.0);     \
+    } while (0)
+
+static void stages_alone(const appg_mesh *mesh, const appg_heat_solver *solver) {
+    alone a = {0};
+    appg_monitor m;
+    appg_prototype_options po = appg_prototype_options_default();
+    po.resolution.value = 16;
+    po.smoothing_rounds = 2;
+    appg_mesh *no_mesh = NULL;
+    m = alone_monitor(&a, "prototype");
+    CANCELLED_ALONE(a, no_mesh, appg_prototype_build(APPG_PROTOTYPE_TWO_BRANCH, &po, &m, &no_mesh, &err));
+    appg_heat_options ho = appg_heat_options_default();
+    appg_heat_solver *no_solver = NULL;
+    m = alone_monitor(&a, "heat method: precompute");
+    CANCELLED_ALONE(a, no_solver, appg_heat_solver_new(mesh, &ho, &m, &no_solver, &err));
+
+    appg_ends *ends = NULL;
+    OK(appg_ends_select(mesh, -1, NULL, 0, NULL, 0, &ends, &err));
+    appg_field_options fo = appg_field_options_default();
+    appg_layer_field *field = NULL, *no_field = NULL;
+    m = alone_monitor(&a, "heat method: layer field");
+    CANCELLED_ALONE(a, no_field, appg_heat_solver_layer_field(solver, ends, &fo, &m, &no_field, &err));
+    OK(appg_heat_solver_layer_field(solver, ends, &fo, NULL, &field, &err));
+    appg_slice_options so = appg_slice_options_default();
+    appg_layers *layers = NULL, *no_layers = NULL, *adjusted = NULL;
+    m = alone_monitor(&a, "slicing");
+    CANCELLED_ALONE(a, no_layers, appg_layers_slice(mesh, field, &so, &m, &no_layers, &err));
+    OK(appg_layers_slice(mesh, field, &so, NULL, &layers, &err));
+    size_t nv = 0, len = 0;
+    OK(appg_mesh_n_vertices(mesh, &nv, &err));
+    double *values = malloc(nv * sizeof(double));
+    CHECK(values != NULL);
+    OK(appg_layer_field_values(field, values, nv, &len, &err));
+    appg_graph *graph = NULL;
+    OK(appg_graph_build(mesh, values, nv, layers, &graph, &err));
+    appg_order *order = NULL;
+    OK(appg_order_dfs(graph, layers, &order, &err));
+    OK(appg_layers_adjust(layers, graph, order, &adjusted, &err));
+    appg_lattice_options lo = appg_lattice_options_default();
+    appg_lattice *lattice = NULL, *no_lattice = NULL;
+    m = alone_monitor(&a, "lattice");
+    CANCELLED_ALONE(a, no_lattice, appg_lattice_build(NULL, adjusted, graph, order, &lo, &m, &no_lattice, &err));
+    OK(appg_lattice_build(NULL, adjusted, graph, order, &lo, NULL, &lattice, &err));
+    appg_path_options pao = appg_path_options_default();
+    appg_path *no_path = NULL;
+    m = alone_monitor(&a, "path");
+    CANCELLED_ALONE(a, no_path, appg_path_build(lattice, graph, adjusted, &pao, &m, &no_path, &err));
+    appg_cancel_token_free(a.token);
+    free(values);
+    appg_lattice_free(lattice);
+    appg_layers_free(adjusted);
+    appg_order_free(order);
+    appg_graph_free(graph);
+    appg_layers_free(layers);
+    appg_layer_field_free(field);
+    appg_ends_free(ends);
+    puts("threads: every long stage called alone reports and stops at a cancel");
 }
 
 int main(void) {
@@ -228,10 +323,10 @@ int main(void) {
     po.resolution.value = 16;
     po.smoothing_rounds = 2;
     appg_mesh *mesh = NULL;
-    OK(appg_prototype_two_branch(&po, &mesh, &err));
+    OK(appg_prototype_build(APPG_PROTOTYPE_TWO_BRANCH, &po, NULL, &mesh, &err));
     appg_heat_options ho = appg_heat_options_default();
     appg_heat_solver *solver = NULL;
-    OK(appg_heat_solver_new(mesh, &ho, &solver, &err));
+    OK(appg_heat_solver_new(mesh, &ho, NULL, &solver, &err));
 
     job reference = {mesh, solver, {0}};
     CHECK(run_chain(&reference) == 0);
@@ -253,6 +348,7 @@ int main(void) {
     free_result(&reference.result);
 
     cancellation(mesh);
+    stages_alone(mesh, solver);
     appg_heat_solver_free(solver);
     appg_mesh_free(mesh);
     puts("threads: ok");

@@ -144,6 +144,43 @@
 #define APPG_WEAVE_ONE_ZERO 1
 
 /**
+ * `appg_mesh_options.unit`: millimetres.
+ */
+#define APPG_UNIT_MILLIMETRE 0
+
+/**
+ * `appg_mesh_options.unit`: centimetres.
+ */
+#define APPG_UNIT_CENTIMETRE 1
+
+/**
+ * `appg_mesh_options.unit`: metres.
+ */
+#define APPG_UNIT_METRE 2
+
+/**
+ * `appg_mesh_options.unit`: inches (25.4 mm).
+ */
+#define APPG_UNIT_INCH 3
+
+/**
+ * `appg_mesh_options.unit`: feet (304.8 mm).
+ */
+#define APPG_UNIT_FOOT 4
+
+/**
+ * `rules` of the order checks: every curve once, each after the curves beneath it (Criteria 2).
+ * What curve adjustment, the lattice and the path require; DFS and LFS orders both pass.
+ */
+#define APPG_ORDER_RULES_PRINTABLE 0
+
+/**
+ * `rules` of the order checks: printable, and a jump only where the curve just printed cannot
+ * continue (Criteria 1 and 2: the paper's DFS; LFS fails it).
+ */
+#define APPG_ORDER_RULES_PAPER 1
+
+/**
  * `appg_resolution.kind`: `value` is the number of edges around the root tube (whole, >= 8).
  */
 #define APPG_RESOLUTION_SEGMENTS_AROUND_ROOT 0
@@ -152,6 +189,22 @@
  * `appg_resolution.kind`: `value` is the target edge length in mm.
  */
 #define APPG_RESOLUTION_EDGE_LENGTH 1
+
+/**
+ * `appg_prototype_build` preset: the two-branch prototype (a root tube splitting into two;
+ * paper Fig. 1a).
+ */
+#define APPG_PROTOTYPE_TWO_BRANCH 0
+
+/**
+ * `appg_prototype_build` preset: a root splitting into `options->branch_count` tubes (Fig. 1b).
+ */
+#define APPG_PROTOTYPE_MULTI_BRANCH 1
+
+/**
+ * `appg_prototype_build` preset: root -> 2, one child splitting again into 2 (Fig. 1c).
+ */
+#define APPG_PROTOTYPE_MULTI_LEVEL 2
 
 /**
  * The ABI generation of this header. It grows whenever a function signature, a status number or
@@ -224,10 +277,9 @@ typedef int32_t appg_status;
 #endif // __cplusplus
 
 /**
- * A flag that stops a running `appg_pipeline_run_cancellable` or `appg_pipeline_run_monitored`
- * within its current stage. Shareable between threads:
- * `appg_cancel_token_cancel` may be called from any thread (or from the progress callback)
- * while a pipeline runs with it.
+ * A flag that stops the calls monitored with it within their current stage. Shareable between
+ * threads: `appg_cancel_token_cancel` may be called from any thread (or from the progress
+ * callback) while calls run with it.
  */
 typedef struct appg_cancel_token appg_cancel_token;
 
@@ -340,6 +392,37 @@ typedef struct appg_field_options {
 } appg_field_options;
 
 /**
+ * Called on the calling thread as a stage starts (`fraction` 0) and each time another 1% or more
+ * of it is done (`fraction` up to 1): `userdata` as given, the stage's index (its place in the
+ * pipeline; 0 for a call that runs one stage alone), its NUL-terminated name (valid during the
+ * call only) and the completed fraction.
+ */
+typedef void (*appg_progress_fn)(void *userdata,
+                                 uint32_t stage,
+                                 const char *name,
+                                 double fraction);
+
+/**
+ * The progress callback and cancel token of a long call. Every field may be NULL; a NULL
+ * `const appg_monitor *` is no progress and no cancel.
+ */
+typedef struct appg_monitor {
+  /**
+   * Receives the progress reports; may be NULL.
+   */
+  appg_progress_fn progress;
+  /**
+   * Passed to `progress` as given.
+   */
+  void *userdata;
+  /**
+   * Polled at every report; once set, the call returns APPG_STATUS_CANCELLED within its
+   * current stage, freeing what it had computed. May be NULL.
+   */
+  const struct appg_cancel_token *cancel;
+} appg_monitor;
+
+/**
  * Options of `appg_lattice_build`; start from `appg_lattice_options_default()`. The lattice owns
  * the strut facts: `appg_path_build` checks the struts against this range, and the exports
  * extrude this diameter, read from the lattice (no later stage asks for them again).
@@ -418,6 +501,26 @@ typedef struct appg_curve_info {
 } appg_curve_info;
 
 /**
+ * Options of `appg_mesh_new` and `appg_mesh_load`; start from `appg_mesh_options_default()`.
+ *
+ * Units: every length option of the later stages (intervals, offset, strut range, ...) and every
+ * measurement they report (distances, field values, lengths, the figures) is in mm, the printer's
+ * and the robot's unit; coordinates (mesh positions, curve points and centres, lattice nodes,
+ * path visits) come back in the mesh's `unit`, so they overlay the host's document.
+ */
+typedef struct appg_mesh_options {
+  /**
+   * The unit of the coordinates (`APPG_UNIT_*`; a Rhino document's model unit).
+   */
+  uint32_t unit;
+  /**
+   * Merge vertices closer than this (in `unit`) before building, for unwelded seams; 0: no
+   * weld (coincident boundary vertices are then named in the mesh's warnings).
+   */
+  double weld_tolerance;
+} appg_mesh_options;
+
+/**
  * One boundary loop (an open tube end) of a mesh.
  */
 typedef struct appg_boundary_loop {
@@ -466,25 +569,6 @@ typedef struct appg_path_options {
    */
   double dwell;
 } appg_path_options;
-
-/**
- * Called as each pipeline stage starts: `userdata` as given, the stage index (0-based) and its
- * NUL-terminated name (valid during the call only).
- */
-typedef void (*appg_progress_fn)(void *userdata,
-                                 uint32_t stage,
-                                 const char *name);
-
-/**
- * Called as each pipeline stage starts (`fraction` 0) and, inside the long stages (heat method,
- * slicing, lattice, path), each time another 1% or more of the stage is done (`fraction` up to 1):
- * `userdata` as given, the stage index (0-based), its NUL-terminated name (valid during the call
- * only) and the completed fraction of that stage.
- */
-typedef void (*appg_stage_progress_fn)(void *userdata,
-                                       uint32_t stage,
-                                       const char *name,
-                                       double fraction);
 
 /**
  * How fine a prototype mesh is: one value of the kind `kind`.
@@ -833,6 +917,7 @@ struct appg_field_options appg_field_options_default(void);
  */
 appg_status appg_heat_solver_new(const struct appg_mesh *mesh,
                                  const struct appg_heat_options *options,
+                                 const struct appg_monitor *monitor,
                                  struct appg_heat_solver **out,
                                  struct appg_error **err);
 
@@ -868,6 +953,7 @@ appg_status appg_heat_solver_distance(const struct appg_heat_solver *solver,
 appg_status appg_heat_solver_layer_field(const struct appg_heat_solver *solver,
                                          const struct appg_ends *ends,
                                          const struct appg_field_options *options,
+                                         const struct appg_monitor *monitor,
                                          struct appg_layer_field **out,
                                          struct appg_error **err);
 
@@ -943,6 +1029,7 @@ appg_status appg_lattice_build(const struct appg_mesh *mesh,
                                const struct appg_graph *graph,
                                const struct appg_order *order,
                                const struct appg_lattice_options *options,
+                               const struct appg_monitor *monitor,
                                struct appg_lattice **out,
                                struct appg_error **err);
 
@@ -996,9 +1083,6 @@ appg_status appg_lattice_strut_kinds(const struct appg_lattice *lattice,
 struct appg_slice_options appg_slice_options_default(void);
 
 /**
- * Slices `field` (`n_field` values, one per vertex of `mesh`) into layers.
- *
- * Nullability: `mesh`, `field`, `options` and `out` must not be NULL. Ownership: on success
  * Slices the layer field `field` into the printing layers: one level every
  * `appg_layer_field_interval(field)` mm from the source, so every sink of an equalised field is
  * a level.
@@ -1009,6 +1093,7 @@ struct appg_slice_options appg_slice_options_default(void);
 appg_status appg_layers_slice(const struct appg_mesh *mesh,
                               const struct appg_layer_field *field,
                               const struct appg_slice_options *options,
+                              const struct appg_monitor *monitor,
                               struct appg_layers **out,
                               struct appg_error **err);
 
@@ -1024,6 +1109,7 @@ appg_status appg_layers_slice_values(const struct appg_mesh *mesh,
                                      size_t n_values,
                                      double interval,
                                      const struct appg_slice_options *options,
+                                     const struct appg_monitor *monitor,
                                      struct appg_layers **out,
                                      struct appg_error **err);
 
@@ -1085,6 +1171,11 @@ appg_status appg_layers_warnings(const struct appg_layers *layers,
                                  struct appg_error **err);
 
 /**
+ * The default mesh options (millimetres, no weld). Thread-safe.
+ */
+struct appg_mesh_options appg_mesh_options_default(void);
+
+/**
  * Builds a mesh from flat arrays: `xyz` holds `3 * n_vertices` coordinates, `indices` the
  * `n_indices` vertex indices of `n_faces` faces whose sizes (3 = triangle, 4 = quad, more = a
  * polygon fanned from its first vertex) are `face_sizes`; the sizes add up to `n_indices`.
@@ -1103,6 +1194,7 @@ appg_status appg_mesh_new(const double *xyz,
                           size_t n_indices,
                           const uint32_t *face_sizes,
                           size_t n_faces,
+                          const struct appg_mesh_options *options,
                           struct appg_mesh **out,
                           struct appg_error **err);
 
@@ -1118,6 +1210,7 @@ appg_status appg_mesh_new(const double *xyz,
  * `*out` is a new mesh the caller frees with `appg_mesh_free`. Thread-safe.
  */
 appg_status appg_mesh_load(const char *path,
+                           const struct appg_mesh_options *options,
                            struct appg_mesh **out,
                            struct appg_error **err);
 
@@ -1245,6 +1338,24 @@ appg_status appg_mesh_warnings(const struct appg_mesh *mesh,
                                struct appg_error **err);
 
 /**
+ * A new, unset cancel token. Ownership: free it with `appg_cancel_token_free`, after every call
+ * that uses it has returned. Thread-safe.
+ */
+appg_status appg_cancel_token_new(struct appg_cancel_token **out,
+                                  struct appg_error **err);
+
+/**
+ * Sets the token: calls monitored with it return CANCELLED at their next report. Thread-safe.
+ */
+appg_status appg_cancel_token_cancel(const struct appg_cancel_token *token,
+                                     struct appg_error **err);
+
+/**
+ * Frees a cancel token; NULL is a no-op. Not thread-safe with calls still using it.
+ */
+void appg_cancel_token_free(struct appg_cancel_token *token);
+
+/**
  * The depth-first printing order (paper Algorithm 2): each branch printed up as far as Criteria
  * 1 and 2 allow before jumping.
  *
@@ -1279,10 +1390,10 @@ appg_status appg_order_new(const struct appg_graph *graph,
                            struct appg_error **err);
 
 /**
- * Checks a printing order (`n_curves` curve indices) against the graph: every curve once,
- * Criteria 2 (a curve after the curves beneath it) and Criteria 1 (jump only where the curve
- * just printed cannot continue). Returns APPG_STATUS_OK for a valid order, else
- * APPG_STATUS_TOPOLOGY with a message naming the position and curves at fault.
+ * Checks a printing order (`n_curves` curve indices) against the graph by `rules`
+ * (`APPG_ORDER_RULES_*`; every stage given an order judges it as `APPG_ORDER_RULES_PRINTABLE`).
+ * Returns APPG_STATUS_OK for a valid order, else APPG_STATUS_TOPOLOGY with a message naming the
+ * position and curves at fault.
  *
  * Nullability: `graph` must not be NULL; `curves` may be NULL only when `n_curves` is 0.
  * Thread-safe.
@@ -1290,7 +1401,42 @@ appg_status appg_order_new(const struct appg_graph *graph,
 appg_status appg_order_validate(const struct appg_graph *graph,
                                 const uint32_t *curves,
                                 size_t n_curves,
+                                uint32_t rules,
                                 struct appg_error **err);
+
+/**
+ * The order that prints `branches` (`n_branches` branch indices of `appg_graph_branches`, the
+ * order a designer edits) one after the other, each bottom-up; refused with
+ * APPG_STATUS_TOPOLOGY when it is not valid by `rules`.
+ *
+ * Nullability: no pointer but `err` may be NULL (`branches` when `n_branches` is 0). Ownership:
+ * on success `*out` is new; free it with `appg_order_free`; on failure `*out` is NULL.
+ * Thread-safe.
+ */
+appg_status appg_order_from_branches(const struct appg_graph *graph,
+                                     const struct appg_layers *layers,
+                                     const uint32_t *branches,
+                                     size_t n_branches,
+                                     uint32_t rules,
+                                     struct appg_order **out,
+                                     struct appg_error **err);
+
+/**
+ * The curves that may be printed right after `prefix` (`n_prefix` curves, a valid start of an
+ * order) by `rules`, ascending, into `curves`; `*len` receives their count (0: the prefix is a
+ * whole order). For a user interface that offers only valid choices.
+ *
+ * Nullability: `prefix` may be NULL when `n_prefix` is 0; `curves` when `capacity` is 0.
+ * Thread-safe.
+ */
+appg_status appg_order_next(const struct appg_graph *graph,
+                            const uint32_t *prefix,
+                            size_t n_prefix,
+                            uint32_t rules,
+                            uint32_t *curves,
+                            size_t capacity,
+                            size_t *len,
+                            struct appg_error **err);
 
 /**
  * Frees an order. NULL is a no-op; freeing twice is undefined.
@@ -1339,6 +1485,7 @@ appg_status appg_path_build(const struct appg_lattice *lattice,
                             const struct appg_graph *graph,
                             const struct appg_layers *layers,
                             const struct appg_path_options *options,
+                            const struct appg_monitor *monitor,
                             struct appg_path **out,
                             struct appg_error **err);
 
@@ -1397,66 +1544,20 @@ appg_status appg_path_report_json(const struct appg_path *path,
  * stages' options, nested by stage as docs/options.md lists them (fields missing take their
  * defaults, unknown ones are INVALID_ARGUMENT; e.g. `{"field": {"spacing": {"interval": 15}}}`
  * or `{"lattice": {"strut_min": 14}, "heat": {"intrinsic_delaunay": true}}`), or NULL for all
- * defaults. `progress` (may be NULL) is called on the calling thread as each stage starts.
+ * defaults. `monitor` (may be NULL) receives each stage's start and the fractions of the long
+ * stages, with the stage's index in the pipeline; its cancel token stops the run within the
+ * running stage (the longest step that cannot be interrupted is one Cholesky factorisation,
+ * about 1 s at 300k vertices).
  *
- * Ownership: on success `*out` is the path; free it with `appg_path_free`. Thread-safe: several
- * threads may run pipelines on one mesh at once, with bit-identical results.
+ * Ownership: on success `*out` is the path; free it with `appg_path_free`; on failure `*out` is
+ * NULL. Thread-safe: several threads may run pipelines on one mesh at once, with bit-identical
+ * results.
  */
 appg_status appg_pipeline_run(const struct appg_mesh *mesh,
                               const char *options_json,
-                              appg_progress_fn progress,
-                              void *userdata,
+                              const struct appg_monitor *monitor,
                               struct appg_path **out,
                               struct appg_error **err);
-
-/**
- * A new, unset cancel token. Ownership: free it with `appg_cancel_token_free`, after every run
- * that uses it has returned. Thread-safe.
- */
-appg_status appg_cancel_token_new(struct appg_cancel_token **out,
-                                  struct appg_error **err);
-
-/**
- * Sets the token: runs using it return CANCELLED at their next checkpoint (see
- * `appg_pipeline_run_monitored`). Thread-safe.
- */
-appg_status appg_cancel_token_cancel(const struct appg_cancel_token *token,
-                                     struct appg_error **err);
-
-/**
- * Frees a cancel token; NULL is a no-op. Not thread-safe with runs still using it.
- */
-void appg_cancel_token_free(struct appg_cancel_token *token);
-
-/**
- * `appg_pipeline_run` that also polls `cancel` (may be NULL) and then returns CANCELLED, freeing
- * everything it had computed and leaving `*out` untouched. The token is polled as each stage
- * starts and at the checkpoints inside the long stages (`appg_pipeline_run_monitored`); the
- * longest uninterruptible step, a Cholesky factorisation, takes about 1 s at 300k vertices.
- * Thread-safe.
- */
-appg_status appg_pipeline_run_cancellable(const struct appg_mesh *mesh,
-                                          const char *options_json,
-                                          appg_progress_fn progress,
-                                          void *userdata,
-                                          const struct appg_cancel_token *cancel,
-                                          struct appg_path **out,
-                                          struct appg_error **err);
-
-/**
- * `appg_pipeline_run_cancellable` with within-stage progress: `progress` (may be NULL) receives
- * the stage starts and the fractions of the long stages, on the calling thread. `cancel` (may be
- * NULL) is polled at each of those reports, so a cancel from the callback or from another thread
- * returns CANCELLED within the running stage, freeing everything and leaving `*out` untouched.
- * Thread-safe.
- */
-appg_status appg_pipeline_run_monitored(const struct appg_mesh *mesh,
-                                        const char *options_json,
-                                        appg_stage_progress_fn progress,
-                                        void *userdata,
-                                        const struct appg_cancel_token *cancel,
-                                        struct appg_path **out,
-                                        struct appg_error **err);
 
 /**
  * The default prototype options (700 mm high, 48 edges around the root). Thread-safe.
@@ -1464,35 +1565,23 @@ appg_status appg_pipeline_run_monitored(const struct appg_mesh *mesh,
 struct appg_prototype_options appg_prototype_options_default(void);
 
 /**
- * The two-branch prototype (a root tube splitting into two; paper Fig. 1a), root opening at z = 0.
+ * One of the paper's prototype meshes (`APPG_PROTOTYPE_*`), root opening at z = 0; `monitor`
+ * (may be NULL) receives its progress (at 150k vertices it takes seconds) and can cancel it.
  *
  * Nullability: `options` and `out` must not be NULL. Ownership: on success `*out` is a new mesh
- * the caller frees with `appg_mesh_free`. Thread-safe. Deterministic.
+ * the caller frees with `appg_mesh_free`; on failure `*out` is NULL. Thread-safe. Deterministic.
  */
-appg_status appg_prototype_two_branch(const struct appg_prototype_options *options,
-                                      struct appg_mesh **out,
-                                      struct appg_error **err);
-
-/**
- * The multi-branch prototype (a root splitting into `options->branch_count` tubes; Fig. 1b).
- * Nullability, ownership, threads: as `appg_prototype_two_branch`.
- */
-appg_status appg_prototype_multi_branch(const struct appg_prototype_options *options,
-                                        struct appg_mesh **out,
-                                        struct appg_error **err);
-
-/**
- * The multi-level-branch prototype (root -> 2, one child splitting again into 2; Fig. 1c).
- * Nullability, ownership, threads: as `appg_prototype_two_branch`.
- */
-appg_status appg_prototype_multi_level(const struct appg_prototype_options *options,
-                                       struct appg_mesh **out,
-                                       struct appg_error **err);
+appg_status appg_prototype_build(uint32_t preset,
+                                 const struct appg_prototype_options *options,
+                                 const struct appg_monitor *monitor,
+                                 struct appg_mesh **out,
+                                 struct appg_error **err);
 
 /**
  * A tube mesh around a skeleton tree of `n_nodes` nodes: node `i` sits at `xyz[3i..3i+3]` with
  * tube radius `radii[i]`; `parents[i]` is its parent node, which must come before it
- * (`parents[i] < i`); node 0 is the root (its `parents[0]` is ignored). `options->height` is ignored.
+ * (`parents[i] < i`); node 0 is the root (its `parents[0]` is ignored). `options->height` is ignored;
+ * `monitor` as for `appg_prototype_build`.
  *
  * Nullability: arrays must hold `n_nodes` entries (`n_nodes >= 2`); `options`, `out` not NULL.
  * Ownership: on success `*out` is a new mesh the caller frees with `appg_mesh_free`. Thread-safe.
@@ -1502,6 +1591,7 @@ appg_status appg_prototype_from_skeleton(const double *xyz,
                                          const uint32_t *parents,
                                          size_t n_nodes,
                                          const struct appg_prototype_options *options,
+                                         const struct appg_monitor *monitor,
                                          struct appg_mesh **out,
                                          struct appg_error **err);
 

@@ -30,21 +30,44 @@ pub enum Error {
 
 pub type Result<T> = std::result::Result<T, Error>;
 
-impl fmt::Display for Error {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+impl Error {
+    /// What went wrong and where, without the kind (which a status or an exception type already
+    /// carries): the message a host shows.
+    pub fn message(&self) -> String {
         match self {
-            Error::InvalidArgument(m) => write!(f, "invalid argument: {m}"),
-            Error::InvalidMesh(m) => write!(f, "invalid mesh: {m}"),
-            Error::Io { path, message } => write!(f, "{path}: {message}"),
+            Error::InvalidArgument(m)
+            | Error::InvalidMesh(m)
+            | Error::Topology(m)
+            | Error::SolverFailed(m)
+            | Error::EmptyResult(m) => m.clone(),
+            Error::Io { path, message } => format!("{path}: {message}"),
             Error::Parse {
                 path,
                 location,
                 message,
-            } => write!(f, "{path}:{location}: {message}"),
-            Error::Topology(m) => write!(f, "topology: {m}"),
-            Error::SolverFailed(m) => write!(f, "solver failed: {m}"),
-            Error::Cancelled => write!(f, "cancelled"),
-            Error::EmptyResult(m) => write!(f, "empty result: {m}"),
+            } => format!("{path}:{location}: {message}"),
+            Error::Cancelled => "cancelled".into(),
+        }
+    }
+
+    fn kind(&self) -> Option<&'static str> {
+        match self {
+            Error::InvalidArgument(_) => Some("invalid argument"),
+            Error::InvalidMesh(_) => Some("invalid mesh"),
+            Error::Topology(_) => Some("topology"),
+            Error::SolverFailed(_) => Some("solver failed"),
+            Error::EmptyResult(_) => Some("empty result"),
+            Error::Io { .. } | Error::Parse { .. } | Error::Cancelled => None,
+        }
+    }
+}
+
+/// The kind and the message, as the command line prints it: `invalid argument: ...`.
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self.kind() {
+            Some(kind) => write!(f, "{kind}: {}", self.message()),
+            None => f.write_str(&self.message()),
         }
     }
 }

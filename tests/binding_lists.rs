@@ -20,6 +20,9 @@ const LISTS: &[(&str, &str)] = &[
     ("APPG_OFFSET_", "OffsetMode"),
     ("APPG_WEAVE_", "WeavePattern"),
     ("APPG_RESOLUTION_", "ResolutionKind"),
+    ("APPG_PROTOTYPE_", "Prototype"),
+    ("APPG_UNIT_", "LengthUnit"),
+    ("APPG_ORDER_RULES_", "OrderRules"),
 ];
 
 /// `NAME_SUFFIX -> value` of the header's constants (`#define` and enum members) with `prefix`.
@@ -72,9 +75,15 @@ fn enum_members(source: &str, opening: &str) -> Option<BTreeMap<String, i64>> {
 #[test]
 fn the_bindings_list_what_the_header_lists() {
     let header = read("include/appg.h");
-    let csharp: String = ["AppgException.cs", "Printing.cs", "NativeChain.cs", "Native.cs"]
+    let mut csharp_files: Vec<_> =
+        std::fs::read_dir(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("bindings/csharp/src"))
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .collect();
+    csharp_files.sort();
+    let csharp: String = csharp_files
         .iter()
-        .map(|f| read(&format!("bindings/csharp/src/{f}")))
+        .map(|f| std::fs::read_to_string(f).unwrap())
         .collect();
     let python = read("bindings/python/appg.py");
     for (prefix, name) in LISTS {

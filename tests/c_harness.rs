@@ -141,3 +141,39 @@ fn bad_input_catalog_is_current() {
     );
     println!("bad-input catalog: {rows} cases");
 }
+
+/// Every function of the header with an output (a handle, a value, a buffer's length) has its
+/// failing call in ffi_tests/outputs.c, which checks the failure clears it.
+#[test]
+fn every_output_of_the_header_is_checked_for_clearing() {
+    let header = std::fs::read_to_string(manifest_dir().join("include/appg.h")).expect("include/appg.h");
+    let outputs = std::fs::read_to_string(manifest_dir().join("ffi_tests/outputs.c")).expect("ffi_tests/outputs.c");
+    let mut missing = Vec::new();
+    let mut seen = 0;
+    for declaration in header.split(';') {
+        let Some(start) = declaration.find("appg_status appg_") else {
+            continue;
+        };
+        let declaration = &declaration[start + "appg_status ".len()..];
+        let Some((name, params)) = declaration.split_once('(') else {
+            continue;
+        };
+        // Outputs: a pointer to a handle pointer other than the error, or a pointer to a count,
+        // a value or a struct that is not `const`.
+        let has_output = params.split(',').map(str::trim).any(|p| {
+            let written = !p.starts_with("const") && p.contains('*');
+            written && !p.contains("appg_error") && !p.starts_with("char *") && !p.starts_with("void *")
+        });
+        if has_output {
+            seen += 1;
+            if !outputs.contains(&format!("{name}(")) {
+                missing.push(name.to_string());
+            }
+        }
+    }
+    assert!(
+        seen > 60,
+        "only {seen} functions with outputs read from the header: the scan is broken"
+    );
+    assert!(missing.is_empty(), "ffi_tests/outputs.c does not check: {missing:?}");
+}

@@ -202,8 +202,13 @@ fn branch_parent(b: &appg::graph_gen::Branch) -> u32 {
 
 /// Compiles the C# binding and its tests into `<scratch>/<name>/AppgTests.exe`.
 fn csharp_program(name: &str) -> PathBuf {
+    csharp_compile(name, &["src", "tests"], "AppgTests.exe")
+}
+
+/// Compiles the binding with the C# files of `dirs` (under bindings/csharp) into `<scratch>/<name>/<exe>`.
+fn csharp_compile(name: &str, dirs: &[&str], exe: &str) -> PathBuf {
     let root = manifest_dir().join("bindings/csharp");
-    let sources = ["src", "tests"].into_iter().flat_map(|d| {
+    let sources = dirs.iter().flat_map(|d| {
         let mut files: Vec<PathBuf> = std::fs::read_dir(root.join(d))
             .expect("read bindings/csharp")
             .map(|e| e.expect("dir entry").path())
@@ -214,7 +219,7 @@ fn csharp_program(name: &str) -> PathBuf {
     });
     let dir = scratch().join(name);
     std::fs::create_dir_all(&dir).expect("create C# output dir");
-    let exe = dir.join("AppgTests.exe");
+    let exe = dir.join(exe);
     let out = Command::new("mcs")
         .args(["-warnaserror", "-debug", "-r:System.Core.dll"])
         .arg(format!("-out:{}", exe.display()))
@@ -233,6 +238,30 @@ fn isolated(mut cmd: Command) -> Output {
         .env("RUST_BACKTRACE", "0")
         .output()
         .expect("run host test")
+}
+
+#[test]
+fn grasshopper_shaped_example_runs_under_mono() {
+    if !have("mcs", "--version") || !have("mono", "--version") {
+        return;
+    }
+    let exe = csharp_compile("example", &["src", "examples"], "GrasshopperChain.exe");
+    let mut cmd = Command::new("mono");
+    cmd.arg("--debug").arg(&exe).arg(lib_dir());
+    let out = isolated(cmd);
+    assert_ok(&out, "bindings/csharp/examples/GrasshopperChain.cs under mono");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    print!("{stdout}");
+    for line in [
+        "Slice: ",
+        "{0;0}",
+        "Order: after the trunk",
+        "Lattice: ",
+        "KRL: appg_print.src",
+        "GrasshopperChain: ok",
+    ] {
+        assert!(stdout.contains(line), "the example printed no {line:?}:\n{stdout}");
+    }
 }
 
 #[test]

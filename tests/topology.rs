@@ -81,11 +81,11 @@ fn check_curves(r: &Run) {
     }
 }
 
-/// Both orders pass the validator; DFS also the strict rule, LFS only with its jumps flagged.
+/// Both orders are printable; DFS is also the paper's order.
 fn check_orders(r: &Run) {
-    dfs::validate(&r.graph, &r.dfs.curves).unwrap();
-    dfs::validate_flagged(&r.graph, &r.dfs.curves, &r.dfs.jumps).unwrap();
-    dfs::validate_flagged(&r.graph, &r.lfs.curves, &r.lfs.jumps).unwrap();
+    dfs::check(&r.graph, &r.dfs.curves, dfs::OrderRules::Paper).unwrap();
+    dfs::check(&r.graph, &r.dfs.curves, dfs::OrderRules::Printable).unwrap();
+    dfs::check(&r.graph, &r.lfs.curves, dfs::OrderRules::Printable).unwrap();
     assert!(r.dfs.jump_travel <= r.lfs.jump_travel);
 }
 

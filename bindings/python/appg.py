@@ -76,6 +76,14 @@ class _Options(ctypes.Structure):
         return getattr(load(), cls._default)()
 
 
+class MeshOptions(_Options):
+    """appg_mesh_options: the coordinates' LengthUnit (coordinates come back in it; every length
+    option and measurement is mm) and a weld tolerance in that unit (0: no weld)."""
+
+    _default = "appg_mesh_options_default"
+    _fields_ = [("unit", c_uint32), ("weld_tolerance", c_double)]
+
+
 class HeatOptions(_Options):
     """appg_heat_options; start from HeatOptions.default()."""
 
@@ -218,6 +226,25 @@ class ResolutionKind(enum.IntEnum):
     EDGE_LENGTH = 1
 
 
+class Prototype(enum.IntEnum):
+    TWO_BRANCH = 0
+    MULTI_BRANCH = 1
+    MULTI_LEVEL = 2
+
+
+class LengthUnit(enum.IntEnum):
+    MILLIMETRE = 0
+    CENTIMETRE = 1
+    METRE = 2
+    INCH = 3
+    FOOT = 4
+
+
+class OrderRules(enum.IntEnum):
+    PRINTABLE = 0
+    PAPER = 1
+
+
 _ERR = POINTER(POINTER(_Error))
 _MESH = POINTER(_Mesh)
 _D, _U = POINTER(c_double), POINTER(c_uint32)
@@ -233,8 +260,13 @@ _ENDS, _SOLVER, _FIELD, _LAYERS = (_handle_type(n) for n in ("_Ends", "_Solver",
 _GRAPH, _ORDER, _LATTICE, _PATH = (_handle_type(n) for n in ("_Graph", "_Order", "_Lattice", "_Path"))
 _TOKEN, _EXPORT = _handle_type("_CancelToken"), _handle_type("_Export")
 _TEXT = POINTER(c_char)
-PROGRESS_FN = ctypes.CFUNCTYPE(None, c_void_p, c_uint32, c_char_p)
-STAGE_PROGRESS_FN = ctypes.CFUNCTYPE(None, c_void_p, c_uint32, c_char_p, c_double)
+PROGRESS_FN = ctypes.CFUNCTYPE(None, c_void_p, c_uint32, c_char_p, c_double)
+
+
+class _Monitor(ctypes.Structure):
+    """appg_monitor: the progress callback and cancel token of a long call."""
+
+    _fields_ = [("progress", PROGRESS_FN), ("userdata", c_void_p), ("cancel", _TOKEN)]
 
 # name: (restype, argtypes) for every function the binding calls.
 _SIGNATURES = {
@@ -245,7 +277,8 @@ _SIGNATURES = {
     "appg_status_str": (c_char_p, [c_int32]),
     "appg_version": (c_char_p, []),
     "appg_abi_version": (c_uint32, []),
-    "appg_mesh_new": (c_int32, [_D, c_size_t, _U, c_size_t, _U, c_size_t, POINTER(_MESH), _ERR]),
+    "appg_mesh_options_default": (MeshOptions, []),
+    "appg_mesh_new": (c_int32, [_D, c_size_t, _U, c_size_t, _U, c_size_t, POINTER(MeshOptions), POINTER(_MESH), _ERR]),
     "appg_mesh_free": (None, [_MESH]),
     "appg_mesh_n_vertices": (c_int32, [_MESH, _SZ, _ERR]),
     "appg_mesh_n_triangles": (c_int32, [_MESH, _SZ, _ERR]),
@@ -258,12 +291,10 @@ _SIGNATURES = {
     "appg_mesh_boundary_loops": (c_int32, [_MESH, _U, c_size_t, _SZ, _U, c_size_t, _SZ, _ERR]),
     "appg_mesh_boundary_loop": (c_int32, [_MESH, c_size_t, POINTER(BoundaryLoop), _ERR]),
     "appg_mesh_warnings": (c_int32, [_MESH, POINTER(c_char), c_size_t, _SZ, _ERR]),
-    "appg_mesh_load": (c_int32, [c_char_p, POINTER(_MESH), _ERR]),
+    "appg_mesh_load": (c_int32, [c_char_p, POINTER(MeshOptions), POINTER(_MESH), _ERR]),
     "appg_mesh_save": (c_int32, [_MESH, c_char_p, _ERR]),
     "appg_prototype_options_default": (PrototypeOptions, []),
-    "appg_prototype_two_branch": (c_int32, [POINTER(PrototypeOptions), POINTER(_MESH), _ERR]),
-    "appg_prototype_multi_branch": (c_int32, [POINTER(PrototypeOptions), POINTER(_MESH), _ERR]),
-    "appg_prototype_multi_level": (c_int32, [POINTER(PrototypeOptions), POINTER(_MESH), _ERR]),
+    "appg_prototype_build": (c_int32, [c_uint32, POINTER(PrototypeOptions), POINTER(_Monitor), POINTER(_MESH), _ERR]),
     "appg_ends_select": (c_int32, [_MESH, c_int64, _U, c_size_t, _U, c_size_t, POINTER(_ENDS), _ERR]),
     "appg_ends_free": (None, [_ENDS]),
     "appg_ends_source": (c_int32, [_ENDS, _U, c_size_t, _SZ, _ERR]),
@@ -271,11 +302,11 @@ _SIGNATURES = {
     "appg_ends_sinks": (c_int32, [_ENDS, _U, c_size_t, _SZ, _U, c_size_t, _SZ, _ERR]),
     "appg_ends_warnings": (c_int32, [_ENDS, _TEXT, c_size_t, _SZ, _ERR]),
     "appg_heat_options_default": (HeatOptions, []),
-    "appg_heat_solver_new": (c_int32, [_MESH, POINTER(HeatOptions), POINTER(_SOLVER), _ERR]),
+    "appg_heat_solver_new": (c_int32, [_MESH, POINTER(HeatOptions), POINTER(_Monitor), POINTER(_SOLVER), _ERR]),
     "appg_heat_solver_free": (None, [_SOLVER]),
     "appg_heat_solver_distance": (c_int32, [_SOLVER, _U, c_size_t, _D, c_size_t, _SZ, _ERR]),
     "appg_field_options_default": (FieldOptions, []),
-    "appg_heat_solver_layer_field": (c_int32, [_SOLVER, _ENDS, POINTER(FieldOptions), POINTER(_FIELD), _ERR]),
+    "appg_heat_solver_layer_field": (c_int32, [_SOLVER, _ENDS, POINTER(FieldOptions), POINTER(_Monitor), POINTER(_FIELD), _ERR]),
     "appg_layer_field_interval": (c_int32, [_FIELD, POINTER(c_double), _ERR]),
     "appg_layer_field_free": (None, [_FIELD]),
     "appg_layer_field_values": (c_int32, [_FIELD, _D, c_size_t, _SZ, _ERR]),
@@ -283,8 +314,11 @@ _SIGNATURES = {
     "appg_layer_field_sink_layers": (c_int32, [_FIELD, _U, c_size_t, _SZ, _ERR]),
     "appg_layer_field_warnings": (c_int32, [_FIELD, _TEXT, c_size_t, _SZ, _ERR]),
     "appg_slice_options_default": (SliceOptions, []),
-    "appg_layers_slice": (c_int32, [_MESH, _FIELD, POINTER(SliceOptions), POINTER(_LAYERS), _ERR]),
-    "appg_layers_slice_values": (c_int32, [_MESH, _D, c_size_t, c_double, POINTER(SliceOptions), POINTER(_LAYERS), _ERR]),
+    "appg_layers_slice": (c_int32, [_MESH, _FIELD, POINTER(SliceOptions), POINTER(_Monitor), POINTER(_LAYERS), _ERR]),
+    "appg_layers_slice_values": (
+        c_int32,
+        [_MESH, _D, c_size_t, c_double, POINTER(SliceOptions), POINTER(_Monitor), POINTER(_LAYERS), _ERR],
+    ),
     "appg_layers_free": (None, [_LAYERS]),
     "appg_layers_n_curves": (c_int32, [_LAYERS, _SZ, _ERR]),
     "appg_layers_levels": (c_int32, [_LAYERS, _D, c_size_t, _SZ, _ERR]),
@@ -306,20 +340,25 @@ _SIGNATURES = {
     "appg_order_dfs": (c_int32, [_GRAPH, _LAYERS, POINTER(_ORDER), _ERR]),
     "appg_order_lfs": (c_int32, [_GRAPH, _LAYERS, POINTER(_ORDER), _ERR]),
     "appg_order_new": (c_int32, [_GRAPH, _LAYERS, _U, c_size_t, POINTER(_ORDER), _ERR]),
-    "appg_order_validate": (c_int32, [_GRAPH, _U, c_size_t, _ERR]),
+    "appg_order_validate": (c_int32, [_GRAPH, _U, c_size_t, c_uint32, _ERR]),
+    "appg_order_from_branches": (c_int32, [_GRAPH, _LAYERS, _U, c_size_t, c_uint32, POINTER(_ORDER), _ERR]),
+    "appg_order_next": (c_int32, [_GRAPH, _U, c_size_t, c_uint32, _U, c_size_t, _SZ, _ERR]),
     "appg_order_free": (None, [_ORDER]),
     "appg_order_curves": (c_int32, [_ORDER, _U, c_size_t, _SZ, _ERR]),
     "appg_order_jumps": (c_int32, [_ORDER, _U, c_size_t, _SZ, _ERR]),
     "appg_order_jump_travel": (c_int32, [_ORDER, POINTER(c_double), _ERR]),
     "appg_lattice_options_default": (LatticeOptions, []),
-    "appg_lattice_build": (c_int32, [_MESH, _LAYERS, _GRAPH, _ORDER, POINTER(LatticeOptions), POINTER(_LATTICE), _ERR]),
+    "appg_lattice_build": (
+        c_int32,
+        [_MESH, _LAYERS, _GRAPH, _ORDER, POINTER(LatticeOptions), POINTER(_Monitor), POINTER(_LATTICE), _ERR],
+    ),
     "appg_lattice_free": (None, [_LATTICE]),
     "appg_lattice_nodes": (c_int32, [_LATTICE, _D, c_size_t, _SZ, _ERR]),
     "appg_lattice_node_paths": (c_int32, [_LATTICE, _U, c_size_t, _SZ, _ERR]),
     "appg_lattice_struts": (c_int32, [_LATTICE, _U, c_size_t, _SZ, _ERR]),
     "appg_lattice_strut_kinds": (c_int32, [_LATTICE, _U, c_size_t, _SZ, _ERR]),
     "appg_path_options_default": (PathOptions, []),
-    "appg_path_build": (c_int32, [_LATTICE, _GRAPH, _LAYERS, POINTER(PathOptions), POINTER(_PATH), _ERR]),
+    "appg_path_build": (c_int32, [_LATTICE, _GRAPH, _LAYERS, POINTER(PathOptions), POINTER(_Monitor), POINTER(_PATH), _ERR]),
     "appg_path_free": (None, [_PATH]),
     "appg_path_visits_xyz": (c_int32, [_PATH, _D, c_size_t, _SZ, _ERR]),
     "appg_path_visit_axes": (c_int32, [_PATH, _D, c_size_t, _SZ, _ERR]),
@@ -331,11 +370,10 @@ _SIGNATURES = {
     "appg_export_file_name": (c_int32, [_EXPORT, c_size_t, _TEXT, c_size_t, _SZ, _ERR]),
     "appg_export_file_text": (c_int32, [_EXPORT, c_size_t, _TEXT, c_size_t, _SZ, _ERR]),
     "appg_export_write_dir": (c_int32, [_EXPORT, c_char_p, _ERR]),
-    "appg_pipeline_run": (c_int32, [_MESH, c_char_p, PROGRESS_FN, c_void_p, POINTER(_PATH), _ERR]),
+    "appg_pipeline_run": (c_int32, [_MESH, c_char_p, POINTER(_Monitor), POINTER(_PATH), _ERR]),
     "appg_cancel_token_new": (c_int32, [POINTER(_TOKEN), _ERR]),
     "appg_cancel_token_cancel": (c_int32, [_TOKEN, _ERR]),
     "appg_cancel_token_free": (None, [_TOKEN]),
-    "appg_pipeline_run_monitored": (c_int32, [_MESH, c_char_p, STAGE_PROGRESS_FN, c_void_p, _TOKEN, POINTER(_PATH), _ERR]),
 }
 
 _lib = None
@@ -519,15 +557,16 @@ class Mesh(_Handle):
 
     _free = "appg_mesh_free"
 
-    def __init__(self, xyz, indices, face_sizes):
-        """3 doubles per vertex, the faces' vertex indices and each face's size (3, 4 or more)."""
+    def __init__(self, xyz, indices, face_sizes, options=None):
+        """3 doubles per vertex, the faces' vertex indices and each face's size (3, 4 or more;
+        Rhino's triangles A, B, C, C are triangles); `options` a MeshOptions (unit, weld)."""
         x, nx = _doubles(xyz)
         if nx % 3:
             raise ValueError(f"xyz holds {nx} numbers, not a multiple of 3")
         i, ni = _uints(indices)
         s, ns = _uints(face_sizes)
         out = _MESH()
-        _call("appg_mesh_new", x, nx // 3, i, ni, s, ns, byref(out))
+        _call("appg_mesh_new", x, nx // 3, i, ni, s, ns, _ref(options), byref(out))
         super().__init__(out)
 
     @classmethod
@@ -581,32 +620,68 @@ class Mesh(_Handle):
         return _text("appg_mesh_warnings", self)
 
     @classmethod
-    def two_branch(cls, options=None):
-        """The two-branch prototype (paper Fig. 1a); `options` a PrototypeOptions (None: defaults)."""
-        return cls._prototype("appg_prototype_two_branch", options)
+    def prototype(cls, preset, options=None, monitor=None):
+        """One of the paper's prototypes (a Prototype); `options` a PrototypeOptions (None: the
+        defaults), `monitor` a Monitor for progress and cancel."""
+        options = options or PrototypeOptions.default()
+        return _make(cls, _MESH, "appg_prototype_build", int(preset), byref(options), _monitor(monitor))
 
     @classmethod
-    def multi_branch(cls, options=None):
-        return cls._prototype("appg_prototype_multi_branch", options)
+    def two_branch(cls, options=None, monitor=None):
+        """The two-branch prototype (paper Fig. 1a)."""
+        return cls.prototype(Prototype.TWO_BRANCH, options, monitor)
 
     @classmethod
-    def multi_level(cls, options=None):
-        return cls._prototype("appg_prototype_multi_level", options)
+    def multi_branch(cls, options=None, monitor=None):
+        return cls.prototype(Prototype.MULTI_BRANCH, options, monitor)
 
     @classmethod
-    def load(cls, path):
-        """A mesh read from an .obj, .ply or .stl file."""
-        return _make(cls, _MESH, "appg_mesh_load", os.fsencode(path))
+    def multi_level(cls, options=None, monitor=None):
+        return cls.prototype(Prototype.MULTI_LEVEL, options, monitor)
+
+    @classmethod
+    def load(cls, path, options=None):
+        """A mesh read from an .obj, .ply or .stl file; `options` a MeshOptions (unit, weld)."""
+        return _make(cls, _MESH, "appg_mesh_load", os.fsencode(path), _ref(options))
 
     def save(self, path):
         """Writes the mesh as .obj, .ply or .stl, by the extension of `path`."""
         _call("appg_mesh_save", self, os.fsencode(path))
 
-    @classmethod
-    def _prototype(cls, name, options):
-        options = options or PrototypeOptions.default()
-        return _make(cls, _MESH, name, byref(options))
 
+
+def _ref(options):
+    """A pointer to an options struct, or NULL for the library's defaults."""
+    return None if options is None else byref(options)
+
+
+class Monitor:
+    """Progress and cancel for one long call: `progress(stage, name, fraction)` (fraction 0 as a
+    stage starts, up to 1 within it) and a CancelToken; pass it as `monitor=`. An exception the
+    callback raises cancels the call, and `check()` re-raises it after the call."""
+
+    def __init__(self, progress=None, cancel=None):
+        self.progress, self.cancel, self.raised = progress, cancel, []
+        self._callback = PROGRESS_FN(self._report)  # kept alive as long as the monitor
+        self.struct = _Monitor(self._callback, None, cancel._ptr if cancel is not None else None)
+
+    def _report(self, _userdata, stage, name, fraction):
+        if self.progress is None or self.raised:
+            return
+        try:
+            self.progress(stage, name.decode("utf-8"), fraction)
+        except BaseException as e:  # noqa: B036 -- must not unwind through the library
+            self.raised.append(e)
+            if self.cancel is not None:
+                self.cancel.cancel()
+
+    def check(self):
+        if self.raised:
+            raise self.raised[0]
+
+
+def _monitor(monitor):
+    return None if monitor is None else byref(monitor.struct)
 
 
 def _make(cls, ptr_type, name, *args, keep=()):
@@ -653,10 +728,10 @@ class HeatSolver(_Handle):
 
     _free = "appg_heat_solver_free"
 
-    def __init__(self, mesh, options=None):
+    def __init__(self, mesh, options=None, monitor=None):
         options = options or HeatOptions.default()
         out = _SOLVER()
-        _call("appg_heat_solver_new", mesh, byref(options), byref(out))
+        _call("appg_heat_solver_new", mesh, byref(options), _monitor(monitor), byref(out))
         super().__init__(out)
         self._n = mesh.n_vertices
 
@@ -667,11 +742,11 @@ class HeatSolver(_Handle):
         _call("appg_heat_solver_distance", self, s, ns, buf, self._n, byref(n))
         return data[: n.value]
 
-    def layer_field(self, ends, options=None):
+    def layer_field(self, ends, options=None, monitor=None):
         """The field from `ends`' source to its sinks (FieldOptions; default: equalised, 20 mm
         layers, as the pipeline)."""
         options = options or FieldOptions.default()
-        return _make(LayerField, _FIELD, "appg_heat_solver_layer_field", self, ends, byref(options), keep=(ends,))
+        return _make(LayerField, _FIELD, "appg_heat_solver_layer_field", self, ends, byref(options), _monitor(monitor), keep=(ends,))
 
 
 class LayerField(_Handle):
@@ -705,17 +780,17 @@ class Layers(_Handle):
     _free = "appg_layers_free"
 
     @classmethod
-    def slice(cls, mesh, field, options=None):
+    def slice(cls, mesh, field, options=None, monitor=None):
         """The layers of a LayerField, at the interval it resolved."""
         options = options or SliceOptions.default()
-        return _make(cls, _LAYERS, "appg_layers_slice", mesh, field, byref(options), keep=(mesh, field))
+        return _make(cls, _LAYERS, "appg_layers_slice", mesh, field, byref(options), _monitor(monitor), keep=(mesh, field))
 
     @classmethod
-    def slice_values(cls, mesh, values, interval, options=None):
+    def slice_values(cls, mesh, values, interval, options=None, monitor=None):
         """The layers of any per-vertex field `values` (e.g. an edited LayerField.values()) every `interval`."""
         options = options or SliceOptions.default()
         f, nf = _doubles(values)
-        return _make(cls, _LAYERS, "appg_layers_slice_values", mesh, f, nf, interval, byref(options), keep=(mesh,))
+        return _make(cls, _LAYERS, "appg_layers_slice_values", mesh, f, nf, interval, byref(options), _monitor(monitor), keep=(mesh,))
 
     @property
     def n_curves(self):
@@ -813,11 +888,27 @@ class Order(_Handle):
     def lfs(cls, graph, layers):
         return _make(cls, _ORDER, "appg_order_lfs", graph, layers, keep=(graph, layers))
 
+    @classmethod
+    def from_branches(cls, graph, layers, branches, rules=None):
+        """The order printing `branches` (branch indices, as a designer edits them) one after the
+        other, each bottom-up; refused (TOPOLOGY) when not valid by `rules` (OrderRules)."""
+        b, nb = _uints(branches)
+        rules = OrderRules.PRINTABLE if rules is None else rules
+        return _make(cls, _ORDER, "appg_order_from_branches", graph, layers, b, nb, int(rules), keep=(graph, layers))
+
     @staticmethod
-    def validate(graph, curves):
-        """Raises AppgError (TOPOLOGY) naming the position at fault unless `curves` is a valid order."""
+    def validate(graph, curves, rules=None):
+        """Raises AppgError (TOPOLOGY) naming the position at fault unless `curves` is valid by
+        `rules` (OrderRules.PRINTABLE, what every stage requires, or PAPER; default PAPER)."""
         c, nc = _uints(curves)
-        _call("appg_order_validate", graph, c, nc)
+        _call("appg_order_validate", graph, c, nc, int(OrderRules.PAPER if rules is None else rules))
+
+    @staticmethod
+    def next_curves(graph, prefix, rules=None):
+        """The curves that may be printed right after `prefix` by `rules` (default PRINTABLE)."""
+        c, nc = _uints(prefix)
+        rules = OrderRules.PRINTABLE if rules is None else rules
+        return _read("appg_order_next", graph, _UINT32, c_uint32, c, nc, int(rules))
 
     def curves(self):
         return _read("appg_order_curves", self, _UINT32, c_uint32)
@@ -837,10 +928,10 @@ class Lattice(_Handle):
 
     _free = "appg_lattice_free"
 
-    def __init__(self, layers, graph, order, options=None, mesh=None):
+    def __init__(self, layers, graph, order, options=None, mesh=None, monitor=None):
         options = options or LatticeOptions.default()
         out = _LATTICE()
-        _call("appg_lattice_build", mesh, layers, graph, order, byref(options), byref(out))
+        _call("appg_lattice_build", mesh, layers, graph, order, byref(options), _monitor(monitor), byref(out))
         super().__init__(out)
         self._keep = (layers, graph, order)
 
@@ -865,10 +956,10 @@ class Path(_Handle):
 
     _free = "appg_path_free"
 
-    def __init__(self, lattice, graph, layers, options=None):
+    def __init__(self, lattice, graph, layers, options=None, monitor=None):
         options = options or PathOptions.default()
         out = _PATH()
-        _call("appg_path_build", lattice, graph, layers, byref(options), byref(out))
+        _call("appg_path_build", lattice, graph, layers, byref(options), _monitor(monitor), byref(out))
         super().__init__(out)
         self._keep = (lattice, graph, layers)
 
@@ -880,32 +971,25 @@ class Path(_Handle):
         (a CancelToken) is polled at each report: once set, from the callback or another thread,
         the run raises AppgError(CANCELLED) within the running stage. An exception the callback
         raises stops the run the same way and is re-raised."""
-        raised = []
         token = cancel if cancel is not None else CancelToken()
 
-        def report(_userdata, stage, name, fraction):
-            if progress is None or raised or not (fractions or fraction == 0.0):
-                return
-            try:
-                progress(stage, name.decode("utf-8"), *((fraction,) if fractions else ()))
-            except BaseException as e:  # noqa: B036 -- must not unwind through the library
-                raised.append(e)
-                token.cancel()
+        def report(stage, name, fraction):
+            if progress is not None and (fractions or fraction == 0.0):
+                progress(stage, name, *((fraction,) if fractions else ()))
 
-        callback = STAGE_PROGRESS_FN(report)
+        monitor = Monitor(report, token)
         text = None if options is None else json.dumps(options).encode("utf-8")
         try:
-            path = _make(cls, _PATH, "appg_pipeline_run_monitored", mesh, text, callback, None, token)
+            path = _make(cls, _PATH, "appg_pipeline_run", mesh, text, _monitor(monitor))
         except AppgError:
-            if raised:
-                raise raised[0] from None
+            monitor.check()
             raise
         finally:
             if cancel is None:
                 token.close()
-        if raised:
+        if monitor.raised:
             path.close()
-            raise raised[0]
+            monitor.check()
         return path
 
     def export(self, fmt, settings=None):

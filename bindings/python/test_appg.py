@@ -362,5 +362,89 @@ class ChainTest(BindingTest):
         self.assertRaisesAppg(Status.NULL_ARGUMENT, "is NULL", Graph, self.mesh, self.field, closed)
 
 
+class GrasshopperTest(BindingTest):
+    """What a Grasshopper component set needs: a monitor on every long stage, wires that must
+    belong together, one meaning of a valid order, and Rhino's meshes and units."""
+
+    @classmethod
+    def setUpClass(cls):
+        if REF is None:
+            return
+        cls.mesh = chain_prototype()
+        cls.other = chain_prototype()
+        cls.ends, cls.other_ends = Ends(cls.mesh), Ends(cls.other)
+        cls.solver = HeatSolver(cls.mesh)
+        cls.field = cls.solver.layer_field(cls.ends)
+        cls.layers = Layers.slice(cls.mesh, cls.field)
+        cls.graph = Graph(cls.mesh, cls.field.values(), cls.layers)
+
+    @classmethod
+    def tearDownClass(cls):
+        # Closed here, not left to interpreter shutdown, which need not run __del__.
+        for name in ("graph", "layers", "field", "solver", "other_ends", "ends", "other", "mesh"):
+            handle = cls.__dict__.get(name)
+            if handle is not None:
+                handle.close()
+
+    def test_every_long_stage_alone_reports_and_cancels(self):
+        def cancelling(name):
+            token = appg.CancelToken()
+            seen = []
+
+            def report(stage, got, fraction):
+                self.assertEqual((stage, got), (0, name))
+                seen.append(fraction)
+                if fraction > 0:
+                    token.cancel()
+
+            return appg.Monitor(report, token), seen
+
+        options = appg.PrototypeOptions.default()
+        options.resolution.value = one("chain.segments")
+        calls = [
+            ("prototype", lambda m: Mesh.two_branch(options, monitor=m)),
+            ("heat method: precompute", lambda m: HeatSolver(self.mesh, monitor=m)),
+            ("heat method: layer field", lambda m: self.solver.layer_field(self.ends, monitor=m)),
+            ("slicing", lambda m: Layers.slice(self.mesh, self.field, monitor=m)),
+        ]
+        for name, call in calls:
+            monitor, seen = cancelling(name)
+            self.assertRaisesAppg(Status.CANCELLED, "cancelled", call, monitor)
+            self.assertTrue(seen[0] == 0.0 and 0 < seen[-1] < 1, (name, seen))
+
+    def test_wires_from_another_chain_are_refused_by_name(self):
+        self.assertRaisesAppg(
+            Status.INVALID_ARGUMENT, "the ends were chosen on another mesh than the heat solver's", self.solver.layer_field, self.other_ends
+        )
+        self.assertRaisesAppg(Status.INVALID_ARGUMENT, "the layer field was solved on another mesh", Layers.slice, self.other, self.field)
+        order = Order.lfs(self.graph, self.layers)
+        # One meaning of valid: printable for every stage, not the paper's order.
+        Order.validate(self.graph, list(order.curves()), appg.OrderRules.PRINTABLE)
+        self.assertRaisesAppg(Status.TOPOLOGY, "Criteria 1", Order.validate, self.graph, list(order.curves()), appg.OrderRules.PAPER)
+        with self.layers.adjust(self.graph, order) as adjusted, Lattice(adjusted, self.graph, order) as lattice:
+            self.assertRaisesAppg(
+                Status.INVALID_ARGUMENT, "the lattice was built from other layers than this path's", Path, lattice, self.graph, self.layers
+            )
+        self.assertRaisesAppg(Status.INVALID_ARGUMENT, "the layers were not adjusted", Lattice, self.layers, self.graph, order)
+        swapped = Order.from_branches(self.graph, self.layers, [0, 2, 1], appg.OrderRules.PAPER)
+        self.assertEqual(len(swapped.curves()), self.graph.n_curves)
+        self.assertEqual(list(Order.next_curves(self.graph, [])), [list(swapped.curves())[0]])
+
+    def test_a_mesh_in_metres_with_rhino_triangles_and_a_seam(self):
+        positions = self.mesh.positions()
+        triangles = self.mesh.triangles()
+        metres = [c / 1000.0 for c in positions]
+        quads = [v for t in range(0, len(triangles), 3) for v in (triangles[t], triangles[t + 1], triangles[t + 2], triangles[t + 2])]
+        options = appg.MeshOptions.default()
+        options.unit = appg.LengthUnit.METRE
+        with Mesh(metres, quads, [4] * (len(triangles) // 3), options) as m:
+            self.assertEqual(m.n_triangles, self.mesh.n_triangles)
+            self.assertLess(max(abs(a - b) for a, b in zip(m.positions(), metres)), 1e-12)
+            with Path.pipeline(m) as a, Path.pipeline(self.mesh) as b:
+                xa, xb = a.visits_xyz(), b.visits_xyz()
+                self.assertEqual(len(xa), len(xb))
+                self.assertLess(max(abs(p * 1000.0 - q) for pa, pb in zip(xa, xb) for p, q in zip(pa, pb)), 1e-6)
+
+
 if __name__ == "__main__":
     unittest.main(verbosity=1)

@@ -1,21 +1,30 @@
 //! `appg prototype`: the paper's three input meshes (Fig. 1), written to a mesh file.
 
 use appg::mesh::io::{write_obj, write_ply, write_stl};
-use appg::prototype::{self, PrototypeOptions, Resolution};
+use appg::options::Vocabulary;
+use appg::prototype::{Preset, PrototypeOptions, Resolution};
 use appg::{Error, Mesh, Result};
-use clap::{Args, ValueEnum};
+use clap::Args;
 use std::path::{Path, PathBuf};
 
-#[derive(Clone, Copy, ValueEnum)]
-pub enum Kind {
-    TwoBranch,
-    MultiBranch,
-    MultiLevel,
+/// The presets' names on the command line: the library's, written with dashes.
+fn preset_names() -> Vec<String> {
+    Preset::ALL.iter().map(|p| p.name().replace('_', "-")).collect()
+}
+
+fn parse_preset(name: &str) -> std::result::Result<Preset, String> {
+    Preset::ALL
+        .iter()
+        .copied()
+        .find(|p| p.name().replace('_', "-") == name)
+        .ok_or_else(|| format!("{name:?} is not a prototype: give one of {}", preset_names().join(", ")))
 }
 
 #[derive(Args)]
 pub struct PrototypeArgs {
-    kind: Kind,
+    /// two-branch, multi-branch or multi-level.
+    #[arg(value_parser = parse_preset)]
+    kind: Preset,
     /// Height (mm).
     #[arg(long)]
     height: Option<f64>,
@@ -49,15 +58,6 @@ fn options(args: &PrototypeArgs) -> PrototypeOptions {
     }
 }
 
-/// The prototype `kind`.
-pub fn build(kind: Kind, options: &PrototypeOptions) -> Result<Mesh> {
-    match kind {
-        Kind::TwoBranch => prototype::two_branch(options),
-        Kind::MultiBranch => prototype::multi_branch(options),
-        Kind::MultiLevel => prototype::multi_level(options),
-    }
-}
-
 /// Writes `mesh` in the format its extension names.
 pub fn write_mesh(mesh: &Mesh, path: &Path) -> Result<()> {
     match path
@@ -77,7 +77,7 @@ pub fn write_mesh(mesh: &Mesh, path: &Path) -> Result<()> {
 }
 
 pub fn run(args: &PrototypeArgs) -> Result<()> {
-    let mesh = build(args.kind, &options(args))?;
+    let mesh = args.kind.build(&options(args), &appg::monitor::Monitor::none())?;
     write_mesh(&mesh, &args.out)?;
     println!(
         "{}: {} vertices, {} triangles, {} boundary loops",

@@ -1,11 +1,10 @@
 //! `appg run` and `appg demo`: the whole pipeline, every export, the summary.
 
 use super::progress::Progress;
-use super::prototype::{build, Kind};
 use super::{outputs, summary};
 use appg::export::settings::ExportSettings;
 use appg::pipeline::{run_monitored, PipelineOptions};
-use appg::prototype::PrototypeOptions;
+use appg::prototype::{Preset, PrototypeOptions};
 use appg::{Mesh, Result};
 use std::path::Path;
 
@@ -46,7 +45,7 @@ pub fn run(
 /// The README's main job: the 700 mm two-branch prototype with every default.
 pub fn demo(out: &Path, progress: &Progress) -> Result<()> {
     progress.note("building the two-branch prototype (700 mm)");
-    let mesh = build(Kind::TwoBranch, &PrototypeOptions::default())?;
+    let mesh = Preset::TwoBranch.build(&PrototypeOptions::default(), &appg::monitor::Monitor::none())?;
     std::fs::create_dir_all(out).map_err(|e| appg::Error::Io {
         path: out.display().to_string(),
         message: format!("cannot create the output directory: {e}"),

@@ -12,7 +12,7 @@
 mod orientation;
 mod seam;
 
-use crate::dfs::{validate_flagged, Order};
+use crate::dfs::{check, Order, OrderRules};
 use crate::error::{Error, Result};
 use crate::graph_gen::CurveGraph;
 use crate::slicing::Layers;
@@ -37,8 +37,8 @@ pub fn adjust(layers: &Layers, graph: &CurveGraph, order: &Order) -> Result<Laye
             )));
         }
     }
-    // A valid order prints every curve after its reference.
-    validate_flagged(graph, &order.curves, &order.jumps)?;
+    // A printable order prints every curve after its reference.
+    check(graph, &order.curves, OrderRules::Printable)?;
     let mut out = layers.clone();
     let (mut flipped, mut open) = (0usize, 0usize);
     for &c in &order.curves {

@@ -2,21 +2,26 @@
 //!
 //! Contract shared with CurveAdjust, Lattice and Path: fields may be added, none renamed.
 //!
-//! Criteria, as checked by [`validate`]:
-//! - Criteria 2: a curve is printed only after all its lower neighbours. On a tree that is the one
-//!   layer beneath; at a merge of a cyclic graph it is every layer merging into it.
-//! - Criteria 1: consecutive curves are adjacent, except at a jump. A jump (a travel move) is allowed
-//!   only where continuous printing is impossible: when the curve just printed has no upper
-//!   neighbour that could be printed next (all are printed, or wait for another lower neighbour).
-//!   [`validate_flagged`] instead allows jumps exactly at the positions a caller flags, as LFS needs.
+//! Criteria, as checked by [`check`] with its [`OrderRules`]:
+//! - Criteria 2 (`Printable`): a curve is printed only after all its lower neighbours. On a tree
+//!   that is the one layer beneath; at a merge of a cyclic graph it is every layer merging into it.
+//!   Both DFS and LFS satisfy it, and it is what every later stage requires.
+//! - Criteria 1 (`Paper`, with Criteria 2): consecutive curves are adjacent, except at a jump. A
+//!   jump (a travel move) is allowed only where continuous printing is impossible: when the curve
+//!   just printed has no upper neighbour that could be printed next (all are printed, or wait for
+//!   another lower neighbour). The paper's DFS satisfies it; LFS does not.
+//!
+//! Branch-level editing ([`editing`]): an order given as a sequence of branches, and the curves
+//! that may come next after a prefix.
 
 mod depth_first;
+pub mod editing;
 mod layer_first;
 mod validate;
 
 pub use depth_first::dfs;
 pub use layer_first::lfs;
-pub use validate::{validate, validate_flagged, OrderViolation};
+pub use validate::{check, validate, OrderRules, OrderViolation};
 
 use crate::error::{Error, Result};
 use crate::graph_gen::CurveGraph;
@@ -142,25 +147,21 @@ mod tests {
         let travel = (layers.curves[a as usize].centre - layers.curves[b as usize].centre).norm();
         assert!((order.jump_travel - travel).abs() < 1e-9);
         validate(&g, &order.curves).unwrap();
-        validate_flagged(&g, &order.curves, &order.jumps).unwrap();
+        check(&g, &order.curves, OrderRules::Printable).unwrap();
     }
 
     #[test]
-    fn lfs_is_valid_with_its_jumps_flagged_but_not_by_the_strict_rule() {
+    fn lfs_is_printable_but_not_the_papers_order() {
         let (layers, g) = u_tube();
         let order = lfs(&g, &layers).unwrap();
-        validate_flagged(&g, &order.curves, &order.jumps).unwrap();
+        check(&g, &order.curves, OrderRules::Printable).unwrap();
         assert!(order.jumps.len() > 2);
         let dfs_travel = dfs(&g, &layers).unwrap().jump_travel;
         assert!(order.jump_travel > 2.0 * dfs_travel);
         // Its first sideways step leaves an arm that could have gone on upward.
         let first = order.jumps[0];
         match validate(&g, &order.curves) {
-            Err(OrderViolation::Disconnected {
-                position,
-                could_continue_to: Some(_),
-                ..
-            }) => {
+            Err(OrderViolation::Disconnected { position, .. }) => {
                 assert_eq!(position, first)
             }
             other => panic!("expected a Criteria 1 violation, got {other:?}"),
@@ -203,10 +204,6 @@ mod tests {
             validate(&g, &out),
             Err(OrderViolation::OutOfRange { position: 0, curve: 99 })
         );
-        assert!(matches!(
-            validate_flagged(&g, &good, &[0]),
-            Err(OrderViolation::BadJumpFlag { .. })
-        ));
     }
 
     #[test]

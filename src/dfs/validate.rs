@@ -1,9 +1,41 @@
 //! The order validator: the first violation of the permutation, Criteria 2 or Criteria 1.
+//!
+//! "Valid" has one meaning per [`OrderRules`], the same in every stage that is given an order:
+//! `Printable` (Criteria 2: every curve after the curves beneath it, so every layer is printed
+//! on what is already there) is what curve adjustment, the lattice and the path need, and both
+//! library orders (DFS and LFS) satisfy it; `Paper` adds Criteria 1 (jump only where the curve
+//! just printed cannot continue), which the paper's DFS satisfies and LFS does not.
 
 use crate::error::Error;
 use crate::graph_gen::CurveGraph;
-use serde::Serialize;
+use crate::options::Vocabulary;
+use serde::{Deserialize, Serialize};
 use std::fmt;
+
+/// Which rules an order is checked against.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum OrderRules {
+    /// Every curve once, each after the curves beneath it (Criteria 2).
+    #[default]
+    Printable,
+    /// Printable, and consecutive curves adjacent unless the curve just printed cannot continue
+    /// (Criteria 1 and 2: the paper's DFS).
+    Paper,
+}
+
+impl Vocabulary for OrderRules {
+    const ALL: &'static [Self] = &[OrderRules::Printable, OrderRules::Paper];
+    const WHAT: &'static str = "set of order rules";
+}
+
+/// Checks `order` against `rules`; the first violation.
+pub fn check(graph: &CurveGraph, order: &[u32], rules: OrderRules) -> Result<(), OrderViolation> {
+    match rules {
+        OrderRules::Printable => check_common(graph, order).map(|_| ()),
+        OrderRules::Paper => validate(graph, order),
+    }
+}
 
 /// Why an order is not a valid printing order; positions index the order.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -17,17 +49,14 @@ pub enum OrderViolation {
     Repeated { position: usize, curve: u32, first: usize },
     /// Criteria 2: `curve` comes before its lower neighbour `lower`.
     Unsupported { position: usize, curve: u32, lower: u32 },
-    /// Criteria 1: `curve` does not follow `previous` along an edge, and the jump is not allowed:
-    /// `previous` could have continued to `could_continue_to` (strict rule), or the jump is not
-    /// flagged (`could_continue_to` is `None`).
+    /// Criteria 1: `curve` does not follow `previous` along an edge, though `previous` could have
+    /// continued to `could_continue_to`.
     Disconnected {
         position: usize,
         previous: u32,
         curve: u32,
-        could_continue_to: Option<u32>,
+        could_continue_to: u32,
     },
-    /// A flagged jump position outside `1..len`.
-    BadJumpFlag { flag: usize, len: usize },
     /// The graph itself is inconsistent (neighbour lists of the wrong size or out of range).
     InvalidGraph(String),
 }
@@ -59,15 +88,9 @@ impl fmt::Display for OrderViolation {
             } => {
                 write!(
                     f,
-                    "Criteria 1, position {position}: curve {curve} is not adjacent to curve {previous}"
-                )?;
-                match could_continue_to {
-                    Some(u) => write!(f, ", which could have continued to curve {u}"),
-                    None => write!(f, " and the jump is not flagged"),
-                }
-            }
-            OrderViolation::BadJumpFlag { flag, len } => {
-                write!(f, "flagged jump at position {flag} is outside 1..{len}")
+                    "Criteria 1, position {position}: curve {curve} is not adjacent to curve {previous}, which could \
+                     have continued to curve {could_continue_to}"
+                )
             }
             OrderViolation::InvalidGraph(m) => write!(f, "inconsistent graph: {m}"),
         }
@@ -98,34 +121,7 @@ pub fn validate(graph: &CurveGraph, order: &[u32]) -> Result<(), OrderViolation>
                 position: i,
                 previous: a,
                 curve: b,
-                could_continue_to: Some(u),
-            });
-        }
-    }
-    Ok(())
-}
-
-/// Checks `order` against both criteria; jumps allowed exactly at the positions in `jumps`.
-pub fn validate_flagged(graph: &CurveGraph, order: &[u32], jumps: &[usize]) -> Result<(), OrderViolation> {
-    check_common(graph, order)?;
-    let mut flagged = vec![false; order.len()];
-    for &j in jumps {
-        if j == 0 || j >= order.len() {
-            return Err(OrderViolation::BadJumpFlag {
-                flag: j,
-                len: order.len(),
-            });
-        }
-        flagged[j] = true;
-    }
-    for i in 1..order.len() {
-        let (a, b) = (order[i - 1], order[i]);
-        if !flagged[i] && !graph.is_adjacent(a, b) {
-            return Err(OrderViolation::Disconnected {
-                position: i,
-                previous: a,
-                curve: b,
-                could_continue_to: None,
+                could_continue_to: u,
             });
         }
     }

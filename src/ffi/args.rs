@@ -1,5 +1,7 @@
-//! Checked conversions of C arguments: every pointer is checked before use, and outputs are
-//! prepared first and written last, so a failing call leaves them untouched.
+//! Checked conversions of C arguments: every pointer is checked before use. Outputs are taken
+//! first and cleared as they are taken (NULL handles, zero values and lengths), then written
+//! last: a failing call leaves every output it was given cleared, never a stale handle a host
+//! might free twice.
 
 use super::error::{Failure, FfiResult};
 use super::status::appg_status;
@@ -73,15 +75,32 @@ pub(crate) unsafe fn string<'a>(p: *const c_char, name: &str) -> FfiResult<&'a s
     })
 }
 
-/// An output slot for one value, written only once the call has succeeded.
+/// What an output holds after a failed call.
+pub(crate) trait Cleared {
+    const CLEARED: Self;
+}
+
+impl<T> Cleared for *mut T {
+    const CLEARED: Self = std::ptr::null_mut();
+}
+
+macro_rules! cleared_zero {
+    ($($t:ty),*) => { $(impl Cleared for $t { const CLEARED: Self = 0 as $t; })* };
+}
+cleared_zero!(usize, u32, i64, f64);
+
+/// An output slot for one value: cleared now (so it is cleared should the call fail), written
+/// with the result once the call has succeeded.
 ///
 /// # Safety
 /// `p` is NULL or valid for writing one `T`.
-pub(crate) unsafe fn output<'a, T>(p: *mut T, name: &str) -> FfiResult<&'a mut MaybeUninit<T>> {
+pub(crate) unsafe fn output<'a, T: Cleared>(p: *mut T, name: &str) -> FfiResult<&'a mut MaybeUninit<T>> {
     if !p.is_aligned() {
         return Err(misaligned(name));
     }
-    p.cast::<MaybeUninit<T>>().as_mut().ok_or_else(|| null(name))
+    let slot = p.cast::<MaybeUninit<T>>().as_mut().ok_or_else(|| null(name))?;
+    slot.write(T::CLEARED);
+    Ok(slot)
 }
 
 /// Stores a new handle in an output slot.
@@ -90,7 +109,7 @@ pub(crate) fn put_handle<T>(out: &mut MaybeUninit<*mut T>, value: T) {
 }
 
 /// A caller buffer `(buf, capacity, len)`: `*len` receives the needed element count, `buf` the
-/// elements when `capacity` is enough.
+/// elements when `capacity` is enough; `*len` is 0 after any other failure.
 pub(crate) struct Buffer<'a, T> {
     buf: *mut T,
     capacity: usize,

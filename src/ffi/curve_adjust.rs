@@ -5,6 +5,7 @@ use super::error::{appg_error, guard};
 use super::graph::appg_graph;
 use super::layers::appg_layers;
 use super::order::appg_order;
+use super::origin::{belongs, Origin};
 use super::status::appg_status;
 use crate::curve_adjust;
 
@@ -24,14 +25,28 @@ pub unsafe extern "C" fn appg_layers_adjust(
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
+        let out = output(out, "out")?;
         let layers = input(layers, "layers")?;
         let graph = input(graph, "graph")?;
         let order = input(order, "order")?;
-        let out = output(out, "out")?;
+        belongs(
+            graph.origin.layers,
+            layers.origin.id,
+            "the graph was built from other layers than these",
+        )?;
+        belongs(
+            order.origin.graph,
+            graph.origin.id,
+            "the order was made on another graph than this one",
+        )?;
         put_handle(
             out,
             appg_layers {
                 layers: curve_adjust::adjust(&layers.layers, &graph.graph, &order.order)?,
+                origin: Origin::on(&layers.origin)
+                    .layers(layers.origin.id)
+                    .graph(graph.origin.id)
+                    .order(order.origin.id),
             },
         );
         Ok(())

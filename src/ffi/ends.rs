@@ -4,6 +4,7 @@
 use super::args::{fill, fill2, fill_str, flatten, input, output, put_handle, slice, Buffer};
 use super::error::{appg_error, free_handle, guard, Failure};
 use super::mesh::appg_mesh;
+use super::origin::Origin;
 use super::status::appg_status;
 use crate::mesh::{EndsOptions, SourceSelection, SourceSinks};
 use libc::c_char;
@@ -11,6 +12,7 @@ use libc::c_char;
 /// The chosen source and sinks as vertex sets. Immutable; shareable between threads.
 pub struct appg_ends {
     pub(crate) ends: SourceSinks,
+    pub(crate) origin: Origin,
 }
 
 /// Chooses the source and sinks of `mesh`.
@@ -34,18 +36,27 @@ pub unsafe extern "C" fn appg_ends_select(
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
+        let out = output(out, "out")?;
         let mesh = input(mesh, "mesh")?;
         let source_vertices = slice(source_vertices, n_source_vertices, "source_vertices")?;
         let sink_vertices = slice(sink_vertices, n_sink_vertices, "sink_vertices")?;
-        let out = output(out, "out")?;
         let selection = match (source_loop, source_vertices.is_empty()) {
             (-1, true) => SourceSelection::Auto,
             (-1, false) => SourceSelection::Vertices(source_vertices.to_vec()),
             (i, true) if i >= 0 => SourceSelection::Loop(i as usize),
+            (i, false) if i >= 0 => {
+                return Err(Failure::new(
+                    appg_status::InvalidArgument,
+                    format!(
+                        "source_loop {i} and {} source vertices: give one of them (source_loop -1 with the vertices)",
+                        source_vertices.len()
+                    ),
+                ))
+            }
             (i, _) => {
                 return Err(Failure::new(
                     appg_status::InvalidArgument,
-                    format!("source_loop {i}: give a loop index >= 0, or -1 for automatic or explicit source vertices"),
+                    format!("source_loop {i} is no loop: give a loop index >= 0, or -1 (the lowest loop, or the source vertices)"),
                 ))
             }
         };
@@ -57,6 +68,7 @@ pub unsafe extern "C" fn appg_ends_select(
             out,
             appg_ends {
                 ends: SourceSinks::select(&mesh.mesh, &options)?,
+                origin: Origin::on(&mesh.origin),
             },
         );
         Ok(())
@@ -80,8 +92,9 @@ pub unsafe extern "C" fn appg_ends_source(
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
+        let vertices_out = Buffer::new(vertices, capacity, len, "vertices")?;
         let ends = input(ends, "ends")?;
-        fill(Buffer::new(vertices, capacity, len, "vertices")?, &ends.ends.source)
+        fill(vertices_out, &ends.ends.source)
     })
 }
 
@@ -94,8 +107,9 @@ pub unsafe extern "C" fn appg_ends_source_loop(
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
+        let out_out = output(out, "out")?;
         let ends = input(ends, "ends")?;
-        output(out, "out")?.write(ends.ends.source_loop.map_or(-1, |l| l as i64));
+        out_out.write(ends.ends.source_loop.map_or(-1, |l| l as i64));
         Ok(())
     })
 }
@@ -115,9 +129,9 @@ pub unsafe extern "C" fn appg_ends_sinks(
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
-        let ends = input(ends, "ends")?;
         let vertices = Buffer::new(vertices, vertices_capacity, vertices_len, "vertices")?;
         let offsets = Buffer::new(offsets, offsets_capacity, offsets_len, "offsets")?;
+        let ends = input(ends, "ends")?;
         let (flat, starts) = flatten(&ends.ends.sinks)?;
         fill2(vertices, &flat, offsets, &starts)
     })
@@ -135,10 +149,8 @@ pub unsafe extern "C" fn appg_ends_warnings(
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
+        let text_out = Buffer::new(text, capacity, len, "text")?;
         let ends = input(ends, "ends")?;
-        fill_str(
-            Buffer::new(text, capacity, len, "text")?,
-            &ends.ends.warnings.join("\n"),
-        )
+        fill_str(text_out, &ends.ends.warnings.join("\n"))
     })
 }

@@ -46,7 +46,7 @@ impl Failure {
 
 impl From<Error> for Failure {
     fn from(e: Error) -> Failure {
-        Failure::new(appg_status::from(&e), e.to_string())
+        Failure::new(appg_status::from(&e), e.message())
     }
 }
 

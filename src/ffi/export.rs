@@ -59,6 +59,7 @@ pub unsafe extern "C" fn appg_path_export(
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
+        let out = output(out, "out")?;
         let path = input(path, "path")?;
         let format = ExportFormat::from_code(format).ok_or_else(|| {
             Failure::new(
@@ -70,7 +71,6 @@ pub unsafe extern "C" fn appg_path_export(
             )
         })?;
         let settings = settings(settings_json)?;
-        let out = output(out, "out")?;
         let input = ExportInput {
             path: &path.path,
             layers: None,
@@ -103,8 +103,9 @@ pub unsafe extern "C" fn appg_export_n_files(
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
+        let n_out = output(n, "n")?;
         let export = input(export, "export")?;
-        output(n, "n")?.write(export.files.len());
+        n_out.write(export.files.len());
         Ok(())
     })
 }
@@ -133,8 +134,8 @@ pub unsafe extern "C" fn appg_export_file_name(
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
-        let export = input(export, "export")?;
         let out = Buffer::new(name, capacity, len, "name")?;
+        let export = input(export, "export")?;
         fill_str(out, &file(export, index)?.name)
     })
 }
@@ -152,8 +153,8 @@ pub unsafe extern "C" fn appg_export_file_text(
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
-        let export = input(export, "export")?;
         let out = Buffer::new(text, capacity, len, "text")?;
+        let export = input(export, "export")?;
         fill_str(out, &file(export, index)?.text)
     })
 }

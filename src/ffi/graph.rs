@@ -4,6 +4,7 @@ use super::args::{fill, fill2, fill_json, fill_str, flatten, input, output, put_
 use super::error::{appg_error, free_handle, guard};
 use super::layers::appg_layers;
 use super::mesh::appg_mesh;
+use super::origin::{belongs, Origin};
 use super::status::appg_status;
 use crate::graph_gen::{self, CurveGraph, TopologyReport};
 use libc::c_char;
@@ -15,6 +16,7 @@ pub const APPG_NO_PARENT: u32 = u32::MAX;
 /// of mesh. Immutable; shareable between threads.
 pub struct appg_graph {
     pub(crate) graph: CurveGraph,
+    pub(crate) origin: Origin,
 }
 
 /// Builds the curve graph of `layers`, sliced from `field` (`n_field` values, one per vertex of
@@ -32,14 +34,20 @@ pub unsafe extern "C" fn appg_graph_build(
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
+        let out = output(out, "out")?;
         let mesh = input(mesh, "mesh")?;
         let field = slice(field, n_field, "field")?;
         let layers = input(layers, "layers")?;
-        let out = output(out, "out")?;
+        belongs(
+            layers.origin.mesh,
+            mesh.origin.id,
+            "the layers were sliced from another mesh than this one",
+        )?;
         put_handle(
             out,
             appg_graph {
                 graph: graph_gen::build(&mesh.mesh, field, &layers.layers)?,
+                origin: Origin::on(&mesh.origin).layers(layers.origin.id),
             },
         );
         Ok(())
@@ -60,8 +68,9 @@ pub unsafe extern "C" fn appg_graph_n_curves(
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
+        let out_out = output(out, "out")?;
         let graph = input(graph, "graph")?;
-        output(out, "out")?.write(graph.graph.n_curves);
+        out_out.write(graph.graph.n_curves);
         Ok(())
     })
 }
@@ -77,11 +86,9 @@ pub unsafe extern "C" fn appg_graph_edges(
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
+        let pairs_out = Buffer::new(pairs, capacity, len, "pairs")?;
         let graph = input(graph, "graph")?;
-        fill(
-            Buffer::new(pairs, capacity, len, "pairs")?,
-            graph.graph.edges.as_flattened(),
-        )
+        fill(pairs_out, graph.graph.edges.as_flattened())
     })
 }
 
@@ -95,8 +102,9 @@ pub unsafe extern "C" fn appg_graph_joints(
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
+        let curves_out = Buffer::new(curves, capacity, len, "curves")?;
         let graph = input(graph, "graph")?;
-        fill(Buffer::new(curves, capacity, len, "curves")?, &graph.graph.joints)
+        fill(curves_out, &graph.graph.joints)
     })
 }
 
@@ -115,9 +123,9 @@ pub unsafe extern "C" fn appg_graph_branches(
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
-        let graph = input(graph, "graph")?;
         let curves = Buffer::new(curves, curves_capacity, curves_len, "curves")?;
         let offsets = Buffer::new(offsets, offsets_capacity, offsets_len, "offsets")?;
+        let graph = input(graph, "graph")?;
         let (flat, starts) = flatten(graph.graph.branches.iter().map(|b| &b.curves))?;
         fill2(curves, &flat, offsets, &starts)
     })
@@ -134,6 +142,7 @@ pub unsafe extern "C" fn appg_graph_branch_parents(
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
+        let parents_out = Buffer::new(parents, capacity, len, "parents")?;
         let graph = input(graph, "graph")?;
         let parents_of: Vec<u32> = graph
             .graph
@@ -141,7 +150,7 @@ pub unsafe extern "C" fn appg_graph_branch_parents(
             .iter()
             .map(|b| b.parent.unwrap_or(APPG_NO_PARENT))
             .collect();
-        fill(Buffer::new(parents, capacity, len, "parents")?, &parents_of)
+        fill(parents_out, &parents_of)
     })
 }
 
@@ -156,11 +165,9 @@ pub unsafe extern "C" fn appg_graph_curve_paths(
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
+        let paths_out = Buffer::new(paths, capacity, len, "paths")?;
         let graph = input(graph, "graph")?;
-        fill(
-            Buffer::new(paths, capacity, len, "paths")?,
-            graph.graph.curve_path.as_flattened(),
-        )
+        fill(paths_out, graph.graph.curve_path.as_flattened())
     })
 }
 
@@ -178,9 +185,9 @@ pub unsafe extern "C" fn appg_graph_cycles(
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
-        let graph = input(graph, "graph")?;
         let curves = Buffer::new(curves, curves_capacity, curves_len, "curves")?;
         let offsets = Buffer::new(offsets, offsets_capacity, offsets_len, "offsets")?;
+        let graph = input(graph, "graph")?;
         let (flat, starts) = flatten(&graph.graph.cycles)?;
         fill2(curves, &flat, offsets, &starts)
     })
@@ -198,11 +205,9 @@ pub unsafe extern "C" fn appg_graph_report_json(
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
+        let json_out = Buffer::new(json, capacity, len, "json")?;
         let graph = input(graph, "graph")?;
-        fill_json(
-            Buffer::new(json, capacity, len, "json")?,
-            &TopologyReport::new(&graph.graph),
-        )
+        fill_json(json_out, &TopologyReport::new(&graph.graph))
     })
 }
 
@@ -216,10 +221,8 @@ pub unsafe extern "C" fn appg_graph_warnings(
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
+        let text_out = Buffer::new(text, capacity, len, "text")?;
         let graph = input(graph, "graph")?;
-        fill_str(
-            Buffer::new(text, capacity, len, "text")?,
-            &graph.graph.warnings.join("\n"),
-        )
+        fill_str(text_out, &graph.graph.warnings.join("\n"))
     })
 }

@@ -5,6 +5,8 @@ use super::ends::appg_ends;
 use super::error::{appg_error, free_handle, guard, guard_options};
 use super::mesh::appg_mesh;
 use super::mirror::{code, codes, flag, tagged, Mirror, Tagged};
+use super::monitor::{appg_monitor, stage};
+use super::origin::{belongs, Origin};
 use super::status::appg_status;
 use crate::heat_method::{FieldKind, FieldOptions, HeatBoundary, HeatOptions, HeatSolver, LayerField};
 use libc::c_char;
@@ -115,11 +117,13 @@ pub extern "C" fn appg_field_options_default() -> appg_field_options {
 /// one solver at once.
 pub struct appg_heat_solver {
     solver: HeatSolver,
+    origin: Origin,
 }
 
 /// A layer field: one value per vertex (mm, 0 on the source) with per-sink figures. Immutable.
 pub struct appg_layer_field {
     pub(crate) field: LayerField,
+    pub(crate) origin: Origin,
 }
 
 /// Builds the operators and factorises the heat and Poisson systems of `mesh` (the expensive
@@ -132,17 +136,21 @@ pub struct appg_layer_field {
 pub unsafe extern "C" fn appg_heat_solver_new(
     mesh: *const appg_mesh,
     options: *const appg_heat_options,
+    monitor: *const appg_monitor,
     out: *mut *mut appg_heat_solver,
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
+        let out = output(out, "out")?;
         let mesh = input(mesh, "mesh")?;
         let options = input(options, "options")?.checked()?;
-        let out = output(out, "out")?;
         put_handle(
             out,
             appg_heat_solver {
-                solver: HeatSolver::new(&mesh.mesh, &options)?,
+                solver: stage(monitor, "heat method: precompute", |m| {
+                    HeatSolver::new_monitored(&mesh.mesh, &options, m)
+                })?,
+                origin: Origin::on(&mesh.origin),
             },
         );
         Ok(())
@@ -172,9 +180,9 @@ pub unsafe extern "C" fn appg_heat_solver_distance(
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
+        let mut out = Buffer::new(distance, capacity, len, "distance")?;
         let solver = input(solver, "solver")?;
         let sources = slice(sources, n_sources, "sources")?;
-        let mut out = Buffer::new(distance, capacity, len, "distance")?;
         out.require(solver.solver.n_vertices())?;
         fill(out, &solver.solver.distance(sources)?)
     })
@@ -191,18 +199,27 @@ pub unsafe extern "C" fn appg_heat_solver_layer_field(
     solver: *const appg_heat_solver,
     ends: *const appg_ends,
     options: *const appg_field_options,
+    monitor: *const appg_monitor,
     out: *mut *mut appg_layer_field,
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
+        let out = output(out, "out")?;
         let solver = input(solver, "solver")?;
         let ends = input(ends, "ends")?;
         let options = input(options, "options")?.checked()?;
-        let out = output(out, "out")?;
+        belongs(
+            ends.origin.mesh,
+            solver.origin.mesh,
+            "the ends were chosen on another mesh than the heat solver's",
+        )?;
         put_handle(
             out,
             appg_layer_field {
-                field: solver.solver.layer_field(&ends.ends, &options)?,
+                field: stage(monitor, "heat method: layer field", |m| {
+                    solver.solver.layer_field_monitored(&ends.ends, &options, m)
+                })?,
+                origin: Origin::on(&solver.origin),
             },
         );
         Ok(())
@@ -218,8 +235,9 @@ pub unsafe extern "C" fn appg_layer_field_interval(
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
+        let interval_out = output(interval, "interval")?;
         let field = input(field, "field")?;
-        output(interval, "interval")?.write(field.field.layer_interval);
+        interval_out.write(field.field.layer_interval);
         Ok(())
     })
 }
@@ -242,8 +260,9 @@ pub unsafe extern "C" fn appg_layer_field_values(
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
+        let values_out = Buffer::new(values, capacity, len, "values")?;
         let field = input(field, "field")?;
-        fill(Buffer::new(values, capacity, len, "values")?, &field.field.values)
+        fill(values_out, &field.field.values)
     })
 }
 
@@ -258,8 +277,9 @@ pub unsafe extern "C" fn appg_layer_field_sink_values(
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
+        let values_out = Buffer::new(values, capacity, len, "values")?;
         let field = input(field, "field")?;
-        fill(Buffer::new(values, capacity, len, "values")?, &field.field.sink_values)
+        fill(values_out, &field.field.sink_values)
     })
 }
 
@@ -274,8 +294,9 @@ pub unsafe extern "C" fn appg_layer_field_sink_layers(
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
+        let layers_out = Buffer::new(layers, capacity, len, "layers")?;
         let field = input(field, "field")?;
-        fill(Buffer::new(layers, capacity, len, "layers")?, &field.field.sink_layers)
+        fill(layers_out, &field.field.sink_layers)
     })
 }
 
@@ -290,10 +311,8 @@ pub unsafe extern "C" fn appg_layer_field_warnings(
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
+        let text_out = Buffer::new(text, capacity, len, "text")?;
         let field = input(field, "field")?;
-        fill_str(
-            Buffer::new(text, capacity, len, "text")?,
-            &field.field.warnings.join("\n"),
-        )
+        fill_str(text_out, &field.field.warnings.join("\n"))
     })
 }

@@ -6,10 +6,11 @@ use super::graph::appg_graph;
 use super::layers::appg_layers;
 use super::mesh::appg_mesh;
 use super::mirror::{code, codes, Mirror};
+use super::monitor::{appg_monitor, stage};
 use super::order::appg_order;
+use super::origin::{belongs, Origin};
 use super::status::appg_status;
 use crate::lattice::{Lattice, LatticeOptions, OffsetMode, StrutKind, WeavePattern};
-use crate::monitor::Monitor;
 use crate::options::Vocabulary;
 use serde::{Deserialize, Serialize};
 
@@ -94,6 +95,7 @@ pub extern "C" fn appg_lattice_options_default() -> appg_lattice_options {
 /// The woven lattice. Immutable; shareable between threads.
 pub struct appg_lattice {
     pub(crate) lattice: Lattice,
+    pub(crate) origin: Origin,
 }
 
 /// Builds the lattice over adjusted `layers` (from `appg_layers_adjust`) in `order`.
@@ -108,16 +110,36 @@ pub unsafe extern "C" fn appg_lattice_build(
     graph: *const appg_graph,
     order: *const appg_order,
     options: *const appg_lattice_options,
+    monitor: *const appg_monitor,
     out: *mut *mut appg_lattice,
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
+        let out = output(out, "out")?;
         let (layers, graph, order) = (input(layers, "layers")?, input(graph, "graph")?, input(order, "order")?);
         let options = input(options, "options")?.checked()?;
-        let out = output(out, "out")?;
+        let adjusted = (layers.origin.graph, layers.origin.order) == (graph.origin.id, order.origin.id);
+        belongs(
+            u64::from(adjusted),
+            1,
+            "the layers were not adjusted along this graph and order: give the layers appg_layers_adjust made of them",
+        )?;
+        if let Some(m) = mesh.as_ref() {
+            belongs(
+                layers.origin.mesh,
+                m.origin.id,
+                "the layers were sliced from another mesh than this one",
+            )?;
+        }
         let (l, g, o) = (&layers.layers, &graph.graph, &order.order);
-        let lattice = Lattice::build_monitored(mesh.as_ref().map(|m| &m.mesh), l, g, o, &options, &Monitor::none())?;
-        put_handle(out, appg_lattice { lattice });
+        let lattice = stage(monitor, "lattice", |m| {
+            Lattice::build_monitored(mesh.as_ref().map(|m| &m.mesh), l, g, o, &options, m)
+        })?;
+        let origin = Origin::on(&layers.origin)
+            .layers(layers.origin.id)
+            .graph(graph.origin.id)
+            .order(order.origin.id);
+        put_handle(out, appg_lattice { lattice, origin });
         Ok(())
     })
 }
@@ -138,8 +160,9 @@ pub unsafe extern "C" fn appg_lattice_nodes(
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
+        let xyz_out = Buffer::new(xyz, capacity, len, "xyz")?;
         let lattice = input(lattice, "lattice")?;
-        fill(Buffer::new(xyz, capacity, len, "xyz")?, &lattice.lattice.node_xyz())
+        fill(xyz_out, &lattice.origin.in_unit(lattice.lattice.node_xyz()))
     })
 }
 
@@ -155,11 +178,9 @@ pub unsafe extern "C" fn appg_lattice_node_paths(
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
+        let paths_out = Buffer::new(paths, capacity, len, "paths")?;
         let lattice = input(lattice, "lattice")?;
-        fill(
-            Buffer::new(paths, capacity, len, "paths")?,
-            &lattice.lattice.node_paths(),
-        )
+        fill(paths_out, &lattice.lattice.node_paths())
     })
 }
 
@@ -174,11 +195,9 @@ pub unsafe extern "C" fn appg_lattice_struts(
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
+        let pairs_out = Buffer::new(pairs, capacity, len, "pairs")?;
         let lattice = input(lattice, "lattice")?;
-        fill(
-            Buffer::new(pairs, capacity, len, "pairs")?,
-            &lattice.lattice.strut_pairs(),
-        )
+        fill(pairs_out, &lattice.lattice.strut_pairs())
     })
 }
 
@@ -192,8 +211,9 @@ pub unsafe extern "C" fn appg_lattice_strut_kinds(
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
+        let kinds_out = Buffer::new(kinds, capacity, len, "kinds")?;
         let lattice = input(lattice, "lattice")?;
         let k: Vec<u32> = lattice.lattice.struts.iter().map(|s| s.kind.code()).collect();
-        fill(Buffer::new(kinds, capacity, len, "kinds")?, &k)
+        fill(kinds_out, &k)
     })
 }

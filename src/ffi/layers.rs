@@ -5,6 +5,8 @@ use super::error::{appg_error, free_handle, guard, guard_options};
 use super::heat::appg_layer_field;
 use super::mesh::appg_mesh;
 use super::mirror::{zero_is_none, Mirror};
+use super::monitor::{appg_monitor, stage};
+use super::origin::{belongs, Origin};
 use super::status::appg_status;
 use crate::slicing::{self, Layers, SliceOptions};
 use libc::c_char;
@@ -54,6 +56,8 @@ pub struct appg_curve_info {
 /// The printing layers: iso-curves of a field. Immutable; shareable between threads.
 pub struct appg_layers {
     pub(crate) layers: Layers,
+    /// On its mesh; for adjusted layers, the layers, graph and order they were adjusted from.
+    pub(crate) origin: Origin,
 }
 
 /// Slices the layer field `field` into the printing layers: one level every
@@ -67,16 +71,26 @@ pub unsafe extern "C" fn appg_layers_slice(
     mesh: *const appg_mesh,
     field: *const appg_layer_field,
     options: *const appg_slice_options,
+    monitor: *const appg_monitor,
     out: *mut *mut appg_layers,
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
-        let mesh = input(mesh, "mesh")?;
-        let field = &input(field, "field")?.field;
-        let options = input(options, "options")?.checked()?;
         let out = output(out, "out")?;
-        let layers = slicing::slice(&mesh.mesh, &field.values, field.layer_interval, &options)?;
-        put_handle(out, appg_layers { layers });
+        let mesh = input(mesh, "mesh")?;
+        let field = input(field, "field")?;
+        let options = input(options, "options")?.checked()?;
+        belongs(
+            field.origin.mesh,
+            mesh.origin.id,
+            "the layer field was solved on another mesh than this one",
+        )?;
+        let field = &field.field;
+        let layers = stage(monitor, "slicing", |m| {
+            slicing::slice_monitored(&mesh.mesh, &field.values, field.layer_interval, &options, m)
+        })?;
+        let origin = Origin::on(&mesh.origin);
+        put_handle(out, appg_layers { layers, origin });
         Ok(())
     })
 }
@@ -93,16 +107,20 @@ pub unsafe extern "C" fn appg_layers_slice_values(
     n_values: usize,
     interval: f64,
     options: *const appg_slice_options,
+    monitor: *const appg_monitor,
     out: *mut *mut appg_layers,
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
+        let out = output(out, "out")?;
         let mesh = input(mesh, "mesh")?;
         let values = slice(values, n_values, "values")?;
         let options = input(options, "options")?.checked()?;
-        let out = output(out, "out")?;
-        let layers = slicing::slice(&mesh.mesh, values, interval, &options)?;
-        put_handle(out, appg_layers { layers });
+        let layers = stage(monitor, "slicing", |m| {
+            slicing::slice_monitored(&mesh.mesh, values, interval, &options, m)
+        })?;
+        let origin = Origin::on(&mesh.origin);
+        put_handle(out, appg_layers { layers, origin });
         Ok(())
     })
 }
@@ -121,8 +139,9 @@ pub unsafe extern "C" fn appg_layers_n_curves(
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
+        let out_out = output(out, "out")?;
         let layers = input(layers, "layers")?;
-        output(out, "out")?.write(layers.layers.curves.len());
+        out_out.write(layers.layers.curves.len());
         Ok(())
     })
 }
@@ -138,8 +157,9 @@ pub unsafe extern "C" fn appg_layers_levels(
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
+        let levels_out = Buffer::new(levels, capacity, len, "levels")?;
         let layers = input(layers, "layers")?;
-        fill(Buffer::new(levels, capacity, len, "levels")?, &layers.layers.levels)
+        fill(levels_out, &layers.layers.levels)
     })
 }
 
@@ -159,11 +179,11 @@ pub unsafe extern "C" fn appg_layers_points(
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
-        let layers = input(layers, "layers")?;
         let xyz = Buffer::new(xyz, xyz_capacity, xyz_len, "xyz")?;
         let offsets = Buffer::new(offsets, offsets_capacity, offsets_len, "offsets")?;
+        let layers = input(layers, "layers")?;
         let (points, starts) = flatten(layers.layers.curves.iter().map(|c| &c.points))?;
-        fill2(xyz, &args::xyz(&points), offsets, &starts)
+        fill2(xyz, &layers.origin.in_unit(args::xyz(&points)), offsets, &starts)
     })
 }
 
@@ -178,14 +198,14 @@ pub unsafe extern "C" fn appg_layers_curves(
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
-        let layers = input(layers, "layers")?;
         let out = Buffer::new(curves, capacity, len, "curves")?;
+        let layers = input(layers, "layers")?;
         let info: Vec<appg_curve_info> = layers
             .layers
             .curves
             .iter()
             .map(|c| appg_curve_info {
-                centre: c.centre.coords.into(),
+                centre: layers.origin.point_in_unit(&c.centre),
                 level: c.level,
                 length: c.length,
                 level_index: c.level_index,
@@ -207,10 +227,8 @@ pub unsafe extern "C" fn appg_layers_warnings(
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
+        let text_out = Buffer::new(text, capacity, len, "text")?;
         let layers = input(layers, "layers")?;
-        fill_str(
-            Buffer::new(text, capacity, len, "text")?,
-            &layers.layers.warnings.join("\n"),
-        )
+        fill_str(text_out, &layers.layers.warnings.join("\n"))
     })
 }

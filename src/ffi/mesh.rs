@@ -1,15 +1,81 @@
 //! The mesh handle: construction from flat arrays or a file, and read-only accessors.
 
 use super::args::{self, fill, fill2, flatten, input, output, put_handle, slice, Buffer};
-use super::error::{appg_error, free_handle, guard, Failure};
+use super::error::{appg_error, free_handle, guard, guard_options, Failure, FfiResult};
+use super::mirror::{code, codes, Mirror};
+use super::origin::Origin;
 use super::status::appg_status;
-use crate::mesh::{io, Mesh};
+use crate::mesh::{io, LengthUnit, Mesh, MeshOptions};
 use libc::c_char;
+use serde::{Deserialize, Serialize};
 
 /// A validated, open, oriented triangle mesh. Immutable once made: every function taking a
 /// `const appg_mesh *` may run on one mesh from several threads at once.
 pub struct appg_mesh {
     pub(crate) mesh: Mesh,
+    pub(crate) origin: Origin,
+}
+
+impl appg_mesh {
+    pub(crate) fn new(mesh: Mesh) -> appg_mesh {
+        let origin = Origin::mesh(mesh.unit().mm_per_unit());
+        appg_mesh { mesh, origin }
+    }
+}
+
+/// `appg_mesh_options.unit`: millimetres.
+pub const APPG_UNIT_MILLIMETRE: u32 = 0;
+/// `appg_mesh_options.unit`: centimetres.
+pub const APPG_UNIT_CENTIMETRE: u32 = 1;
+/// `appg_mesh_options.unit`: metres.
+pub const APPG_UNIT_METRE: u32 = 2;
+/// `appg_mesh_options.unit`: inches (25.4 mm).
+pub const APPG_UNIT_INCH: u32 = 3;
+/// `appg_mesh_options.unit`: feet (304.8 mm).
+pub const APPG_UNIT_FOOT: u32 = 4;
+codes!(LengthUnit {
+    APPG_UNIT_MILLIMETRE => LengthUnit::Millimetre,
+    APPG_UNIT_CENTIMETRE => LengthUnit::Centimetre,
+    APPG_UNIT_METRE => LengthUnit::Metre,
+    APPG_UNIT_INCH => LengthUnit::Inch,
+    APPG_UNIT_FOOT => LengthUnit::Foot,
+});
+
+/// Options of `appg_mesh_new` and `appg_mesh_load`; start from `appg_mesh_options_default()`.
+///
+/// Units: every length option of the later stages (intervals, offset, strut range, ...) and every
+/// measurement they report (distances, field values, lengths, the figures) is in mm, the printer's
+/// and the robot's unit; coordinates (mesh positions, curve points and centres, lattice nodes,
+/// path visits) come back in the mesh's `unit`, so they overlay the host's document.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Default, Serialize, Deserialize)]
+pub struct appg_mesh_options {
+    /// The unit of the coordinates (`APPG_UNIT_*`; a Rhino document's model unit).
+    #[serde(serialize_with = "code::serialize::<LengthUnit, _>")]
+    #[serde(deserialize_with = "code::deserialize::<LengthUnit, _>")]
+    pub unit: u32,
+    /// Merge vertices closer than this (in `unit`) before building, for unwelded seams; 0: no
+    /// weld (coincident boundary vertices are then named in the mesh's warnings).
+    pub weld_tolerance: f64,
+}
+
+impl Mirror for appg_mesh_options {
+    type Options = MeshOptions;
+    const NAME: &'static str = "appg_mesh_options";
+}
+
+/// The default mesh options (millimetres, no weld). Thread-safe.
+#[no_mangle]
+pub extern "C" fn appg_mesh_options_default() -> appg_mesh_options {
+    guard_options(appg_mesh_options::defaults)
+}
+
+/// `options`, or the defaults for NULL.
+unsafe fn mesh_options(options: *const appg_mesh_options) -> FfiResult<MeshOptions> {
+    match options.is_null() {
+        true => Ok(MeshOptions::default()),
+        false => input(options, "options")?.checked(),
+    }
 }
 
 /// One boundary loop (an open tube end) of a mesh.
@@ -27,6 +93,17 @@ pub struct appg_boundary_loop {
     pub max_plane_deviation: f64,
     /// Number of vertices of the loop.
     pub n_vertices: usize,
+}
+
+impl super::args::Cleared for appg_boundary_loop {
+    const CLEARED: Self = appg_boundary_loop {
+        centroid: [0.0; 3],
+        normal: [0.0; 3],
+        perimeter: 0.0,
+        mean_z: 0.0,
+        max_plane_deviation: 0.0,
+        n_vertices: 0,
+    };
 }
 
 /// Builds a mesh from flat arrays: `xyz` holds `3 * n_vertices` coordinates, `indices` the
@@ -48,10 +125,12 @@ pub unsafe extern "C" fn appg_mesh_new(
     n_indices: usize,
     face_sizes: *const u32,
     n_faces: usize,
+    options: *const appg_mesh_options,
     out: *mut *mut appg_mesh,
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
+        let out = output(out, "out")?;
         let n_coords = n_vertices.checked_mul(3).ok_or_else(|| {
             Failure::new(
                 appg_status::InvalidArgument,
@@ -61,12 +140,10 @@ pub unsafe extern "C" fn appg_mesh_new(
         let xyz = slice(xyz, n_coords, "xyz")?;
         let indices = slice(indices, n_indices, "indices")?;
         let face_sizes = slice(face_sizes, n_faces, "face_sizes")?;
-        let out = output(out, "out")?;
+        let options = mesh_options(options)?;
         put_handle(
             out,
-            appg_mesh {
-                mesh: Mesh::from_flat(xyz, indices, face_sizes)?,
-            },
+            appg_mesh::new(Mesh::from_flat_with(xyz, indices, face_sizes, &options)?),
         );
         Ok(())
     })
@@ -84,18 +161,15 @@ pub unsafe extern "C" fn appg_mesh_new(
 #[no_mangle]
 pub unsafe extern "C" fn appg_mesh_load(
     path: *const c_char,
+    options: *const appg_mesh_options,
     out: *mut *mut appg_mesh,
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
-        let path = args::string(path, "path")?;
         let out = output(out, "out")?;
-        put_handle(
-            out,
-            appg_mesh {
-                mesh: Mesh::load(path)?,
-            },
-        );
+        let path = args::string(path, "path")?;
+        let options = mesh_options(options)?;
+        put_handle(out, appg_mesh::new(Mesh::load_with(path, &options)?));
         Ok(())
     })
 }
@@ -148,8 +222,9 @@ unsafe fn count(
     what: impl FnOnce(&Mesh) -> usize,
 ) -> appg_status {
     guard(err, || {
+        let out_out = output(out, "out")?;
         let mesh = input(mesh, "mesh")?;
-        output(out, "out")?.write(what(&mesh.mesh));
+        out_out.write(what(&mesh.mesh));
         Ok(())
     })
 }
@@ -206,8 +281,9 @@ pub unsafe extern "C" fn appg_mesh_genus(
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
+        let out_out = output(out, "out")?;
         let mesh = input(mesh, "mesh")?;
-        output(out, "out")?.write(mesh.mesh.topology().genus());
+        out_out.write(mesh.mesh.topology().genus());
         Ok(())
     })
 }
@@ -224,9 +300,9 @@ pub unsafe extern "C" fn appg_mesh_positions(
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
-        let mesh = input(mesh, "mesh")?;
         let out = Buffer::new(xyz, capacity, len, "xyz")?;
-        fill(out, &args::xyz(mesh.mesh.positions()))
+        let mesh = input(mesh, "mesh")?;
+        fill(out, &mesh.origin.in_unit(args::xyz(mesh.mesh.positions())))
     })
 }
 
@@ -241,8 +317,8 @@ pub unsafe extern "C" fn appg_mesh_triangles(
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
-        let mesh = input(mesh, "mesh")?;
         let out = Buffer::new(indices, capacity, len, "indices")?;
+        let mesh = input(mesh, "mesh")?;
         fill(out, mesh.mesh.triangles().as_flattened())
     })
 }
@@ -258,8 +334,8 @@ pub unsafe extern "C" fn appg_mesh_triangle_faces(
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
-        let mesh = input(mesh, "mesh")?;
         let out = Buffer::new(faces, capacity, len, "faces")?;
+        let mesh = input(mesh, "mesh")?;
         fill(out, mesh.mesh.triangle_face())
     })
 }
@@ -281,9 +357,9 @@ pub unsafe extern "C" fn appg_mesh_boundary_loops(
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
-        let mesh = input(mesh, "mesh")?;
         let vertices = Buffer::new(vertices, vertices_capacity, vertices_len, "vertices")?;
         let offsets = Buffer::new(offsets, offsets_capacity, offsets_len, "offsets")?;
+        let mesh = input(mesh, "mesh")?;
         let (flat, starts) = flatten(mesh.mesh.boundary_loops().iter().map(|l| &l.vertices))?;
         fill2(vertices, &flat, offsets, &starts)
     })
@@ -299,8 +375,8 @@ pub unsafe extern "C" fn appg_mesh_boundary_loop(
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
-        let mesh = input(mesh, "mesh")?;
         let out = output(out, "out")?;
+        let mesh = input(mesh, "mesh")?;
         let loops = mesh.mesh.boundary_loops();
         let l = loops.get(index).ok_or_else(|| {
             Failure::new(
@@ -312,10 +388,10 @@ pub unsafe extern "C" fn appg_mesh_boundary_loop(
             )
         })?;
         out.write(appg_boundary_loop {
-            centroid: l.centroid.coords.into(),
+            centroid: mesh.origin.point_in_unit(&l.centroid),
             normal: l.normal.into(),
             perimeter: l.perimeter,
-            mean_z: l.mean_z,
+            mean_z: l.mean_z / mesh.origin.mm_per_unit,
             max_plane_deviation: l.max_plane_deviation,
             n_vertices: l.vertices.len(),
         });
@@ -335,8 +411,8 @@ pub unsafe extern "C" fn appg_mesh_warnings(
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
-        let mesh = input(mesh, "mesh")?;
         let out = Buffer::new(text, capacity, len, "text")?;
+        let mesh = input(mesh, "mesh")?;
         let lines: Vec<String> = mesh.mesh.warnings().iter().map(|w| w.to_string()).collect();
         args::fill_str(out, &lines.join("\n"))
     })

@@ -7,6 +7,8 @@ use super::graph::appg_graph;
 use super::lattice::appg_lattice;
 use super::layers::appg_layers;
 use super::mirror::{zero_is_none, Mirror};
+use super::monitor::{appg_monitor, stage};
+use super::origin::{belongs, Origin};
 use super::status::appg_status;
 use crate::options::Vocabulary;
 use crate::path::{Figures, Path, PathOptions};
@@ -44,6 +46,7 @@ pub extern "C" fn appg_path_options_default() -> appg_path_options {
 pub struct appg_path {
     pub(crate) path: Path,
     pub(crate) figures: Figures,
+    pub(crate) origin: Origin,
 }
 
 /// Sequences the lattice into node visits with tool axes, speeds and travels, and checks
@@ -57,20 +60,35 @@ pub unsafe extern "C" fn appg_path_build(
     graph: *const appg_graph,
     layers: *const appg_layers,
     options: *const appg_path_options,
+    monitor: *const appg_monitor,
     out: *mut *mut appg_path,
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
+        let out = output(out, "out")?;
         let (lattice, graph, layers) = (
             input(lattice, "lattice")?,
             input(graph, "graph")?,
             input(layers, "layers")?,
         );
         let options = input(options, "options")?.checked()?;
-        let out = output(out, "out")?;
-        let path = Path::build(&lattice.lattice, &graph.graph, &layers.layers, &options)?;
+        belongs(
+            lattice.origin.layers,
+            layers.origin.id,
+            "the lattice was built from other layers than this path's",
+        )?;
+        belongs(
+            lattice.origin.graph,
+            graph.origin.id,
+            "the lattice was built on another graph than this path's",
+        )?;
+        let (l, g, ly) = (&lattice.lattice, &graph.graph, &layers.layers);
+        let path = stage(monitor, "path", |m| Path::build_monitored(l, g, ly, &options, m))?;
         let figures = Figures::compute(&lattice.lattice, &path, &layers.layers);
-        put_handle(out, appg_path { path, figures });
+        let origin = Origin::on(&lattice.origin)
+            .layers(layers.origin.id)
+            .graph(graph.origin.id);
+        put_handle(out, appg_path { path, figures, origin });
         Ok(())
     })
 }
@@ -91,8 +109,9 @@ pub unsafe extern "C" fn appg_path_visits_xyz(
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
+        let xyz_out = Buffer::new(xyz, capacity, len, "xyz")?;
         let path = input(path, "path")?;
-        fill(Buffer::new(xyz, capacity, len, "xyz")?, &path.path.visit_xyz())
+        fill(xyz_out, &path.origin.in_unit(path.path.visit_xyz()))
     })
 }
 
@@ -107,8 +126,9 @@ pub unsafe extern "C" fn appg_path_visit_axes(
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
+        let xyz_out = Buffer::new(xyz, capacity, len, "xyz")?;
         let path = input(path, "path")?;
-        fill(Buffer::new(xyz, capacity, len, "xyz")?, &path.path.visit_axes())
+        fill(xyz_out, &path.path.visit_axes())
     })
 }
 
@@ -127,9 +147,9 @@ pub unsafe extern "C" fn appg_path_visits(
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
-        let path = input(path, "path")?;
         let nodes = Buffer::new(nodes, nodes_capacity, nodes_len, "nodes")?;
         let kinds = Buffer::new(kinds, kinds_capacity, kinds_len, "kinds")?;
+        let path = input(path, "path")?;
         let n: Vec<u32> = path.path.visits.iter().map(|v| v.node).collect();
         let k: Vec<u32> = path.path.visits.iter().map(|v| v.kind.code()).collect();
         args::fill2(nodes, &n, kinds, &k)
@@ -148,8 +168,9 @@ pub unsafe extern "C" fn appg_path_report_json(
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
+        let json_out = Buffer::new(json, capacity, len, "json")?;
         let path = input(path, "path")?;
         let doc = serde_json::json!({"printability": &path.path.report, "figures": &path.figures});
-        fill_json(Buffer::new(json, capacity, len, "json")?, &doc)
+        fill_json(json_out, &doc)
     })
 }

@@ -4,10 +4,11 @@
 use super::args::{input, output, put_handle, slice};
 use super::error::{appg_error, guard, guard_options, Failure};
 use super::mesh::appg_mesh;
-use super::mirror::{tagged, Mirror, Tagged};
+use super::mirror::{codes, tagged, Mirror, Tagged};
+use super::monitor::{appg_monitor, stage};
 use super::status::appg_status;
-use crate::mesh::Mesh;
-use crate::prototype::{self, PrototypeOptions, Skeleton};
+use crate::options::Vocabulary;
+use crate::prototype::{self, Preset, PrototypeOptions, Skeleton};
 use nalgebra::Point3;
 use serde::{Deserialize, Serialize};
 
@@ -67,59 +68,54 @@ pub extern "C" fn appg_prototype_options_default() -> appg_prototype_options {
     guard_options(appg_prototype_options::defaults)
 }
 
-/// Runs a preset builder on checked options.
-unsafe fn preset(
+/// `appg_prototype_build` preset: the two-branch prototype (a root tube splitting into two;
+/// paper Fig. 1a).
+pub const APPG_PROTOTYPE_TWO_BRANCH: u32 = 0;
+/// `appg_prototype_build` preset: a root splitting into `options->branch_count` tubes (Fig. 1b).
+pub const APPG_PROTOTYPE_MULTI_BRANCH: u32 = 1;
+/// `appg_prototype_build` preset: root -> 2, one child splitting again into 2 (Fig. 1c).
+pub const APPG_PROTOTYPE_MULTI_LEVEL: u32 = 2;
+codes!(Preset {
+    APPG_PROTOTYPE_TWO_BRANCH => Preset::TwoBranch,
+    APPG_PROTOTYPE_MULTI_BRANCH => Preset::MultiBranch,
+    APPG_PROTOTYPE_MULTI_LEVEL => Preset::MultiLevel,
+});
+
+/// One of the paper's prototype meshes (`APPG_PROTOTYPE_*`), root opening at z = 0; `monitor`
+/// (may be NULL) receives its progress (at 150k vertices it takes seconds) and can cancel it.
+///
+/// Nullability: `options` and `out` must not be NULL. Ownership: on success `*out` is a new mesh
+/// the caller frees with `appg_mesh_free`; on failure `*out` is NULL. Thread-safe. Deterministic.
+#[no_mangle]
+pub unsafe extern "C" fn appg_prototype_build(
+    preset: u32,
     options: *const appg_prototype_options,
+    monitor: *const appg_monitor,
     out: *mut *mut appg_mesh,
     err: *mut *mut appg_error,
-    build: fn(&PrototypeOptions) -> crate::Result<Mesh>,
 ) -> appg_status {
     guard(err, || {
-        let options = input(options, "options")?.checked()?;
         let out = output(out, "out")?;
-        put_handle(out, appg_mesh { mesh: build(&options)? });
+        let preset = Preset::from_code(preset).ok_or_else(|| {
+            Failure::new(
+                appg_status::InvalidArgument,
+                format!(
+                    "preset {preset} is not a known prototype: give one of {}",
+                    Preset::listing()
+                ),
+            )
+        })?;
+        let options = input(options, "options")?.checked()?;
+        let mesh = stage(monitor, "prototype", |m| preset.build(&options, m))?;
+        put_handle(out, appg_mesh::new(mesh));
         Ok(())
     })
 }
 
-/// The two-branch prototype (a root tube splitting into two; paper Fig. 1a), root opening at z = 0.
-///
-/// Nullability: `options` and `out` must not be NULL. Ownership: on success `*out` is a new mesh
-/// the caller frees with `appg_mesh_free`. Thread-safe. Deterministic.
-#[no_mangle]
-pub unsafe extern "C" fn appg_prototype_two_branch(
-    options: *const appg_prototype_options,
-    out: *mut *mut appg_mesh,
-    err: *mut *mut appg_error,
-) -> appg_status {
-    preset(options, out, err, prototype::two_branch)
-}
-
-/// The multi-branch prototype (a root splitting into `options->branch_count` tubes; Fig. 1b).
-/// Nullability, ownership, threads: as `appg_prototype_two_branch`.
-#[no_mangle]
-pub unsafe extern "C" fn appg_prototype_multi_branch(
-    options: *const appg_prototype_options,
-    out: *mut *mut appg_mesh,
-    err: *mut *mut appg_error,
-) -> appg_status {
-    preset(options, out, err, prototype::multi_branch)
-}
-
-/// The multi-level-branch prototype (root -> 2, one child splitting again into 2; Fig. 1c).
-/// Nullability, ownership, threads: as `appg_prototype_two_branch`.
-#[no_mangle]
-pub unsafe extern "C" fn appg_prototype_multi_level(
-    options: *const appg_prototype_options,
-    out: *mut *mut appg_mesh,
-    err: *mut *mut appg_error,
-) -> appg_status {
-    preset(options, out, err, prototype::multi_level)
-}
-
 /// A tube mesh around a skeleton tree of `n_nodes` nodes: node `i` sits at `xyz[3i..3i+3]` with
 /// tube radius `radii[i]`; `parents[i]` is its parent node, which must come before it
-/// (`parents[i] < i`); node 0 is the root (its `parents[0]` is ignored). `options->height` is ignored.
+/// (`parents[i] < i`); node 0 is the root (its `parents[0]` is ignored). `options->height` is ignored;
+/// `monitor` as for `appg_prototype_build`.
 ///
 /// Nullability: arrays must hold `n_nodes` entries (`n_nodes >= 2`); `options`, `out` not NULL.
 /// Ownership: on success `*out` is a new mesh the caller frees with `appg_mesh_free`. Thread-safe.
@@ -130,15 +126,16 @@ pub unsafe extern "C" fn appg_prototype_from_skeleton(
     parents: *const u32,
     n_nodes: usize,
     options: *const appg_prototype_options,
+    monitor: *const appg_monitor,
     out: *mut *mut appg_mesh,
     err: *mut *mut appg_error,
 ) -> appg_status {
     guard(err, || {
+        let out = output(out, "out")?;
         let xyz = slice(xyz, n_nodes.saturating_mul(3), "xyz")?;
         let radii = slice(radii, n_nodes, "radii")?;
         let parents = slice(parents, n_nodes, "parents")?;
         let options = input(options, "options")?.checked()?;
-        let out = output(out, "out")?;
         if n_nodes < 2 {
             return Err(Failure::new(
                 appg_status::InvalidArgument,
@@ -157,12 +154,10 @@ pub unsafe extern "C" fn appg_prototype_from_skeleton(
             }
             skeleton.add_node(parent, point(i), radii[i])?;
         }
-        put_handle(
-            out,
-            appg_mesh {
-                mesh: prototype::from_skeleton(&skeleton, &options)?,
-            },
-        );
+        let mesh = stage(monitor, "prototype", |m| {
+            prototype::from_skeleton_monitored(&skeleton, &options, m)
+        })?;
+        put_handle(out, appg_mesh::new(mesh));
         Ok(())
     })
 }

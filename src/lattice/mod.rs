@@ -19,7 +19,7 @@ pub use offset::OffsetMode;
 pub use strut_kind::StrutKind;
 pub use weaving::{Beneath, Strut};
 
-use crate::dfs::Order;
+use crate::dfs::{self, Order, OrderRules};
 use crate::error::{invalid_arg, require_positive, Error, Result};
 use crate::graph_gen::CurveGraph;
 use crate::mesh::Mesh;
@@ -296,33 +296,8 @@ fn validate_inputs(layers: &Layers, graph: &CurveGraph, order: &Order) -> Result
             );
         }
     }
-    let mut printed = vec![false; nc];
-    if order.curves.len() != nc {
-        return invalid_arg!("order has {} curves, layers have {nc}", order.curves.len());
-    }
-    for (i, &c) in order.curves.iter().enumerate() {
-        let (b, j) = *place
-            .get(c as usize)
-            .ok_or_else(|| Error::Topology(format!("order position {i} is curve {c}, out of range")))?;
-        if printed[c as usize] {
-            return Err(Error::Topology(format!("order prints curve {c} twice (position {i})")));
-        }
-        let below = if j > 0 {
-            Some(graph.branches[b].curves[j - 1])
-        } else {
-            graph.branches[b]
-                .parent
-                .and_then(|p| graph.branches[p as usize].curves.last().copied())
-        };
-        if let Some(l) = below {
-            if !printed[l as usize] {
-                return Err(Error::Topology(format!(
-                    "order prints curve {c} (position {i}) before curve {l} beneath it"
-                )));
-            }
-        }
-        printed[c as usize] = true;
-    }
+    // The order must be printable, as every stage given an order judges it.
+    dfs::check(graph, &order.curves, OrderRules::Printable)?;
     Ok(place)
 }
 

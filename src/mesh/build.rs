@@ -1,7 +1,8 @@
 //! Mesh construction from polygons: element checks, triangulation, topology.
 
 use super::topology::{referenced_vertices, Topology};
-use super::{Mesh, MeshWarning};
+use super::weld;
+use super::{LengthUnit, Mesh, MeshOptions, MeshWarning};
 use crate::error::{Error, Result};
 use nalgebra::Point3;
 
@@ -15,9 +16,22 @@ const MAX_COORDINATE: f64 = 1e100;
 impl Mesh {
     /// Builds a mesh from positions and faces given as flat indices plus one size per face.
     ///
-    /// Faces of 3 vertices are kept, quads are split along their shorter diagonal, larger polygons
-    /// are fanned from their first vertex. Fails with a message naming the first offending element.
+    /// Faces of 3 vertices are kept, quads are split along their shorter diagonal (Rhino's
+    /// triangles, quads `A, B, C, C`, are taken as the triangle `A, B, C`), larger polygons are
+    /// fanned from their first vertex. Fails with a message naming the first offending element.
     pub fn from_faces(positions: Vec<Point3<f64>>, indices: &[u32], face_sizes: &[u32]) -> Result<Mesh> {
+        Self::from_faces_with(positions, indices, face_sizes, &MeshOptions::default())
+    }
+
+    /// [`Mesh::from_faces`] of coordinates in `options.unit` (converted to mm here, once), with
+    /// vertices closer than `options.weld_tolerance` merged first.
+    pub fn from_faces_with(
+        mut positions: Vec<Point3<f64>>,
+        indices: &[u32],
+        face_sizes: &[u32],
+        options: &MeshOptions,
+    ) -> Result<Mesh> {
+        options.validate()?;
         if positions.is_empty() {
             return Err(Error::InvalidMesh("the mesh has no vertices".into()));
         }
@@ -37,6 +51,12 @@ impl Mesh {
                 )));
             }
         }
+        let scale = options.unit.mm_per_unit();
+        for p in &mut positions {
+            *p *= scale;
+        }
+        let welded =
+            (options.weld_tolerance > 0.0).then(|| weld::merge_map(&positions, options.weld_tolerance * scale));
         let total: u64 = face_sizes.iter().map(|&s| s as u64).sum();
         if total != indices.len() as u64 {
             return Err(Error::InvalidMesh(format!(
@@ -48,9 +68,18 @@ impl Mesh {
         let mut triangles = Vec::with_capacity(indices.len());
         let mut triangle_face = Vec::with_capacity(indices.len());
         let mut start = 0usize;
+        let mut face = Vec::new();
         for (f, &size) in face_sizes.iter().enumerate() {
-            let face = &indices[start..start + size as usize];
+            face.clear();
+            face.extend_from_slice(&indices[start..start + size as usize]);
             start += size as usize;
+            if let (Some(map), true) = (&welded, face.iter().all(|&v| (v as usize) < n)) {
+                face.iter_mut().for_each(|v| *v = map[*v as usize]);
+            }
+            // Rhino stores a triangle as the quad A, B, C, C.
+            if face.len() == 4 && face[2] == face[3] {
+                face.pop();
+            }
             if size < 3 {
                 return Err(Error::InvalidMesh(format!(
                     "face {f} has {size} vertices; a face needs at least 3"
@@ -66,7 +95,7 @@ impl Mesh {
                     return Err(Error::InvalidMesh(format!("face {f} uses vertex {v} twice")));
                 }
             }
-            for tri in triangulate(&positions, face) {
+            for tri in triangulate(&positions, &face) {
                 if is_degenerate(&positions, tri) {
                     return Err(Error::InvalidMesh(format!(
                         "face {f} has zero area (vertices {}, {}, {} are collinear or coincide)",
@@ -77,7 +106,17 @@ impl Mesh {
                 triangle_face.push(f as u32);
             }
         }
-        Self::from_triangulation(positions, triangles, triangle_face, face_sizes.len())
+        let welded = welded.map_or(0, |map| {
+            map.iter().enumerate().filter(|&(v, &t)| t as usize != v).count()
+        });
+        Self::from_triangulation(
+            positions,
+            triangles,
+            triangle_face,
+            face_sizes.len(),
+            welded,
+            options.unit,
+        )
     }
 
     /// Builds a mesh from triangles only.
@@ -88,6 +127,11 @@ impl Mesh {
 
     /// Builds a mesh from a flat `xyz` array (3 doubles per vertex), as hosts pass it.
     pub fn from_flat(xyz: &[f64], indices: &[u32], face_sizes: &[u32]) -> Result<Mesh> {
+        Self::from_flat_with(xyz, indices, face_sizes, &MeshOptions::default())
+    }
+
+    /// [`Mesh::from_flat`] with the coordinates' unit and a weld tolerance.
+    pub fn from_flat_with(xyz: &[f64], indices: &[u32], face_sizes: &[u32], options: &MeshOptions) -> Result<Mesh> {
         if xyz.len() % 3 != 0 {
             return Err(Error::InvalidArgument(format!(
                 "xyz holds {} doubles, which is not a multiple of 3",
@@ -95,7 +139,7 @@ impl Mesh {
             )));
         }
         let positions = xyz.chunks_exact(3).map(|c| Point3::new(c[0], c[1], c[2])).collect();
-        Self::from_faces(positions, indices, face_sizes)
+        Self::from_faces_with(positions, indices, face_sizes, options)
     }
 
     fn from_triangulation(
@@ -103,15 +147,32 @@ impl Mesh {
         triangles: Vec<[u32; 3]>,
         triangle_face: Vec<u32>,
         n_faces: usize,
+        welded: usize,
+        unit: LengthUnit,
     ) -> Result<Mesh> {
         let topology = Topology::build(&positions, &triangles, &triangle_face)?;
         let used = referenced_vertices(positions.len(), &triangles);
         let mut warnings = Vec::new();
+        if welded > 0 {
+            warnings.push(MeshWarning::Welded { count: welded });
+        }
         let unused: Vec<u32> = (0..used.len() as u32).filter(|&v| !used[v as usize]).collect();
-        if let Some(&first) = unused.first() {
+        if let (Some(&first), true) = (unused.first(), unused.len() > welded) {
             warnings.push(MeshWarning::UnreferencedVertices {
-                count: unused.len(),
+                count: unused.len() - welded,
                 first,
+            });
+        }
+        let boundary: Vec<u32> = topology
+            .boundary_loops()
+            .iter()
+            .flat_map(|l| l.vertices.iter().copied())
+            .collect();
+        let pairs = weld::coincident(&positions, &boundary);
+        if let Some(&(a, b)) = pairs.first() {
+            warnings.push(MeshWarning::CoincidentVertices {
+                pairs: pairs.len(),
+                first: [a, b],
             });
         }
         Ok(Mesh {
@@ -121,6 +182,7 @@ impl Mesh {
             n_faces,
             topology,
             warnings,
+            unit,
         })
     }
 }

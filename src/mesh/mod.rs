@@ -9,10 +9,13 @@ mod build;
 pub mod io;
 mod source_sinks;
 mod topology;
+mod units;
+mod weld;
 
 pub use boundary::BoundaryLoop;
 pub use source_sinks::{EndsOptions, SourceSelection, SourceSinks};
 pub use topology::Topology;
+pub use units::{LengthUnit, MeshOptions};
 
 use nalgebra::{Point3, Vector3};
 
@@ -22,6 +25,11 @@ use nalgebra::{Point3, Vector3};
 pub enum MeshWarning {
     /// Vertices no face uses; they are kept (indices stay valid) but ignored by every stage.
     UnreferencedVertices { count: usize, first: u32 },
+    /// Boundary vertices lying exactly on top of each other: an unwelded seam, which splits the
+    /// tube into loose pieces (build the mesh with a weld tolerance).
+    CoincidentVertices { pairs: usize, first: [u32; 2] },
+    /// Vertices merged into others by the weld tolerance (kept, unused, so indices stay valid).
+    Welded { count: usize },
 }
 
 impl std::fmt::Display for MeshWarning {
@@ -31,6 +39,17 @@ impl std::fmt::Display for MeshWarning {
                 write!(
                     f,
                     "{count} vertices are used by no face (first: vertex {first}); they are ignored"
+                )
+            }
+            MeshWarning::CoincidentVertices { pairs, first: [a, b] } => write!(
+                f,
+                "{pairs} pairs of boundary vertices coincide (first: vertices {a} and {b}): the mesh has unwelded \
+                 seams; build it with a weld tolerance"
+            ),
+            MeshWarning::Welded { count } => {
+                write!(
+                    f,
+                    "{count} vertices were welded into coincident ones (within the weld tolerance)"
                 )
             }
         }
@@ -46,6 +65,8 @@ pub struct Mesh {
     n_faces: usize,
     topology: Topology,
     warnings: Vec<MeshWarning>,
+    /// The unit the caller gave the coordinates in (they are stored in mm).
+    unit: LengthUnit,
 }
 
 impl Mesh {
@@ -73,6 +94,10 @@ impl Mesh {
     }
     pub fn topology(&self) -> &Topology {
         &self.topology
+    }
+    /// The unit the coordinates were given in; [`Mesh::positions`] are in mm.
+    pub fn unit(&self) -> LengthUnit {
+        self.unit
     }
     /// Boundary loops (naked edges), ordered along the faces' orientation.
     pub fn boundary_loops(&self) -> &[BoundaryLoop] {

@@ -27,6 +27,8 @@ pub use splitmix::SplitMix64;
 
 use crate::error::{require_positive, Error, Result};
 use crate::mesh::Mesh;
+use crate::monitor::Monitor;
+use crate::options::Vocabulary;
 use implicit::TubeField;
 use nalgebra::{Point3, Vector3};
 use remesh::EditMesh;
@@ -145,25 +147,66 @@ impl Skeleton {
     }
 }
 
+/// The paper's prototypes, by name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Preset {
+    /// Fig. 1a: a root tube splitting into two.
+    TwoBranch,
+    /// Fig. 1b: a root splitting into `branch_count` tubes.
+    MultiBranch,
+    /// Fig. 1c: root -> 2, one child splitting again into 2.
+    MultiLevel,
+}
+
+impl Vocabulary for Preset {
+    const ALL: &'static [Self] = &[Preset::TwoBranch, Preset::MultiBranch, Preset::MultiLevel];
+    const WHAT: &'static str = "prototype";
+}
+
+impl Preset {
+    /// The preset's skeleton at `options.height`.
+    pub fn skeleton(self, options: &PrototypeOptions) -> Result<Skeleton> {
+        match self {
+            Preset::TwoBranch => two_branch_skeleton(options.height),
+            Preset::MultiBranch => multi_branch_skeleton(options.height, options.branch_count),
+            Preset::MultiLevel => multi_level_skeleton(options.height),
+        }
+    }
+
+    /// The preset's mesh, reporting to and cancelled through `monitor` between remeshing rounds.
+    pub fn build(self, options: &PrototypeOptions, monitor: &Monitor) -> Result<Mesh> {
+        from_skeleton_monitored(&self.skeleton(options)?, options, monitor)
+    }
+}
+
 /// The paper's two-branch prototype (Fig. 1a): a root tube splitting into two.
 pub fn two_branch(options: &PrototypeOptions) -> Result<Mesh> {
-    from_skeleton(&two_branch_skeleton(options.height)?, options)
+    Preset::TwoBranch.build(options, &Monitor::none())
 }
 
 /// The paper's multi-branch prototype (Fig. 1b): a root splitting into `options.branch_count`.
 pub fn multi_branch(options: &PrototypeOptions) -> Result<Mesh> {
-    from_skeleton(&multi_branch_skeleton(options.height, options.branch_count)?, options)
+    Preset::MultiBranch.build(options, &Monitor::none())
 }
 
 /// The paper's multi-level-branch prototype (Fig. 1c): root -> 2, one child splitting again into 2.
 pub fn multi_level(options: &PrototypeOptions) -> Result<Mesh> {
-    from_skeleton(&multi_level_skeleton(options.height)?, options)
+    Preset::MultiLevel.build(options, &Monitor::none())
 }
 
 /// Builds the open branching tube around `skeleton`: one source loop at z = 0 facing down, one
 /// sink loop per leaf, each planar and perpendicular to its last segment.
 pub fn from_skeleton(skeleton: &Skeleton, options: &PrototypeOptions) -> Result<Mesh> {
+    from_skeleton_monitored(skeleton, options, &Monitor::none())
+}
+
+/// [`from_skeleton`] reporting to and cancelled through `monitor` after the contouring and each
+/// remeshing round.
+pub fn from_skeleton_monitored(skeleton: &Skeleton, options: &PrototypeOptions, monitor: &Monitor) -> Result<Mesh> {
     skeleton.validate(options)?;
+    // Contouring, the rounds on the closed surface, the cut, the rounds on the open one.
+    let steps = 2 + options.smoothing_rounds + CUT_ROUNDS;
     let len = options.edge_length(skeleton);
     let thinnest = skeleton.min_radius();
     if std::f64::consts::TAU * thinnest / len < MIN_EDGES_AROUND {
@@ -194,13 +237,15 @@ pub fn from_skeleton(skeleton: &Skeleton, options: &PrototypeOptions) -> Result<
     // The smooth union bulges out by up to blend / 4 past the round cones.
     let (lo, hi) = bounds(&field, reach + 0.25 * blend + len);
     let surface = contour::marching_tetrahedra(&field, lo, hi, GRID_FRACTION * len);
+    monitor.checkpoint(1, steps)?;
     let mut closed = EditMesh::new(surface.positions, surface.triangles);
-    for _ in 0..options.smoothing_rounds {
+    for round in 0..options.smoothing_rounds {
         closed.split_long_edges(&field, len, &[], max_triangles)?;
         closed.collapse_short_edges(len);
         closed.flip_edges();
         closed.relax(&field, len, &[]);
         closed = closed.compacted();
+        monitor.checkpoint(2 + round, steps)?;
     }
     let (positions, triangles) = closed.compact();
     let ends = skeleton.ends();
@@ -208,11 +253,13 @@ pub fn from_skeleton(skeleton: &Skeleton, options: &PrototypeOptions) -> Result<
     let mut open = EditMesh::new(cut.positions, cut.triangles);
     open.pin_boundary(&cut.on_plane);
     let normals: Vec<Vector3<f64>> = ends.iter().map(|e| e.direction).collect();
-    for _ in 0..CUT_ROUNDS {
+    monitor.checkpoint(2 + options.smoothing_rounds, steps)?;
+    for round in 0..CUT_ROUNDS {
         open.split_long_edges(&field, len, &normals, max_triangles)?;
         open.collapse_short_edges(len);
         open.flip_edges();
         open.relax(&field, len, &normals);
+        monitor.checkpoint(3 + options.smoothing_rounds + round, steps)?;
     }
     open.make_delaunay(len);
     open.relax(&field, len, &normals);

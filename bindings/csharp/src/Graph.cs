@@ -58,12 +58,18 @@ namespace Appg
         public string Warnings() =>
             Utf8.FromBuffer(Buffers.Read((byte[] b, UIntPtr c, out UIntPtr l, out IntPtr e) => Native.appg_graph_warnings(Handle, b, c, out l, out e)));
 
-        /// <summary>Throws AppgException (Topology) naming the position at fault unless `curves` is a valid order.</summary>
-        public void Validate(uint[] curves)
+        /// <summary>Throws AppgException (Topology) naming the position at fault unless `curves` is valid by `rules`
+        /// (Printable: what every stage requires; Paper: also the paper's Criteria 1).</summary>
+        public void Validate(uint[] curves, OrderRules rules = OrderRules.Paper)
         {
             IntPtr err;
-            Errors.Check(Native.appg_order_validate(Handle, curves, Buffers.Size(curves), out err), err);
+            Errors.Check(Native.appg_order_validate(Handle, curves, Buffers.Size(curves), (uint)rules, out err), err);
         }
+
+        /// <summary>The curves that may be printed right after `prefix` by `rules` (for a UI offering only valid choices).</summary>
+        public uint[] NextCurves(uint[] prefix, OrderRules rules = OrderRules.Printable) =>
+            Buffers.Read((uint[] b, UIntPtr c, out UIntPtr l, out IntPtr e) =>
+                Native.appg_order_next(Handle, prefix, Buffers.Size(prefix), (uint)rules, b, c, out l, out e));
 
         public void Dispose() => Handle.Dispose();
 
@@ -104,6 +110,16 @@ namespace Appg
             OrderHandle h;
             IntPtr err;
             Errors.Check(Native.appg_order_new(graph.Handle, layers.Handle, curves, Buffers.Size(curves), out h, out err), err);
+            return new Order(h, graph);
+        }
+
+        /// <summary>The order printing `branches` (as a designer edits them) one after the other, each bottom-up.</summary>
+        public static Order FromBranches(Graph graph, Layers layers, uint[] branches, OrderRules rules = OrderRules.Printable)
+        {
+            OrderHandle h;
+            IntPtr err;
+            Errors.Check(Native.appg_order_from_branches(graph.Handle, layers.Handle, branches, Buffers.Size(branches), (uint)rules,
+                out h, out err), err);
             return new Order(h, graph);
         }
 

@@ -10,10 +10,11 @@ namespace Appg
         internal readonly HeatSolverHandle Handle;
         private readonly int vertexCount;
 
-        public HeatSolver(Mesh mesh, HeatOptions options)
+        public HeatSolver(Mesh mesh, HeatOptions options, Monitor monitor = null)
         {
             IntPtr err;
-            Errors.Check(Native.appg_heat_solver_new(mesh.Handle, ref options, out Handle, out err), err);
+            MonitorStruct m = Monitor.Of(monitor);
+            Monitor.Check(monitor, Native.appg_heat_solver_new(mesh.Handle, ref options, ref m, out Handle, out err), err);
             vertexCount = mesh.VertexCount;
         }
 
@@ -28,11 +29,12 @@ namespace Appg
         }
 
         /// <summary>The layer field from `ends` (FieldOptions.Default: equalised, 20 mm layers, the pipeline's).</summary>
-        public LayerField Field(Ends ends, FieldOptions options)
+        public LayerField Field(Ends ends, FieldOptions options, Monitor monitor = null)
         {
             LayerFieldHandle field;
             IntPtr err;
-            Errors.Check(Native.appg_heat_solver_layer_field(Handle, ends.Handle, ref options, out field, out err), err);
+            MonitorStruct m = Monitor.Of(monitor);
+            Monitor.Check(monitor, Native.appg_heat_solver_layer_field(Handle, ends.Handle, ref options, ref m, out field, out err), err);
             return new LayerField(field);
         }
 

@@ -17,20 +17,23 @@ namespace Appg
         }
 
         /// <summary>The layers of a layer field, at the interval it resolved.</summary>
-        public static Layers Slice(Mesh mesh, LayerField field, SliceOptions options)
+        public static Layers Slice(Mesh mesh, LayerField field, SliceOptions options, Monitor monitor = null)
         {
             LayersHandle h;
             IntPtr err;
-            Errors.Check(Native.appg_layers_slice(mesh.Handle, field.Handle, ref options, out h, out err), err);
+            MonitorStruct m = Monitor.Of(monitor);
+            Monitor.Check(monitor, Native.appg_layers_slice(mesh.Handle, field.Handle, ref options, ref m, out h, out err), err);
             return new Layers(h, mesh, field);
         }
 
         /// <summary>The layers of any per-vertex field `values` (e.g. an edited LayerField.Values()) every `interval`.</summary>
-        public static Layers SliceValues(Mesh mesh, double[] values, double interval, SliceOptions options)
+        public static Layers SliceValues(Mesh mesh, double[] values, double interval, SliceOptions options, Monitor monitor = null)
         {
             LayersHandle h;
             IntPtr err;
-            Errors.Check(Native.appg_layers_slice_values(mesh.Handle, values, Buffers.Size(values), interval, ref options, out h, out err), err);
+            MonitorStruct m = Monitor.Of(monitor);
+            Monitor.Check(monitor,
+                Native.appg_layers_slice_values(mesh.Handle, values, Buffers.Size(values), interval, ref options, ref m, out h, out err), err);
             return new Layers(h, mesh);
         }
 

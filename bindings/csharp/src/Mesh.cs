@@ -11,34 +11,52 @@ namespace Appg
         /// A mesh from flat arrays: 3 doubles per vertex, the faces' vertex indices, and each face's size
         /// (3 = triangle, 4 = quad, more = polygon). Throws AppgException (InvalidMesh) naming the first bad element.
         /// </summary>
-        public Mesh(double[] xyz, uint[] indices, uint[] faceSizes)
+        public Mesh(double[] xyz, uint[] indices, uint[] faceSizes) : this(xyz, indices, faceSizes, MeshOptions.Default) { }
+
+        /// <summary>A mesh in `options.Unit` (e.g. the Rhino document's), with seams welded within `options.WeldTolerance`.
+        /// Rhino's triangles (quads A, B, C, C) are triangles.</summary>
+        public Mesh(double[] xyz, uint[] indices, uint[] faceSizes, MeshOptions options)
         {
             if (xyz == null) throw new ArgumentNullException(nameof(xyz));
             if (xyz.Length % 3 != 0) throw new ArgumentException("xyz holds " + xyz.Length + " doubles, not a multiple of 3", nameof(xyz));
             IntPtr err;
             int status = Native.appg_mesh_new(xyz, Buffers.Size(xyz.Length / 3), indices, Buffers.Size(indices),
-                faceSizes, Buffers.Size(faceSizes), out Handle, out err);
+                faceSizes, Buffers.Size(faceSizes), ref options, out Handle, out err);
             Errors.Check(status, err);
         }
 
         private Mesh(MeshHandle handle) { Handle = handle; }
 
         /// <summary>The two-branch prototype (paper Fig. 1a), root opening at z = 0.</summary>
-        public static Mesh TwoBranch(PrototypeOptions options) => Prototype(Native.appg_prototype_two_branch, options);
+        public static Mesh TwoBranch(PrototypeOptions options, Monitor monitor = null) => Build(Appg.Prototype.TwoBranch, options, monitor);
 
         /// <summary>The multi-branch prototype (paper Fig. 1b; options.BranchCount branches).</summary>
-        public static Mesh MultiBranch(PrototypeOptions options) => Prototype(Native.appg_prototype_multi_branch, options);
+        public static Mesh MultiBranch(PrototypeOptions options, Monitor monitor = null) => Build(Appg.Prototype.MultiBranch, options, monitor);
 
         /// <summary>The multi-level prototype (paper Fig. 1c).</summary>
-        public static Mesh MultiLevel(PrototypeOptions options) => Prototype(Native.appg_prototype_multi_level, options);
+        public static Mesh MultiLevel(PrototypeOptions options, Monitor monitor = null) => Build(Appg.Prototype.MultiLevel, options, monitor);
+
+        /// <summary>One of the paper's prototypes; `monitor` (may be null) reports its progress and can cancel it.</summary>
+        public static Mesh Build(Prototype preset, PrototypeOptions options, Monitor monitor = null)
+        {
+            MeshHandle h;
+            IntPtr err;
+            MonitorStruct m = Monitor.Of(monitor);
+            int status = Native.appg_prototype_build((uint)preset, ref options, ref m, out h, out err);
+            Monitor.Check(monitor, status, err);
+            return new Mesh(h);
+        }
 
         /// <summary>A mesh read from an .obj, .ply or .stl file.</summary>
-        public static Mesh Load(string path)
+        public static Mesh Load(string path) => Load(path, MeshOptions.Default);
+
+        /// <summary>A mesh read from a file whose coordinates are in `options.Unit`, welded within `options.WeldTolerance`.</summary>
+        public static Mesh Load(string path, MeshOptions options)
         {
             if (path == null) throw new ArgumentNullException(nameof(path));
             MeshHandle h;
             IntPtr err;
-            Errors.Check(Native.appg_mesh_load(Utf8.ToNative(path), out h, out err), err);
+            Errors.Check(Native.appg_mesh_load(Utf8.ToNative(path), ref options, out h, out err), err);
             return new Mesh(h);
         }
 
@@ -50,15 +68,6 @@ namespace Appg
             Errors.Check(Native.appg_mesh_save(Handle, Utf8.ToNative(path), out err), err);
         }
 
-        private delegate int PrototypeFn(ref PrototypeOptions options, out MeshHandle mesh, out IntPtr err);
-
-        private static Mesh Prototype(PrototypeFn fn, PrototypeOptions options)
-        {
-            MeshHandle h;
-            IntPtr err;
-            Errors.Check(fn(ref options, out h, out err), err);
-            return new Mesh(h);
-        }
 
         /// <summary>A triangle mesh: 3 indices per triangle.</summary>
         public static Mesh FromTriangles(double[] xyz, uint[] triangles)

@@ -44,7 +44,7 @@ namespace Appg
         // mesh
         [DllImport(Lib, CallingConvention = Cdecl)]
         internal static extern int appg_mesh_new(double[] xyz, UIntPtr nVertices, uint[] indices, UIntPtr nIndices,
-            uint[] faceSizes, UIntPtr nFaces, out MeshHandle mesh, out IntPtr err);
+            uint[] faceSizes, UIntPtr nFaces, ref MeshOptions options, out MeshHandle mesh, out IntPtr err);
         [DllImport(Lib, CallingConvention = Cdecl)] internal static extern void appg_mesh_free(IntPtr mesh);
         [DllImport(Lib, CallingConvention = Cdecl)] internal static extern int appg_mesh_n_vertices(MeshHandle mesh, out UIntPtr n, out IntPtr err);
         [DllImport(Lib, CallingConvention = Cdecl)] internal static extern int appg_mesh_n_triangles(MeshHandle mesh, out UIntPtr n, out IntPtr err);

@@ -134,15 +134,59 @@ namespace Appg
         public static PathOptions Default => Native.appg_path_options_default();
     }
 
-    /// <summary>appg_progress_fn: called as each pipeline stage starts; `name` is NUL-terminated UTF-8.</summary>
+    public enum Prototype : uint
+    {
+        TwoBranch = 0,
+        MultiBranch = 1,
+        MultiLevel = 2,
+    }
+
+    public enum LengthUnit : uint
+    {
+        Millimetre = 0,
+        Centimetre = 1,
+        Metre = 2,
+        Inch = 3,
+        Foot = 4,
+    }
+
+    public enum OrderRules : uint
+    {
+        Printable = 0,
+        Paper = 1,
+    }
+
+    /// <summary>appg_mesh_options: the coordinates' unit (coordinates come back in it; every length option and
+    /// measurement is mm) and a weld tolerance in that unit (0: no weld).</summary>
+    [StructLayout(LayoutKind.Sequential)]
+    public struct MeshOptions
+    {
+        public LengthUnit Unit;
+        public double WeldTolerance;
+
+        public static MeshOptions Default => Native.appg_mesh_options_default();
+    }
+
+    /// <summary>appg_progress_fn: stage starts (fraction 0) and within-stage fractions; `name` is NUL-terminated UTF-8.</summary>
     [UnmanagedFunctionPointer(CallingConvention.Cdecl)]
-    internal delegate void ProgressFn(IntPtr userdata, uint stage, IntPtr name);
+    internal delegate void ProgressFn(IntPtr userdata, uint stage, IntPtr name, double fraction);
+
+    /// <summary>appg_monitor: function pointer, userdata, cancel token; every field may be zero.</summary>
+    [StructLayout(LayoutKind.Sequential)]
+    internal struct MonitorStruct
+    {
+        public IntPtr Progress;
+        public IntPtr Userdata;
+        public IntPtr Cancel;
+    }
 
     internal static partial class Native
     {
         [DllImport(Lib, CallingConvention = Cdecl)] internal static extern PrototypeOptions appg_prototype_options_default();
         [DllImport(Lib, CallingConvention = Cdecl)]
-        internal static extern int appg_prototype_two_branch(ref PrototypeOptions options, out MeshHandle mesh, out IntPtr err);
+        internal static extern int appg_prototype_build(uint preset, ref PrototypeOptions options, ref MonitorStruct monitor,
+            out MeshHandle mesh, out IntPtr err);
+        [DllImport(Lib, CallingConvention = Cdecl)] internal static extern MeshOptions appg_mesh_options_default();
 
         [DllImport(Lib, CallingConvention = Cdecl)]
         internal static extern int appg_ends_select(MeshHandle mesh, long sourceLoop, uint[] sourceVertices, UIntPtr nSource,
@@ -156,12 +200,13 @@ namespace Appg
 
         [DllImport(Lib, CallingConvention = Cdecl)] internal static extern HeatOptions appg_heat_options_default();
         [DllImport(Lib, CallingConvention = Cdecl)]
-        internal static extern int appg_heat_solver_new(MeshHandle mesh, ref HeatOptions options, out HeatSolverHandle solver, out IntPtr err);
+        internal static extern int appg_heat_solver_new(MeshHandle mesh, ref HeatOptions options, ref MonitorStruct monitor,
+            out HeatSolverHandle solver, out IntPtr err);
         [DllImport(Lib, CallingConvention = Cdecl)] internal static extern void appg_heat_solver_free(IntPtr solver);
         [DllImport(Lib, CallingConvention = Cdecl)] internal static extern FieldOptions appg_field_options_default();
         [DllImport(Lib, CallingConvention = Cdecl)]
         internal static extern int appg_heat_solver_layer_field(HeatSolverHandle solver, EndsHandle ends, ref FieldOptions options,
-            out LayerFieldHandle field, out IntPtr err);
+            ref MonitorStruct monitor, out LayerFieldHandle field, out IntPtr err);
         [DllImport(Lib, CallingConvention = Cdecl)]
         internal static extern int appg_layer_field_interval(LayerFieldHandle field, out double interval, out IntPtr err);
         [DllImport(Lib, CallingConvention = Cdecl)] internal static extern void appg_layer_field_free(IntPtr field);
@@ -171,10 +216,10 @@ namespace Appg
         [DllImport(Lib, CallingConvention = Cdecl)] internal static extern SliceOptions appg_slice_options_default();
         [DllImport(Lib, CallingConvention = Cdecl)]
         internal static extern int appg_layers_slice(MeshHandle mesh, LayerFieldHandle field, ref SliceOptions options,
-            out LayersHandle layers, out IntPtr err);
+            ref MonitorStruct monitor, out LayersHandle layers, out IntPtr err);
         [DllImport(Lib, CallingConvention = Cdecl)]
         internal static extern int appg_layers_slice_values(MeshHandle mesh, double[] values, UIntPtr nValues, double interval,
-            ref SliceOptions options, out LayersHandle layers, out IntPtr err);
+            ref SliceOptions options, ref MonitorStruct monitor, out LayersHandle layers, out IntPtr err);
         [DllImport(Lib, CallingConvention = Cdecl)] internal static extern void appg_layers_free(IntPtr layers);
         [DllImport(Lib, CallingConvention = Cdecl)] internal static extern int appg_layers_n_curves(LayersHandle layers, out UIntPtr n, out IntPtr err);
         [DllImport(Lib, CallingConvention = Cdecl)]
@@ -193,7 +238,13 @@ namespace Appg
         [DllImport(Lib, CallingConvention = Cdecl)]
         internal static extern int appg_order_dfs(GraphHandle graph, LayersHandle layers, out OrderHandle order, out IntPtr err);
         [DllImport(Lib, CallingConvention = Cdecl)]
-        internal static extern int appg_order_validate(GraphHandle graph, uint[] curves, UIntPtr nCurves, out IntPtr err);
+        internal static extern int appg_order_validate(GraphHandle graph, uint[] curves, UIntPtr nCurves, uint rules, out IntPtr err);
+        [DllImport(Lib, CallingConvention = Cdecl)]
+        internal static extern int appg_order_from_branches(GraphHandle graph, LayersHandle layers, uint[] branches, UIntPtr nBranches,
+            uint rules, out OrderHandle order, out IntPtr err);
+        [DllImport(Lib, CallingConvention = Cdecl)]
+        internal static extern int appg_order_next(GraphHandle graph, uint[] prefix, UIntPtr nPrefix, uint rules, uint[] curves,
+            UIntPtr capacity, out UIntPtr len, out IntPtr err);
         [DllImport(Lib, CallingConvention = Cdecl)] internal static extern void appg_order_free(IntPtr order);
         [DllImport(Lib, CallingConvention = Cdecl)]
         internal static extern int appg_order_curves(OrderHandle order, uint[] curves, UIntPtr capacity, out UIntPtr len, out IntPtr err);
@@ -201,7 +252,7 @@ namespace Appg
         [DllImport(Lib, CallingConvention = Cdecl)] internal static extern LatticeOptions appg_lattice_options_default();
         [DllImport(Lib, CallingConvention = Cdecl)]
         internal static extern int appg_lattice_build(MeshHandle mesh, LayersHandle layers, GraphHandle graph, OrderHandle order,
-            ref LatticeOptions options, out LatticeHandle lattice, out IntPtr err);
+            ref LatticeOptions options, ref MonitorStruct monitor, out LatticeHandle lattice, out IntPtr err);
         [DllImport(Lib, CallingConvention = Cdecl)] internal static extern void appg_lattice_free(IntPtr lattice);
         [DllImport(Lib, CallingConvention = Cdecl)]
         internal static extern int appg_lattice_nodes(LatticeHandle lattice, double[] xyz, UIntPtr capacity, out UIntPtr len, out IntPtr err);
@@ -211,14 +262,11 @@ namespace Appg
         [DllImport(Lib, CallingConvention = Cdecl)] internal static extern PathOptions appg_path_options_default();
         [DllImport(Lib, CallingConvention = Cdecl)]
         internal static extern int appg_path_build(LatticeHandle lattice, GraphHandle graph, LayersHandle layers, ref PathOptions options,
-            out PathHandle path, out IntPtr err);
+            ref MonitorStruct monitor, out PathHandle path, out IntPtr err);
         [DllImport(Lib, CallingConvention = Cdecl)] internal static extern void appg_path_free(IntPtr path);
         [DllImport(Lib, CallingConvention = Cdecl)]
         internal static extern int appg_path_visits_xyz(PathHandle path, double[] xyz, UIntPtr capacity, out UIntPtr len, out IntPtr err);
         [DllImport(Lib, CallingConvention = Cdecl)]
         internal static extern int appg_path_report_json(PathHandle path, byte[] json, UIntPtr capacity, out UIntPtr len, out IntPtr err);
-        [DllImport(Lib, CallingConvention = Cdecl)]
-        internal static extern int appg_pipeline_run(MeshHandle mesh, byte[] optionsJson, ProgressFn progress, IntPtr userdata,
-            out PathHandle path, out IntPtr err);
     }
 }

@@ -19,18 +19,10 @@ namespace Appg
         public bool IsClosed => Closed != 0;
     }
 
-    /// <summary>appg_stage_progress_fn: stage starts (fraction 0) and within-stage fractions.</summary>
-    [UnmanagedFunctionPointer(CallingConvention.Cdecl)]
-    internal delegate void StageProgressFn(IntPtr userdata, uint stage, IntPtr name, double fraction);
-
     internal static partial class Native
     {
         [DllImport(Lib, CallingConvention = Cdecl)]
-        internal static extern int appg_prototype_multi_branch(ref PrototypeOptions options, out MeshHandle mesh, out IntPtr err);
-        [DllImport(Lib, CallingConvention = Cdecl)]
-        internal static extern int appg_prototype_multi_level(ref PrototypeOptions options, out MeshHandle mesh, out IntPtr err);
-        [DllImport(Lib, CallingConvention = Cdecl)]
-        internal static extern int appg_mesh_load(byte[] path, out MeshHandle mesh, out IntPtr err);
+        internal static extern int appg_mesh_load(byte[] path, ref MeshOptions options, out MeshHandle mesh, out IntPtr err);
         [DllImport(Lib, CallingConvention = Cdecl)]
         internal static extern int appg_mesh_save(MeshHandle mesh, byte[] path, out IntPtr err);
 
@@ -111,7 +103,7 @@ namespace Appg
         [DllImport(Lib, CallingConvention = Cdecl)] internal static extern int appg_cancel_token_cancel(CancelTokenHandle token, out IntPtr err);
         [DllImport(Lib, CallingConvention = Cdecl)] internal static extern void appg_cancel_token_free(IntPtr token);
         [DllImport(Lib, CallingConvention = Cdecl)]
-        internal static extern int appg_pipeline_run_monitored(MeshHandle mesh, byte[] optionsJson, StageProgressFn progress, IntPtr userdata,
-            CancelTokenHandle cancel, out PathHandle path, out IntPtr err);
+        internal static extern int appg_pipeline_run(MeshHandle mesh, byte[] optionsJson, ref MonitorStruct monitor, out PathHandle path,
+            out IntPtr err);
     }
 }

@@ -76,11 +76,12 @@ namespace Appg
         private readonly Layers layers;
 
         /// <summary>`mesh` is needed only for the surface-normal offset mode (null otherwise).</summary>
-        public Lattice(Layers adjusted, Graph graph, Order order, LatticeOptions options, Mesh mesh = null)
+        public Lattice(Layers adjusted, Graph graph, Order order, LatticeOptions options, Mesh mesh = null, Monitor monitor = null)
         {
             IntPtr err;
-            Errors.Check(Native.appg_lattice_build(mesh == null ? new MeshHandle() : mesh.Handle, adjusted.Handle, graph.Handle,
-                order.Handle, ref options, out Handle, out err), err);
+            MonitorStruct m = Monitor.Of(monitor);
+            Monitor.Check(monitor, Native.appg_lattice_build(mesh == null ? new MeshHandle() : mesh.Handle, adjusted.Handle, graph.Handle,
+                order.Handle, ref options, ref m, out Handle, out err), err);
             layers = adjusted;
         }
 
@@ -143,10 +144,12 @@ namespace Appg
         internal readonly PathHandle Handle;
         private readonly Lattice lattice;
 
-        public PrintPath(Lattice lattice, Graph graph, Layers adjusted, PathOptions options)
+        public PrintPath(Lattice lattice, Graph graph, Layers adjusted, PathOptions options, Monitor monitor = null)
         {
             IntPtr err;
-            Errors.Check(Native.appg_path_build(lattice.Handle, graph.Handle, adjusted.Handle, ref options, out Handle, out err), err);
+            MonitorStruct m = Monitor.Of(monitor);
+            Monitor.Check(monitor, Native.appg_path_build(lattice.Handle, graph.Handle, adjusted.Handle, ref options, ref m, out Handle, out err),
+                err);
             this.lattice = lattice;
         }
 
@@ -167,34 +170,28 @@ namespace Appg
         /// </summary>
         public static PrintPath Pipeline(Mesh mesh, string optionsJson, Action<uint, string, double> progress, CancelToken cancel)
         {
-            Exception raised = null;
-            using (var own = cancel == null ? new CancelToken() : null)
+            using (var monitor = new Monitor(progress, cancel))
+                return Run(mesh, optionsJson, monitor);
+        }
+
+        /// <summary>The whole pipeline under `monitor` (may be null).</summary>
+        public static PrintPath Run(Mesh mesh, string optionsJson, Monitor monitor)
+        {
+            byte[] json = optionsJson == null ? null : Utf8.ToNative(optionsJson);
+            PathHandle h;
+            IntPtr err;
+            MonitorStruct m = Monitor.Of(monitor);
+            int status = Native.appg_pipeline_run(mesh.Handle, json, ref m, out h, out err);
+            try
             {
-                CancelToken token = cancel ?? own;
-                StageProgressFn fn = (user, stage, name, fraction) =>
-                {
-                    if (progress == null || raised != null) return;
-                    try { progress(stage, Utf8.FromNative(name), fraction); }
-                    catch (Exception e)
-                    {
-                        raised = e; // must not unwind through the library; stop the run instead
-                        token.Cancel();
-                    }
-                };
-                byte[] json = optionsJson == null ? null : Utf8.ToNative(optionsJson);
-                PathHandle h;
-                IntPtr err;
-                int status = Native.appg_pipeline_run_monitored(mesh.Handle, json, fn, IntPtr.Zero, token.Handle, out h, out err);
-                GC.KeepAlive(fn);
-                if (raised != null)
-                {
-                    Native.appg_error_free(err);
-                    h.Dispose();
-                    throw raised;
-                }
-                Errors.Check(status, err);
-                return new PrintPath(h);
+                Monitor.Check(monitor, status, err);
             }
+            catch
+            {
+                h.Dispose();
+                throw;
+            }
+            return new PrintPath(h);
         }
 
         public Point3[] Visits() =>

@@ -19,7 +19,7 @@ pub use polygons::Polygons;
 pub use stl::{parse_stl, read_stl, write_stl};
 pub use vertex_set::{parse_vertex_set_json, read_vertex_set_json};
 
-use super::Mesh;
+use super::{Mesh, MeshOptions};
 use crate::error::{Error, Result};
 use nalgebra::Point3;
 use std::fmt;
@@ -34,6 +34,11 @@ impl Mesh {
     ///
     /// Mesh validation errors are prefixed with the file name.
     pub fn load(path: impl AsRef<Path>) -> Result<Mesh> {
+        Self::load_with(path, &MeshOptions::default())
+    }
+
+    /// [`Mesh::load`] with the file's unit and a weld tolerance ([`Mesh::from_faces_with`]).
+    pub fn load_with(path: impl AsRef<Path>, options: &MeshOptions) -> Result<Mesh> {
         let path = path.as_ref();
         let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
         let (positions, indices, sizes) = match ext.as_deref() {
@@ -47,7 +52,7 @@ impl Mesh {
                 )))
             }
         };
-        Mesh::from_faces(positions, &indices, &sizes).map_err(|e| match e {
+        Mesh::from_faces_with(positions, &indices, &sizes, options).map_err(|e| match e {
             Error::InvalidMesh(m) => Error::InvalidMesh(format!("{}: {m}", path.display())),
             other => other,
         })
