@@ -38,6 +38,10 @@ const GRID_FRACTION: f64 = 1.0;
 const MIN_EDGES_AROUND: f64 = 8.0;
 /// Largest mesh built (vertices, estimated from the surface area); guards against absurd resolutions.
 const MAX_VERTICES: f64 = 4.0e6;
+/// `contoured` keeps every vertex off a cut plane by at least this fraction of the grid step: with
+/// vertices a thousandth of a step from the source plane, the smoothing of the heat distance
+/// (about sqrt t, two steps wide) puts some at distance 0, and the first layer runs through them.
+const PLANE_BAND: f64 = 0.2;
 /// Clean-up rounds after the cut, with the openings fixed in their planes.
 const CUT_ROUNDS: usize = 3;
 
@@ -161,67 +165,130 @@ pub fn multi_level(options: &PrototypeOptions) -> Result<Mesh> {
 /// Builds the open branching tube around `skeleton`: one source loop at z = 0 facing down, one
 /// sink loop per leaf, each planar and perpendicular to its last segment.
 pub fn from_skeleton(skeleton: &Skeleton, options: &PrototypeOptions) -> Result<Mesh> {
-    skeleton.validate(options)?;
-    let len = options.edge_length(skeleton);
-    let thinnest = skeleton.min_radius();
-    if std::f64::consts::TAU * thinnest / len < MIN_EDGES_AROUND {
-        return Err(Error::InvalidArgument(format!(
-            "resolution too coarse: an edge length of {len:.3} mm gives fewer than {MIN_EDGES_AROUND} edges around \
-             the thinnest tube (radius {thinnest:.3} mm)"
-        )));
-    }
-    let area: f64 = skeleton
-        .segments()
-        .map(|(p, c)| {
-            let (a, b) = (skeleton.nodes()[p], skeleton.nodes()[c]);
-            std::f64::consts::PI * (a.radius + b.radius) * (b.position - a.position).norm()
-        })
-        .sum();
-    let estimate = area / (0.866 * len * len);
-    if estimate > MAX_VERTICES {
-        return Err(Error::InvalidArgument(format!(
-            "resolution too fine: an edge length of {len:.4} mm would give about {estimate:.0} vertices (at most \
-             {MAX_VERTICES:.0})"
-        )));
-    }
-    // About two triangles per vertex; far more means the remesh is running away.
-    let max_triangles = (16.0 * estimate) as usize + 100_000;
-    let (blend, clearance) = options.blend_and_clearance(skeleton);
-    let reach = 3.0 * len;
-    let field = TubeField::new(skeleton, blend.max(1e-9 * thinnest), reach, clearance);
-    // The smooth union bulges out by up to blend / 4 past the round cones.
-    let (lo, hi) = bounds(&field, reach + 0.25 * blend + len);
-    let surface = contour::marching_tetrahedra(&field, lo, hi, GRID_FRACTION * len);
+    let c = Contouring::new(skeleton, options)?;
+    let surface = contour::marching_tetrahedra(&c.field, c.lo, c.hi, GRID_FRACTION * c.len);
     let mut closed = EditMesh::new(surface.positions, surface.triangles);
     for _ in 0..options.smoothing_rounds {
-        closed.split_long_edges(&field, len, &[], max_triangles)?;
-        closed.collapse_short_edges(len);
+        closed.split_long_edges(&c.field, c.len, &[], c.max_triangles)?;
+        closed.collapse_short_edges(c.len);
         closed.flip_edges();
-        closed.relax(&field, len, &[]);
+        closed.relax(&c.field, c.len, &[]);
         closed = closed.compacted();
     }
     let (positions, triangles) = closed.compact();
     let ends = skeleton.ends();
-    let cut = clip::cut_ends(positions, triangles, &ends, len, reach, clearance);
+    let cut = clip::cut_ends(positions, triangles, &ends, c.len, c.reach, c.clearance);
     let mut open = EditMesh::new(cut.positions, cut.triangles);
     open.pin_boundary(&cut.on_plane);
     let normals: Vec<Vector3<f64>> = ends.iter().map(|e| e.direction).collect();
     for _ in 0..CUT_ROUNDS {
-        open.split_long_edges(&field, len, &normals, max_triangles)?;
-        open.collapse_short_edges(len);
+        open.split_long_edges(&c.field, c.len, &normals, c.max_triangles)?;
+        open.collapse_short_edges(c.len);
         open.flip_edges();
-        open.relax(&field, len, &normals);
+        open.relax(&c.field, c.len, &normals);
     }
-    open.make_delaunay(len);
-    open.relax(&field, len, &normals);
-    open.make_delaunay(len);
-    let (positions, triangles) = open.compact();
+    open.make_delaunay(c.len);
+    open.relax(&c.field, c.len, &normals);
+    open.make_delaunay(c.len);
+    open_tube(open.compact(), ends.len())
+}
+
+/// The same tube straight from the contouring, cut open at its ends with no clean-up: the
+/// irregular triangles of a marching-cubes mesh (slivers, valences from 3 to over 10), for
+/// benchmarks and robustness checks of the later stages on meshes unlike the remeshed prototypes.
+/// `options.smoothing_rounds` is not used.
+pub fn contoured(skeleton: &Skeleton, options: &PrototypeOptions) -> Result<Mesh> {
+    let c = Contouring::new(skeleton, options)?;
+    let surface = contour::marching_tetrahedra(&c.field, c.lo, c.hi, GRID_FRACTION * c.len);
+    let ends = skeleton.ends();
+    let cut = clip::cut_ends(surface.positions, surface.triangles, &ends, c.len, c.reach, c.clearance);
+    let mut positions = cut.positions;
+    for (p, plane) in positions.iter_mut().zip(&cut.on_plane) {
+        if plane.is_none() {
+            *p = away_from_planes(*p, &ends, PLANE_BAND * c.len);
+        }
+    }
+    // Compacting drops the vertices past the cut planes.
+    open_tube(EditMesh::new(positions, cut.triangles).compact(), ends.len())
+}
+
+/// Moves a vertex that lies less than `2 band` inside an end's plane to between `band` and
+/// `2 band` from it, along the end's axis. The map of the axial coordinate is monotone and the
+/// tube is straight there (to within the taper of the last segment), so no triangle flips.
+fn away_from_planes(p: Point3<f64>, ends: &[TubeEnd], band: f64) -> Point3<f64> {
+    for end in ends {
+        let d = p - end.center;
+        let s = d.dot(&end.direction);
+        if s < 0.0 && s > -2.0 * band && (d - end.direction * s).norm() < 2.0 * end.radius {
+            let moved = -2.0 * band + 0.5 * (s + 2.0 * band);
+            return p + end.direction * (moved - s);
+        }
+    }
+    p
+}
+
+/// The implicit tube of a skeleton and the grid it is contoured on.
+struct Contouring {
+    field: TubeField,
+    len: f64,
+    reach: f64,
+    clearance: f64,
+    lo: Point3<f64>,
+    hi: Point3<f64>,
+    max_triangles: usize,
+}
+
+impl Contouring {
+    fn new(skeleton: &Skeleton, options: &PrototypeOptions) -> Result<Self> {
+        skeleton.validate(options)?;
+        let len = options.edge_length(skeleton);
+        let thinnest = skeleton.min_radius();
+        if std::f64::consts::TAU * thinnest / len < MIN_EDGES_AROUND {
+            return Err(Error::InvalidArgument(format!(
+                "resolution too coarse: an edge length of {len:.3} mm gives fewer than {MIN_EDGES_AROUND} edges \
+                 around the thinnest tube (radius {thinnest:.3} mm)"
+            )));
+        }
+        let area: f64 = skeleton
+            .segments()
+            .map(|(p, c)| {
+                let (a, b) = (skeleton.nodes()[p], skeleton.nodes()[c]);
+                std::f64::consts::PI * (a.radius + b.radius) * (b.position - a.position).norm()
+            })
+            .sum();
+        let estimate = area / (0.866 * len * len);
+        if estimate > MAX_VERTICES {
+            return Err(Error::InvalidArgument(format!(
+                "resolution too fine: an edge length of {len:.4} mm would give about {estimate:.0} vertices (at \
+                 most {MAX_VERTICES:.0})"
+            )));
+        }
+        // About two triangles per vertex; far more means the remesh is running away.
+        let max_triangles = (16.0 * estimate) as usize + 100_000;
+        let (blend, clearance) = options.blend_and_clearance(skeleton);
+        let reach = 3.0 * len;
+        let field = TubeField::new(skeleton, blend.max(1e-9 * thinnest), reach, clearance);
+        // The smooth union bulges out by up to blend / 4 past the round cones.
+        let (lo, hi) = bounds(&field, reach + 0.25 * blend + len);
+        Ok(Contouring {
+            field,
+            len,
+            reach,
+            clearance,
+            lo,
+            hi,
+            max_triangles,
+        })
+    }
+}
+
+/// The mesh of an opened tube, checked to have one opening per skeleton end.
+fn open_tube((positions, triangles): (Vec<Point3<f64>>, Vec<[u32; 3]>), n_ends: usize) -> Result<Mesh> {
     let mesh = Mesh::from_triangles(positions, &triangles)?;
-    if mesh.boundary_loops().len() != ends.len() {
+    if mesh.boundary_loops().len() != n_ends {
         return Err(Error::Topology(format!(
-            "internal: the tube mesh has {} openings but the skeleton has {} ends",
-            mesh.boundary_loops().len(),
-            ends.len()
+            "internal: the tube mesh has {} openings but the skeleton has {n_ends} ends",
+            mesh.boundary_loops().len()
         )));
     }
     Ok(mesh)
