@@ -1,13 +1,19 @@
 //! Times the heat method on a fine analytic tube and writes the mesh for `bench/heat_compare.py`.
 //!
-//! `cargo run --release --example bench_heat -- VERTICES OUT_DIR [--intrinsic-delaunay]` builds an
-//! open cylinder of radius 10 mm and length 160 mm with about VERTICES vertices, solves the distance
-//! from its bottom loop, writes `V.f64 F.u32 source.u32 exact.f64 ours.f64` (raw little-endian) into
-//! OUT_DIR and prints one JSON line of figures. With `--intrinsic-delaunay` the solver runs on the
-//! intrinsic Delaunay triangulation (for its cost).
+//! `cargo run --release --example bench_heat -- VERTICES OUT_DIR [--intrinsic-delaunay] [--irregular]`
+//! builds an open cylinder of radius 10 mm and length 160 mm with about VERTICES vertices, solves
+//! the distance from its bottom loop, writes `V.f64 F.u32 source.u32 exact.f64 ours.f64` (raw
+//! little-endian) into OUT_DIR and prints one JSON line of figures. With `--intrinsic-delaunay`
+//! the solver runs on the intrinsic Delaunay triangulation (for its cost). With `--irregular` the
+//! cylinder is the implicit tube straight from marching tetrahedra (`prototype::contoured`:
+//! slivers, valences 3 to 10 and more) instead of the regular analytic triangulation; the exact
+//! distance from the bottom loop is the height either way.
 
-use appg::heat_method::analytic::{cylinder, mean_relative_error};
+use appg::heat_method::analytic::{cylinder, mean_relative_error, Analytic};
 use appg::heat_method::{HeatOptions, HeatSolver};
+use appg::prototype::{contoured, PrototypeOptions, Resolution, Skeleton};
+use appg::Mesh;
+use nalgebra::Point3;
 use std::io::Write;
 use std::path::Path;
 use std::time::Instant;
@@ -22,12 +28,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         return Err("usage: bench_heat VERTICES OUT_DIR [--intrinsic-delaunay]".into());
     };
     let intrinsic_delaunay = args.iter().skip(3).any(|a| a == "--intrinsic-delaunay");
+    let irregular = args.iter().skip(3).any(|a| a == "--irregular");
     let n: f64 = n.parse()?;
     let out = Path::new(out);
     std::fs::create_dir_all(out)?;
     // Vertices ~ area / (sqrt(3)/2 h^2).
     let h = (std::f64::consts::TAU * RADIUS * LENGTH / (0.75f64.sqrt() * n)).sqrt();
-    let tube = cylinder(RADIUS, LENGTH, h)?;
+    let tube = if irregular { irregular_cylinder(n, h)? } else { cylinder(RADIUS, LENGTH, h)? };
     let mesh = &tube.mesh;
     let rss_mesh = peak_rss_mb();
 
@@ -104,6 +111,32 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         })
     );
     Ok(())
+}
+
+/// The contoured open cylinder of about `n` vertices (first tried at grid step `h`), its bottom
+/// loop as the source and the height as the exact distance.
+fn irregular_cylinder(n: f64, h: f64) -> Result<Analytic, Box<dyn std::error::Error>> {
+    let mut skeleton = Skeleton::new(Point3::origin(), RADIUS);
+    skeleton.add_node(0, Point3::new(0.0, 0.0, LENGTH), RADIUS)?;
+    let at = |step: f64| {
+        let options = PrototypeOptions {
+            resolution: Resolution::EdgeLength(step),
+            ..PrototypeOptions::default()
+        };
+        contoured(&skeleton, &options)
+    };
+    // The vertex count goes as 1 / step^2: one trial fixes the constant.
+    let trial = at(h)?;
+    let mesh: Mesh = at(h * (trial.n_vertices() as f64 / n).sqrt())?;
+    let source = mesh
+        .boundary_loops()
+        .iter()
+        .find(|l| l.mean_z < 0.5 * LENGTH)
+        .ok_or("no bottom loop")?
+        .vertices
+        .clone();
+    let exact = mesh.positions().iter().map(|p| p.z).collect();
+    Ok(Analytic { mesh, source, exact })
 }
 
 fn write_raw(path: &Path, values: impl Iterator<Item = f64>) -> std::io::Result<()> {

@@ -4,12 +4,16 @@
 //! `cargo run --release --example profile_run -- MESH OUT_DIR` prints a markdown table: wall and
 //! CPU seconds per step, resident MB after the step, peak MB so far, and the bytes written.
 
+#[path = "support/process.rs"]
+mod process;
+
 use appg::export::krl::KrlProgram;
 use appg::export::settings::ExportSettings;
 use appg::export::{csv, gcode, obj, ply, rapid};
 use appg::pipeline::{run, PipelineOptions};
 use appg::render::{field_picture, lattice_picture, skeleton_picture, Picture};
 use appg::Mesh;
+use process::{cpu_seconds, status_mb};
 use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::Path;
@@ -26,10 +30,10 @@ fn main() -> Res<()> {
     std::fs::create_dir_all(dir)?;
     let mut table = Table::default();
     let start = Instant::now();
-    let mesh = table.step("load mesh", 0, || Ok(Mesh::load(mesh_path)?))?;
+    let mesh = table.step("load mesh", || Ok(Mesh::load(mesh_path)?))?;
     let options = PipelineOptions::default();
     let settings = ExportSettings::default();
-    let r = table.step("pipeline (all stages)", 0, || Ok(run(&mesh, &options)?))?;
+    let r = table.step("pipeline (all stages)", || Ok(run(&mesh, &options)?))?;
     for t in &r.timings {
         println!("  stage {:<28} {:>8.3} s", t.stage, t.seconds);
     }
@@ -62,7 +66,7 @@ fn main() -> Res<()> {
         ("field", &|| field_picture(&mesh, &r.field.values, &r.layers)),
     ];
     for (name, make) in pictures {
-        let picture = table.step(&format!("{name} picture (items)"), 0, || Ok(make()?))?;
+        let picture = table.step(&format!("{name} picture (items)"), || Ok(make()?))?;
         table.sized(&format!("{name}.png"), || file(&format!("{name}.png"), &|w| picture.write_png(w)))?;
         table.sized(&format!("{name}.svg"), || file(&format!("{name}.svg"), &|w| picture.write_svg(w)))?;
     }
@@ -99,7 +103,7 @@ struct Table {
 }
 
 impl Table {
-    fn step<T>(&mut self, name: &str, bytes: u64, f: impl FnOnce() -> Res<T>) -> Res<T> {
+    fn step<T>(&mut self, name: &str, f: impl FnOnce() -> Res<T>) -> Res<T> {
         let (wall, cpu) = (Instant::now(), cpu_seconds());
         let value = f()?;
         self.rows.push((
@@ -108,41 +112,16 @@ impl Table {
             cpu_seconds() - cpu,
             status_mb("VmRSS:"),
             status_mb("VmHWM:"),
-            bytes,
+            0,
         ));
         Ok(value)
     }
 
     fn sized(&mut self, name: &str, f: impl FnOnce() -> Res<u64>) -> Res<()> {
-        let bytes = self.step(name, 0, f)?;
+        let bytes = self.step(name, f)?;
         if let Some(row) = self.rows.last_mut() {
             row.5 = bytes;
         }
         Ok(())
     }
-}
-
-/// A field of /proc/self/status in MB.
-fn status_mb(key: &str) -> f64 {
-    std::fs::read_to_string("/proc/self/status")
-        .ok()
-        .and_then(|s| {
-            s.lines()
-                .find(|l| l.starts_with(key))
-                .and_then(|l| l.split_whitespace().nth(1))
-                .and_then(|kb| kb.parse::<f64>().ok())
-        })
-        .map_or(f64::NAN, |kb| kb / 1024.0)
-}
-
-/// User + system CPU time of this process (all threads), from /proc/self/stat (clock ticks of 10 ms).
-fn cpu_seconds() -> f64 {
-    std::fs::read_to_string("/proc/self/stat")
-        .ok()
-        .and_then(|s| {
-            let after = s.rsplit_once(')')?.1;
-            let f: Vec<&str> = after.split_whitespace().collect();
-            Some((f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?) / 100.0)
-        })
-        .unwrap_or(f64::NAN)
 }

@@ -9,6 +9,7 @@
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::matmul::matmul;
 use faer::linalg::triangular_solve::{solve_lower_triangular_in_place, solve_upper_triangular_in_place};
+use faer::perm::PermRef;
 use faer::sparse::linalg::cholesky::supernodal::{SupernodalLltRef, SymbolicSupernodalCholesky};
 use faer::sparse::linalg::cholesky::{
     factorize_symbolic_cholesky, LltRef, SymbolicCholesky, SymbolicCholeskyRaw, SymmetricOrdering,
@@ -25,7 +26,8 @@ const BALANCE: f64 = 0.55;
 /// Bound on how deep the split descends into the tree.
 const MAX_EXPANSIONS: usize = 64;
 
-/// The symbolic analysis (AMD ordering, supernodes) shared by every factor with one pattern.
+/// The symbolic analysis (fill-reducing ordering, supernodes) shared by every factor with one
+/// pattern.
 #[derive(Debug, Clone)]
 pub struct Symbolic {
     inner: Arc<SymbolicCholesky<usize>>,
@@ -33,8 +35,21 @@ pub struct Symbolic {
 }
 
 impl Symbolic {
-    pub fn new(pattern: SymbolicSparseColMatRef<'_, usize>) -> Result<Self, FaerError> {
-        let inner = factorize_symbolic_cholesky(pattern, Side::Lower, SymmetricOrdering::Amd, Default::default())?;
+    /// The analysis in the elimination order `order` (new to old, see [`super::ordering`]), or in
+    /// faer's AMD order when `None`.
+    pub fn new(pattern: SymbolicSparseColMatRef<'_, usize>, order: Option<&[usize]>) -> Result<Self, FaerError> {
+        let inverse = order.map(|fwd| {
+            let mut inv = vec![0usize; fwd.len()];
+            for (k, &v) in fwd.iter().enumerate() {
+                inv[v] = k;
+            }
+            inv
+        });
+        let ordering = match (order, &inverse) {
+            (Some(fwd), Some(inv)) => SymmetricOrdering::Custom(PermRef::new_checked(fwd, inv, fwd.len())),
+            _ => SymmetricOrdering::Amd,
+        };
+        let inner = factorize_symbolic_cholesky(pattern, Side::Lower, ordering, Default::default())?;
         let split = match inner.raw() {
             SymbolicCholeskyRaw::Supernodal(s) if s.len_val() >= PARALLEL_MIN_VALUES => Split::new(s).map(Arc::new),
             _ => None,
@@ -394,7 +409,7 @@ mod tests {
     fn split_solve_matches_the_sequential_solve() {
         let (a, entries) = tube_matrix();
         let n = a.nrows();
-        let symbolic = Symbolic::new(a.symbolic()).unwrap();
+        let symbolic = Symbolic::new(a.symbolic(), None).unwrap();
         let split = symbolic.split.as_ref().expect("a mesh this fine must split");
         let covered: usize = split.groups.iter().flatten().map(|&(f, l)| l + 1 - f).sum();
         assert_eq!(
@@ -424,5 +439,37 @@ mod tests {
         let worst = ax.iter().zip(&b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
         assert!(worst <= 1e-9 * 50.0, "residual {worst}");
         assert_eq!(parallel, solve(&symbolic), "the split solve is reproducible");
+    }
+
+    #[test]
+    fn nested_dissection_order_solves_the_same_system_with_less_fill() {
+        let tube = crate::heat_method::analytic::cylinder(1.0, 3.0, 0.025).unwrap();
+        let (a, _) = tube_matrix();
+        let n = a.nrows();
+        let order = crate::heat_method::nested_dissection(tube.mesh.positions(), tube.mesh.topology().edges());
+        let (amd, nd) = (
+            Symbolic::new(a.symbolic(), None).unwrap(),
+            Symbolic::new(a.symbolic(), Some(&order)).unwrap(),
+        );
+        assert!(
+            nd.inner.len_val() < PARALLEL_MIN_VALUES || nd.split.is_some(),
+            "the dissection tree splits for the parallel solve ({} values)",
+            nd.inner.len_val()
+        );
+        assert!(
+            nd.inner.len_val() < amd.inner.len_val(),
+            "factor values: nested dissection {} vs AMD {}",
+            nd.inner.len_val(),
+            amd.inner.len_val()
+        );
+        let b: Vec<f64> = (0..n).map(|i| ((i * 37) % 101) as f64 - 50.0).collect();
+        let solve = |symbolic: &Symbolic| {
+            let mut x = b.clone();
+            Factor::new(symbolic, a.as_ref()).unwrap().solve_in_place(&mut x);
+            x
+        };
+        let (x, y) = (solve(&amd), solve(&nd));
+        let scale = x.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        assert!(x.iter().zip(&y).all(|(p, q)| (p - q).abs() <= 1e-10 * scale));
     }
 }

@@ -11,11 +11,13 @@ mod gradient;
 mod intrinsic_delaunay;
 mod layer_field;
 mod operators;
+mod ordering;
 mod solver;
 mod time_step;
 
 pub use gradient::scaled_unit;
 pub use layer_field::{FieldKind, LayerField};
+pub use ordering::nested_dissection;
 pub use solver::HeatSolver;
 pub use time_step::MAX_DECAY;
 

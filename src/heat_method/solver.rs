@@ -9,6 +9,7 @@ use super::cholesky::{Factor, Symbolic};
 use super::gradient::FaceFrames;
 use super::intrinsic_delaunay::IntrinsicTriangulation;
 use super::operators::{edge_lengths, Operators, Pattern};
+use super::ordering::nested_dissection;
 use super::time_step::time_step;
 use super::{HeatBoundary, HeatOptions};
 use crate::error::{require_positive, Error, Result};
@@ -16,6 +17,10 @@ use crate::mesh::Mesh;
 use crate::monitor::{CancelToken, Monitor};
 use nalgebra::Point3;
 
+/// From this many vertices on the systems are ordered by geometric nested dissection instead of
+/// AMD (see `ordering.rs` for the measurements): below it AMD's order costs little and its
+/// factor is as small.
+const NESTED_DISSECTION_MIN: usize = 20_000;
 /// Heat below this on a vertex that is not held at 0 means the step underflowed there.
 const UNDERFLOW: f64 = 1e-280;
 
@@ -87,7 +92,8 @@ impl HeatSolver {
         }
         let t = time_step(mesh, options.time_step_factor, &lengths);
         let pattern = Pattern::new(n, &ops.edges);
-        let symbolic = Symbolic::new(pattern.symbolic.as_ref())
+        let order = (n >= NESTED_DISSECTION_MIN).then(|| nested_dissection(mesh.positions(), &ops.edges));
+        let symbolic = Symbolic::new(pattern.symbolic.as_ref(), order.as_deref())
             .map_err(|e| Error::SolverFailed(format!("symbolic Cholesky analysis failed: {e:?}")))?;
         monitor.checkpoint(2, 3)?;
         let unreferenced: Vec<bool> = referenced.iter().map(|r| !r).collect();

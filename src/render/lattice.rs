@@ -1,5 +1,6 @@
 //! The printed lattice, every strut coloured by its angle to the horizontal from red (flat) to
-//! blue (steep), as in the paper's Fig. 12; travels (extruder off) in light grey.
+//! blue (steep), as in the paper's Fig. 12; travels (extruder off) in light grey. One line per
+//! move and view, drawn into one image past the vector budget (see the module `render`).
 
 use super::colour::{angle_colour, Colour};
 use super::legend::{canvas, captions, colour_bar, key_line, scale_bar, LEGEND_Y, PANEL_AREA};
@@ -36,6 +37,7 @@ pub fn lattice_picture(visits: &[Visit]) -> Result<Picture> {
         ),
     );
     captions(&mut p, &panels);
+    let first = p.items.len();
     for panel in &panels {
         // Far struts first, so nearer ones are drawn over them.
         let mut moves: Vec<(f64, usize)> = (1..visits.len())
@@ -62,6 +64,8 @@ pub fn lattice_picture(visits: &[Visit]) -> Result<Picture> {
             });
         }
     }
+    let end = p.items.len();
+    p.bound_vectors(first..end, PANEL_AREA)?;
     let ticks: Vec<(f64, String)> = [0.0, 30.0, 60.0, 90.0]
         .iter()
         .map(|&d| (d / 90.0, format!("{d}°")))

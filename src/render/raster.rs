@@ -7,7 +7,8 @@ use crate::error::{Error, Result};
 use noto_sans_mono_bitmap::{get_raster, get_raster_width, FontWeight, RasterHeight};
 use std::io::Write;
 use tiny_skia::{
-    FillRule, LineCap, LineJoin, Paint, PathBuilder, Pixmap, PremultipliedColorU8, Rect, Stroke, Transform,
+    ColorU8, FillRule, LineCap, LineJoin, Paint, PathBuilder, Pixmap, PixmapPaint, PremultipliedColorU8, Rect, Stroke,
+    Transform,
 };
 
 fn height(size: TextSize) -> RasterHeight {
@@ -44,11 +45,66 @@ fn polyline(points: &[[f32; 2]], closed: bool) -> Option<tiny_skia::Path> {
 
 /// Draws the picture into a pixmap.
 pub fn rasterise(picture: &Picture) -> Result<Pixmap> {
-    let mut pm = Pixmap::new(picture.width, picture.height)
-        .ok_or_else(|| Error::InvalidArgument(format!("cannot make a {}x{} picture", picture.width, picture.height)))?;
+    let mut pm = new_pixmap(picture.width, picture.height)?;
     pm.fill(tiny_skia::Color::WHITE);
-    let id = Transform::identity();
-    for item in &picture.items {
+    draw(&mut pm, &picture.items, [0.0, 0.0])?;
+    Ok(pm)
+}
+
+fn new_pixmap(width: u32, height: u32) -> Result<Pixmap> {
+    Pixmap::new(width, height).ok_or_else(|| Error::InvalidArgument(format!("cannot make a {width}x{height} picture")))
+}
+
+/// `items` drawn into one transparent image covering `frame` (x, y, width, height).
+pub fn image_of(items: &[Item], frame: [f32; 4]) -> Result<Item> {
+    let min = [frame[0].floor(), frame[1].floor()];
+    let (width, height) = (frame[2].max(1.0).ceil() as u32, frame[3].max(1.0).ceil() as u32);
+    let mut pm = new_pixmap(width, height)?;
+    draw(&mut pm, items, min)?;
+    let rgba = pm
+        .pixels()
+        .iter()
+        .flat_map(|p| {
+            let c = p.demultiply();
+            [c.red(), c.green(), c.blue(), c.alpha()]
+        })
+        .collect();
+    Ok(Item::Image {
+        min,
+        width,
+        height,
+        rgba,
+    })
+}
+
+/// A pixmap of straight RGBA rows.
+fn pixmap_of(width: u32, height: u32, rgba: &[u8]) -> Result<Pixmap> {
+    let mut pm = new_pixmap(width, height)?;
+    if rgba.len() != pm.pixels().len() * 4 {
+        return Err(Error::InvalidArgument(format!(
+            "a {width}x{height} image needs {} bytes, got {}",
+            pm.pixels().len() * 4,
+            rgba.len()
+        )));
+    }
+    for (px, c) in pm.pixels_mut().iter_mut().zip(rgba.chunks_exact(4)) {
+        *px = ColorU8::from_rgba(c[0], c[1], c[2], c[3]).premultiply();
+    }
+    Ok(pm)
+}
+
+/// PNG bytes of straight RGBA rows.
+pub fn png_of(width: u32, height: u32, rgba: &[u8]) -> Result<Vec<u8>> {
+    pixmap_of(width, height, rgba)?.encode_png().map_err(|e| Error::Io {
+        path: "PNG".into(),
+        message: format!("encoding failed: {e}"),
+    })
+}
+
+/// Draws `items` into `pm`, whose top-left pixel is the canvas point `origin`.
+fn draw(pm: &mut Pixmap, items: &[Item], origin: [f32; 2]) -> Result<()> {
+    let id = Transform::from_translate(-origin[0], -origin[1]);
+    for item in items {
         match item {
             Item::Line {
                 points,
@@ -96,10 +152,22 @@ pub fn rasterise(picture: &Picture) -> Result<Pixmap> {
                     pm.fill_rect(r, &paint(*fill), id, None);
                 }
             }
-            Item::Text { at, text, size, colour } => draw_text(&mut pm, *at, text, *size, *colour),
+            Item::Image {
+                min,
+                width,
+                height,
+                rgba,
+            } => {
+                let image = pixmap_of(*width, *height, rgba)?;
+                let (x, y) = ((min[0] - origin[0]).round() as i32, (min[1] - origin[1]).round() as i32);
+                pm.draw_pixmap(x, y, image.as_ref(), &PixmapPaint::default(), Transform::identity(), None);
+            }
+            Item::Text { at, text, size, colour } => {
+                draw_text(pm, [at[0] - origin[0], at[1] - origin[1]], text, *size, *colour)
+            }
         }
     }
-    Ok(pm)
+    Ok(())
 }
 
 /// Blends glyph coverage over the pixmap ("source over", premultiplied).

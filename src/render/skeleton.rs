@@ -1,10 +1,12 @@
 //! The skeleton graph (paper Fig. 5): one node per layer curve at its centre, coloured by branch,
-//! the graph edges, the branch joints (degree >= 3) and the leaves, over the faint layer curves.
+//! the graph edges, the branch joints (degree >= 3) and the leaves, over the faint layer curves
+//! (thinned to about a pixel between points; all drawn into one image past the vector budget, see
+//! the module `render`).
 
 use super::colour::Colour;
 use super::legend::{canvas, captions, key_disc, key_line, scale_bar, LEGEND_Y, PANEL_AREA};
 use super::view::{layout, View};
-use super::{Item, Picture};
+use super::{thinned, Item, Picture};
 use crate::error::{Error, Result};
 use crate::graph_gen::CurveGraph;
 use crate::slicing::Layers;
@@ -67,10 +69,11 @@ pub fn skeleton_picture(layers: &Layers, graph: &CurveGraph) -> Result<Picture> 
             }
         }
     }
+    let first = p.items.len();
     for panel in &panels {
         for curve in &layers.curves {
             p.push(Item::Line {
-                points: curve.points.iter().map(|q| panel.px(q)).collect(),
+                points: thinned(curve.points.iter().map(|q| panel.px(q))),
                 colour: Colour::LIGHT,
                 width: 1.0,
                 closed: curve.closed,
@@ -99,6 +102,8 @@ pub fn skeleton_picture(layers: &Layers, graph: &CurveGraph) -> Result<Picture> 
             });
         }
     }
+    let end = p.items.len();
+    p.bound_vectors(first..end, PANEL_AREA)?;
     let x = 40.0;
     let mut y = LEGEND_Y;
     y = key_disc(

@@ -34,70 +34,117 @@ pub fn write_svg(picture: &Picture, out: &mut dyn Write) -> Result<()> {
         h = picture.height
     );
     for item in &picture.items {
-        let _ = match item {
-            Item::Line {
-                points: p,
-                colour,
-                width,
-                closed,
-            } => writeln!(
-                s,
-                "<{} points=\"{}\" fill=\"none\" stroke=\"{}\"{} stroke-width=\"{width:.2}\" stroke-linecap=\"round\" stroke-linejoin=\"round\"/>",
-                if *closed { "polygon" } else { "polyline" },
-                points(p),
-                colour.hex(),
-                opacity("stroke", *colour)
-            ),
-            Item::Polygon { points: p, fill } => writeln!(
-                s,
-                "<polygon points=\"{}\" fill=\"{}\"{} shape-rendering=\"crispEdges\"/>",
-                points(p),
-                fill.hex(),
-                opacity("fill", *fill)
-            ),
-            Item::Disc {
-                centre,
-                radius,
-                fill,
-                outline,
-            } => writeln!(
-                s,
-                "<circle cx=\"{:.1}\" cy=\"{:.1}\" r=\"{radius:.1}\" fill=\"{}\"{}{}/>",
-                centre[0],
-                centre[1],
-                fill.hex(),
-                opacity("fill", *fill),
-                outline.map_or(String::new(), |o| format!(" stroke=\"{}\" stroke-width=\"1.5\"", o.hex()))
-            ),
-            Item::Rect { min, size, fill } => writeln!(
-                s,
-                "<rect x=\"{:.1}\" y=\"{:.1}\" width=\"{:.1}\" height=\"{:.1}\" fill=\"{}\"{}/>",
-                min[0],
-                min[1],
-                size[0],
-                size[1],
-                fill.hex(),
-                opacity("fill", *fill)
-            ),
-            Item::Text {
-                at,
-                text,
-                size,
-                colour,
-            } => writeln!(
-                s,
-                "<text x=\"{:.1}\" y=\"{:.1}\" font-family=\"Noto Sans Mono, DejaVu Sans Mono, monospace\" font-size=\"{:.0}\" fill=\"{}\">{}</text>",
-                at[0],
-                // SVG places text by its baseline; the PNG by the glyph box's top.
-                at[1] + size.px() * 0.8,
-                size.px() * 0.85,
-                colour.hex(),
-                escape(text)
-            ),
-        };
+        element(item, &mut s)?;
     }
     s += "</svg>\n";
     out.write_all(s.as_bytes()).map_err(crate::export::write_error("SVG"))
+}
+
+/// Bytes of the SVG element of one item.
+pub fn element_len(item: &Item) -> usize {
+    let mut s = String::new();
+    // Only images can fail (their PNG encoding); they count as what they wrote.
+    let _ = element(item, &mut s);
+    s.len()
+}
+
+/// Appends the SVG element of one item (one line).
+fn element(item: &Item, s: &mut String) -> Result<()> {
+    let _ = match item {
+        Item::Line {
+            points: p,
+            colour,
+            width,
+            closed,
+        } => writeln!(
+            s,
+            "<{} points=\"{}\" fill=\"none\" stroke=\"{}\"{} stroke-width=\"{width:.2}\" stroke-linecap=\"round\" stroke-linejoin=\"round\"/>",
+            if *closed { "polygon" } else { "polyline" },
+            points(p),
+            colour.hex(),
+            opacity("stroke", *colour)
+        ),
+        Item::Polygon { points: p, fill } => writeln!(
+            s,
+            "<polygon points=\"{}\" fill=\"{}\"{} shape-rendering=\"crispEdges\"/>",
+            points(p),
+            fill.hex(),
+            opacity("fill", *fill)
+        ),
+        Item::Disc {
+            centre,
+            radius,
+            fill,
+            outline,
+        } => writeln!(
+            s,
+            "<circle cx=\"{:.1}\" cy=\"{:.1}\" r=\"{radius:.1}\" fill=\"{}\"{}{}/>",
+            centre[0],
+            centre[1],
+            fill.hex(),
+            opacity("fill", *fill),
+            outline.map_or(String::new(), |o| format!(" stroke=\"{}\" stroke-width=\"1.5\"", o.hex()))
+        ),
+        Item::Rect { min, size, fill } => writeln!(
+            s,
+            "<rect x=\"{:.1}\" y=\"{:.1}\" width=\"{:.1}\" height=\"{:.1}\" fill=\"{}\"{}/>",
+            min[0],
+            min[1],
+            size[0],
+            size[1],
+            fill.hex(),
+            opacity("fill", *fill)
+        ),
+        Item::Image {
+            min,
+            width,
+            height,
+            rgba,
+        } => {
+            let png = super::raster::png_of(*width, *height, rgba)?;
+            writeln!(
+                s,
+                "<image x=\"{:.1}\" y=\"{:.1}\" width=\"{width}\" height=\"{height}\" href=\"data:image/png;base64,{}\"/>",
+                min[0],
+                min[1],
+                base64(&png)
+            )
+        }
+        Item::Text {
+            at,
+            text,
+            size,
+            colour,
+        } => writeln!(
+            s,
+            "<text x=\"{:.1}\" y=\"{:.1}\" font-family=\"Noto Sans Mono, DejaVu Sans Mono, monospace\" font-size=\"{:.0}\" fill=\"{}\">{}</text>",
+            at[0],
+            // SVG places text by its baseline; the PNG by the glyph box's top.
+            at[1] + size.px() * 0.8,
+            size.px() * 0.85,
+            colour.hex(),
+            escape(text)
+        ),
+    };
+    Ok(())
+}
+
+/// Standard base64 (RFC 4648, with padding), for the images embedded as data URLs.
+fn base64(bytes: &[u8]) -> String {
+    const ALPHABET: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    let mut out = String::with_capacity(bytes.len().div_ceil(3) * 4);
+    for chunk in bytes.chunks(3) {
+        let b = [chunk[0], *chunk.get(1).unwrap_or(&0), *chunk.get(2).unwrap_or(&0)];
+        let n = (b[0] as u32) << 16 | (b[1] as u32) << 8 | b[2] as u32;
+        for k in 0..4 {
+            out.push(if k <= chunk.len() {
+                ALPHABET[(n >> (18 - 6 * k) & 63) as usize] as char
+            } else {
+                '='
+            });
+        }
+    }
+    out
 }
 
 #[cfg(test)]
@@ -122,5 +169,13 @@ mod tests {
         assert!(s.contains("<polyline points=\"0.0,0.0 5.0,5.0\""));
         assert!(s.contains("stroke-opacity=\"0.502\""));
         assert!(s.trim_end().ends_with("</svg>"));
+    }
+
+    #[test]
+    fn base64_of_the_rfc_examples() {
+        let cases = [("", ""), ("f", "Zg=="), ("fo", "Zm8="), ("foo", "Zm9v"), ("foobar", "Zm9vYmFy")];
+        for (plain, encoded) in cases {
+            assert_eq!(base64(plain.as_bytes()), encoded);
+        }
     }
 }

@@ -14,7 +14,7 @@ mod text;
 mod vertex_set;
 
 pub use obj::{parse_obj, read_obj, write_obj};
-pub use ply::{parse_ply, read_ply, write_ply};
+pub use ply::{parse_ply, read_ply, write_ply, write_ply_binary};
 pub use polygons::Polygons;
 pub use stl::{parse_stl, read_stl, write_stl};
 pub use vertex_set::{parse_vertex_set_json, read_vertex_set_json};
@@ -176,11 +176,12 @@ mod tests {
         let soup = tube();
         let mesh = Mesh::from_faces(soup.0.clone(), &soup.1, &soup.2).unwrap();
         assert_eq!(mesh.polygons(), (soup.1.clone(), soup.2.clone()), "quads are recovered");
-        for name in ["t.obj", "t.PLY", "t.stl"] {
+        for name in ["t.obj", "t.PLY", "b.ply", "t.stl"] {
             let path = dir.join(name);
             match name {
                 "t.obj" => write_obj(&mesh, &path),
                 "t.PLY" => write_ply(&soup, &path),
+                "b.ply" => write_ply_binary(&mesh, &path),
                 _ => write_stl(&mesh, &path),
             }
             .unwrap();

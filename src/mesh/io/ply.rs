@@ -5,6 +5,7 @@
 use super::text::{parse_f64, parse_i64, shown, words, Tokens};
 use super::{check_face_indices, finite_point, parse_error, read_file, write_file, Location, PolygonSoup, Polygons};
 use crate::error::Result;
+use std::io::Write;
 use std::path::Path;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -371,17 +372,8 @@ impl Body<'_> {
 pub fn write_ply<'a>(mesh: impl Into<Polygons<'a>>, path: impl AsRef<Path>) -> Result<()> {
     let mesh = mesh.into();
     mesh.check()?;
-    let count_type = if mesh.face_sizes.iter().all(|&s| s <= u8::MAX as u32) {
-        "uchar"
-    } else {
-        "uint"
-    };
     write_file(path.as_ref(), |w| {
-        writeln!(w, "ply\nformat ascii 1.0\ncomment written by appg")?;
-        writeln!(w, "element vertex {}", mesh.positions.len())?;
-        writeln!(w, "property double x\nproperty double y\nproperty double z")?;
-        writeln!(w, "element face {}", mesh.face_sizes.len())?;
-        writeln!(w, "property list {count_type} uint vertex_indices\nend_header")?;
+        write_header(w, &mesh, "ascii")?;
         for p in mesh.positions {
             writeln!(w, "{:?} {:?} {:?}", p.x, p.y, p.z)?;
         }
@@ -394,6 +386,46 @@ pub fn write_ply<'a>(mesh: impl Into<Polygons<'a>>, path: impl AsRef<Path>) -> R
         }
         Ok(())
     })
+}
+
+/// Writes a binary little-endian PLY with the same header: about a third of the ascii size for
+/// large meshes, and read back bit-exactly.
+pub fn write_ply_binary<'a>(mesh: impl Into<Polygons<'a>>, path: impl AsRef<Path>) -> Result<()> {
+    let mesh = mesh.into();
+    mesh.check()?;
+    let short_counts = short_face_counts(&mesh);
+    write_file(path.as_ref(), |w| {
+        write_header(w, &mesh, "binary_little_endian")?;
+        for p in mesh.positions {
+            for c in [p.x, p.y, p.z] {
+                w.write_all(&c.to_le_bytes())?;
+            }
+        }
+        for face in mesh.faces() {
+            match short_counts {
+                true => w.write_all(&[face.len() as u8])?,
+                false => w.write_all(&(face.len() as u32).to_le_bytes())?,
+            }
+            for v in face {
+                w.write_all(&v.to_le_bytes())?;
+            }
+        }
+        Ok(())
+    })
+}
+
+/// Whether every face size fits the `uchar` list count.
+fn short_face_counts(mesh: &Polygons<'_>) -> bool {
+    mesh.face_sizes.iter().all(|&s| s <= u8::MAX as u32)
+}
+
+fn write_header(w: &mut dyn Write, mesh: &Polygons<'_>, format: &str) -> std::io::Result<()> {
+    let count_type = if short_face_counts(mesh) { "uchar" } else { "uint" };
+    writeln!(w, "ply\nformat {format} 1.0\ncomment written by appg")?;
+    writeln!(w, "element vertex {}", mesh.positions.len())?;
+    writeln!(w, "property double x\nproperty double y\nproperty double z")?;
+    writeln!(w, "element face {}", mesh.face_sizes.len())?;
+    writeln!(w, "property list {count_type} uint vertex_indices\nend_header")
 }
 
 #[cfg(test)]

@@ -6,6 +6,7 @@ use super::{finite_point, parse_error, read_file, write_file, Location, PolygonS
 use crate::error::Result;
 use nalgebra::Point3;
 use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hasher};
 use std::path::Path;
 
 const HEADER: usize = 80;
@@ -165,7 +166,36 @@ fn parse_ascii(data: &[u8], path: &str) -> Result<PolygonSoup> {
 #[derive(Default)]
 struct Welder {
     positions: Vec<Point3<f64>>,
-    index: HashMap<[u64; 3], u32>,
+    index: HashMap<[u64; 3], u32, BuildHasherDefault<CoordinateHasher>>,
+}
+
+/// A fast hash of coordinate bits (the keys come from the file, not from an adversary who could
+/// slow the table down, and a slow table only costs time): multiply-rotate per word, then
+/// MurmurHash3's finaliser, which spreads the many zero low bits of f32 coordinates widened to f64.
+#[derive(Default)]
+struct CoordinateHasher(u64);
+
+impl Hasher for CoordinateHasher {
+    fn write(&mut self, bytes: &[u8]) {
+        for chunk in bytes.chunks(8) {
+            let mut word = [0u8; 8];
+            word[..chunk.len()].copy_from_slice(chunk);
+            self.write_u64(u64::from_le_bytes(word));
+        }
+    }
+
+    fn write_u64(&mut self, x: u64) {
+        self.0 = (self.0.rotate_left(23) ^ x).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    }
+
+    fn finish(&self) -> u64 {
+        let mut h = self.0;
+        h ^= h >> 33;
+        h = h.wrapping_mul(0xff51_afd7_ed55_8ccd);
+        h ^= h >> 33;
+        h = h.wrapping_mul(0xc4ce_b9fe_1a85_ec53);
+        h ^ (h >> 33)
+    }
 }
 
 impl Welder {
