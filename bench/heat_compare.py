@@ -1,11 +1,13 @@
 #!/usr/bin/env python3
 """Heat-method benchmark: appg against potpourri3d (geometry-central) and libigl, same meshes, same run.
 
-    python3 bench/heat_compare.py [--sizes 5000,50000,300000] [--repeat 3] [--million]
+    python3 bench/heat_compare.py [--sizes 5000,50000,300000] [--repeat 3] [--meshes regular,irregular] [--million]
 
 Creates ./bench-venv (gitignored) and installs numpy, potpourri3d and libigl from PyPI into it on
-first use, builds `examples/bench_heat.rs` in release mode, and for each size: runs our solver (it
-builds a 20 mm x 160 mm open tube and writes the mesh), then potpourri3d and libigl on the same mesh,
+first use, builds `examples/bench_heat.rs` in release mode, and for each size and mesh kind: runs our
+solver (it builds a 20 mm x 160 mm open tube and writes the mesh: `regular`, the analytic
+triangulation, or `irregular`, the same tube straight from marching tetrahedra), then potpourri3d
+and libigl on the same mesh,
 each in its own process so peak memory (ru_maxrss) is per library. Every timing is the minimum over
 --repeat runs (the machine is shared). Our solver also runs on the intrinsic Delaunay triangulation
 (`appg, intrinsic`: what potpourri3d does by default), alternating with the plain runs. Prints one
@@ -118,6 +120,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--sizes", default="5000,50000,300000")
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--meshes", default="regular,irregular")
     ap.add_argument("--million", action="store_true", help="also run ours alone at 1M vertices")
     ap.add_argument("--worker", nargs=2, metavar=("LIB", "DIR"), help=argparse.SUPPRESS)
     args = ap.parse_args()
@@ -129,49 +132,51 @@ def main():
     sizes = [int(s) for s in args.sizes.split(",")]
     rows = []
     for n in sizes:
-        d = os.path.join(WORK, str(n))
-        plain, intrinsic = [], []
-        for _ in range(args.repeat):
-            plain.append(run_json([exe, str(n), d]))
-            intrinsic.append(run_json([exe, str(n), d + "-intrinsic", "--intrinsic-delaunay"]))
-        ours = best_of(plain)
-        ours["intrinsic"] = best_of(intrinsic)
-        theirs = {}
-        for lib in ["potpourri3d", "libigl"]:
-            runs = [run_json([PYTHON, os.path.abspath(__file__), "--worker", lib, d]) for _ in range(args.repeat)]
-            ok = [r for r in runs if "error" not in r]
-            theirs[lib] = best_of(ok) if ok else runs[0]
-        rows.append((n, ours, theirs))
-        print(json.dumps({"size": n, "ours": ours, "theirs": theirs}), file=sys.stderr)
+        for kind in args.meshes.split(","):
+            flag = ["--irregular"] if kind == "irregular" else []
+            d = os.path.join(WORK, f"{kind}-{n}")
+            plain, intrinsic = [], []
+            for _ in range(args.repeat):
+                plain.append(run_json([exe, str(n), d] + flag))
+                intrinsic.append(run_json([exe, str(n), d + "-intrinsic", "--intrinsic-delaunay"] + flag))
+            ours = best_of(plain)
+            ours["intrinsic"] = best_of(intrinsic)
+            theirs = {}
+            for lib in ["potpourri3d", "libigl"]:
+                runs = [run_json([PYTHON, os.path.abspath(__file__), "--worker", lib, d]) for _ in range(args.repeat)]
+                ok = [r for r in runs if "error" not in r]
+                theirs[lib] = best_of(ok) if ok else runs[0]
+            rows.append((n, kind, ours, theirs))
+            print(json.dumps({"size": n, "mesh": kind, "ours": ours, "theirs": theirs}), file=sys.stderr)
     if args.million:
         d = os.path.join(WORK, "1000000")
-        rows.append((1000000, run_json([exe, "1000000", d]), {}))
+        rows.append((1000000, "regular", run_json([exe, "1000000", d]), {}))
 
     def fmt(x, spec):
         return format(x, spec) if isinstance(x, (int, float)) else "-"
 
     print()
-    print("| vertices | lib | precompute s | solve s | re-solve ms | total ours/theirs | peak MB | "
+    print("| vertices | mesh | lib | precompute s | solve s | re-solve ms | total ours/theirs | peak MB | "
           "mean rel. error vs exact | mean abs diff to ours mm |")
-    print("|---|---|---|---|---|---|---|---|---|")
-    for n, ours, theirs in rows:
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for n, kind, ours, theirs in rows:
         total_ours = ours.get("precompute_s", float("nan")) + ours.get("solve_s", float("nan"))
-        print(f"| {ours.get('n_vertices', n)} | appg | {fmt(ours.get('precompute_s'), '.3f')} | "
+        print(f"| {ours.get('n_vertices', n)} | {kind} | appg | {fmt(ours.get('precompute_s'), '.3f')} | "
               f"{fmt(ours.get('solve_s'), '.4f')} | {fmt(1e3 * ours.get('resolve_median_s', float('nan')), '.1f')} | "
               f"1 | {fmt(ours.get('peak_rss_mb'), '.0f')} | {fmt(100 * ours.get('mean_relative_error', float('nan')), '.4f')}% | 0 |")
         flipped = ours.get("intrinsic")
         if flipped and "error" not in flipped:
             total = flipped["precompute_s"] + flipped["solve_s"]
-            print(f"| {flipped['n_vertices']} | appg, intrinsic ({flipped['intrinsic_flips']} flips) | "
+            print(f"| {flipped['n_vertices']} | {kind} | appg, intrinsic ({flipped['intrinsic_flips']} flips) | "
                   f"{flipped['precompute_s']:.3f} | {flipped['solve_s']:.4f} | {1e3 * flipped['resolve_median_s']:.1f} | "
                   f"{total / total_ours:.3f} | {flipped['peak_rss_mb']:.0f} | "
                   f"{100 * flipped['mean_relative_error']:.4f}% | - |")
         for lib, r in theirs.items():
             if "error" in r:
-                print(f"| {n} | {lib} | failed: {r['error']} | | | | | | |")
+                print(f"| {n} | {kind} | {lib} | failed: {r['error']} | | | | | | |")
                 continue
             total = r["precompute_s"] + r["solve_s"]
-            print(f"| {ours.get('n_vertices', n)} | {lib} | {r['precompute_s']:.3f} | {r['solve_s']:.4f} | "
+            print(f"| {ours.get('n_vertices', n)} | {kind} | {lib} | {r['precompute_s']:.3f} | {r['solve_s']:.4f} | "
                   f"{1e3 * r['resolve_s']:.1f} | {total_ours / total:.3f} | {r['peak_rss_mb']:.0f} | "
                   f"{100 * r['mean_relative_error']:.4f}% | {r['mean_abs_diff_to_ours_mm']:.4f} |")
 

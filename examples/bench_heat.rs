@@ -34,7 +34,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     std::fs::create_dir_all(out)?;
     // Vertices ~ area / (sqrt(3)/2 h^2).
     let h = (std::f64::consts::TAU * RADIUS * LENGTH / (0.75f64.sqrt() * n)).sqrt();
-    let tube = if irregular { irregular_cylinder(n, h)? } else { cylinder(RADIUS, LENGTH, h)? };
+    let tube = if irregular {
+        irregular_cylinder(n, h)?
+    } else {
+        cylinder(RADIUS, LENGTH, h)?
+    };
     let mesh = &tube.mesh;
     let rss_mesh = peak_rss_mb();
 

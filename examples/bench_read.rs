@@ -30,7 +30,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     );
     println!("| file | MB | parse CPU s | parse wall s | parse MB/s | load (parse + mesh) wall s |\n|---|---|---|---|---|---|");
     type Parse = fn(&[u8], &str) -> appg::Result<appg::mesh::io::PolygonSoup>;
-    let formats: [(&str, Parse); 3] = [("tube.obj", parse_obj), ("tube.ply", parse_ply), ("tube.stl", parse_stl)];
+    let formats: [(&str, Parse); 3] = [
+        ("tube.obj", parse_obj),
+        ("tube.ply", parse_ply),
+        ("tube.stl", parse_stl),
+    ];
     for (name, parse) in formats {
         let path = dir.join(name);
         match name {
@@ -57,7 +61,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             }
         }
         let mb = data.len() as f64 / 1e6;
-        println!("| {name} | {mb:.1} | {cpu:.3} | {wall:.3} | {:.0} | {load:.3} |", mb / wall);
+        println!(
+            "| {name} | {mb:.1} | {cpu:.3} | {wall:.3} | {:.0} | {load:.3} |",
+            mb / wall
+        );
     }
     Ok(())
 }

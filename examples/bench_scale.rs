@@ -30,7 +30,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let exe = std::env::current_exe()?;
     let mut rows: Vec<Value> = Vec::new();
     for n in sizes {
-        let out = std::process::Command::new(&exe).args(["--one", &n.to_string()]).output()?;
+        let out = std::process::Command::new(&exe)
+            .args(["--one", &n.to_string()])
+            .output()?;
         if !out.status.success() {
             eprintln!("{n}: {}", String::from_utf8_lossy(&out.stderr));
             continue;
@@ -116,7 +118,8 @@ fn print_table(rows: &[Value]) {
     }
     for key in ["peak_mb_mesh_built", "peak_mb_pipeline", "peak_mb"] {
         print!("| {key} |");
-        rows.iter().for_each(|r| print!(" {:.0} |", r[key].as_f64().unwrap_or(f64::NAN)));
+        rows.iter()
+            .for_each(|r| print!(" {:.0} |", r[key].as_f64().unwrap_or(f64::NAN)));
         println!("{}", " |".repeat(rows.len() - 1));
     }
     for r in rows {

@@ -54,12 +54,18 @@ fn main() -> Res<()> {
     table.sized("ABB RAPID", || {
         file("appg_print.mod", &|w| rapid::write(visits, &settings.rapid, w))
     })?;
-    table.sized("G-code", || file("appg_print.gcode", &|w| gcode::write(visits, &settings.gcode, w)))?;
+    table.sized("G-code", || {
+        file("appg_print.gcode", &|w| gcode::write(visits, &settings.gcode, w))
+    })?;
     table.sized("path.csv", || file("path.csv", &|w| csv::write(visits, w)))?;
     table.sized("lattice.obj", || {
-        file("lattice.obj", &|w| obj::write(visits, Some(&r.layers), Some(&r.graph), w))
+        file("lattice.obj", &|w| {
+            obj::write(visits, Some(&r.layers), Some(&r.graph), w)
+        })
     })?;
-    table.sized("lattice.ply", || file("lattice.ply", &|w| ply::write(visits, Some(&r.layers), w)))?;
+    table.sized("lattice.ply", || {
+        file("lattice.ply", &|w| ply::write(visits, Some(&r.layers), w))
+    })?;
     let pictures: [(&str, &dyn Fn() -> appg::Result<Picture>); 3] = [
         ("lattice", &|| lattice_picture(visits)),
         ("skeleton", &|| skeleton_picture(&r.layers, &r.graph)),
@@ -67,8 +73,12 @@ fn main() -> Res<()> {
     ];
     for (name, make) in pictures {
         let picture = table.step(&format!("{name} picture (items)"), || Ok(make()?))?;
-        table.sized(&format!("{name}.png"), || file(&format!("{name}.png"), &|w| picture.write_png(w)))?;
-        table.sized(&format!("{name}.svg"), || file(&format!("{name}.svg"), &|w| picture.write_svg(w)))?;
+        table.sized(&format!("{name}.png"), || {
+            file(&format!("{name}.png"), &|w| picture.write_png(w))
+        })?;
+        table.sized(&format!("{name}.svg"), || {
+            file(&format!("{name}.svg"), &|w| picture.write_svg(w))
+        })?;
     }
     println!("\n| step | wall s | CPU s | RSS after MB | peak MB | written MB |\n|---|---|---|---|---|---|");
     for row in &table.rows {

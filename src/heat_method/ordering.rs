@@ -160,7 +160,10 @@ fn adjacency(n: usize, edges: &[[u32; 2]]) -> (Vec<usize>, Vec<u32>) {
 /// The unit direction of largest spread of the points (the covariance's top eigenvector).
 fn principal_axis(positions: &[Point3<f64>], piece: &[u32]) -> Vector3<f64> {
     let count = piece.len().max(1) as f64;
-    let mean = piece.iter().fold(Vector3::zeros(), |s, &v| s + positions[v as usize].coords) / count;
+    let mean = piece
+        .iter()
+        .fold(Vector3::zeros(), |s, &v| s + positions[v as usize].coords)
+        / count;
     let covariance = piece.iter().fold(Matrix3::zeros(), |s, &v| {
         let d = positions[v as usize].coords - mean;
         s + d * d.transpose()

@@ -50,7 +50,11 @@ impl DepthRaster {
             for x in range(0, self.width) {
                 let c = [x as f64 + 0.5, y as f64 + 0.5];
                 // Barycentric weights; >= 0 on both sides of a shared edge, so no pixel is missed.
-                let w = [edge(p[1], p[2], c) / area, edge(p[2], p[0], c) / area, edge(p[0], p[1], c) / area];
+                let w = [
+                    edge(p[1], p[2], c) / area,
+                    edge(p[2], p[0], c) / area,
+                    edge(p[0], p[1], c) / area,
+                ];
                 if w.iter().any(|&wi| wi < 0.0) {
                     continue;
                 }
@@ -106,7 +110,10 @@ mod tests {
         let [a, b, c, d] = [[10.0, 20.0], [18.0, 20.0], [18.0, 28.0], [10.0, 28.0]];
         r.triangle([a, b, c], [0.0; 3], [1.0; 3], grey);
         r.triangle([a, c, d], [0.0; 3], [1.0; 3], grey);
-        assert!(r.rgba.chunks(4).all(|p| p == [255, 255, 255, 255]), "no hole along the diagonal");
+        assert!(
+            r.rgba.chunks(4).all(|p| p == [255, 255, 255, 255]),
+            "no hole along the diagonal"
+        );
         // A nearer black triangle over the left half; a farther one is hidden.
         r.triangle([a, [14.0, 20.0], [14.0, 28.0]], [-1.0; 3], [0.5; 3], grey);
         r.triangle([a, [14.0, 28.0], d], [1.0; 3], [0.0; 3], grey);
@@ -119,7 +126,12 @@ mod tests {
     #[test]
     fn values_are_interpolated_across_the_triangle() {
         let mut r = DepthRaster::new([0.0, 0.0, 100.0, 1.0]);
-        r.triangle([[0.0, -10.0], [100.0, -10.0], [0.0, 10.0]], [0.0; 3], [0.0, 1.0, 0.0], grey);
+        r.triangle(
+            [[0.0, -10.0], [100.0, -10.0], [0.0, 10.0]],
+            [0.0; 3],
+            [0.0, 1.0, 0.0],
+            grey,
+        );
         // The weight of the corner at x = 100 is x / 100; the hypotenuse crosses the row at x = 47.5.
         let v = |x: usize| r.rgba[4 * x] as f64 / 255.0;
         assert!((v(20) - 0.205).abs() < 0.003, "{}", v(20));

@@ -210,15 +210,23 @@ mod tests {
         let n = p.items.len();
         p.bound_vectors(1..n, [0.0, 10.0, 200.0, 90.0]).unwrap();
         assert_eq!(p.items.len(), 2);
-        let Item::Image { width, height, rgba, .. } = &p.items[1] else {
+        let Item::Image {
+            width, height, rgba, ..
+        } = &p.items[1]
+        else {
             panic!("expected an image, got {:?}", p.items[1]);
         };
         assert_eq!((*width, *height, rgba.len()), (200, 90, 200 * 90 * 4));
-        assert!(rgba.chunks(4).any(|c| c[0] > 150 && c[3] > 0), "the red lines are in it");
+        assert!(
+            rgba.chunks(4).any(|c| c[0] > 150 && c[3] > 0),
+            "the red lines are in it"
+        );
         let (mut png, mut svg) = (Vec::new(), Vec::new());
         p.write_png(&mut png).unwrap();
         p.write_svg(&mut svg).unwrap();
         let svg = String::from_utf8(svg).unwrap();
-        assert!(svg.contains("<image x=\"0.0\" y=\"10.0\" width=\"200\" height=\"90\" href=\"data:image/png;base64,iVBOR"));
+        assert!(
+            svg.contains("<image x=\"0.0\" y=\"10.0\" width=\"200\" height=\"90\" href=\"data:image/png;base64,iVBOR")
+        );
     }
 }

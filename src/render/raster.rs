@@ -160,7 +160,14 @@ fn draw(pm: &mut Pixmap, items: &[Item], origin: [f32; 2]) -> Result<()> {
             } => {
                 let image = pixmap_of(*width, *height, rgba)?;
                 let (x, y) = ((min[0] - origin[0]).round() as i32, (min[1] - origin[1]).round() as i32);
-                pm.draw_pixmap(x, y, image.as_ref(), &PixmapPaint::default(), Transform::identity(), None);
+                pm.draw_pixmap(
+                    x,
+                    y,
+                    image.as_ref(),
+                    &PixmapPaint::default(),
+                    Transform::identity(),
+                    None,
+                );
             }
             Item::Text { at, text, size, colour } => {
                 draw_text(pm, [at[0] - origin[0], at[1] - origin[1]], text, *size, *colour)

@@ -74,7 +74,14 @@ pub fn parse_obj(data: &[u8], path: &str) -> Result<PolygonSoup> {
             soup.statement(line, Location::Line(k + 1), path)?;
         }
     }
-    check_face_indices(path, soup.positions.len(), &soup.indices, &soup.sizes, &soup.face_at, true)?;
+    check_face_indices(
+        path,
+        soup.positions.len(),
+        &soup.indices,
+        &soup.sizes,
+        &soup.face_at,
+        true,
+    )?;
     Ok((soup.positions, soup.indices, soup.sizes))
 }
 
