@@ -1,4 +1,6 @@
-//! This process's CPU time and memory, from /proc (Linux), for the benchmarks.
+//! This process's CPU time and memory, from /proc (Linux), for the benchmarks (each benchmark
+//! uses what it needs).
+#![allow(dead_code)]
 
 /// User + system CPU time of this process (all threads), from /proc/self/stat (10 ms ticks).
 pub fn cpu_seconds() -> f64 {

@@ -5,17 +5,26 @@
 //! same way first. On a tube the first separators are rings round it, later ones cut patches
 //! across: O(sqrt n) separators, the fill of a planar mesh's optimal order.
 //!
-//! Measured on irregular (marching-tetrahedra) two-branch tubes against faer's AMD and METIS 5
-//! `NodeND` (`examples/ordering_probe.rs`, CPU seconds on one core): at 300k vertices AMD orders
-//! in 0.72 s for 20.4M factor values, METIS in 2.7 s for 14.8M, this order in 0.1 s for about
-//! the same as METIS; at 1.17M AMD 2.8 s / 99M, METIS 13.3 s / 66M. The order uses the vertex
-//! positions and the graph only, with no random choice: the same mesh gives the same order on
-//! any machine.
+//! Measured on irregular (marching-tetrahedra) two-branch tubes against faer's AMD
+//! (`examples/ordering_fill.rs`; METIS 5 `NodeND` in `bench/ordering_probe`), CPU seconds on one
+//! core of a loaded 2-core machine, order + symbolic + one numeric factorisation:
+//!
+//! | vertices | AMD: s, factor values | this order: s, factor values | METIS: s, factor values |
+//! |---|---|---|---|
+//! | 50k | 0.18, 2.50M | 0.14, 3.30M | 0.55, 1.99M |
+//! | 300k | 1.66, 20.4M | 1.19, 23.9M | 3.7, 14.8M |
+//! | 1.17M | 9.5, 99.2M | 7.3, 105.7M | 18.4, 65.5M |
+//!
+//! Faster than AMD from 50k vertices on (its ordering is 3x cheaper and its dense separator
+//! blocks factor faster), at 6-30% more factor memory; METIS's factor is a third smaller but its
+//! ordering costs more than the whole AMD factorisation. The order uses the vertex positions and
+//! the graph only, with no random choice: the same mesh gives the same order on any machine.
 
 use nalgebra::{Matrix3, Point3, SymmetricEigen, Vector3};
 
-/// Pieces of at most this many vertices are ordered along their principal axis instead of split.
-const LEAF: usize = 32;
+/// Pieces of at most this many vertices are ordered along their principal axis instead of split
+/// (8 gives 105.7M factor values at 1.17M vertices, 32 gave 110.7M).
+const LEAF: usize = 8;
 
 /// The elimination order of the vertices at `positions`, adjacent along `edges`: `order[k]` is the
 /// vertex eliminated `k`-th (faer's forward permutation, new to old).

@@ -18,8 +18,8 @@ use crate::monitor::{CancelToken, Monitor};
 use nalgebra::Point3;
 
 /// From this many vertices on the systems are ordered by geometric nested dissection instead of
-/// AMD (see `ordering.rs` for the measurements): below it AMD's order costs little and its
-/// factor is as small.
+/// AMD (see `ordering.rs`: faster from 50k vertices on, 0.14 s against 0.18 s there); below it
+/// AMD's order costs little and its factor is smaller. The crossover itself was not measured.
 const NESTED_DISSECTION_MIN: usize = 20_000;
 /// Heat below this on a vertex that is not held at 0 means the step underflowed there.
 const UNDERFLOW: f64 = 1e-280;

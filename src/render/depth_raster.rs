@@ -35,7 +35,7 @@ impl DepthRaster {
     pub fn triangle(&mut self, px: [[f32; 2]; 3], depth: [f64; 3], value: [f64; 3], colour: impl Fn(f64) -> Colour) {
         let p = px.map(|q| [(q[0] - self.origin[0]) as f64, (q[1] - self.origin[1]) as f64]);
         let area = edge(p[0], p[1], p[2]);
-        if !(area.abs() > 0.0) {
+        if area == 0.0 || !area.is_finite() {
             return;
         }
         let lo = |k: usize| p.iter().map(|q| q[k]).fold(f64::INFINITY, f64::min);
