@@ -20,6 +20,7 @@ pub mod pipeline;
 pub mod prototype;
 pub mod render;
 pub mod slicing;
+pub mod structure;
 
 pub use error::{Error, Result};
 pub use mesh::Mesh;

@@ -1,0 +1,26 @@
+//! Structure: a linear frame analysis of every partially printed state of the lattice (issue 16),
+//! so a lab knows the lattice stands while it is being printed.
+//!
+//! The struts printed so far are 3D Euler-Bernoulli beams (6 dofs per node, `frame.rs`), fixed
+//! where they touch the build plate, under self-weight and an optional nozzle force at the newest
+//! node. A state ends after every layer (optionally after every strut, `states.rs`); each is
+//! checked for pieces without support (`connectivity.rs`), then assembled from the whole print's
+//! pattern (`assembly.rs`) and solved with faer's sparse Cholesky, the ordering, element matrices
+//! and running sums computed once (`solve.rs`). The report (`report.rs`) holds per layer the largest
+//! deflection against the tolerance (pb-construction's 1.5 mm), the worst states and whether the
+//! print passes; `compare.rs` compares orders (DFS against LFS) and searches sibling orders.
+//! Units: mm, N, MPa.
+
+pub mod assembly;
+pub mod compare;
+pub mod connectivity;
+pub mod frame;
+pub mod material;
+pub mod report;
+pub mod solve;
+pub mod states;
+
+pub use compare::{compare_orders, suggest_sibling_order, OrderOutcome, SiblingSearch, Suggestion};
+pub use material::{Material, Properties, StructureOptions};
+pub use report::{LayerReport, StructureReport};
+pub use states::{Analysis, Peak, State, Verdict};
