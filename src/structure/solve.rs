@@ -19,7 +19,10 @@ use super::assembly::{Assembly, DOF_NAMES};
 use crate::error::{Error, Result};
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::perm::Perm;
-use faer::sparse::linalg::cholesky::{factorize_symbolic_cholesky, LltRef, SymbolicCholesky, SymmetricOrdering};
+use faer::sparse::linalg::cholesky::supernodal::SupernodalLltRef;
+use faer::sparse::linalg::cholesky::{
+    factorize_symbolic_cholesky, LltRef, SymbolicCholesky, SymbolicCholeskyRaw, SymmetricOrdering,
+};
 use faer::linalg::cholesky::llt::factor::LltError;
 use faer::sparse::linalg::amd;
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
@@ -50,7 +53,7 @@ fn out_of_memory(what: &str) -> Error {
 }
 
 /// Where the time of the states went, and what was reused.
-#[derive(Debug, Clone, Copy, Default, Serialize)]
+#[derive(Debug, Clone, Copy, Serialize)]
 pub struct SolveStats {
     pub states: usize,
     /// Symbolic analyses done; the other states reused the previous one.
@@ -62,6 +65,24 @@ pub struct SolveStats {
     pub solve_s: f64,
     /// Sum over states of the factor's stored values (its memory traffic).
     pub factor_values: usize,
+    /// The smallest pivot as a share of its diagonal entry over all states (1 before any):
+    /// how far the stiffest-to-softest spread is from [`PIVOT_RATIO`].
+    pub min_pivot_ratio: f64,
+}
+
+impl Default for SolveStats {
+    fn default() -> Self {
+        SolveStats {
+            states: 0,
+            symbolic_analyses: 0,
+            symbolic_s: 0.0,
+            values_s: 0.0,
+            numeric_s: 0.0,
+            solve_s: 0.0,
+            factor_values: 0,
+            min_pivot_ratio: 1.0,
+        }
+    }
 }
 
 /// One state's displacements.
@@ -229,27 +250,34 @@ impl<'a> StateSolver<'a> {
             Default::default(),
         );
         self.stats.numeric_s += start.elapsed().as_secs_f64();
-        let llt = match factored {
-            Ok(llt) => llt,
-            Err(LltError::NonPositivePivot { index }) => {
-                let dof = symbolic.perm().map_or(index, |p| p.arrays().0[index]);
-                return Ok(Outcome::Singular {
-                    rank: (dof / 6) as u32,
-                    dof: dof % 6,
-                });
-            }
-        };
+        if let Err(LltError::NonPositivePivot { index }) = factored {
+            // faer 0.24 counts the failed pivot from 1 in simplicial factors, from 0 in supernodal.
+            let pivot = match symbolic.raw() {
+                SymbolicCholeskyRaw::Simplicial(_) => index.saturating_sub(1),
+                SymbolicCholeskyRaw::Supernodal(_) => index,
+            };
+            let dof = symbolic.perm().map_or(pivot, |p| p.arrays().0[pivot]);
+            return Ok(Outcome::Singular {
+                rank: (dof / 6) as u32,
+                dof: dof % 6,
+            });
+        }
+
+        let (weakest, ratio) = weakest_pivot(symbolic, &self.factor, |dof| self.leading[analysis.col_ptr[dof]]);
+        self.stats.min_pivot_ratio = self.stats.min_pivot_ratio.min(ratio);
+        if ratio < PIVOT_RATIO {
+            return Ok(Outcome::Singular {
+                rank: (weakest / 6) as u32,
+                dof: weakest % 6,
+            });
+        }
 
         let start = Instant::now();
         let mut u = b.clone();
-        solve_in_place(&llt, symbolic, &mut u, &mut analysis.scratch);
+        solve_in_place(&LltRef::new(symbolic, &self.factor), symbolic, &mut u, &mut analysis.scratch);
         self.stats.solve_s += start.elapsed().as_secs_f64();
         if let Some(i) = u.iter().position(|v| !v.is_finite()) {
-            // A factor with a tiny pivot: name it like a singular one, never pass NaN on.
-            return Ok(Outcome::Singular {
-                rank: (i / 6) as u32,
-                dof: i % 6,
-            });
+            return Err(Error::SolverFailed(format!("the structure's solve gave a non-finite value at dof {i}")));
         }
         let compliance = b.iter().zip(&u).map(|(f, x)| f * x).sum();
         Ok(Outcome::Solved(Solved { u, compliance }))
@@ -288,6 +316,46 @@ impl<'a> StateSolver<'a> {
             scratch,
         })
     }
+}
+
+/// Below this share of its diagonal entry, a pivot has lost 12 of its 16 digits to cancellation:
+/// the stiffness has a zero-energy mode up to rounding (a mechanism), not a weak but real support.
+/// The prototypes' smallest share is far above it (`SolveStats::min_pivot_ratio`, printed by
+/// `examples/bench_structure.rs`).
+pub const PIVOT_RATIO: f64 = 1e-12;
+
+/// The dof (in the matrix's own numbering) whose pivot `L_jj^2` is the smallest share of its
+/// diagonal entry `diagonal(dof)`, and that share.
+fn weakest_pivot(symbolic: &SymbolicCholesky<usize>, l: &[f64], diagonal: impl Fn(usize) -> f64) -> (usize, f64) {
+    let fwd = symbolic.perm().map(|p| p.arrays().0);
+    let dof = |j: usize| fwd.map_or(j, |f| f[j]);
+    let mut weakest = (0, f64::INFINITY);
+    let mut check = |j: usize, l_jj: f64| {
+        let ratio = l_jj * l_jj / diagonal(dof(j));
+        if ratio < weakest.1 {
+            weakest = (dof(j), ratio);
+        }
+    };
+    match symbolic.raw() {
+        SymbolicCholeskyRaw::Supernodal(s) => {
+            let llt = SupernodalLltRef::new(s, l);
+            for k in 0..s.n_supernodes() {
+                let node = llt.supernode(k);
+                let val = node.val();
+                for j in 0..val.ncols() {
+                    check(node.start() + j, val[(j, j)]);
+                }
+            }
+        }
+        // Simplicial columns store their diagonal first.
+        SymbolicCholeskyRaw::Simplicial(s) => {
+            let col_ptr = s.col_ptr();
+            for j in 0..s.nrows() {
+                check(j, l[col_ptr[j]]);
+            }
+        }
+    }
+    weakest
 }
 
 fn solve_in_place(llt: &LltRef<'_, usize, f64>, symbolic: &SymbolicCholesky<usize>, x: &mut [f64], scratch: &mut MemBuffer) {
@@ -541,5 +609,49 @@ mod tests {
         for d in [0, 1, 3, 4, 5] {
             small(u[0][d], u[0][2], "symmetry");
         }
+    }
+
+    #[test]
+    fn a_chain_without_torsional_stiffness_is_named_singular_never_nan() {
+        // Collinear members with J = 0 turn freely about their common axis: a mechanism that the
+        // connectivity check cannot see.
+        let section = Section {
+            torsion: 0.0,
+            ..Section::circular(2.0)
+        };
+        let (pos, fixed, members) = chain(Point3::origin(), Vector3::new(10.0, 20.0, 30.0), 3);
+        let input = FrameInput {
+            positions: &pos,
+            fixed: &fixed,
+            members: &members,
+            beam: beam(section),
+            weight: Vector3::new(0.0, 0.0, -1e-3),
+        };
+        let asm = Assembly::new(&input).unwrap();
+        let order = node_order(&asm).unwrap();
+        let mut solver = StateSolver::new(&asm, &order).unwrap();
+        let decoupled = vec![false; asm.n_ranks()];
+        let query = StateQuery {
+            members: 3,
+            ranks: asm.n_ranks(),
+            decoupled: &decoupled,
+            loads: &[],
+        };
+        match solver.solve(&query).unwrap() {
+            Outcome::Singular { rank, dof } => {
+                // A zero or, through rounding, tiny pivot: either way a rotation is named.
+                assert!(rank < 3 && (3..6).contains(&dof), "a rotation: rank {rank} dof {dof}");
+            }
+            Outcome::Solved(s) => panic!("solved a mechanism: {:?}", s.u),
+        }
+        // With torsional stiffness the same chain stands, far from the threshold.
+        let input = FrameInput {
+            beam: beam(Section::circular(2.0)),
+            ..input
+        };
+        let asm = Assembly::new(&input).unwrap();
+        let mut solver = StateSolver::new(&asm, &order).unwrap();
+        assert!(matches!(solver.solve(&query).unwrap(), Outcome::Solved(_)));
+        assert!(solver.stats.min_pivot_ratio > 1e-6);
     }
 }
