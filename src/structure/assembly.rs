@@ -169,15 +169,33 @@ impl Assembly {
         &self.neighbours[self.neighbour_ptr[r]..self.neighbour_ptr[r + 1]]
     }
 
+    /// Member `m`: the ranks of its ends (`None` where fixed), its 12x12 stiffness and its 12
+    /// self-weight loads in lattice coordinates.
+    pub fn member(&self, m: usize) -> ([Option<u32>; 2], &Matrix12, &Vector12) {
+        let e = &self.elements[m];
+        (e.ranks, &e.stiffness, &e.load)
+    }
+
+    /// Adds member `m`'s loads to `rhs` (6 per rank).
+    pub fn add_load(&self, m: usize, rhs: &mut [f64]) {
+        let e = &self.elements[m];
+        for (end, r) in e.ranks.iter().enumerate() {
+            if let Some(r) = r {
+                for d in 0..6 {
+                    rhs[6 * *r as usize + d] += e.load[6 * end + d];
+                }
+            }
+        }
+    }
+
     /// Adds member `m`'s stiffness to `values` (the whole pattern's) and its loads to `rhs` (6 per rank).
     pub fn add_member(&self, m: usize, values: &mut [f64], rhs: &mut [f64]) {
+        self.add_load(m, rhs);
         let e = &self.elements[m];
         for (end, r) in e.ranks.iter().enumerate() {
             let Some(r) = r else { continue };
-            for d in 0..6 {
-                rhs[6 * *r as usize + d] += e.load[6 * end + d];
+            for c in 0..6 {
                 // Diagonal block, lower triangle: column (r, c) starts with rows (r, c..6).
-                let c = d;
                 let start = self.col_ptr[6 * *r as usize + c];
                 for row in c..6 {
                     values[start + row - c] += e.stiffness[(6 * end + row, 6 * end + c)];

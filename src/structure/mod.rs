@@ -19,6 +19,7 @@ pub mod material;
 pub mod report;
 pub mod solve;
 pub mod states;
+pub mod sweep;
 
 pub use compare::{compare_orders, suggest_sibling_order, OrderOutcome, SiblingSearch, Suggestion};
 pub use material::{Material, Properties, StructureOptions};

@@ -55,32 +55,63 @@ fn out_of_memory(what: &str) -> Error {
 /// Where the time of the states went, and what was reused.
 #[derive(Debug, Clone, Copy, Serialize)]
 pub struct SolveStats {
-    pub states: usize,
-    /// Symbolic analyses done; the other states reused the previous one.
+    /// States solved by the frontal sweep ([`super::sweep::Sweep`]).
+    pub sweep_states: usize,
+    /// States solved one by one with the sparse factorisation ([`StateSolver`]).
+    pub sparse_states: usize,
+    /// Symbolic analyses of the sparse solver; its other states reused the previous one.
     pub symbolic_analyses: usize,
     pub symbolic_s: f64,
-    /// Copying the leading block's values and right-hand side out of the running sums.
+    /// Adding struts to the running sums and copying a state's matrix out of them.
     pub values_s: f64,
+    /// Factorisations: the sparse solver's per state; the sweep's block eliminations and fronts.
     pub numeric_s: f64,
+    /// Triangular solves (the sweep's: the front and the substitution through every block).
     pub solve_s: f64,
-    /// Sum over states of the factor's stored values (its memory traffic).
+    /// Sum over the sparse solver's states of its factor's stored values.
     pub factor_values: usize,
-    /// The smallest pivot as a share of its diagonal entry over all states (1 before any):
-    /// how far the stiffest-to-softest spread is from [`PIVOT_RATIO`].
+    /// The largest front of the sweep (nodes kept as a dense Schur complement).
+    pub largest_front: usize,
+    /// Values the sweep stored in its eliminated blocks (its memory, 8 bytes each).
+    pub stored_values: usize,
+    /// The smallest pivot as a share of its dof's stiffness over all states (1 before any):
+    /// how far the print is from [`PIVOT_RATIO`].
     pub min_pivot_ratio: f64,
 }
 
 impl Default for SolveStats {
     fn default() -> Self {
         SolveStats {
-            states: 0,
+            sweep_states: 0,
+            sparse_states: 0,
             symbolic_analyses: 0,
             symbolic_s: 0.0,
             values_s: 0.0,
             numeric_s: 0.0,
             solve_s: 0.0,
             factor_values: 0,
+            largest_front: 0,
+            stored_values: 0,
             min_pivot_ratio: 1.0,
+        }
+    }
+}
+
+impl SolveStats {
+    /// The figures of two solvers of one print together.
+    pub fn merged(&self, other: &SolveStats) -> SolveStats {
+        SolveStats {
+            sweep_states: self.sweep_states + other.sweep_states,
+            sparse_states: self.sparse_states + other.sparse_states,
+            symbolic_analyses: self.symbolic_analyses + other.symbolic_analyses,
+            symbolic_s: self.symbolic_s + other.symbolic_s,
+            values_s: self.values_s + other.values_s,
+            numeric_s: self.numeric_s + other.numeric_s,
+            solve_s: self.solve_s + other.solve_s,
+            factor_values: self.factor_values + other.factor_values,
+            largest_front: self.largest_front.max(other.largest_front),
+            stored_values: self.stored_values.max(other.stored_values),
+            min_pivot_ratio: self.min_pivot_ratio.min(other.min_pivot_ratio),
         }
     }
 }
@@ -180,7 +211,7 @@ impl<'a> StateSolver<'a> {
         if q.decoupled.len() < q.ranks {
             return Err(Error::InvalidArgument("decoupled flags do not cover the state".into()));
         }
-        self.stats.states += 1;
+        self.stats.sparse_states += 1;
         if q.members < self.added {
             self.values.iter_mut().for_each(|v| *v = 0.0);
             self.rhs.iter_mut().for_each(|v| *v = 0.0);

@@ -11,6 +11,7 @@ use super::connectivity::unsupported;
 use super::frame::{Beam, Section};
 use super::material::StructureOptions;
 use super::solve::{node_order, Outcome, SolveStats, StateQuery, StateSolver};
+use super::sweep::Sweep;
 use crate::error::{Error, Result};
 use crate::lattice::Lattice;
 use crate::monitor::Monitor;
@@ -129,23 +130,29 @@ impl<'a> Analysis<'a> {
         })
     }
 
-    /// Every state of the print, checkpointing `monitor` after each.
+    /// Every state of the print, checkpointing `monitor` after each: all from one frontal sweep,
+    /// or, from a state where a settled block is not positive definite on, one by one.
     pub fn states(&self, monitor: &Monitor) -> Result<(Vec<State>, SolveStats)> {
         let ends = state_ends(self.lattice, self.options.strut_states);
-        let mut solver = StateSolver::new(&self.asm, &self.order)?;
+        let mut sweep = Sweep::new(&self.asm);
+        let mut sparse: Option<StateSolver> = None;
         let mut states = Vec::with_capacity(ends.len());
-        // Strut states solve over their layer's final nodes: one symbolic analysis per layer.
-        let mut layer_ranks = 0;
         for (i, &(struts, layer, layer_end)) in ends.iter().enumerate() {
-            if i == 0 || ends[i - 1].2 {
-                let last = ends[i..].iter().find(|e| e.2).map_or(struts, |e| e.0);
-                layer_ranks = self.asm.ranks_touched(last);
-            }
-            let (state, _) = self.solve_state(&mut solver, struts, layer, layer_end, layer_ranks)?;
+            let ranks = self.asm.ranks_touched(struts);
+            let state = if sweep.is_broken() {
+                let solver = match &mut sparse {
+                    Some(s) => s,
+                    None => sparse.insert(StateSolver::new(&self.asm, &self.order)?),
+                };
+                self.solve_state(&mut |q| solver.solve(q), struts, layer, layer_end, ranks)?.0
+            } else {
+                self.solve_state(&mut |q| sweep.solve(q), struts, layer, layer_end, ranks)?.0
+            };
             states.push(state);
             monitor.checkpoint(i + 1, ends.len())?;
         }
-        Ok((states, solver.stats))
+        let stats = sparse.map_or(sweep.stats, |s| sweep.stats.merged(&s.stats));
+        Ok((states, stats))
     }
 
     /// Displacements of every node (six dofs; zero where fixed, unprinted or unsupported) after the
@@ -164,7 +171,7 @@ impl<'a> Analysis<'a> {
         let layer_end = self.lattice.struts.get(struts).is_none_or(|next| next.curve != self.lattice.struts[struts - 1].curve);
         let mut solver = StateSolver::new(&self.asm, &self.order)?;
         let ranks = self.asm.ranks_touched(struts);
-        let (state, u) = self.solve_state(&mut solver, struts, layer, layer_end, ranks)?;
+        let (state, u) = self.solve_state(&mut |q| solver.solve(q), struts, layer, layer_end, ranks)?;
         let mut out = vec![[0.0; 6]; self.lattice.nodes.len()];
         for (r, chunk) in u.chunks_exact(6).enumerate() {
             out[self.asm.node(r as u32) as usize].copy_from_slice(chunk);
@@ -172,10 +179,11 @@ impl<'a> Analysis<'a> {
         Ok((state, out))
     }
 
-    /// One state over the leading `ranks` ranks; also returns its rank displacements.
+    /// One state over the leading `ranks` ranks, solved by `solver`; also returns its rank
+    /// displacements.
     fn solve_state(
         &self,
-        solver: &mut StateSolver,
+        solver: &mut dyn FnMut(&StateQuery) -> Result<Outcome>,
         struts: usize,
         layer: usize,
         layer_end: bool,
@@ -217,7 +225,7 @@ impl<'a> Analysis<'a> {
                 Verdict::Mechanism { pieces }
             },
         };
-        match solver.solve(&query)? {
+        match solver(&query)? {
             Outcome::Solved(s) => {
                 let peak = |offset: usize| {
                     (0..ranks)
@@ -264,7 +272,7 @@ mod tests {
         let analysis = Analysis::new(&l, &StructureOptions::default()).unwrap();
         let (states, stats) = analysis.states(&Monitor::none()).unwrap();
         assert_eq!(states.len(), 5);
-        assert_eq!(stats.states, 5);
+        assert_eq!((stats.sweep_states, stats.sparse_states), (5, 0));
         for (j, s) in states.iter().enumerate() {
             assert_eq!((s.layer, s.curve, s.layer_end), (j, j as u32, true));
             assert_eq!(l.struts[s.struts - 1].curve, j as u32);
@@ -294,8 +302,7 @@ mod tests {
         let (by_strut, stats) = strut.states(&Monitor::none()).unwrap();
         assert_eq!(by_strut.len(), l.struts.len());
         assert!(by_strut.iter().enumerate().all(|(i, s)| s.struts == i + 1));
-        // Solved over the layer's final nodes: one analysis per layer with free nodes.
-        assert_eq!(stats.symbolic_analyses, 2);
+        assert_eq!(stats.sweep_states, l.struts.len());
         for s in &by_layer {
             let same = &by_strut[s.struts - 1];
             assert!(same.layer_end);
