@@ -1,19 +1,20 @@
-//! Solving the partial states of a print with faer's sparse Cholesky (LLT).
+//! Solving partial states one at a time with faer's sparse Cholesky (LLT): a single state (the
+//! displacement field of one state for a picture), and the states after a sweep stopped (see
+//! `sweep.rs`, which solves a whole print from one growing factorisation).
 //!
 //! What is computed once for the whole print and reused by every state:
 //! - the element matrices, loads and the whole structure's pattern ([`Assembly`]);
 //! - one fill-reducing ordering: faer's AMD on the node graph of the whole structure, each node's
 //!   six dofs kept together. A state's ordering is that order restricted to the nodes it has
-//!   (no ordering per state);
+//!   (no ordering per state; its fill is within 2-5% of a state's own AMD on the prototypes);
 //! - the stiffness values, accumulated strut by strut as the print advances (a state copies the
 //!   leading block of the running sums instead of assembling its struts again);
 //! - the symbolic analysis, for as long as the leading block keeps its size: a state's pattern
-//!   depends only on how many nodes it has, so strut states that add no node, and the strut states
-//!   of a layer solved over the layer's final nodes, share one analysis.
+//!   depends only on how many nodes it has, so consecutive strut states that add no node share one.
 //!
 //! Each state's numeric factorisation and solve are its own. Nodes a state holds but must not move
-//! (a piece with no support, a node of the layer not printed yet) are decoupled: identity rows, no
-//! load, so the rest still solves and the pattern stays the same.
+//! (a piece with no support) are decoupled: identity rows, no load, so the rest still solves and
+//! the pattern stays the same.
 
 use super::assembly::{Assembly, DOF_NAMES};
 use crate::error::{Error, Result};

@@ -12,8 +12,9 @@
 //! the print (see `examples/bench_structure.rs`).
 //!
 //! Pieces without support are never eliminated: a state holds them still (identity rows), exact
-//! because nothing connects them to the rest. A settled block that is not positive definite stops
-//! the sweep ([`Sweep::is_broken`]): the caller solves the remaining states one by one.
+//! because nothing connects them to the rest. A settled block that is not positive definite, or
+//! blocks outgrowing [`MAX_STORED_VALUES`], stop the sweep ([`Sweep::is_broken`]): the caller
+//! solves the remaining states one by one.
 
 use super::assembly::Assembly;
 use super::solve::{Outcome, SolveStats, Solved, StateQuery, PIVOT_RATIO};
@@ -23,19 +24,26 @@ use faer::linalg::cholesky::llt::factor::{cholesky_in_place, cholesky_in_place_s
 use faer::linalg::matmul::matmul;
 use faer::linalg::matmul::triangular::{matmul as triangular_matmul, BlockStructure};
 use faer::linalg::triangular_solve::{solve_lower_triangular_in_place, solve_upper_triangular_in_place};
-use faer::{Accum, Mat, MatMut, Par};
+use faer::sparse::linalg::matmul::sparse_dense_matmul;
+use faer::sparse::{SparseColMat, SymbolicSparseColMat};
+use faer::{Accum, Mat, MatMut, MatRef, Par};
 use std::time::Instant;
 
 const NONE: u32 = u32::MAX;
 
-/// Settled nodes eliminated together: `L` of their block, `X = L^-1 M_ER` against the front they
-/// left behind, and their forward-substituted loads.
+/// The sweep stops storing blocks beyond this many values (1 GB) and leaves the remaining states to
+/// the sparse solver, whose memory is one state's factor. The prototypes store a few million.
+pub const MAX_STORED_VALUES: usize = 1 << 27;
+
+/// Settled nodes eliminated together: the Cholesky factor `L` of their condensed block, their
+/// coupling `M_ER` to the front they left behind (sparse: a ring couples to the next one through its
+/// struts only) and their condensed loads, so that `u_E = L^-T L^-1 (g_E - M_ER u_R)`.
 struct Block {
     ranks: Vec<u32>,
     rest: Vec<u32>,
     l: Mat<f64>,
-    x: Mat<f64>,
-    y: Vec<f64>,
+    coupling: SparseColMat<usize, f64>,
+    g: Vec<f64>,
 }
 
 /// The sweep over the states of one assembly, in printing order.
@@ -86,7 +94,8 @@ impl<'a> Sweep<'a> {
         }
     }
 
-    /// Whether a settled block failed to factorise: later states need another solver.
+    /// Whether a settled block failed to factorise or the blocks outgrew [`MAX_STORED_VALUES`]:
+    /// later states need another solver.
     pub fn is_broken(&self) -> bool {
         self.broken
     }
@@ -209,10 +218,11 @@ impl<'a> Sweep<'a> {
                 rest_m[(j, i)] = rest_m[(i, j)];
             }
         }
-        let mut y: Vec<f64> = e.iter().map(|&i| self.g[i]).collect();
+        let g_e: Vec<f64> = e.iter().map(|&i| self.g[i]).collect();
+        let mut y = g_e.clone();
         solve_lower_triangular_in_place(l.as_ref(), column(&mut y), Par::Seq);
         let mut g: Vec<f64> = f.iter().map(|&i| self.g[i]).collect();
-        let yv = faer::MatRef::from_column_major_slice(&y, y.len(), 1);
+        let yv = MatRef::from_column_major_slice(&y, y.len(), 1);
         matmul(column(&mut g), Accum::Add, x.transpose(), yv, -1.0, Par::Seq);
         for &r in settled {
             self.place[r as usize] = NONE;
@@ -220,13 +230,15 @@ impl<'a> Sweep<'a> {
         for (i, &r) in rest.iter().enumerate() {
             self.place[r as usize] = i as u32;
         }
-        self.stats.stored_values += l.nrows() * l.ncols() + x.nrows() * x.ncols();
+        let coupling = sparse(&e, &f, &self.m);
+        self.stats.stored_values += l.nrows() * l.ncols() + coupling.compute_nnz();
+        self.broken |= self.stats.stored_values > MAX_STORED_VALUES;
         self.blocks.push(Block {
             ranks: settled.to_vec(),
             rest: rest.clone(),
             l,
-            x,
-            y,
+            coupling,
+            g: g_e,
         });
         self.front = rest;
         self.m = rest_m;
@@ -292,9 +304,10 @@ impl<'a> Sweep<'a> {
                 .iter()
                 .flat_map(|&r| self.u[6 * r as usize..6 * r as usize + 6].iter().copied())
                 .collect();
-            let mut z = block.y.clone();
-            let rv = faer::MatRef::from_column_major_slice(&rest, rest.len(), 1);
-            matmul(column(&mut z), Accum::Add, block.x.as_ref(), rv, -1.0, Par::Seq);
+            let mut z = block.g.clone();
+            let rv = MatRef::from_column_major_slice(&rest, rest.len(), 1);
+            sparse_dense_matmul(column(&mut z), Accum::Add, block.coupling.as_ref(), rv, -1.0, Par::Seq);
+            solve_lower_triangular_in_place(block.l.as_ref(), column(&mut z), Par::Seq);
             solve_upper_triangular_in_place(block.l.as_ref().transpose(), column(&mut z), Par::Seq);
             for (i, &r) in block.ranks.iter().enumerate() {
                 self.u[6 * r as usize..6 * r as usize + 6].copy_from_slice(&z[6 * i..6 * i + 6]);
@@ -313,6 +326,23 @@ impl<'a> Sweep<'a> {
         }
         Ok(Outcome::Solved(Solved { u, compliance }))
     }
+}
+
+/// The entries of `m` in rows `rows` and columns `cols` that are not zero, compressed by column.
+fn sparse(rows: &[usize], cols: &[usize], m: &Mat<f64>) -> SparseColMat<usize, f64> {
+    let (mut col_ptr, mut row_idx, mut values) = (vec![0], Vec::new(), Vec::new());
+    for &j in cols {
+        for (i, &r) in rows.iter().enumerate() {
+            let v = m[(r, j)];
+            if v != 0.0 {
+                row_idx.push(i);
+                values.push(v);
+            }
+        }
+        col_ptr.push(row_idx.len());
+    }
+    let pattern = SymbolicSparseColMat::new_checked(rows.len(), cols.len(), col_ptr, None, row_idx);
+    SparseColMat::new(pattern, values)
 }
 
 fn column(v: &mut [f64]) -> MatMut<'_, f64> {
