@@ -19,6 +19,7 @@ pub mod path;
 pub mod pipeline;
 pub mod prototype;
 pub mod render;
+pub mod robot;
 pub mod slicing;
 
 pub use error::{Error, Result};

@@ -1,0 +1,169 @@
+//! A bounding-volume hierarchy over the struts, queried for the smallest clearance to a shape
+//! among the struts printed so far: every node keeps the lowest printing index below it, so the
+//! one tree built over the whole lattice serves every moment of the print (struts appear in index
+//! order) without rebuilding.
+
+use super::distance::{box_gap, segment_box};
+use nalgebra::Point3;
+
+const LEAF: usize = 4;
+
+#[derive(Debug, Clone)]
+struct Node {
+    bounds: [Point3<f64>; 2],
+    /// Lowest strut index in the subtree.
+    first: u32,
+    /// Leaf: `items[start..start + count]`; inner: children `start` and `start + 1` (count 0).
+    start: u32,
+    count: u32,
+}
+
+/// The struts' segments (grown by their radius) in a hierarchy of boxes.
+#[derive(Debug, Clone)]
+pub struct Bvh {
+    nodes: Vec<Node>,
+    items: Vec<u32>,
+}
+
+impl Bvh {
+    /// Builds the tree over `segments` (index = printing order), each grown by `radius`.
+    pub fn build(segments: &[[Point3<f64>; 2]], radius: f64) -> Bvh {
+        let boxes: Vec<[Point3<f64>; 2]> = segments.iter().map(|s| segment_box(&s[0], &s[1], radius)).collect();
+        let mut items: Vec<u32> = (0..segments.len() as u32).collect();
+        let mut nodes = Vec::with_capacity(2 * segments.len() / LEAF + 1);
+        if !items.is_empty() {
+            nodes.push(Node {
+                bounds: boxes[0],
+                first: 0,
+                start: 0,
+                count: 0,
+            });
+            split(&mut nodes, 0, &mut items, 0, &boxes);
+        }
+        Bvh { nodes, items }
+    }
+
+    /// The smallest `exact(strut, best)` over struts with index below `limit` whose box is closer
+    /// than the current best to `query` (the shape's box); starts from `best` and returns it with
+    /// the strut that gave it. `exact` may return any value >= `best` for a strut it can rule out.
+    pub fn nearest(
+        &self,
+        query: &[Point3<f64>; 2],
+        limit: u32,
+        mut best: f64,
+        mut exact: impl FnMut(u32, f64) -> f64,
+    ) -> (f64, Option<u32>) {
+        let mut hit = None;
+        if self.nodes.is_empty() {
+            return (best, hit);
+        }
+        let mut stack = [0u32; 64];
+        let mut top = 1;
+        while top > 0 {
+            top -= 1;
+            let node = &self.nodes[stack[top] as usize];
+            if node.first >= limit || box_gap(&node.bounds, query) >= best {
+                continue;
+            }
+            if node.count > 0 {
+                let range = node.start as usize..(node.start + node.count) as usize;
+                for &i in &self.items[range] {
+                    if i < limit {
+                        let d = exact(i, best);
+                        if d < best {
+                            best = d;
+                            hit = Some(i);
+                        }
+                    }
+                }
+            } else {
+                // Nearer child last, so it is searched first.
+                let (a, b) = (node.start, node.start + 1);
+                let ga = box_gap(&self.nodes[a as usize].bounds, query);
+                let gb = box_gap(&self.nodes[b as usize].bounds, query);
+                let (far, near) = if ga < gb { (b, a) } else { (a, b) };
+                stack[top] = far;
+                stack[top + 1] = near;
+                top += 2;
+            }
+        }
+        (best, hit)
+    }
+}
+
+/// Makes `nodes[at]` cover `items[..]` (which start at `offset` in the tree's item list) and
+/// splits it at the median of its longest axis until leaves are small. Depth stays below the
+/// stack of [`Bvh::nearest`]: median splits give log2(n / LEAF) levels.
+fn split(nodes: &mut Vec<Node>, at: usize, items: &mut [u32], offset: usize, boxes: &[[Point3<f64>; 2]]) {
+    let mut lo = boxes[items[0] as usize][0];
+    let mut hi = boxes[items[0] as usize][1];
+    for &i in items.iter() {
+        lo = Point3::from(lo.coords.inf(&boxes[i as usize][0].coords));
+        hi = Point3::from(hi.coords.sup(&boxes[i as usize][1].coords));
+    }
+    let first = *items.iter().min().unwrap_or(&0);
+    nodes[at] = Node {
+        bounds: [lo, hi],
+        first,
+        start: offset as u32,
+        count: items.len() as u32,
+    };
+    if items.len() <= LEAF {
+        return;
+    }
+    let ext = hi - lo;
+    let axis = if ext.x >= ext.y && ext.x >= ext.z {
+        0
+    } else if ext.y >= ext.z {
+        1
+    } else {
+        2
+    };
+    let centre = |i: &u32| boxes[*i as usize][0][axis] + boxes[*i as usize][1][axis];
+    let mid = items.len() / 2;
+    items.select_nth_unstable_by(mid, |a, b| centre(a).total_cmp(&centre(b)));
+    let child = nodes.len();
+    let placeholder = nodes[at].clone();
+    nodes.push(placeholder.clone());
+    nodes.push(placeholder);
+    nodes[at].start = child as u32;
+    nodes[at].count = 0;
+    let (left, right) = items.split_at_mut(mid);
+    split(nodes, child, left, offset, boxes);
+    split(nodes, child + 1, right, offset + mid, boxes);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::prototype::SplitMix64;
+    use crate::robot::distance::segment_segment;
+
+    #[test]
+    fn nearest_matches_brute_force_for_every_prefix() {
+        let mut rng = SplitMix64::new(5);
+        let segs: Vec<[Point3<f64>; 2]> = (0..500)
+            .map(|_| {
+                let a = Point3::new(rng.range(0.0, 200.0), rng.range(0.0, 200.0), rng.range(0.0, 200.0));
+                let d = nalgebra::Vector3::new(rng.range(-15.0, 15.0), rng.range(-15.0, 15.0), rng.range(-15.0, 15.0));
+                [a, a + d]
+            })
+            .collect();
+        let r = 1.0;
+        let bvh = Bvh::build(&segs, r);
+        for q in 0..50 {
+            let a = Point3::new(rng.range(0.0, 200.0), rng.range(0.0, 200.0), rng.range(0.0, 200.0));
+            let b = a + nalgebra::Vector3::new(30.0, 5.0, -10.0);
+            let rq = 3.0;
+            let limit = 10 * q as u32;
+            let clearance = |i: u32| segment_segment(&a, &b, &segs[i as usize][0], &segs[i as usize][1]).0 - r - rq;
+            let (got, hit) = bvh.nearest(&segment_box(&a, &b, rq), limit, 40.0, |i, _| clearance(i));
+            let brute = (0..limit).map(clearance).fold(40.0, f64::min);
+            assert!((got - brute).abs() < 1e-12, "prefix {limit}: {got} vs {brute}");
+            assert_eq!(hit.is_some(), brute < 40.0);
+            if let Some(h) = hit {
+                assert!(h < limit && (clearance(h) - got).abs() < 1e-12);
+            }
+        }
+    }
+}

@@ -1,0 +1,293 @@
+//! The nozzle's free rotation about its own axis (it is axisymmetric) and, where the path allows,
+//! a tilt of that axis: chosen per visit by a dynamic programme (Viterbi) over a discretised
+//! rotation x tilt candidates x the eight arm configurations. A state's cost is its margins'
+//! penalty plus the joint motion from the previous visit (as a share of the speed limits at the
+//! programmed speed); inside a print run the configuration is fixed, so a run never changes it;
+//! at a travel (a PTP move) any state may follow, a configuration change at a cost.
+
+use super::joints::continued;
+use super::model::{tcp_pose, Model};
+use super::opw::{Configuration, Joints};
+use super::Margins;
+use crate::error::Result;
+use crate::monitor::Monitor;
+use crate::path::Visit;
+use nalgebra::{Unit, Vector3};
+use std::f64::consts::TAU;
+
+/// One nozzle axis a visit may use: the path's own (tilt 0) or one tilted from it.
+#[derive(Debug, Clone, Copy)]
+pub struct Candidate {
+    pub axis: Unit<Vector3<f64>>,
+    /// Signed tilt from the path's axis (deg), for the smoothness cost between visits.
+    pub tilt_deg: f64,
+}
+
+/// The state chosen at a visit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Choice {
+    /// Index into the visit's candidates.
+    pub candidate: usize,
+    /// Free rotation about the nozzle axis (rad), from the reference frame.
+    pub phi: f64,
+    /// `None` where no state of the visit is reachable.
+    pub config: Option<Configuration>,
+    /// The state's worst margin less its requirement ([`super::model::PoseMargins::score`]).
+    pub score: f64,
+    /// The state's joint values on the programme's path (turns kept).
+    pub joints: Joints,
+}
+
+/// Parameters of the programme.
+#[derive(Debug, Clone, Copy)]
+pub struct Programme {
+    /// Rotation steps per turn (1: the rotation stays at 0).
+    pub bins: usize,
+    /// Largest change of rotation between consecutive visits of a run, in steps.
+    pub window: usize,
+    /// Largest change of tilt between consecutive visits (deg).
+    pub max_tilt_step_deg: f64,
+}
+
+/// Cost of a configuration change at a travel: a PTP with a retract, worth avoiding but never
+/// worth a margin violation (one degree below a requirement costs more, see `model.rs`).
+const CONFIG_CHANGE: f64 = 500.0;
+/// Weight of the squared joint speed ratio (joint speed / its limit at the programmed speed).
+const MOTION: f64 = 100.0;
+/// Weight of the squared excess of the speed ratio over the allowed fraction.
+const OVERSPEED: f64 = 1.0e4;
+/// Weight of the squared tilt from the path's axis (per deg^2) and of its change between visits.
+const TILT: f64 = 0.5;
+const TILT_STEP: f64 = 2.0;
+/// A state whose margin penalty reaches this (several degrees past a limit) is used only when a
+/// visit has nothing better.
+const HOPELESS: f64 = 5.0e3;
+
+struct Layer {
+    /// Per state (candidate, rotation, configuration): whether it is usable.
+    usable: Vec<bool>,
+    base: Vec<Joints>,
+    wrist: Vec<nalgebra::Point3<f64>>,
+    acc: Vec<f64>,
+    abs: Vec<Joints>,
+    pred: Vec<u32>,
+    score: Vec<f64>,
+    /// The layer of the previous visit that had a usable state.
+    prev: Option<usize>,
+}
+
+/// Chooses every visit's state. `candidates[v]` lists the axes visit v may use (index 0 its
+/// own); `run_start[v]` marks visits reached by a travel (and the first).
+pub fn choose(
+    model: &Model,
+    visits: &[Visit],
+    candidates: &[Vec<Candidate>],
+    run_start: &[bool],
+    programme: &Programme,
+    margins: &Margins,
+    monitor: &Monitor,
+) -> Result<Vec<Choice>> {
+    let k = programme.bins.max(1);
+    let mut layers: Vec<Layer> = Vec::with_capacity(visits.len());
+    let mut last: Option<usize> = None;
+    for (v, visit) in visits.iter().enumerate() {
+        if v % 256 == 0 {
+            monitor.checkpoint(v, visits.len())?;
+        }
+        let mut layer = states(model, visit, &candidates[v], k, margins);
+        let Some(p) = last else {
+            for s in 0..layer.usable.len() {
+                if layer.usable[s] {
+                    layer.abs[s] = model.limits.best_turns(&layer.base[s]);
+                    layer.acc[s] = node_cost(model, &layer, s, &candidates[v], k, margins);
+                }
+            }
+            if layer.usable.iter().any(|&u| u) {
+                last = Some(v);
+            }
+            layers.push(layer);
+            continue;
+        };
+        layer.prev = Some(p);
+        let dt = step_time(&visits[p], visit);
+        let fresh = run_start[p + 1..=v].iter().any(|&s| s);
+        let prev = &layers[p];
+        for s in 0..layer.usable.len() {
+            if !layer.usable[s] {
+                continue;
+            }
+            let (j, r, c) = split_state(s, k);
+            let mut best = (f64::INFINITY, u32::MAX, [0.0; 6]);
+            let mut consider = |sp: usize| {
+                if !prev.usable[sp] || !prev.acc[sp].is_finite() {
+                    return;
+                }
+                let (cost, abs) = if fresh {
+                    let abs = model.limits.best_turns(&layer.base[s]);
+                    let change = if sp % 8 == c { 0.0 } else { CONFIG_CHANGE };
+                    (change + 1e-3 * motion_cost(model, &prev.abs[sp], &abs, dt, 1.0), abs)
+                } else {
+                    let abs = continued(&layer.base[s], &prev.abs[sp]);
+                    (motion_cost(model, &prev.abs[sp], &abs, dt, margins.speed_fraction), abs)
+                };
+                let tilt_step = candidates[v][j].tilt_deg - candidates[p][sp / (8 * k)].tilt_deg;
+                let total = prev.acc[sp] + cost + TILT_STEP * tilt_step * tilt_step;
+                if total < best.0 {
+                    best = (total, sp as u32, abs);
+                }
+            };
+            if fresh {
+                (0..prev.usable.len()).for_each(&mut consider);
+            } else {
+                for (jp, cp) in candidates[p].iter().enumerate() {
+                    if (cp.tilt_deg - candidates[v][j].tilt_deg).abs() > programme.max_tilt_step_deg + 1e-9 {
+                        continue;
+                    }
+                    let w = programme.window.min(k / 2) as isize;
+                    for dr in -w..=w {
+                        let rp = (r as isize + dr).rem_euclid(k as isize) as usize;
+                        consider((jp * k + rp) * 8 + c);
+                    }
+                }
+            }
+            if best.1 != u32::MAX {
+                layer.pred[s] = best.1;
+                layer.abs[s] = best.2;
+                layer.acc[s] = best.0 + node_cost(model, &layer, s, &candidates[v], k, margins);
+            }
+        }
+        if layer.usable.iter().zip(&layer.acc).any(|(&u, a)| u && a.is_finite()) {
+            last = Some(v);
+        } else {
+            // Nothing reachable continues the previous visit's states: start afresh here.
+            for s in 0..layer.usable.len() {
+                if layer.usable[s] {
+                    layer.abs[s] = model.limits.best_turns(&layer.base[s]);
+                    layer.acc[s] = prev_best(&layers[p]) + CONFIG_CHANGE + node_cost(model, &layer, s, &candidates[v], k, margins);
+                    layer.pred[s] = u32::MAX;
+                }
+            }
+            if layer.usable.iter().any(|&u| u) {
+                last = Some(v);
+            }
+        }
+        layers.push(layer);
+    }
+    Ok(backtrack(&layers, last, k))
+}
+
+fn prev_best(layer: &Layer) -> f64 {
+    layer.acc.iter().zip(&layer.usable).filter(|(_, &u)| u).map(|(a, _)| *a).fold(f64::INFINITY, f64::min)
+}
+
+fn split_state(s: usize, k: usize) -> (usize, usize, usize) {
+    (s / (8 * k), (s / 8) % k, s % 8)
+}
+
+/// Time between two visits at the programmed speed of the move (s).
+pub fn step_time(from: &Visit, to: &Visit) -> f64 {
+    ((to.position - from.position).norm() / (to.speed * 1000.0)).max(1e-3)
+}
+
+fn motion_cost(model: &Model, from: &Joints, to: &Joints, dt: f64, fraction: f64) -> f64 {
+    let mut cost = 0.0;
+    for j in 0..6 {
+        let ratio = (to[j] - from[j]).abs() * model.inv_speed[j] / dt;
+        let over = (ratio - fraction).max(0.0);
+        cost += MOTION * ratio * ratio + OVERSPEED * over * over;
+    }
+    cost
+}
+
+fn node_cost(model: &Model, layer: &Layer, s: usize, candidates: &[Candidate], k: usize, margins: &Margins) -> f64 {
+    let tilt = candidates[s / (8 * k)].tilt_deg;
+    model.margins(&layer.abs[s], &layer.wrist[s]).penalty(margins) + TILT * tilt * tilt
+}
+
+/// Every state of a visit: IK per candidate axis and rotation, all eight configurations.
+fn states(model: &Model, visit: &Visit, candidates: &[Candidate], k: usize, margins: &Margins) -> Layer {
+    let n = candidates.len() * k * 8;
+    let mut layer = Layer {
+        usable: vec![false; n],
+        base: vec![[0.0; 6]; n],
+        wrist: vec![nalgebra::Point3::origin(); n],
+        acc: vec![f64::INFINITY; n],
+        abs: vec![[0.0; 6]; n],
+        pred: vec![u32::MAX; n],
+        score: vec![f64::NEG_INFINITY; n],
+        prev: None,
+    };
+    let mut hopeful = vec![false; n];
+    for (j, cand) in candidates.iter().enumerate() {
+        for r in 0..k {
+            let phi = TAU * r as f64 / k as f64;
+            let flange = model.flange(&tcp_pose(&visit.position, &cand.axis, phi));
+            let wrist = model.opw.wrist_centre(&flange);
+            let sol = model.opw.inverse(&flange);
+            for (c, q) in sol.iter() {
+                let s = (j * k + r) * 8 + c.index();
+                layer.usable[s] = true;
+                layer.base[s] = *q;
+                layer.wrist[s] = wrist;
+                let m = model.margins(&model.limits.best_turns(q), &wrist);
+                layer.score[s] = m.score(margins);
+                hopeful[s] = m.penalty(margins) < HOPELESS;
+            }
+        }
+    }
+    // Hopeless states stay only where nothing else is left.
+    if hopeful.iter().any(|&h| h) {
+        layer.usable = hopeful;
+    }
+    layer
+}
+
+fn backtrack(layers: &[Layer], last: Option<usize>, k: usize) -> Vec<Choice> {
+    let none = Choice {
+        candidate: 0,
+        phi: 0.0,
+        config: None,
+        score: f64::NEG_INFINITY,
+        joints: [0.0; 6],
+    };
+    let mut out = vec![none; layers.len()];
+    let Some(mut v) = last else {
+        return out;
+    };
+    let mut s = (0..layers[v].acc.len())
+        .filter(|&s| layers[v].usable[s])
+        .min_by(|&a, &b| layers[v].acc[a].total_cmp(&layers[v].acc[b]))
+        .unwrap_or(0);
+    loop {
+        let layer = &layers[v];
+        let (j, r, c) = split_state(s, k);
+        out[v] = Choice {
+            candidate: j,
+            phi: TAU * r as f64 / k as f64,
+            config: Some(Configuration(c as u8)),
+            score: layer.score[s],
+            joints: layer.abs[s],
+        };
+        let (Some(p), pred) = (layer.prev, layer.pred[s]) else {
+            break;
+        };
+        if pred == u32::MAX {
+            // A fresh start after an unreachable stretch: the previous part ends at its best.
+            s = (0..layers[p].acc.len())
+                .filter(|&q| layers[p].usable[q])
+                .min_by(|&a, &b| layers[p].acc[a].total_cmp(&layers[p].acc[b]))
+                .unwrap_or(0);
+        } else {
+            s = pred as usize;
+        }
+        v = p;
+    }
+    // Visits without a usable state keep the rotation of the visit before them.
+    for v in 1..out.len() {
+        if out[v].config.is_none() {
+            out[v].phi = out[v - 1].phi;
+            out[v].joints = out[v - 1].joints;
+        }
+    }
+    out
+}
