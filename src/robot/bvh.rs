@@ -44,8 +44,9 @@ impl Bvh {
     }
 
     /// The smallest `exact(strut, best)` over struts with index below `limit` whose box is closer
-    /// than the current best to `query` (the shape's box); starts from `best` and returns it with
-    /// the strut that gave it. `exact` may return any value >= `best` for a strut it can rule out.
+    /// than the current best to `query` (the shape's box; boxes include the radii, so a box gap
+    /// bounds the clearance); starts from `best` and returns it with the strut that gave it.
+    /// `exact` may return any value >= `best` for a strut it can rule out.
     pub fn nearest(
         &self,
         query: &[Point3<f64>; 2],
@@ -62,7 +63,9 @@ impl Bvh {
         while top > 0 {
             top -= 1;
             let node = &self.nodes[stack[top] as usize];
-            if node.first >= limit || box_gap(&node.bounds, query) >= best {
+            // Boxes apart by g bound the clearance below by g; overlapping boxes bound nothing
+            // (the shapes may overlap), so a negative best prunes only boxes apart.
+            if node.first >= limit || box_gap(&node.bounds, query) >= best.max(f64::MIN_POSITIVE) {
                 continue;
             }
             if node.count > 0 {
@@ -88,6 +91,33 @@ impl Bvh {
             }
         }
         (best, hit)
+    }
+}
+
+impl Bvh {
+    /// Calls `each` for every strut with index below `limit` whose box is within `gap` of
+    /// `query`.
+    pub fn within(&self, query: &[Point3<f64>; 2], limit: u32, gap: f64, mut each: impl FnMut(u32)) {
+        if self.nodes.is_empty() {
+            return;
+        }
+        let mut stack = [0u32; 64];
+        let mut top = 1;
+        while top > 0 {
+            top -= 1;
+            let node = &self.nodes[stack[top] as usize];
+            if node.first >= limit || box_gap(&node.bounds, query) >= gap {
+                continue;
+            }
+            if node.count > 0 {
+                let range = node.start as usize..(node.start + node.count) as usize;
+                self.items[range].iter().filter(|&&i| i < limit).for_each(|&i| each(i));
+            } else {
+                stack[top] = node.start;
+                stack[top + 1] = node.start + 1;
+                top += 2;
+            }
+        }
     }
 }
 
@@ -149,7 +179,7 @@ mod tests {
                 [a, a + d]
             })
             .collect();
-        let r = 1.0;
+        let r = 6.0;
         let bvh = Bvh::build(&segs, r);
         for q in 0..50 {
             let a = Point3::new(rng.range(0.0, 200.0), rng.range(0.0, 200.0), rng.range(0.0, 200.0));
@@ -161,6 +191,9 @@ mod tests {
             let brute = (0..limit).map(clearance).fold(40.0, f64::min);
             assert!((got - brute).abs() < 1e-12, "prefix {limit}: {got} vs {brute}");
             assert_eq!(hit.is_some(), brute < 40.0);
+            let mut near = Vec::new();
+            bvh.within(&segment_box(&a, &b, rq), limit, 40.0, |i| near.push(i));
+            assert!((0..limit).filter(|&i| clearance(i) < 40.0).all(|i| near.contains(&i)));
             if let Some(h) = hit {
                 assert!(h < limit && (clearance(h) - got).abs() < 1e-12);
             }

@@ -1,20 +1,22 @@
 //! Clearances at one sample (mm, part coordinates): the nozzle's cone stack against the struts
 //! printed so far and the one being laid, the arm's link capsules against the same, and both
 //! against the build plate. Printed struts are capsules of the strut diameter, found through a
-//! [`Bvh`]; clearances beyond [`CLEARANCE_CAP`] are reported as the cap.
+//! [`Bvh`]; clearances beyond [`NOZZLE_CAP`] / [`ARM_CAP`] are reported as the cap.
 
 use super::bvh::Bvh;
-use super::distance::{segment_box, segment_section, segment_segment, PlacedSection};
-use super::tool::{Section, Tool};
+use super::distance::{segment_box, segment_segment, segment_solid, Placed, Solid};
+use super::tool::Tool;
 use super::travel::NO_NODE;
 use crate::lattice::Lattice;
 use nalgebra::{Point3, Vector3};
 
-/// Clearances are exact up to this distance (mm) and reported as it beyond: what matters is how
-/// close the nearest miss is, and a small cap keeps the searches local.
-pub const CLEARANCE_CAP: f64 = 25.0;
-/// Precision of the cone distance search along a strut (mm).
-const TOLERANCE_MM: f64 = 1e-3;
+/// Clearances are exact up to a cap (mm) and reported as the cap beyond: what matters is how
+/// close the nearest miss is, and a small cap keeps the searches local. The nozzle works among
+/// struts a node interval (15 mm) apart, so its cap is smaller than the arm's.
+pub const NOZZLE_CAP: f64 = 10.0;
+pub const ARM_CAP: f64 = 25.0;
+/// Precision of the cone distance search along a strut (mm): far below the capsule model's.
+const TOLERANCE_MM: f64 = 0.02;
 
 /// A capsule: segment and radius.
 pub type Capsule = (Point3<f64>, Point3<f64>, f64);
@@ -26,14 +28,154 @@ pub struct Laying {
     pub from: Point3<f64>,
 }
 
+/// A clearance carried from sample to sample. Clearance is 1-Lipschitz in the shape's motion, so
+/// the last exact value, less how far any point of the shape has moved since, bounds it from
+/// below as long as no strut was added and the same struts are exempt: while that bound stays
+/// at the cap, the capped clearance is known without a search.
+#[derive(Debug, Clone, Copy)]
+pub struct Tracked {
+    exact: f64,
+    moved: f64,
+    done: u32,
+    epoch: u32,
+}
+
+impl Default for Tracked {
+    fn default() -> Self {
+        Tracked {
+            exact: f64::NEG_INFINITY,
+            moved: 0.0,
+            done: 0,
+            epoch: u32::MAX,
+        }
+    }
+}
+
+impl Tracked {
+    /// The clearance capped at `cap` after the shape moved by `moved` mm, with `done` struts
+    /// printed, in `epoch` (a change of which struts are exempt); `full(limit)` searches up to
+    /// `limit`.
+    pub fn update(&mut self, cap: f64, moved: f64, done: u32, epoch: u32, full: impl FnOnce(f64) -> (f64, Option<u32>)) -> (f64, Option<u32>) {
+        self.moved += moved;
+        if epoch == self.epoch && done == self.done && self.exact - self.moved >= cap {
+            return (cap, None);
+        }
+        // Search a little further than reported, so the bound lasts for a while.
+        let (exact, hit) = full(1.5 * cap);
+        *self = Tracked {
+            exact,
+            moved: 0.0,
+            done,
+            epoch,
+        };
+        if exact < cap {
+            (exact, hit)
+        } else {
+            (cap, None)
+        }
+    }
+}
+
+/// The nozzle's clearance kept from sample to sample: the printed struts within reach of the
+/// nozzle, each with a lower bound of its clearance (its last exact value less how far the nozzle
+/// moved since, clearance being 1-Lipschitz in the motion). A sample computes exact clearances in
+/// the order of these bounds and stops when the next bound is no lower than the best found, so
+/// it usually searches one or two struts. The set is gathered [`NozzleTracker::SLACK`] further
+/// than the cap and gathered again when the nozzle has moved that far, or when the motion (and so
+/// which struts are at its nodes) changes.
+#[derive(Debug, Default)]
+pub struct NozzleTracker {
+    /// (strut, at the motion's nodes, lower bound of its clearance)
+    candidates: Vec<(u32, bool, f64)>,
+    moved: f64,
+    motion: Option<u32>,
+}
+
+impl NozzleTracker {
+    /// How much further than the cap the set reaches (mm).
+    pub const SLACK: f64 = 5.0;
+
+    /// The nozzle's capped clearance at this sample and the strut it is to; `moved` is how far
+    /// any point of the nozzle moved since the previous sample.
+    #[allow(clippy::too_many_arguments)]
+    pub fn update(
+        &mut self,
+        c: &Collider,
+        n: &Nozzle,
+        moved: f64,
+        done: u32,
+        laying: Option<Laying>,
+        nodes: [u32; 2],
+        motion: u32,
+    ) -> (f64, Option<u32>) {
+        self.moved += moved;
+        if self.motion != Some(motion) || self.moved > Self::SLACK {
+            self.gather(c, n, done, nodes, motion);
+        } else {
+            self.candidates.iter_mut().for_each(|x| x.2 -= moved);
+        }
+        let (mut best, mut hit) = (NOZZLE_CAP, None);
+        loop {
+            let Some(k) = (0..self.candidates.len())
+                .filter(|&k| self.candidates[k].2 < best)
+                .min_by(|&a, &b| self.candidates[a].2.total_cmp(&self.candidates[b].2))
+            else {
+                break;
+            };
+            let (i, at_node, _) = self.candidates[k];
+            let [a, b] = &c.segments[i as usize];
+            // Exact below `best`; a value at or above it is a valid bound all the same.
+            let d = c.to_segment(n, a, b, at_node, best);
+            self.candidates[k].2 = d;
+            if d < best {
+                (best, hit) = (d, Some(i));
+            }
+        }
+        if let Some(l) = laying {
+            let d = c.to_segment(n, &l.from, &n.tip, true, best);
+            if d < best {
+                (best, hit) = (d, Some(l.strut));
+            }
+        }
+        (best, hit)
+    }
+
+    fn gather(&mut self, c: &Collider, n: &Nozzle, done: u32, nodes: [u32; 2], motion: u32) {
+        self.candidates.clear();
+        self.moved = 0.0;
+        self.motion = Some(motion);
+        let (p, q) = (n.tip, n.tip + n.up * c.length);
+        let reach = NOZZLE_CAP + Self::SLACK;
+        let candidates = &mut self.candidates;
+        c.bvh.within(&segment_box(&p, &q, c.widest), done, reach, |i| {
+            let [a, b] = &c.segments[i as usize];
+            let bound = segment_segment(a, b, &p, &q).0 - c.widest - c.radius;
+            if bound < reach {
+                let at_node = c.nodes[i as usize].iter().any(|x| *x != NO_NODE && nodes.contains(x));
+                candidates.push((i, at_node, bound));
+            }
+        });
+    }
+}
+
+/// Where the nozzle is: tip and the unit axis of its body (from the tip up into the nozzle).
+#[derive(Debug, Clone, Copy)]
+pub struct Nozzle {
+    pub tip: Point3<f64>,
+    pub up: Vector3<f64>,
+}
+
 /// The lattice's struts and the nozzle shape, ready for per-sample queries.
 pub struct Collider {
     segments: Vec<[Point3<f64>; 2]>,
     nodes: Vec<[u32; 2]>,
+    /// Struts at each node, in printing order.
+    incident: Vec<Vec<u32>>,
     bvh: Bvh,
     radius: f64,
-    sections: Vec<Section>,
-    free_tip: f64,
+    /// The nozzle as convex solids, whole and above its free tip.
+    whole: Vec<Solid>,
+    above_tip: Vec<Solid>,
     length: f64,
     widest: f64,
     plate: [f64; 4],
@@ -46,57 +188,104 @@ impl Collider {
             .iter()
             .map(|s| [lattice.nodes[s.a as usize].position, lattice.nodes[s.b as usize].position])
             .collect();
+        let mut incident = vec![Vec::new(); lattice.nodes.len()];
+        for (i, s) in lattice.struts.iter().enumerate() {
+            incident[s.a as usize].push(i as u32);
+            incident[s.b as usize].push(i as u32);
+        }
         let radius = strut_diameter / 2.0;
-        let sections = tool.sections();
+        let whole = Solid::convex_parts(&tool.profile);
+        let above_tip: Vec<Solid> = whole.iter().filter_map(|s| s.above(tool.free_tip)).collect();
         Collider {
             bvh: Bvh::build(&segments, radius),
             segments,
             nodes: lattice.struts.iter().map(|s| [s.a, s.b]).collect(),
+            incident,
             radius,
-            widest: sections.iter().map(Section::max_radius).fold(0.0, f64::max),
-            length: sections.last().map_or(0.0, |s| s.h1),
-            sections,
-            free_tip: tool.free_tip,
+            widest: whole.iter().map(Solid::max_radius).fold(0.0, f64::max),
+            length: tool.profile[tool.profile.len() - 1][0],
+            whole,
+            above_tip,
             plate,
         }
     }
 
-    /// The nozzle with its tip at `tip`, its body along the unit `up`: the smallest clearance to
-    /// the struts with index below `done` and to the strut being laid, and the strut it is to.
-    /// Struts at `nodes` (the nozzle's node, left or reached) are checked above the free tip.
-    pub fn nozzle(&self, tip: &Point3<f64>, up: &Vector3<f64>, done: u32, laying: Option<Laying>, nodes: [u32; 2]) -> (f64, Option<u32>) {
-        let query = segment_box(tip, &(tip + up * self.length), self.widest);
-        let clearance = |a: &Point3<f64>, b: &Point3<f64>, at_node: bool, best: f64| {
-            let floor = if at_node { self.free_tip } else { 0.0 };
-            let mut out = best;
-            for sec in self.sections.iter().filter_map(|s| s.above(floor)) {
-                let placed = PlacedSection { tip: *tip, up: *up, section: sec };
-                let (p, q) = placed.axis();
-                let bound = segment_segment(a, b, &p, &q).0 - sec.max_radius() - self.radius;
-                if bound < out {
-                    out = out.min(segment_section(a, b, &placed, TOLERANCE_MM) - self.radius);
-                }
+    /// How far any point of the nozzle moves between two poses, at most (mm).
+    pub fn nozzle_motion(&self, a: &Nozzle, b: &Nozzle) -> f64 {
+        (b.tip - a.tip).norm() + (self.length + self.widest) * (b.up - a.up).norm()
+    }
+
+    /// Clearance of the nozzle to segment `a b` (the shape above the free tip when `at_node`),
+    /// if below `best`.
+    fn to_segment(&self, n: &Nozzle, a: &Point3<f64>, b: &Point3<f64>, at_node: bool, best: f64) -> f64 {
+        let parts = if at_node { &self.above_tip } else { &self.whole };
+        let mut out = best;
+        for solid in parts {
+            let placed = Placed {
+                tip: n.tip,
+                up: n.up,
+                solid,
+            };
+            let (p, q) = placed.axis();
+            let bound = segment_segment(a, b, &p, &q).0 - solid.max_radius() - self.radius;
+            if bound < out {
+                out = out.min(segment_solid(a, b, &placed, TOLERANCE_MM, out + self.radius) - self.radius);
             }
-            out
-        };
-        let (mut best, mut hit) = self.bvh.nearest(&query, done, CLEARANCE_CAP, |i, best| {
-            let [a, b] = &self.segments[i as usize];
-            let at_node = self.nodes[i as usize].iter().any(|n| *n != NO_NODE && nodes.contains(n));
-            clearance(a, b, at_node, best)
-        });
-        if let Some(l) = laying {
-            let d = clearance(&l.from, tip, true, best);
+        }
+        out
+    }
+
+    /// The nozzle against what touches its node(s): the printed struts at `nodes` (the node it
+    /// leaves and the one it reaches) and the strut being laid, above the free tip.
+    pub fn nozzle_near(&self, n: &Nozzle, done: u32, laying: Option<Laying>, nodes: [u32; 2]) -> (f64, Option<u32>) {
+        let (mut best, mut hit) = (NOZZLE_CAP, None);
+        let mut consider = |i: u32, a: &Point3<f64>, b: &Point3<f64>| {
+            let d = self.to_segment(n, a, b, true, best);
             if d < best {
-                best = d;
-                hit = Some(l.strut);
+                (best, hit) = (d, Some(i));
             }
+        };
+        for node in nodes.iter().filter(|&&x| x != NO_NODE) {
+            for &i in self.incident[*node as usize].iter().take_while(|&&i| i < done) {
+                let [a, b] = &self.segments[i as usize];
+                consider(i, a, b);
+            }
+        }
+        if let Some(l) = laying {
+            consider(l.strut, &l.from, &n.tip);
         }
         (best, hit)
     }
 
-    /// The smallest clearance of the link capsules to the printed struts and the one being laid.
-    pub fn arm(&self, links: &[Capsule], done: u32, laying: Option<(Laying, Point3<f64>)>) -> (f64, Option<u32>) {
-        let (mut best, mut hit) = (CLEARANCE_CAP, None);
+    /// The nozzle against the other printed struts, up to `cap`.
+    pub fn nozzle_far(&self, n: &Nozzle, done: u32, nodes: [u32; 2], cap: f64) -> (f64, Option<u32>) {
+        let query = segment_box(&n.tip, &(n.tip + n.up * self.length), self.widest);
+        self.bvh.nearest(&query, done, cap, |i, best| {
+            if self.nodes[i as usize].iter().any(|x| *x != NO_NODE && nodes.contains(x)) {
+                return best;
+            }
+            let [a, b] = &self.segments[i as usize];
+            self.to_segment(n, a, b, false, best)
+        })
+    }
+
+    /// The smallest clearance of the nozzle to the struts with index below `done` and to the
+    /// strut being laid, and the strut it is to. Struts at `nodes` (the nozzle's node, left or
+    /// reached) are checked above the free tip.
+    pub fn nozzle(&self, n: &Nozzle, done: u32, laying: Option<Laying>, nodes: [u32; 2]) -> (f64, Option<u32>) {
+        let near = self.nozzle_near(n, done, laying, nodes);
+        let far = self.nozzle_far(n, done, nodes, NOZZLE_CAP);
+        if far.0 < near.0 {
+            far
+        } else {
+            near
+        }
+    }
+
+    /// The smallest clearance of the link capsules to the struts with index below `done`, up to
+    /// `cap`.
+    pub fn arm_printed(&self, links: &[Capsule], done: u32, cap: f64) -> (f64, Option<u32>) {
+        let (mut best, mut hit) = (cap, None);
         for (a, b, r) in links {
             let (d, h) = self.bvh.nearest(&segment_box(a, b, *r), done, best, |i, _| {
                 let [p, q] = &self.segments[i as usize];
@@ -105,31 +294,49 @@ impl Collider {
             if h.is_some() {
                 (best, hit) = (d, h);
             }
-            if let Some((l, tip)) = laying {
-                let d = segment_segment(a, b, &l.from, &tip).0 - r - self.radius;
-                if d < best {
-                    (best, hit) = (d, Some(l.strut));
-                }
-            }
         }
         (best, hit)
     }
 
+    /// The smallest clearance of the link capsules to the strut being laid (ending at `tip`).
+    pub fn arm_laying(&self, links: &[Capsule], laying: Laying, tip: &Point3<f64>) -> f64 {
+        links
+            .iter()
+            .map(|(a, b, r)| segment_segment(a, b, &laying.from, tip).0 - r - self.radius)
+            .fold(ARM_CAP, f64::min)
+    }
+
+    /// The smallest clearance of the link capsules to the printed struts and the one being laid.
+    pub fn arm(&self, links: &[Capsule], done: u32, laying: Option<(Laying, Point3<f64>)>) -> (f64, Option<u32>) {
+        let (best, hit) = self.arm_printed(links, done, ARM_CAP);
+        match laying {
+            Some((l, tip)) => {
+                let d = self.arm_laying(links, l, &tip);
+                if d < best {
+                    (d, Some(l.strut))
+                } else {
+                    (best, hit)
+                }
+            }
+            None => (best, hit),
+        }
+    }
+
     /// Height above the plate's top (z = 0 over its rectangle) of the lowest point of the link
     /// capsules that are over the plate and of the nozzle above its free tip.
-    pub fn plate(&self, links: &[Capsule], tip: &Point3<f64>, up: &Vector3<f64>) -> f64 {
+    pub fn plate(&self, links: &[Capsule], n: &Nozzle) -> f64 {
         let [x0, y0, x1, y1] = self.plate;
-        let mut best = CLEARANCE_CAP;
+        let mut best = ARM_CAP;
         for (a, b, r) in links {
             let over = a.x.min(b.x) - r <= x1 && a.x.max(b.x) + r >= x0 && a.y.min(b.y) - r <= y1 && a.y.max(b.y) + r >= y0;
             if over {
                 best = best.min(a.z.min(b.z) - r);
             }
         }
-        let sideways = (1.0 - up.z * up.z).max(0.0).sqrt();
-        for sec in self.sections.iter().filter_map(|s| s.above(self.free_tip)) {
-            for (h, r) in [(sec.h0, sec.r0), (sec.h1, sec.r1)] {
-                best = best.min(tip.z + up.z * h - r * sideways);
+        let sideways = (1.0 - n.up.z * n.up.z).max(0.0).sqrt();
+        for solid in &self.above_tip {
+            for &[h, r] in &solid.profile {
+                best = best.min(n.tip.z + n.up.z * h - r * sideways);
             }
         }
         best
@@ -159,18 +366,49 @@ mod tests {
             strut: n - 1,
             from: lattice.nodes[last.a as usize].position,
         };
-        let (d, _) = c.nozzle(&tip, &Vector3::z(), n - 1, Some(laying), [last.a, last.b]);
+        let at = |tip: Point3<f64>, up: Vector3<f64>| Nozzle { tip, up };
+        let (d, _) = c.nozzle(&at(tip, Vector3::z()), n - 1, Some(laying), [last.a, last.b]);
         assert!(d > 0.0, "clearance {d}");
         // The same pose without the node exemption: the struts meeting at the tip touch the cone.
-        let (d, hit) = c.nozzle(&tip, &Vector3::z(), n - 1, Some(laying), [NO_NODE, NO_NODE]);
+        let (d, hit) = c.nozzle(&at(tip, Vector3::z()), n - 1, Some(laying), [NO_NODE, NO_NODE]);
         assert!(d < 0.0 && hit.is_some(), "{d}");
         // Lying on its side through the lattice, the nozzle cuts struts: clearance about -r.
         let side = Vector3::new(1.0, 0.0, 0.0);
-        let (d, hit) = c.nozzle(&(tip - side * 50.0), &side, n, None, [NO_NODE, NO_NODE]);
+        let (d, hit) = c.nozzle(&at(tip - side * 50.0, side), n, None, [NO_NODE, NO_NODE]);
         assert!(d < -0.5 && hit.is_some(), "{d}");
         // Far above, nothing within the cap.
-        let (d, hit) = c.nozzle(&(tip + Vector3::z() * 200.0), &Vector3::z(), n, None, [NO_NODE, NO_NODE]);
-        assert_eq!((d, hit), (CLEARANCE_CAP, None));
+        let (d, hit) = c.nozzle(&at(tip + Vector3::z() * 200.0, Vector3::z()), n, None, [NO_NODE, NO_NODE]);
+        assert_eq!((d, hit), (NOZZLE_CAP, None));
+        // Tracking: a search on the first call, none while the bound stays at the cap (the search
+        // reaches 1.5 caps), one after a strut is added.
+        let mut t = Tracked::default();
+        let mut searches = 0;
+        let far = at(tip + Vector3::z() * 200.0, Vector3::z());
+        for (moved, done) in [(0.0, n), (1.0, n), (1.0, n), (1.0, n - 1), (6.0, n - 1)] {
+            let got = t.update(NOZZLE_CAP, moved, done, 0, |cap| {
+                searches += 1;
+                c.nozzle_far(&far, done, [NO_NODE, NO_NODE], cap)
+            });
+            assert_eq!(got, (NOZZLE_CAP, None));
+        }
+        assert_eq!(searches, 3, "6 mm moved: 15 - 6 < 10");
+        // The tracker along a path through the lattice agrees with the direct search everywhere.
+        let mut tracker = NozzleTracker::default();
+        let mut last: Option<Nozzle> = None;
+        let start = lattice.nodes[lattice.struts[0].a as usize].position;
+        for k in 0..400 {
+            let f = k as f64 / 400.0;
+            let tip = start + Vector3::new(-60.0 * f, 40.0 * f, 50.0 * f);
+            let up = Vector3::new(0.3 * (6.0 * f).sin(), 0.0, 1.0).normalize();
+            let now = Nozzle { tip, up };
+            let moved = last.map_or(0.0, |l| c.nozzle_motion(&l, &now));
+            last = Some(now);
+            let motion = (k / 50) as u32;
+            let nodes = [lattice.struts[motion as usize].a, NO_NODE];
+            let direct = c.nozzle(&now, n, None, nodes);
+            let kept = tracker.update(&c, &now, moved, n, None, nodes, motion);
+            assert!((direct.0 - kept.0).abs() < 0.05, "sample {k}: {direct:?} vs {kept:?}");
+        }
     }
 
     #[test]
@@ -187,9 +425,10 @@ mod tests {
         assert_eq!(c.arm(&links, 0, None).1, None);
         let low = [(Point3::new(0.0, 0.0, 20.0), Point3::new(50.0, 0.0, 10.0), 15.0)];
         let tip = Point3::new(0.0, 0.0, 5.0);
-        assert!((c.plate(&low, &tip, &Vector3::z()) - (-5.0)).abs() < 1e-12);
+        let nz = Nozzle { tip, up: Vector3::z() };
+        assert!((c.plate(&low, &nz) - (-5.0)).abs() < 1e-12);
         let outside = [(Point3::new(300.0, 0.0, 5.0), Point3::new(350.0, 0.0, 5.0), 15.0)];
         // Vertical nozzle: the lowest checked point is the free tip's circle, 2 mm above the tip.
-        assert!((c.plate(&outside, &tip, &Vector3::z()) - 7.0).abs() < 1e-12);
+        assert!((c.plate(&outside, &nz) - 7.0).abs() < 1e-12);
     }
 }

@@ -1,7 +1,6 @@
 //! Distances the collision check needs: segment to segment (capsule against capsule), and a
 //! segment to a solid truncated cone, as signed distances (negative inside), in mm.
 
-use super::tool::Section;
 use nalgebra::{Point3, Vector3};
 
 /// Closest distance between segments `p1 q1` and `p2 q2`, and the parameters (s, t) in [0, 1] of
@@ -45,19 +44,71 @@ pub fn segment_segment(p1: &Point3<f64>, q1: &Point3<f64>, p2: &Point3<f64>, q2:
     (gap.norm(), s, t)
 }
 
-/// A truncated cone placed in space: `tip` and the unit `up` axis of its nozzle, the section's
-/// heights measured from the tip along `up`.
-#[derive(Debug, Clone, Copy)]
-pub struct PlacedSection {
-    pub tip: Point3<f64>,
-    pub up: Vector3<f64>,
-    pub section: Section,
+/// A convex solid of revolution around an axis: the region under a concave, piecewise linear
+/// radius profile `[h, r]` (h increasing) between its first and last height.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Solid {
+    pub profile: Vec<[f64; 2]>,
 }
 
-impl PlacedSection {
-    /// The section's axis as a segment.
+impl Solid {
+    /// The profile cut into convex parts (where its slope grows, a new part starts).
+    pub fn convex_parts(profile: &[[f64; 2]]) -> Vec<Solid> {
+        let slope = |a: &[f64; 2], b: &[f64; 2]| (b[1] - a[1]) / (b[0] - a[0]);
+        let mut parts = Vec::new();
+        let mut current = vec![profile[0]];
+        for w in profile.windows(2) {
+            let n = current.len();
+            if n >= 2 && slope(&w[0], &w[1]) > slope(&current[n - 2], &current[n - 1]) + 1e-12 {
+                parts.push(Solid {
+                    profile: std::mem::replace(&mut current, vec![w[0]]),
+                });
+            }
+            current.push(w[1]);
+        }
+        parts.push(Solid { profile: current });
+        parts
+    }
+
+    pub fn max_radius(&self) -> f64 {
+        self.profile.iter().map(|p| p[1]).fold(0.0, f64::max)
+    }
+
+    pub fn heights(&self) -> (f64, f64) {
+        (self.profile[0][0], self.profile[self.profile.len() - 1][0])
+    }
+
+    /// The part above height `h` (None when nothing is).
+    pub fn above(&self, h: f64) -> Option<Solid> {
+        let (lo, hi) = self.heights();
+        if h >= hi {
+            return None;
+        }
+        if h <= lo {
+            return Some(self.clone());
+        }
+        let i = self.profile.iter().position(|p| p[0] > h).unwrap_or(self.profile.len() - 1);
+        let (a, b) = (self.profile[i - 1], self.profile[i]);
+        let r = a[1] + (h - a[0]) / (b[0] - a[0]) * (b[1] - a[1]);
+        let mut profile = vec![[h, r]];
+        profile.extend_from_slice(&self.profile[i..]);
+        Some(Solid { profile })
+    }
+}
+
+/// A solid placed in space: `tip` and the unit `up` axis its heights are measured along.
+#[derive(Debug, Clone, Copy)]
+pub struct Placed<'a> {
+    pub tip: Point3<f64>,
+    pub up: Vector3<f64>,
+    pub solid: &'a Solid,
+}
+
+impl Placed<'_> {
+    /// The solid's axis as a segment.
     pub fn axis(&self) -> (Point3<f64>, Point3<f64>) {
-        (self.tip + self.up * self.section.h0, self.tip + self.up * self.section.h1)
+        let (lo, hi) = self.solid.heights();
+        (self.tip + self.up * lo, self.tip + self.up * hi)
     }
 
     /// Signed distance from `x` to the solid (negative inside).
@@ -65,50 +116,111 @@ impl PlacedSection {
         let d = x - self.tip;
         let t = d.dot(&self.up);
         let rho = (d - self.up * t).norm();
-        let Section { h0, h1, r0, r1 } = self.section;
-        // The solid is the rotation of the trapezoid (h0,0) (h1,0) (h1,r1) (h0,r0) about the axis.
-        let (sx, sy) = (h1 - h0, r1 - r0);
-        let len = sx.hypot(sy);
-        let (nx, ny) = (-sy / len, sx / len);
-        let side = (t - h0) * nx + (rho - r0) * ny;
-        if t >= h0 && t <= h1 && side <= 0.0 {
-            return (h0 - t).max(t - h1).max(side);
+        let p = &self.solid.profile;
+        let (lo, hi) = (p[0][0], p[p.len() - 1][0]);
+        // In the (t, rho) half-plane the solid is the convex polygon under the profile: inside,
+        // the largest of the edges' signed distances; outside, the nearest edge.
+        let mut inside = t >= lo && t <= hi;
+        let mut deepest = (lo - t).max(t - hi);
+        let mut nearest2 = f64::INFINITY;
+        for w in p.windows(2) {
+            let (sx, sy) = (w[1][0] - w[0][0], w[1][1] - w[0][1]);
+            let len2 = sx * sx + sy * sy;
+            let (px, py) = (t - w[0][0], rho - w[0][1]);
+            let side = (px * sy * -1.0 + py * sx) / len2.sqrt();
+            inside &= side <= 0.0;
+            deepest = deepest.max(side);
+            let along = ((px * sx + py * sy) / len2).clamp(0.0, 1.0);
+            let (ex, ey) = (px - along * sx, py - along * sy);
+            nearest2 = nearest2.min(ex * ex + ey * ey);
         }
-        let along = (((t - h0) * sx + (rho - r0) * sy) / (len * len)).clamp(0.0, 1.0);
-        let side_d = (t - h0 - along * sx).hypot(rho - r0 - along * sy);
-        let cap = |h: f64, r: f64| (t - h).hypot((rho - r).max(0.0));
-        side_d.min(cap(h0, r0)).min(cap(h1, r1))
+        if inside {
+            return deepest;
+        }
+        for [h, r] in [p[0], p[p.len() - 1]] {
+            let (dx, dy) = (t - h, (rho - r).max(0.0));
+            nearest2 = nearest2.min(dx * dx + dy * dy);
+        }
+        nearest2.sqrt()
     }
 }
 
-/// Smallest signed distance from the segment `a b` to the solid (mm): the signed distance of a
-/// convex solid is convex along a line, so a golden-section search finds it, to a bracket of
-/// `tolerance` mm along the segment.
-pub fn segment_section(a: &Point3<f64>, b: &Point3<f64>, solid: &PlacedSection, tolerance: f64) -> f64 {
-    const INV_PHI: f64 = 0.618_033_988_749_894_9;
+/// Smallest signed distance from the segment `a b` to the solid (mm). The signed distance of a
+/// convex solid is convex along a line, so Brent's minimisation (parabolic steps, golden-section
+/// steps where they fail) finds it, to `tolerance` mm along the segment. It gives up, returning a
+/// value >= `above`, once the distance (1-Lipschitz in space) cannot fall below `above` inside
+/// the bracket.
+pub fn segment_solid(a: &Point3<f64>, b: &Point3<f64>, solid: &Placed, tolerance: f64, above: f64) -> f64 {
+    const GOLD: f64 = 0.381_966_011_250_105;
     let d = b - a;
-    let length = d.norm();
+    let length = d.norm().max(1e-12);
     let f = |s: f64| solid.signed_distance(&(a + d * s));
+    let ends = f(0.0).min(f(1.0));
+    let tol = tolerance / length;
     let (mut lo, mut hi) = (0.0f64, 1.0f64);
-    let mut x1 = hi - INV_PHI * (hi - lo);
-    let mut x2 = lo + INV_PHI * (hi - lo);
-    let (mut f1, mut f2) = (f(x1), f(x2));
-    while (hi - lo) * length > tolerance {
-        if f1 <= f2 {
-            hi = x2;
-            x2 = x1;
-            f2 = f1;
-            x1 = hi - INV_PHI * (hi - lo);
-            f1 = f(x1);
+    // x: best so far, w: second best, v: the one before; e: the step before last.
+    let mut x = 0.5;
+    let mut fx = f(x);
+    let (mut w, mut v, mut fw, mut fv) = (x, x, fx, fx);
+    let (mut step, mut e) = (0.0f64, 0.0f64);
+    loop {
+        let mid = 0.5 * (lo + hi);
+        // Converged: x within tol of the bracket's ends (Brent's test).
+        if (x - mid).abs() <= 2.0 * tol - 0.5 * (hi - lo) {
+            break;
+        }
+        // Every point of the bracket is within its length of x.
+        if fx - (hi - lo) * length >= above.min(ends) {
+            break;
+        }
+        let mut golden = true;
+        if e.abs() > tol {
+            // Parabola through x, w, v.
+            let r = (x - w) * (fx - fv);
+            let q = (x - v) * (fx - fw);
+            let mut p = (x - v) * q - (x - w) * r;
+            let mut q = 2.0 * (q - r);
+            if q > 0.0 {
+                p = -p;
+            }
+            q = q.abs();
+            if p.abs() < (0.5 * q * e).abs() && p > q * (lo - x) && p < q * (hi - x) {
+                e = step;
+                step = p / q;
+                let u = x + step;
+                if u - lo < 2.0 * tol || hi - u < 2.0 * tol {
+                    step = if x < mid { tol } else { -tol };
+                }
+                golden = false;
+            }
+        }
+        if golden {
+            e = if x < mid { hi - x } else { lo - x };
+            step = GOLD * e;
+        }
+        let u = if step.abs() >= tol { x + step } else { x + tol.copysign(step) };
+        let fu = f(u);
+        if fu <= fx {
+            if u < x {
+                hi = x;
+            } else {
+                lo = x;
+            }
+            (v, fv, w, fw, x, fx) = (w, fw, x, fx, u, fu);
         } else {
-            lo = x1;
-            x1 = x2;
-            f1 = f2;
-            x2 = lo + INV_PHI * (hi - lo);
-            f2 = f(x2);
+            if u < x {
+                lo = u;
+            } else {
+                hi = u;
+            }
+            if fu <= fw || w == x {
+                (v, fv, w, fw) = (w, fw, u, fu);
+            } else if fu <= fv || v == x || v == w {
+                (v, fv) = (u, fu);
+            }
         }
     }
-    f1.min(f2).min(f(0.0)).min(f(1.0))
+    fx.min(ends)
 }
 
 /// Gap between two axis-aligned boxes `[min, max]` (0 when they overlap).
@@ -162,30 +274,80 @@ mod tests {
     #[test]
     fn cone_distance_is_exact_on_the_axis_plane() {
         // A cone standing on its tip: radius 0 at the tip, 10 at height 10 (45 deg), capped there.
-        let cone = PlacedSection {
+        let solid = Solid {
+            profile: vec![[0.0, 0.0], [10.0, 10.0]],
+        };
+        let cone = Placed {
             tip: p(0.0, 0.0, 0.0),
             up: Vector3::z(),
-            section: Section {
-                h0: 0.0,
-                h1: 10.0,
-                r0: 0.0,
-                r1: 10.0,
-            },
+            solid: &solid,
         };
         // Beside the tip, on the side's normal: distance x / sqrt(2).
         assert!((cone.signed_distance(&p(4.0, 0.0, 0.0)) - 4.0 / 2f64.sqrt()).abs() < 1e-12);
-        // Above the cap, below the tip, inside (nearest the side).
+        // Above the cap, below the tip, inside (nearest the cap and nearest the side).
         assert!((cone.signed_distance(&p(3.0, 0.0, 12.0)) - 2.0).abs() < 1e-12);
         assert!((cone.signed_distance(&p(0.0, 3.0, -4.0)) - 5.0).abs() < 1e-12);
         assert!((cone.signed_distance(&p(0.0, 0.0, 8.0)) + 2.0).abs() < 1e-12, "cap is 2 away");
         assert!((cone.signed_distance(&p(0.0, 0.0, 3.0)) + 3.0 / 2f64.sqrt()).abs() < 1e-12);
         // A horizontal segment at height 5 passing the axis at distance 8 clears the cone's
         // radius 5 there by (8 - 5) / sqrt(2); one through the axis is 5/sqrt(2) deep.
-        let d = segment_section(&p(-20.0, 8.0, 5.0), &p(20.0, 8.0, 5.0), &cone, 1e-6);
+        let d = segment_solid(&p(-20.0, 8.0, 5.0), &p(20.0, 8.0, 5.0), &cone, 1e-6, f64::INFINITY);
         assert!((d - 3.0 / 2f64.sqrt()).abs() < 1e-6, "{d}");
-        let d = segment_section(&p(-20.0, 0.0, 5.0), &p(20.0, 0.0, 5.0), &cone, 1e-6);
+        let d = segment_solid(&p(-20.0, 0.0, 5.0), &p(20.0, 0.0, 5.0), &cone, 1e-6, f64::INFINITY);
         assert!((d + 5.0 / 2f64.sqrt()).abs() < 1e-6, "{d}");
+        assert!(segment_solid(&p(-20.0, 30.0, 5.0), &p(20.0, 30.0, 5.0), &cone, 1e-6, 1.0) >= 1.0);
         let g = box_gap(&[p(0.0, 0.0, 0.0), p(1.0, 1.0, 1.0)], &[p(4.0, 5.0, 0.5), p(6.0, 6.0, 2.0)]);
         assert!((g - 5.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_segment_search_matches_brute_force() {
+        let r = 20.0 * 30f64.to_radians().tan();
+        let solid = Solid {
+            profile: vec![[2.0, 2.0 * 30f64.to_radians().tan()], [20.0, r], [100.0, r]],
+        };
+        let placed = Placed {
+            tip: p(1.0, -2.0, 3.0),
+            up: Vector3::new(0.2, -0.1, 1.0).normalize(),
+            solid: &solid,
+        };
+        let mut rng = SplitMix64::new(11);
+        for _ in 0..300 {
+            let mut q = || p(rng.range(-40.0, 40.0), rng.range(-40.0, 40.0), rng.range(-20.0, 110.0));
+            let (a, b) = (q(), q());
+            let got = segment_solid(&a, &b, &placed, 1e-3, f64::INFINITY);
+            let brute = (0..=20_000)
+                .map(|i| placed.signed_distance(&(a + (b - a) * (i as f64 / 20_000.0))))
+                .fold(f64::INFINITY, f64::min);
+            assert!(got >= brute - 1e-3 && got - brute < 1e-2, "{got} vs {brute}");
+            // A bar above the minimum still gets the exact value; one below it never gets less.
+            let beaten = segment_solid(&a, &b, &placed, 1e-3, brute + 0.5);
+            assert!((beaten - brute).abs() < 1e-2, "{beaten} vs {brute}");
+            assert!(segment_solid(&a, &b, &placed, 1e-3, brute - 5.0) >= brute - 1e-3);
+        }
+    }
+
+    #[test]
+    fn a_nozzle_profile_is_one_convex_solid_and_cuts_above_its_tip() {
+        // Choreo's nozzle: cone to 20 mm, then a cylinder; concave radius, one convex part.
+        let r = 20.0 * 30f64.to_radians().tan();
+        let nozzle = [[0.0, 0.0], [20.0, r], [100.0, r]];
+        let parts = Solid::convex_parts(&nozzle);
+        assert_eq!(parts.len(), 1);
+        let s = &parts[0];
+        let placed = Placed {
+            tip: p(0.0, 0.0, 0.0),
+            up: Vector3::z(),
+            solid: s,
+        };
+        // Beside the cylinder, and inside it nearer the side than the caps.
+        assert!((placed.signed_distance(&p(r + 3.0, 0.0, 50.0)) - 3.0).abs() < 1e-12);
+        assert!((placed.signed_distance(&p(r - 2.0, 0.0, 50.0)) + 2.0).abs() < 1e-12);
+        let cut = s.above(2.0).unwrap();
+        assert_eq!(cut.profile.len(), 3);
+        assert!((cut.profile[0][1] - 2.0 * 30f64.to_radians().tan()).abs() < 1e-12 && cut.profile[0][0] == 2.0);
+        assert!(s.above(100.0).is_none() && s.max_radius() == r);
+        // A waist (narrower in the middle) is two convex parts.
+        assert_eq!(Solid::convex_parts(&[[0.0, 5.0], [10.0, 2.0], [20.0, 6.0]]).len(), 2);
     }
 }

@@ -6,7 +6,7 @@
 //! at a travel (a PTP move) any state may follow, a configuration change at a cost.
 
 use super::joints::continued;
-use super::model::{tcp_pose, Model};
+use super::model::Model;
 use super::opw::{Configuration, Joints};
 use super::Margins;
 use crate::error::Result;
@@ -219,21 +219,17 @@ fn states(model: &Model, visit: &Visit, candidates: &[Candidate], k: usize, marg
     };
     let mut hopeful = vec![false; n];
     for (j, cand) in candidates.iter().enumerate() {
-        for r in 0..k {
-            let phi = TAU * r as f64 / k as f64;
-            let flange = model.flange(&tcp_pose(&visit.position, &cand.axis, phi));
-            let wrist = model.opw.wrist_centre(&flange);
-            let sol = model.opw.inverse(&flange);
+        model.rotations(&visit.position, &cand.axis, k, |r, sol, wrist| {
             for (c, q) in sol.iter() {
                 let s = (j * k + r) * 8 + c.index();
                 layer.usable[s] = true;
                 layer.base[s] = *q;
-                layer.wrist[s] = wrist;
-                let m = model.margins(&model.limits.best_turns(q), &wrist);
+                layer.wrist[s] = *wrist;
+                let m = model.margins(&model.limits.best_turns(q), wrist);
                 layer.score[s] = m.score(margins);
                 hopeful[s] = m.penalty(margins) < HOPELESS;
             }
-        }
+        });
     }
     // Hopeless states stay only where nothing else is left.
     if hopeful.iter().any(|&h| h) {

@@ -3,9 +3,10 @@
 
 use super::arm::Arm;
 use super::joints::Limits;
-use super::opw::{wrap, Joints, Opw};
+use super::opw::{wrap, Joints, Opw, Solutions};
 use super::Margins;
 use nalgebra::{Isometry3, Point3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3};
+use std::f64::consts::TAU;
 
 /// Shoulder margin (mm) that counts as one degree of joint margin when margins are compared.
 pub const SHOULDER_MM_PER_DEG: f64 = 10.0;
@@ -94,6 +95,8 @@ pub struct Model {
     pub tcp_to_flange: Isometry3<f64>,
     /// OPW theta3 of the stretched elbow (rad).
     stretched: f64,
+    /// A6's sign when the nozzle lies on the flange axis: a rotation about it then turns A6 only.
+    axial: Option<f64>,
 }
 
 impl Model {
@@ -107,6 +110,31 @@ impl Model {
             base_inv: base.inverse(),
             tcp_to_flange: flange_to_tcp.inverse(),
             stretched: -arm.a2.atan2(arm.c3),
+            axial: (flange_to_tcp.rotation.angle() < 1e-12 && flange_to_tcp.translation.vector.xy().norm() < 1e-9)
+                .then_some(f64::from(arm.signs[5])),
+        }
+    }
+
+    /// The IK solutions and wrist centre of the nozzle at `tip` along `axis` for `bins` rotations
+    /// about it, in turn: one IK in all when the nozzle is on the flange axis.
+    pub fn rotations(&self, tip: &Point3<f64>, axis: &Unit<Vector3<f64>>, bins: usize, mut each: impl FnMut(usize, &Solutions, &Point3<f64>)) {
+        let phi = |r: usize| TAU * r as f64 / bins as f64;
+        if let Some(sign6) = self.axial {
+            let flange = self.flange(&tcp_pose(tip, axis, 0.0));
+            let wrist = self.opw.wrist_centre(&flange);
+            let first = self.opw.inverse(&flange);
+            for r in 0..bins {
+                let mut sol = first;
+                for q in &mut sol.joints {
+                    q[5] = wrap(q[5] + sign6 * phi(r));
+                }
+                each(r, &sol, &wrist);
+            }
+        } else {
+            for r in 0..bins {
+                let flange = self.flange(&tcp_pose(tip, axis, phi(r)));
+                each(r, &self.opw.inverse(&flange), &self.opw.wrist_centre(&flange));
+            }
         }
     }
 
@@ -164,6 +192,22 @@ mod tests {
         let req = Margins::default();
         assert!((pm.score(&req) - (3.0 - req.wrist_deg)).abs() < 1e-9);
         assert!(pm.penalty(&req) > HARD_PER_DEG * 2.0 - 1e-9);
+        // The one-IK shortcut of a nozzle on the flange axis gives the same solutions.
+        let tilted = Model::new(&arm, &Tool { tilt_deg: 1e-3, ..Tool::default() }.flange_to_tcp(), Isometry3::identity());
+        let tip = Point3::new(550.0, 80.0, 150.0);
+        let axis = Unit::new_normalize(Vector3::new(0.1, -0.2, -1.0));
+        let mut fast = Vec::new();
+        m.rotations(&tip, &axis, 6, |_, s, _| fast.push(*s));
+        let mut slow = Vec::new();
+        let exact = Model { axial: None, ..m.clone() };
+        exact.rotations(&tip, &axis, 6, |_, s, _| slow.push(*s));
+        for (f, s) in fast.iter().zip(&slow) {
+            assert_eq!(f.valid, s.valid);
+            for (a, b) in f.joints.iter().zip(&s.joints) {
+                assert!(a.iter().zip(b).all(|(x, y)| wrap(x - y).abs() < 1e-9), "{a:?} {b:?}");
+            }
+        }
+        assert!(tilted.axial.is_none() && m.axial.is_some());
         // The flange of a nozzle pose gives the nozzle pose back.
         let tcp = tcp_pose(&Point3::new(500.0, 0.0, 200.0), &down, 0.3);
         assert!((m.tcp(&m.flange(&tcp)).translation.vector - tcp.translation.vector).norm() < 1e-9);

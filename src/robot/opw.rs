@@ -9,7 +9,7 @@
 
 use super::arm::Arm;
 use nalgebra::{Isometry3, Matrix3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3};
-use std::f64::consts::PI;
+use std::f64::consts::{PI, TAU};
 
 /// Controller axis values A1..A6 (radians).
 pub type Joints = [f64; 6];
@@ -107,12 +107,37 @@ const WRIST_SINGULAR: f64 = 1e-12;
 
 /// `x` wrapped into (-pi, pi].
 pub fn wrap(x: f64) -> f64 {
-    let y = x.rem_euclid(2.0 * PI);
-    if y > PI {
-        y - 2.0 * PI
+    let y = x - TAU * ((x + PI) / TAU).floor();
+    if y <= -PI {
+        y + TAU
     } else {
         y
     }
+}
+
+/// Rz(a) Ry(b): the arm's rotation up to the forearm.
+fn rz_ry(a: f64, b: f64) -> Matrix3<f64> {
+    let (sa, ca) = a.sin_cos();
+    let (sb, cb) = b.sin_cos();
+    Matrix3::new(ca * cb, -sa, ca * sb, sa * cb, ca, sa * sb, -sb, 0.0, cb)
+}
+
+/// Rz(a) Ry(b) Rz(c): the spherical wrist.
+fn zyz(a: f64, b: f64, c: f64) -> Matrix3<f64> {
+    let (sa, ca) = a.sin_cos();
+    let (sb, cb) = b.sin_cos();
+    let (sc, cc) = c.sin_cos();
+    Matrix3::new(
+        ca * cb * cc - sa * sc,
+        -ca * cb * sc - sa * cc,
+        ca * sb,
+        sa * cb * cc + ca * sc,
+        -sa * cb * sc + ca * cc,
+        sa * sb,
+        -sb * cc,
+        sb * sc,
+        cb,
+    )
 }
 
 fn acos_checked(x: f64) -> Option<f64> {
@@ -145,39 +170,42 @@ impl Opw {
 
     /// The flange pose (mm) of joint values `q`.
     pub fn forward(&self, q: &Joints) -> Isometry3<f64> {
-        let t = self.thetas(q);
-        let (wrist, r0c) = self.wrist_and_arm_rotation(&t);
-        let rot = r0c * Rotation3::from_axis_angle(&Vector3::z_axis(), t[3])
-            * Rotation3::from_axis_angle(&Vector3::y_axis(), t[4])
-            * Rotation3::from_axis_angle(&Vector3::z_axis(), t[5]);
-        let flange = wrist + rot * Vector3::new(0.0, 0.0, self.c4);
+        let (rot, flange, _) = self.forward_parts(&self.thetas(q));
         Isometry3::from_parts(
             Translation3::from(flange.coords),
-            UnitQuaternion::from_rotation_matrix(&rot),
+            UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(rot)),
         )
     }
 
+    /// Flange rotation and position, and the wrist centre, of OPW angles `t`.
+    fn forward_parts(&self, t: &[f64; 6]) -> (Matrix3<f64>, Point3<f64>, Point3<f64>) {
+        let (wrist, r0c) = self.wrist_and_arm_rotation(t);
+        let rot = r0c * zyz(t[3], t[4], t[5]);
+        let flange = wrist + rot.column(2) * self.c4;
+        (rot, flange, wrist)
+    }
+
     /// The wrist centre and the rotation of the forearm frame, Rz(theta1) Ry(theta2 + theta3).
-    fn wrist_and_arm_rotation(&self, t: &[f64; 6]) -> (Point3<f64>, Rotation3<f64>) {
+    fn wrist_and_arm_rotation(&self, t: &[f64; 6]) -> (Point3<f64>, Matrix3<f64>) {
         let t23 = t[1] + t[2];
-        let cx1 = self.c2 * t[1].sin() + self.k * (t23 + self.psi3).sin() + self.a1;
-        let cz1 = self.c2 * t[1].cos() + self.k * (t23 + self.psi3).cos();
+        let (s2, c2) = t[1].sin_cos();
+        let (sk, ck) = (t23 + self.psi3).sin_cos();
+        let cx1 = self.c2 * s2 + self.k * sk + self.a1;
+        let cz1 = self.c2 * c2 + self.k * ck;
         let (s1, c1) = t[0].sin_cos();
         let wrist = Point3::new(cx1 * c1 - self.b * s1, cx1 * s1 + self.b * c1, cz1 + self.c1);
-        let r0c = Rotation3::from_axis_angle(&Vector3::z_axis(), t[0])
-            * Rotation3::from_axis_angle(&Vector3::y_axis(), t23);
-        (wrist, r0c)
+        (wrist, rz_ry(t[0], t23))
     }
 
     /// The joint points of `q` (mm).
     pub fn points(&self, q: &Joints) -> ArmPoints {
         let t = self.thetas(q);
-        let (wrist, r0c) = self.wrist_and_arm_rotation(&t);
-        let rz1 = Rotation3::from_axis_angle(&Vector3::z_axis(), t[0]);
-        let shoulder = Point3::from(rz1 * Vector3::new(self.a1, self.b, 0.0)) + Vector3::new(0.0, 0.0, self.c1);
-        let elbow = shoulder + rz1 * Vector3::new(self.c2 * t[1].sin(), 0.0, self.c2 * t[1].cos());
-        let forearm = elbow + r0c * Vector3::new(self.a2, 0.0, 0.0);
-        let flange = Point3::from(self.forward(q).translation.vector);
+        let (_, flange, wrist) = self.forward_parts(&t);
+        let (s1, c1) = t[0].sin_cos();
+        let shoulder = Point3::new(self.a1 * c1 - self.b * s1, self.a1 * s1 + self.b * c1, self.c1);
+        let (s2, c2) = t[1].sin_cos();
+        let elbow = shoulder + Vector3::new(c1 * self.c2 * s2, s1 * self.c2 * s2, self.c2 * c2);
+        let forearm = elbow + rz_ry(t[0], t[1] + t[2]).column(0) * self.a2;
         ArmPoints {
             shoulder,
             elbow,
@@ -217,7 +245,7 @@ impl Opw {
             joints: [[0.0; 6]; 8],
             valid: 0,
         };
-        let r = flange.rotation.to_rotation_matrix();
+        let r = *flange.rotation.to_rotation_matrix().matrix();
         let c = self.wrist_centre(flange);
         let rr = c.x * c.x + c.y * c.y - self.b * self.b;
         if rr < 0.0 {
@@ -247,10 +275,11 @@ impl Opw {
                 let e = if elbow_down == 0 { 1.0 } else { -1.0 };
                 let t2 = beta - e * g2;
                 let t3 = e * g3 - self.psi3;
-                let r0c = Rotation3::from_axis_angle(&Vector3::z_axis(), t1)
-                    * Rotation3::from_axis_angle(&Vector3::y_axis(), t2 + t3);
-                let m: Matrix3<f64> = r0c.matrix().transpose() * r.matrix();
-                let sin5 = m[(0, 2)].hypot(m[(1, 2)]);
+                // M = (Rz(t1) Ry(t2 + t3))^T R, the wrist's rotation; only the entries used.
+                let a = rz_ry(t1, t2 + t3);
+                let m = |i: usize, j: usize| a.column(i).dot(&r.column(j));
+                let m = Matrix3::new(m(0, 0), 0.0, m(0, 2), m(1, 0), 0.0, m(1, 2), m(2, 0), m(2, 1), m(2, 2));
+                let sin5 = (m[(0, 2)] * m[(0, 2)] + m[(1, 2)] * m[(1, 2)]).sqrt();
                 let t5 = sin5.atan2(m[(2, 2)]);
                 let (t4, t6) = if sin5 > WRIST_SINGULAR {
                     (m[(1, 2)].atan2(m[(0, 2)]), m[(2, 1)].atan2(-m[(2, 0)]))

@@ -180,21 +180,18 @@ pub fn score(model: &Model, part: &Part, visits: &[usize], bins: usize, margins:
 fn visit_scores(model: &Model, visit: &Visit, bins: usize, margins: &Margins) -> [f64; 8] {
     let mut best = [f64::NEG_INFINITY; 8];
     let axis = Unit::new_normalize(visit.tool_axis);
-    for r in 0..bins {
-        let flange = model.flange(&tcp_pose(&visit.position, &axis, TAU * r as f64 / bins as f64));
-        let wrist = model.opw.wrist_centre(&flange);
-        let sol = model.opw.inverse(&flange);
-        let miss = -model.opw.reach_margins(&wrist).into_iter().fold(f64::NEG_INFINITY, f64::max);
+    model.rotations(&visit.position, &axis, bins, |_, sol, wrist| {
+        let miss = -model.opw.reach_margins(wrist).into_iter().fold(f64::NEG_INFINITY, f64::max);
         for (c, slot) in best.iter_mut().enumerate() {
             let s = if sol.is_valid(Configuration(c as u8)) {
                 let q = model.limits.best_turns(&sol.joints[c]);
-                model.margins(&q, &wrist).score(margins)
+                model.margins(&q, wrist).score(margins)
             } else {
                 UNREACHABLE - miss.max(0.0)
             };
             *slot = slot.max(s);
         }
-    }
+    });
     best
 }
 

@@ -4,7 +4,7 @@
 //! one), PTP travels interpolated in joint space; at every sample the margins, joint speeds and
 //! steps, and the nozzle, arm and plate clearances, each finding reported to the collector.
 
-use super::collision::{Capsule, Collider, Laying};
+use super::collision::{Capsule, Collider, Laying, Nozzle, NozzleTracker, Tracked, ARM_CAP};
 use super::issues::{At, Collector, IssueKind, Level};
 use super::joints::nearest;
 use super::model::Model;
@@ -44,7 +44,7 @@ pub struct Samples {
     /// Largest joint speed as a share of its limit, and that joint.
     pub speed_ratio: Vec<f64>,
     pub speed_joint: Vec<u8>,
-    /// Clearances (mm, capped at [`super::collision::CLEARANCE_CAP`]).
+    /// Clearances (mm, capped at [`super::collision::NOZZLE_CAP`] and [`super::collision::ARM_CAP`]).
     pub nozzle_clearance: Vec<f64>,
     pub arm_clearance: Vec<f64>,
     pub plate_clearance: Vec<f64>,
@@ -85,6 +85,10 @@ pub struct Simulator<'a> {
     q: Joints,
     config: Configuration,
     time: f64,
+    /// The clearances carried between samples, and the previous sample's shapes.
+    nozzle: NozzleTracker,
+    arm: Tracked,
+    last: Option<(Nozzle, [Capsule; 3])>,
 }
 
 impl<'a> Simulator<'a> {
@@ -99,6 +103,9 @@ impl<'a> Simulator<'a> {
             q: [0.0; 6],
             config: Configuration(0),
             time: 0.0,
+            nozzle: NozzleTracker::default(),
+            arm: Tracked::default(),
+            last: None,
         }
     }
 
@@ -294,8 +301,10 @@ impl<'a> Simulator<'a> {
             }
         }
         // Clearances, in part coordinates.
-        let tip = Point3::from(f.tcp.translation.vector);
-        let up = -(f.tcp.rotation * Vector3::z());
+        let nozzle = Nozzle {
+            tip: Point3::from(f.tcp.translation.vector),
+            up: -(f.tcp.rotation * Vector3::z()),
+        };
         let to_part = |p: Point3<f64>| self.model.base_inv * p;
         let r = &self.model.arm.link_radii;
         let links: [Capsule; 3] = [
@@ -307,11 +316,33 @@ impl<'a> Simulator<'a> {
             strut,
             from: self.lattice.nodes[self.lattice.struts[strut as usize].a as usize].position,
         });
-        let (nozzle, nozzle_hit) = self.collider.nozzle(&tip, &up, motion.done, laying, motion.nodes);
-        let (arm, arm_hit) = self.collider.arm(&links, motion.done, laying.map(|l| (l, tip)));
-        let plate = self.collider.plate(&links, &tip, &up);
+        let collider = self.collider;
+        let (moved_nozzle, moved_arm) = match &self.last {
+            Some((n, l)) => (
+                collider.nozzle_motion(n, &nozzle),
+                l.iter()
+                    .zip(&links)
+                    .map(|(a, b)| (a.0 - b.0).norm().max((a.1 - b.1).norm()))
+                    .fold(0.0, f64::max),
+            ),
+            None => (0.0, 0.0),
+        };
+        self.last = Some((nozzle, links));
+        let (nozzle_clearance, nozzle_hit) =
+            self.nozzle
+                .update(collider, &nozzle, moved_nozzle, motion.done, laying, motion.nodes, m);
+        let (mut arm, mut arm_hit) = self
+            .arm
+            .update(ARM_CAP, moved_arm, motion.done, 0, |cap| collider.arm_printed(&links, motion.done, cap));
+        if let Some(l) = laying {
+            let d = collider.arm_laying(&links, l, &nozzle.tip);
+            if d < arm {
+                (arm, arm_hit) = (d, Some(l.strut));
+            }
+        }
+        let plate = collider.plate(&links, &nozzle);
         for (kind, d, hit) in [
-            (IssueKind::NozzleCollision, nozzle, nozzle_hit),
+            (IssueKind::NozzleCollision, nozzle_clearance, nozzle_hit),
             (IssueKind::ArmCollision, arm, arm_hit),
             (IssueKind::PlateCollision, plate, None),
         ] {
@@ -337,7 +368,7 @@ impl<'a> Simulator<'a> {
         s.step_per_mm.push(step);
         s.speed_ratio.push(ratio);
         s.speed_joint.push(ratio_joint as u8);
-        s.nozzle_clearance.push(nozzle);
+        s.nozzle_clearance.push(nozzle_clearance);
         s.arm_clearance.push(arm);
         s.plate_clearance.push(plate);
     }

@@ -1,5 +1,5 @@
 //! The nozzle: its TCP frame on the flange and its collision shape, a stack of truncated cones
-//! around the nozzle axis from the tip up.
+//! around the nozzle axis from the tip up (a radius profile; see `distance::Solid`).
 
 use crate::error::{Error, Result};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
@@ -36,36 +36,6 @@ impl Default for Tool {
             profile: vec![[0.0, 0.0], [20.0, r], [100.0, r]],
             free_tip: 2.0,
         }
-    }
-}
-
-/// One truncated cone of the profile: from `h0` to `h1` above the tip, radius `r0` to `r1`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Section {
-    pub h0: f64,
-    pub h1: f64,
-    pub r0: f64,
-    pub r1: f64,
-}
-
-impl Section {
-    pub fn max_radius(&self) -> f64 {
-        self.r0.max(self.r1)
-    }
-    /// The part of the section above `h` (None when it lies below).
-    pub fn above(&self, h: f64) -> Option<Section> {
-        if h >= self.h1 {
-            return None;
-        }
-        if h <= self.h0 {
-            return Some(*self);
-        }
-        let t = (h - self.h0) / (self.h1 - self.h0);
-        Some(Section {
-            h0: h,
-            r0: self.r0 + t * (self.r1 - self.r0),
-            ..*self
-        })
     }
 }
 
@@ -110,18 +80,6 @@ impl Tool {
         Isometry3::from_parts(Translation3::from(rot * Vector3::new(0.0, 0.0, self.length)), rot)
     }
 
-    /// The profile as truncated cones.
-    pub fn sections(&self) -> Vec<Section> {
-        self.profile
-            .windows(2)
-            .map(|w| Section {
-                h0: w[0][0],
-                h1: w[1][0],
-                r0: w[0][1],
-                r1: w[1][1],
-            })
-            .collect()
-    }
 }
 
 fn bad(message: String) -> Result<()> {
@@ -146,12 +104,7 @@ mod tests {
         assert!((t.translation.vector - Vector3::new(50.0, 0.0, 100.0 * 0.75f64.sqrt())).norm() < 1e-9);
         // Tool Z is the nozzle axis: the tip lies on it.
         assert!((t.rotation * Vector3::z() * 100.0 - t.translation.vector).norm() < 1e-9);
-        let s = straight.sections();
-        assert_eq!(s.len(), 2);
-        assert!((s[0].r1 - 11.547).abs() < 1e-3 && s[1].r0 == s[1].r1);
-        let cut = s[0].above(2.0).unwrap();
-        assert!((cut.r0 - 2.0 * 30f64.to_radians().tan()).abs() < 1e-12 && cut.h0 == 2.0);
-        assert!(s[0].above(25.0).is_none());
+        assert!((straight.profile[1][1] - 11.547).abs() < 1e-3);
     }
 
     #[test]

@@ -114,8 +114,9 @@ pub fn plan(lattice: &Lattice, path: &Path, poses: &[Isometry3<f64>], clearance:
             nodes: [NO_NODE, visit.node],
         });
     }
+    // The last retract only has to clear the nozzle off the part's last node, which is on top.
     if let (Some(last), Some(pose)) = (visits.last(), poses.last()) {
-        let safe = top.max(last.position.z) + clearance;
+        let safe = last.position.z + clearance;
         motions.push(Motion {
             kind: MotionKind::Lift,
             visit: (visits.len() - 1) as u32,
