@@ -20,6 +20,7 @@ pub mod path;
 pub mod pipeline;
 pub mod prototype;
 pub mod render;
+pub mod robot;
 pub mod slicing;
 pub mod structure;
 
