@@ -56,7 +56,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 ..PrototypeOptions::default()
             })?;
             let result = pipeline::run(&mesh, &PipelineOptions::default())?;
-            let sim = Simulation::run(&result.lattice, &result.path, &RobotOptions::default(), &Monitor::none())?;
+            let sim = Simulation::run(
+                &result.lattice,
+                &result.path,
+                &RobotOptions::default(),
+                &Monitor::none(),
+            )?;
             let s = &sim.summary;
             let b = &sim.placement.base;
             println!(
@@ -97,7 +102,9 @@ fn value(w: Option<Worst>, digits: usize) -> String {
 }
 
 fn joint_value(w: Option<Worst>, digits: usize) -> String {
-    w.map_or("-".into(), |w| format!("{:.*}(A{})@{}", digits, w.value, w.joint.unwrap_or(0) + 1, w.visit))
+    w.map_or("-".into(), |w| {
+        format!("{:.*}(A{})@{}", digits, w.value, w.joint.unwrap_or(0) + 1, w.visit)
+    })
 }
 
 /// IK and FK per pose on one thread, over poses in front of the arm.
@@ -109,7 +116,11 @@ fn ik_speed() {
     let poses: Vec<_> = (0..n)
         .map(|i| {
             let t = i as f64 / n as f64;
-            let tip = Point3::new(400.0 + 300.0 * t, -200.0 + 400.0 * (7.0 * t).fract(), 100.0 + 500.0 * (13.0 * t).fract());
+            let tip = Point3::new(
+                400.0 + 300.0 * t,
+                -200.0 + 400.0 * (7.0 * t).fract(),
+                100.0 + 500.0 * (13.0 * t).fract(),
+            );
             tcp_pose(&tip, &down, 6.0 * t)
         })
         .collect();

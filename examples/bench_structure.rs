@@ -12,9 +12,10 @@
 //! state's own node graph, symbolic analysis, factorisation and solve. `--strut-states` adds the
 //! two-branch prototype's state after every strut.
 
+use appg::dfs::OrderKind;
 use appg::lattice::Lattice;
 use appg::monitor::Monitor;
-use appg::pipeline::{self, OrderKind, PipelineOptions, PipelineResult};
+use appg::pipeline::{self, PipelineOptions, PipelineResult};
 use appg::prototype::{self, PrototypeOptions};
 use appg::structure::assembly::{Assembly, FrameInput};
 use appg::structure::frame::{Beam, Section};
@@ -114,7 +115,10 @@ fn bench_prototype(
         s.min_pivot_ratio,
         s.sparse_states
     );
-    println!("layer  curve  {{branch;layer}}  max defl. (mm)  node   z (mm)   pass (tol {} mm)", report.tolerance);
+    println!(
+        "layer  curve  {{branch;layer}}  max defl. (mm)  node   z (mm)   pass (tol {} mm)",
+        report.tolerance
+    );
     for l in &report.layers {
         let (d, node, z) = l.max_displacement.map_or((0.0, String::from("-"), 0.0), |p| {
             (p.value, p.node.to_string(), lattice.nodes[p.node as usize].position.z)
@@ -144,7 +148,11 @@ fn bench_prototype(
 
     reference_without_reuse(lattice, options, best_cpu, &report)?;
 
-    let outcomes = compare_orders(&[("dfs", &dfs.lattice), ("lfs", &lfs.lattice)], options, &Monitor::none())?;
+    let outcomes = compare_orders(
+        &[("dfs", &dfs.lattice), ("lfs", &lfs.lattice)],
+        options,
+        &Monitor::none(),
+    )?;
     for o in &outcomes {
         let w = o.worst.as_ref().ok_or("no worst state")?;
         let p = w.max_displacement.ok_or("no peak")?;
@@ -157,7 +165,14 @@ fn bench_prototype(
         let start = Instant::now();
         let lattice_options = dfs.lattice.options.clone();
         let mut build = |o: &appg::dfs::Order| Lattice::build(&dfs.layers, &dfs.graph, o, &lattice_options);
-        let found = suggest_sibling_order(&dfs.graph, &dfs.layers, &dfs.order, &mut build, options, &Monitor::none())?;
+        let found = suggest_sibling_order(
+            &dfs.graph,
+            &dfs.layers,
+            &dfs.order,
+            &mut build,
+            options,
+            &Monitor::none(),
+        )?;
         println!(
             "sibling search ({:.2} s): current {:.5} mm",
             start.elapsed().as_secs_f64(),
@@ -191,14 +206,14 @@ fn reference_without_reuse(
     let beam = Beam {
         young_modulus: p.young_modulus,
         shear_modulus: p.shear_modulus,
-        section: Section::circular(options.strut_diameter),
+        section: Section::circular(lattice.options.strut_diameter),
     };
     let input = |n: usize| FrameInput {
         positions: &positions,
         fixed: &fixed,
         members: &members[..n],
         beam,
-        weight: options.strut_weight(),
+        weight: options.strut_weight(lattice.options.strut_diameter),
     };
     let peak = |u: &[f64]| {
         u.chunks_exact(6)

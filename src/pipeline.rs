@@ -1,5 +1,7 @@
 //! The whole workflow of the paper (Fig. 3) in one call: source/sinks -> HeatMethod -> Slicing ->
-//! GraphGen -> DFS -> CurveAdjust -> Lattice -> Path, each stage timed.
+//! GraphGen -> DFS -> CurveAdjust -> Lattice -> Path, each stage timed; then, when asked for, the
+//! checks of what was made: the robot cell (can the arm print it) and the structure (does every
+//! partially printed state stand).
 //!
 //! [`PipelineOptions`] holds each stage's own options struct, as the stage declares it: what
 //! `appg run` flags, a host's JSON options string and the ABI's option structs set. Nothing is
@@ -15,7 +17,9 @@ use crate::lattice::{Lattice, LatticeOptions};
 use crate::mesh::{EndsOptions, Mesh, SourceSinks};
 use crate::monitor::Monitor;
 use crate::path::{Figures, Path, PathOptions};
+use crate::robot::{RobotOptions, Simulation};
 use crate::slicing::{self, Layers, SliceOptions};
+use crate::structure::{StructureOptions, StructureReport};
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
@@ -34,6 +38,11 @@ pub struct PipelineOptions {
     pub order: OrderKind,
     pub lattice: LatticeOptions,
     pub path: PathOptions,
+    /// The robot cell check of the path; `null` (the default) skips it, `{}` runs it on the
+    /// KR6 R900 sixx with automatic placement.
+    pub robot: Option<RobotOptions>,
+    /// The stiffness check of every partially printed state; `null` (the default) skips it.
+    pub structure: Option<StructureOptions>,
 }
 
 impl PipelineOptions {
@@ -57,7 +66,14 @@ impl PipelineOptions {
         within("field", self.field.validate())?;
         within("slice", self.slice.validate())?;
         within("lattice", self.lattice.validate())?;
-        within("path", self.path.validate())
+        within("path", self.path.validate())?;
+        if let Some(robot) = &self.robot {
+            within("robot", robot.validate())?;
+        }
+        match &self.structure {
+            Some(structure) => within("structure", structure.validate()),
+            None => Ok(()),
+        }
     }
 }
 
@@ -84,13 +100,17 @@ pub struct PipelineResult {
     pub path: Path,
     /// Table 1 figures; `ct_s` is the whole run's time.
     pub figures: Figures,
+    /// The robot cell simulation, when `options.robot` asked for it.
+    pub robot: Option<Simulation>,
+    /// The structure check of every printed state, when `options.structure` asked for it.
+    pub structure: Option<StructureReport>,
     pub timings: Vec<StageTiming>,
     /// Every stage's findings, prefixed with the stage.
     pub warnings: Vec<String>,
 }
 
 /// The stages in order, as progress reports name them.
-pub const STAGES: [&str; 9] = [
+pub const STAGES: [&str; 11] = [
     "source/sinks",
     "heat method: precompute",
     "heat method: layer field",
@@ -100,6 +120,8 @@ pub const STAGES: [&str; 9] = [
     "curve adjustment",
     "lattice",
     "path",
+    "robot cell",
+    "structure",
 ];
 
 pub use crate::monitor::CancelToken;
@@ -150,6 +172,21 @@ impl Stages<'_> {
             seconds: t.elapsed().as_secs_f64(),
         });
         value
+    }
+
+    /// Runs the next stage when it was asked for (`options` is some), else passes over it.
+    fn run_if<O, T>(
+        &mut self,
+        options: Option<&O>,
+        stage: impl FnOnce(&O, &Monitor) -> Result<T>,
+    ) -> Result<Option<T>> {
+        match options {
+            Some(o) => self.run(|m| stage(o, m)).map(Some),
+            None => {
+                self.next += 1;
+                Ok(None)
+            }
+        }
     }
 }
 
@@ -248,10 +285,16 @@ pub fn run_monitored(
     let layers = st.run(|_| curve_adjust::adjust(&raw_layers, &graph, &order))?;
     let lattice = st.run(|m| Lattice::build_monitored(Some(mesh), &layers, &graph, &order, &options.lattice, m))?;
     let path = st.run(|m| Path::build_monitored(&lattice, &graph, &layers, &options.path, m))?;
+    // CT is the paper's: the path generation, not the checks after it.
+    let ct_s = start.elapsed().as_secs_f64();
+    let robot = st.run_if(options.robot.as_ref(), |o, m| Simulation::run(&lattice, &path, o, m))?;
+    let structure = st.run_if(options.structure.as_ref(), |o, m| {
+        StructureReport::analyse(&lattice, o, m)
+    })?;
     let timings = st.timings;
     let topology = TopologyReport::new(&graph);
     let mut figures = Figures::compute(&lattice, &path, &layers);
-    figures.ct_s = start.elapsed().as_secs_f64();
+    figures.ct_s = ct_s;
     let mut warnings: Vec<String> = mesh.warnings().iter().map(|w| format!("mesh: {w}")).collect();
     warnings.extend(source_sinks.warnings.iter().map(|w| format!("source/sinks: {w}")));
     warnings.extend(raw_layers.warnings.iter().map(|w| format!("slicing: {w}")));
@@ -266,6 +309,8 @@ pub fn run_monitored(
         lattice,
         path,
         figures,
+        robot,
+        structure,
         timings,
         warnings,
     })

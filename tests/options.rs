@@ -79,6 +79,16 @@ fn every_export_setting_is_documented_with_its_default() {
 }
 
 #[test]
+fn every_robot_cell_option_is_documented_with_its_default() {
+    documented::<appg::robot::RobotOptions>("Robot cell options");
+}
+
+#[test]
+fn every_structure_option_is_documented_with_its_default() {
+    documented::<appg::structure::StructureOptions>("Structure options");
+}
+
+#[test]
 fn a_misspelt_row_would_be_caught() {
     let e = from_value::<PipelineOptions>("options", alone("lattice.strut_mn", Value::from(12.0))).unwrap_err();
     assert!(e.to_string().contains("unknown field `strut_mn`"), "{e}");

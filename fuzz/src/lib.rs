@@ -186,6 +186,8 @@ pub fn pipeline(data: &[u8]) {
             intrinsic_delaunay: byte(9) & 2 != 0,
         },
         slice: Default::default(),
+        // The checks after the path are fuzzed through their own options, not here.
+        ..PipelineOptions::default()
     };
     let Ok(result) = pipeline::run(&mesh, &options) else {
         return;

@@ -60,7 +60,7 @@ enum Command {
 
 /// Which option flags each command takes (added to the parser by [`option_flags::add`]).
 const COMMAND_FLAGS: [(&str, &[Group]); 3] = [
-    ("run", &[Group::Heat, Group::Layers, Group::Print]),
+    ("run", &[Group::Heat, Group::Layers, Group::Print, Group::Checks]),
     ("topology", &[Group::Heat, Group::Layers]),
     ("distance", &[Group::Heat]),
 ];

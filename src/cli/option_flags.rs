@@ -22,6 +22,8 @@ enum Form {
     Word(fn() -> Vec<String>),
     /// Present: `true`.
     Switch,
+    /// Present: the field's section runs, with its defaults where `--options FILE` set nothing.
+    Enable,
 }
 
 /// One flag: `--name` writes `field` (dotted path); `wrap` puts the value under that key (the
@@ -57,6 +59,8 @@ pub enum Group {
     Layers,
     /// The lattice's, order's and path's: `run`.
     Print,
+    /// The checks after the path (robot cell, structure): `run`.
+    Checks,
 }
 
 const HEAT: &[Flag] = &[
@@ -183,11 +187,27 @@ const PRINT: &[Flag] = &[
     ),
 ];
 
+const CHECKS: &[Flag] = &[
+    flag(
+        "robot",
+        "robot",
+        Form::Enable,
+        "Simulate the path on the robot cell (KR6 R900 sixx, automatic placement; set the arm, tool, cell and base frame under \"robot\" in --options FILE)",
+    ),
+    flag(
+        "structure",
+        "structure",
+        Form::Enable,
+        "Check the stiffness of every partially printed state (PLA, 1.5 mm tolerance; set the material and loads under \"structure\" in --options FILE)",
+    ),
+];
+
 fn flags(group: Group) -> &'static [Flag] {
     match group {
         Group::Heat => HEAT,
         Group::Layers => LAYERS,
         Group::Print => PRINT,
+        Group::Checks => CHECKS,
     }
 }
 
@@ -219,7 +239,7 @@ pub fn add(command: Command, groups: &[Group]) -> Command {
         for flag in flags(group) {
             let mut arg = Arg::new(flag.name).long(flag.name);
             arg = match flag.form {
-                Form::Switch => arg.action(ArgAction::SetTrue).help(flag.help.to_string()),
+                Form::Switch | Form::Enable => arg.action(ArgAction::SetTrue).help(flag.help.to_string()),
                 form => {
                     let arg = arg.help(format!("{} [default: {}]", flag.help, default_text(flag, &defaults)));
                     match form {
@@ -250,9 +270,14 @@ pub fn apply(options: Value, matches: &ArgMatches, groups: &[Group]) -> Result<P
             let Some(v) = flag_value(flag, matches)? else {
                 continue;
             };
-            let v = match flag.wrap {
-                Some(key) => Value::Object([(key.to_string(), v)].into_iter().collect()),
-                None => v,
+            let v = match (flag.wrap, flag.form) {
+                (Some(key), _) => Value::Object([(key.to_string(), v)].into_iter().collect()),
+                // An options file's section stays as it is; the flag only turns it on.
+                (None, Form::Enable) => match at(&value, flag.field) {
+                    Some(section @ Value::Object(_)) => section.clone(),
+                    _ => Value::Object(Default::default()),
+                },
+                (None, _) => v,
             };
             set(&mut value, flag.field, v);
             given.push(flag);
@@ -278,7 +303,7 @@ pub fn apply(options: Value, matches: &ArgMatches, groups: &[Group]) -> Result<P
 }
 
 fn flag_value(flag: &Flag, matches: &ArgMatches) -> Result<Option<Value>> {
-    if let Form::Switch = flag.form {
+    if let Form::Switch | Form::Enable = flag.form {
         return Ok(matches.get_flag(flag.name).then_some(Value::Bool(true)));
     }
     let value = match flag.form {
@@ -295,7 +320,7 @@ fn flag_value(flag: &Flag, matches: &ArgMatches) -> Result<Option<Value>> {
             Some(&n) => Value::from(n),
             None => return Ok(None),
         },
-        Form::Word(_) | Form::Switch => match matches.get_one::<String>(flag.name) {
+        Form::Word(_) | Form::Switch | Form::Enable => match matches.get_one::<String>(flag.name) {
             Some(text) => Value::String(text.clone()),
             None => return Ok(None),
         },
@@ -323,7 +348,7 @@ mod tests {
     #[test]
     fn every_flag_names_a_field_of_the_options() {
         let defaults = serde_json::to_value(PipelineOptions::default()).unwrap();
-        for group in [Group::Heat, Group::Layers, Group::Print] {
+        for group in [Group::Heat, Group::Layers, Group::Print, Group::Checks] {
             for flag in flags(group) {
                 let v = at(&defaults, flag.field);
                 assert!(
@@ -334,5 +359,25 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn a_check_flag_turns_its_section_on_and_keeps_what_an_options_file_set() {
+        let command = add(Command::new("run"), &[Group::Checks]);
+        let on = command.clone().get_matches_from(["run", "--structure"]);
+        let options = apply(serde_json::json!({}), &on, &[Group::Checks]).unwrap();
+        assert_eq!(options.structure, Some(Default::default()));
+        assert_eq!(options.robot, None);
+        let file = serde_json::json!({"structure": {"tolerance": 0.5}, "robot": {"free_tilt": false}});
+        let both = command.clone().get_matches_from(["run", "--structure", "--robot"]);
+        let options = apply(file.clone(), &both, &[Group::Checks]).unwrap();
+        assert_eq!(options.structure.map(|s| s.tolerance), Some(0.5));
+        assert_eq!(options.robot.map(|r| r.free_tilt), Some(false));
+        let none = command.get_matches_from(["run"]);
+        let options = apply(file, &none, &[Group::Checks]).unwrap();
+        assert!(
+            options.robot.is_some(),
+            "an options file turns a check on without the flag"
+        );
     }
 }

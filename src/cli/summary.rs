@@ -47,6 +47,9 @@ pub fn print_table(r: &PipelineResult, with_paper: bool) {
     } else {
         println!("  NOT printable: {} violations (see result.json)", violations.len());
     }
+    for line in checks(r) {
+        println!("  {line}");
+    }
     let stages: Vec<String> = r
         .timings
         .iter()
@@ -56,6 +59,54 @@ pub fn print_table(r: &PipelineResult, with_paper: bool) {
     for w in &r.warnings {
         println!("  warning: {w}");
     }
+}
+
+/// One line per check the run made: the robot cell's verdict with its worst figures and issue
+/// totals, the structure's largest deflection.
+fn checks(r: &PipelineResult) -> Vec<String> {
+    let mut lines = Vec::new();
+    if let Some(sim) = &r.robot {
+        let s = &sim.summary;
+        let b = &sim.placement.base;
+        let worst = |w: Option<appg::robot::Worst>, unit: &str| {
+            w.map_or("-".to_string(), |w| {
+                format!("{:.1} {unit} at visit {}", w.value, w.visit)
+            })
+        };
+        lines.push(format!(
+            "robot cell: {} errors, {} warnings; base x {:.0} y {:.0} z {:.0} mm, A {:.1} deg ({}); {:.1}% reachable, \
+             {} configuration changes in runs, |A5| >= {}, nozzle clearance {}, program {:.0} s",
+            s.errors,
+            s.warnings,
+            b.x,
+            b.y,
+            b.z,
+            b.a,
+            if sim.placement.automatic { "automatic" } else { "given" },
+            100.0 * s.reachable_share,
+            s.config_changes_in_runs,
+            worst(s.worst_wrist, "deg"),
+            worst(s.min_nozzle_clearance, "mm"),
+            s.time_s
+        ));
+        if !sim.placement.feasible {
+            lines.push(format!("robot cell: {}", sim.placement.message));
+        }
+        lines.extend(sim.issue_summary.iter().map(|k| format!("robot cell: {}", k.line)));
+    }
+    if let Some(st) = &r.structure {
+        let worst = st.worst.first().and_then(|&i| st.states[i].max_displacement);
+        lines.push(format!(
+            "structure: {} over {} states ({:.2} s); largest deflection {} (tolerance {} mm); {} states without support",
+            if st.pass { "stands" } else { "does NOT stand" },
+            st.states.len(),
+            st.seconds,
+            worst.map_or("-".to_string(), |p| format!("{:.3} mm at node {}", p.value, p.node)),
+            st.tolerance,
+            st.unstable.len()
+        ));
+    }
+    lines
 }
 
 pub fn print_files(written: &[(String, Vec<PathBuf>)]) {
@@ -88,6 +139,16 @@ pub fn json(r: &PipelineResult, written: &[(String, Vec<PathBuf>)]) -> serde_jso
         "ct_s": f.ct_s,
         "violations": r.path.report.violations,
         "printable": r.path.report.violations.is_empty(),
+        "robot": r.robot.as_ref().map(|s| serde_json::json!({
+            "errors": s.summary.errors,
+            "warnings": s.summary.warnings,
+            "feasible": s.placement.feasible,
+            "base": s.placement.base,
+        })),
+        "structure": r.structure.as_ref().map(|s| serde_json::json!({
+            "pass": s.pass,
+            "max_displacement_mm": s.worst.first().and_then(|&i| s.states[i].max_displacement).map(|p| p.value),
+        })),
         "timings": r.timings,
         "warnings": r.warnings,
         "files": files,

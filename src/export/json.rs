@@ -13,7 +13,9 @@ use crate::lattice::Lattice;
 use crate::mesh::{Mesh, SourceSinks};
 use crate::path::{Figures, PrintabilityReport, Visit};
 use crate::pipeline::{PipelineOptions, PipelineResult, StageTiming};
+use crate::robot::{Issue, KindSummary, PlacementReport, Simulation, Summary};
 use crate::slicing::Layers;
+use crate::structure::StructureReport;
 use nalgebra::Point3;
 use serde::{Deserialize, Serialize};
 use std::io::Write;
@@ -24,6 +26,37 @@ pub const SCHEMA: &str = "appg.result";
 /// 2: every enum value snake_case (`"horizontal_zigzag"`, `{"loop": 2}`), the options nested
 /// by stage.
 pub const SCHEMA_VERSION: u32 = 2;
+
+/// What the document says about the robot cell simulation: the placement, the figures, every
+/// issue with its fix, and the axis values the program starts at. The per-sample joint values
+/// (one per mm and degree of motion) stay with the ABI and the pictures.
+#[derive(Debug, Clone, Serialize)]
+pub struct RobotSection<'a> {
+    pub placement: &'a PlacementReport,
+    pub summary: &'a Summary,
+    pub issue_summary: &'a [KindSummary],
+    pub issues: &'a [Issue],
+    /// A1..A6 (deg) at the first sample: the start of the program as simulated.
+    pub first_joints_deg: Option<[f64; 6]>,
+    /// Per visit: the free rotation about the nozzle axis (deg) and the tilt from the path's axis
+    /// (deg) the simulation chose.
+    pub visit_rotation_deg: &'a [f64],
+    pub visit_tilt_deg: &'a [f64],
+}
+
+impl<'a> RobotSection<'a> {
+    pub fn of(sim: &'a Simulation) -> Self {
+        RobotSection {
+            placement: &sim.placement,
+            summary: &sim.summary,
+            issue_summary: &sim.issue_summary,
+            issues: &sim.issues,
+            first_joints_deg: sim.first_joints_deg(),
+            visit_rotation_deg: &sim.visit_rotation_deg,
+            visit_tilt_deg: &sim.visit_tilt_deg,
+        }
+    }
+}
 
 /// What the document says about the input mesh.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -90,6 +123,12 @@ pub struct ResultDocument<'a> {
     /// The Table 1 figures.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub figures: Option<&'a Figures>,
+    /// The robot cell check, when the run made it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub robot: Option<RobotSection<'a>>,
+    /// The structure check of every printed state, when the run made it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub structure: Option<&'a StructureReport>,
     pub timings: Vec<StageTiming>,
     pub warnings: Vec<String>,
 }
@@ -113,6 +152,8 @@ impl<'a> ResultDocument<'a> {
             visits: None,
             printability: None,
             figures: None,
+            robot: None,
+            structure: None,
             timings: Vec::new(),
             warnings: Vec::new(),
         }
@@ -133,6 +174,8 @@ impl<'a> ResultDocument<'a> {
             visits: Some(&result.path.visits),
             printability: Some(&result.path.report),
             figures: Some(&result.figures),
+            robot: result.robot.as_ref().map(RobotSection::of),
+            structure: result.structure.as_ref(),
             timings: result.timings.clone(),
             warnings: result.warnings.clone(),
             ..ResultDocument::new()

@@ -109,8 +109,7 @@ impl Arm {
 
     /// An arm from its JSON description (every field required), validated.
     pub fn from_json(text: &str) -> Result<Arm> {
-        let arm: Arm = serde_json::from_str(text)
-            .map_err(|e| Error::InvalidArgument(format!("arm JSON: {e}")))?;
+        let arm: Arm = serde_json::from_str(text).map_err(|e| Error::InvalidArgument(format!("arm JSON: {e}")))?;
         arm.validate()?;
         Ok(arm)
     }
@@ -128,7 +127,9 @@ impl Arm {
         ];
         for (name, v) in lengths {
             if !(v.is_finite() && v.abs() <= MAX_LENGTH_MM) {
-                return bad(format!("arm.{name} must be a finite length within +-{MAX_LENGTH_MM} mm, got {v}"));
+                return bad(format!(
+                    "arm.{name} must be a finite length within +-{MAX_LENGTH_MM} mm, got {v}"
+                ));
             }
         }
         for (name, v) in [("c2", self.c2), ("c3", self.c3)] {
@@ -166,7 +167,9 @@ impl Arm {
             ("base", r.base),
         ] {
             if !(v.is_finite() && (0.0..=MAX_LENGTH_MM).contains(&v)) {
-                return bad(format!("arm.link_radii.{name} must be a finite radius >= 0 mm, got {v}"));
+                return bad(format!(
+                    "arm.link_radii.{name} must be a finite radius >= 0 mm, got {v}"
+                ));
             }
         }
         Ok(())
@@ -211,12 +214,19 @@ mod tests {
         arm.validate().unwrap();
         // robot-cell.md: shoulder to wrist 876.5 mm stretched, elbow singular at A3 = +4.76 deg.
         assert!((arm.wrist_reach() - 876.46).abs() < 0.01, "{}", arm.wrist_reach());
-        assert!((arm.stretched_elbow_deg() - 4.764).abs() < 1e-3, "{}", arm.stretched_elbow_deg());
+        assert!(
+            (arm.stretched_elbow_deg() - 4.764).abs() < 1e-3,
+            "{}",
+            arm.stretched_elbow_deg()
+        );
         // robot-programs.md: reach to the wrist centre 25 + 455 + sqrt(35^2 + 420^2) = 901.46.
         assert!((arm.a1 + arm.wrist_reach() - 901.46).abs() < 0.01);
         assert_eq!(arm.limit_margin(5, 340.0), 10.0);
         assert_eq!(arm.limit_margin(5, 400.0), -50.0);
-        assert!(Arm::preset("kuka_kr6_r900_2").unwrap_err().to_string().contains("known"));
+        assert!(Arm::preset("kuka_kr6_r900_2")
+            .unwrap_err()
+            .to_string()
+            .contains("known"));
     }
 
     #[test]
@@ -230,13 +240,22 @@ mod tests {
         assert!(e.contains("arm.c2"), "{e}");
         let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
         v["signs"][3] = serde_json::json!(2);
-        assert!(Arm::from_json(&v.to_string()).unwrap_err().to_string().contains("arm.signs[3]"));
+        assert!(Arm::from_json(&v.to_string())
+            .unwrap_err()
+            .to_string()
+            .contains("arm.signs[3]"));
         let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
         v["limits_deg"][5] = serde_json::json!([350.0, -350.0]);
-        assert!(Arm::from_json(&v.to_string()).unwrap_err().to_string().contains("limits_deg[5]"));
+        assert!(Arm::from_json(&v.to_string())
+            .unwrap_err()
+            .to_string()
+            .contains("limits_deg[5]"));
         let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
         v["elbow"] = serde_json::json!(1.0);
-        assert!(Arm::from_json(&v.to_string()).unwrap_err().to_string().contains("elbow"));
+        assert!(Arm::from_json(&v.to_string())
+            .unwrap_err()
+            .to_string()
+            .contains("elbow"));
         let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
         v.as_object_mut().unwrap().remove("c4");
         assert!(Arm::from_json(&v.to_string()).unwrap_err().to_string().contains("c4"));

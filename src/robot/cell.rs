@@ -9,9 +9,6 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Cell {
-    /// Diameter of the printed struts (mm), the radius of their collision capsules: 2 mm, the
-    /// extruded diameter the G-code export's `strut_diameter` assumes.
-    pub strut_diameter: f64,
     /// Build plate rectangle `[x_min, y_min, x_max, y_max]` in part coordinates (mm) at the part's
     /// z = 0; `None`: the part's footprint grown by `plate_margin`.
     pub plate: Option<[f64; 4]>,
@@ -26,7 +23,6 @@ pub struct Cell {
 impl Default for Cell {
     fn default() -> Self {
         Cell {
-            strut_diameter: 2.0,
             plate: None,
             plate_margin: 30.0,
             plate_z: 0.0,
@@ -40,12 +36,11 @@ const MAX_CELL_MM: f64 = 100_000.0;
 
 impl Cell {
     pub fn validate(&self) -> Result<()> {
-        if !(self.strut_diameter.is_finite() && self.strut_diameter > 0.0 && self.strut_diameter <= 1000.0) {
-            return bad(format!("cell.strut_diameter must be in (0, 1000] mm, got {}", self.strut_diameter));
-        }
         if let Some(p) = self.plate {
             if !(p.iter().all(|v| v.is_finite() && v.abs() <= MAX_CELL_MM) && p[0] < p[2] && p[1] < p[3]) {
-                return bad(format!("cell.plate must be finite [x_min, y_min, x_max, y_max] with min < max, got {p:?}"));
+                return bad(format!(
+                    "cell.plate must be finite [x_min, y_min, x_max, y_max] with min < max, got {p:?}"
+                ));
             }
         }
         for (name, v, lo) in [
@@ -54,7 +49,9 @@ impl Cell {
             ("max_riser", self.max_riser, 0.0),
         ] {
             if !(v.is_finite() && v >= lo && v <= MAX_CELL_MM) {
-                return bad(format!("cell.{name} must be finite in [{lo}, {MAX_CELL_MM}] mm, got {v}"));
+                return bad(format!(
+                    "cell.{name} must be finite in [{lo}, {MAX_CELL_MM}] mm, got {v}"
+                ));
             }
         }
         Ok(())
@@ -181,6 +178,5 @@ mod tests {
             ..Cell::default()
         };
         assert!(bad.validate().unwrap_err().to_string().contains("cell.plate"));
-        assert!(Cell { strut_diameter: 0.0, ..Cell::default() }.validate().is_err());
     }
 }

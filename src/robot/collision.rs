@@ -55,7 +55,14 @@ impl Tracked {
     /// The clearance capped at `cap` after the shape moved by `moved` mm, with `done` struts
     /// printed, in `epoch` (a change of which struts are exempt); `full(limit)` searches up to
     /// `limit`.
-    pub fn update(&mut self, cap: f64, moved: f64, done: u32, epoch: u32, full: impl FnOnce(f64) -> (f64, Option<u32>)) -> (f64, Option<u32>) {
+    pub fn update(
+        &mut self,
+        cap: f64,
+        moved: f64,
+        done: u32,
+        epoch: u32,
+        full: impl FnOnce(f64) -> (f64, Option<u32>),
+    ) -> (f64, Option<u32>) {
         self.moved += moved;
         if epoch == self.epoch && done == self.done && self.exact - self.moved >= cap {
             return (cap, None);
@@ -115,13 +122,10 @@ impl NozzleTracker {
             self.candidates.iter_mut().for_each(|x| x.2 -= moved);
         }
         let (mut best, mut hit) = (NOZZLE_CAP, None);
-        loop {
-            let Some(k) = (0..self.candidates.len())
-                .filter(|&k| self.candidates[k].2 < best)
-                .min_by(|&a, &b| self.candidates[a].2.total_cmp(&self.candidates[b].2))
-            else {
-                break;
-            };
+        while let Some(k) = (0..self.candidates.len())
+            .filter(|&k| self.candidates[k].2 < best)
+            .min_by(|&a, &b| self.candidates[a].2.total_cmp(&self.candidates[b].2))
+        {
             let (i, at_node, _) = self.candidates[k];
             let [a, b] = &c.segments[i as usize];
             // Exact below `best`; a value at or above it is a valid bound all the same.
@@ -186,7 +190,12 @@ impl Collider {
         let segments: Vec<[Point3<f64>; 2]> = lattice
             .struts
             .iter()
-            .map(|s| [lattice.nodes[s.a as usize].position, lattice.nodes[s.b as usize].position])
+            .map(|s| {
+                [
+                    lattice.nodes[s.a as usize].position,
+                    lattice.nodes[s.b as usize].position,
+                ]
+            })
             .collect();
         let mut incident = vec![Vec::new(); lattice.nodes.len()];
         for (i, s) in lattice.struts.iter().enumerate() {
@@ -261,7 +270,10 @@ impl Collider {
     pub fn nozzle_far(&self, n: &Nozzle, done: u32, nodes: [u32; 2], cap: f64) -> (f64, Option<u32>) {
         let query = segment_box(&n.tip, &(n.tip + n.up * self.length), self.widest);
         self.bvh.nearest(&query, done, cap, |i, best| {
-            if self.nodes[i as usize].iter().any(|x| *x != NO_NODE && nodes.contains(x)) {
+            if self.nodes[i as usize]
+                .iter()
+                .any(|x| *x != NO_NODE && nodes.contains(x))
+            {
                 return best;
             }
             let [a, b] = &self.segments[i as usize];
@@ -328,7 +340,8 @@ impl Collider {
         let [x0, y0, x1, y1] = self.plate;
         let mut best = ARM_CAP;
         for (a, b, r) in links {
-            let over = a.x.min(b.x) - r <= x1 && a.x.max(b.x) + r >= x0 && a.y.min(b.y) - r <= y1 && a.y.max(b.y) + r >= y0;
+            let over =
+                a.x.min(b.x) - r <= x1 && a.x.max(b.x) + r >= x0 && a.y.min(b.y) - r <= y1 && a.y.max(b.y) + r >= y0;
             if over {
                 best = best.min(a.z.min(b.z) - r);
             }
@@ -377,7 +390,12 @@ mod tests {
         let (d, hit) = c.nozzle(&at(tip - side * 50.0, side), n, None, [NO_NODE, NO_NODE]);
         assert!(d < -0.5 && hit.is_some(), "{d}");
         // Far above, nothing within the cap.
-        let (d, hit) = c.nozzle(&at(tip + Vector3::z() * 200.0, Vector3::z()), n, None, [NO_NODE, NO_NODE]);
+        let (d, hit) = c.nozzle(
+            &at(tip + Vector3::z() * 200.0, Vector3::z()),
+            n,
+            None,
+            [NO_NODE, NO_NODE],
+        );
         assert_eq!((d, hit), (NOZZLE_CAP, None));
         // Tracking: a search on the first call, none while the bound stays at the cap (the search
         // reaches 1.5 caps), one after a strut is added.
@@ -418,7 +436,11 @@ mod tests {
         let n = lattice.struts.len() as u32;
         let top = lattice.nodes.iter().map(|p| p.position.z).fold(0.0, f64::max);
         // A horizontal forearm of radius 30 at 40 mm above the top: 40 - 30 - 1 = 9 mm.
-        let links = [(Point3::new(-80.0, 0.0, top + 40.0), Point3::new(80.0, 0.0, top + 40.0), 30.0)];
+        let links = [(
+            Point3::new(-80.0, 0.0, top + 40.0),
+            Point3::new(80.0, 0.0, top + 40.0),
+            30.0,
+        )];
         let (d, hit) = c.arm(&links, n, None);
         assert!((d - 9.0).abs() < 0.5 && hit.is_some(), "{d}");
         // Before any strut is printed nothing is there.

@@ -87,7 +87,11 @@ impl Solid {
         if h <= lo {
             return Some(self.clone());
         }
-        let i = self.profile.iter().position(|p| p[0] > h).unwrap_or(self.profile.len() - 1);
+        let i = self
+            .profile
+            .iter()
+            .position(|p| p[0] > h)
+            .unwrap_or(self.profile.len() - 1);
         let (a, b) = (self.profile[i - 1], self.profile[i]);
         let r = a[1] + (h - a[0]) / (b[0] - a[0]) * (b[1] - a[1]);
         let mut profile = vec![[h, r]];
@@ -127,7 +131,7 @@ impl Placed<'_> {
             let (sx, sy) = (w[1][0] - w[0][0], w[1][1] - w[0][1]);
             let len2 = sx * sx + sy * sy;
             let (px, py) = (t - w[0][0], rho - w[0][1]);
-            let side = (px * sy * -1.0 + py * sx) / len2.sqrt();
+            let side = (py * sx - px * sy) / len2.sqrt();
             inside &= side <= 0.0;
             deepest = deepest.max(side);
             let along = ((px * sx + py * sy) / len2).clamp(0.0, 1.0);
@@ -198,7 +202,11 @@ pub fn segment_solid(a: &Point3<f64>, b: &Point3<f64>, solid: &Placed, tolerance
             e = if x < mid { hi - x } else { lo - x };
             step = GOLD * e;
         }
-        let u = if step.abs() >= tol { x + step } else { x + tol.copysign(step) };
+        let u = if step.abs() >= tol {
+            x + step
+        } else {
+            x + tol.copysign(step)
+        };
         let fu = f(u);
         if fu <= fx {
             if u < x {
@@ -236,7 +244,10 @@ pub fn box_gap(a: &[Point3<f64>; 2], b: &[Point3<f64>; 2]) -> f64 {
 /// The bounding box of segment `a b` grown by `r`.
 pub fn segment_box(a: &Point3<f64>, b: &Point3<f64>, r: f64) -> [Point3<f64>; 2] {
     let g = Vector3::repeat(r);
-    [Point3::from(a.coords.inf(&b.coords) - g), Point3::from(a.coords.sup(&b.coords) + g)]
+    [
+        Point3::from(a.coords.inf(&b.coords) - g),
+        Point3::from(a.coords.sup(&b.coords) + g),
+    ]
 }
 
 #[cfg(test)]
@@ -251,9 +262,37 @@ mod tests {
     #[test]
     fn segment_distances_match_closed_forms_and_brute_force() {
         // Skew lines 3 apart; parallel overlapping; touching at an end.
-        assert!((segment_segment(&p(-1.0, 0.0, 0.0), &p(1.0, 0.0, 0.0), &p(0.0, -1.0, 3.0), &p(0.0, 1.0, 3.0)).0 - 3.0).abs() < 1e-12);
-        assert!((segment_segment(&p(0.0, 0.0, 0.0), &p(2.0, 0.0, 0.0), &p(1.0, 2.0, 0.0), &p(3.0, 2.0, 0.0)).0 - 2.0).abs() < 1e-12);
-        assert!(segment_segment(&p(0.0, 0.0, 0.0), &p(1.0, 0.0, 0.0), &p(1.0, 0.0, 0.0), &p(1.0, 5.0, 0.0)).0 < 1e-12);
+        assert!(
+            (segment_segment(
+                &p(-1.0, 0.0, 0.0),
+                &p(1.0, 0.0, 0.0),
+                &p(0.0, -1.0, 3.0),
+                &p(0.0, 1.0, 3.0)
+            )
+            .0 - 3.0)
+                .abs()
+                < 1e-12
+        );
+        assert!(
+            (segment_segment(
+                &p(0.0, 0.0, 0.0),
+                &p(2.0, 0.0, 0.0),
+                &p(1.0, 2.0, 0.0),
+                &p(3.0, 2.0, 0.0)
+            )
+            .0 - 2.0)
+                .abs()
+                < 1e-12
+        );
+        assert!(
+            segment_segment(
+                &p(0.0, 0.0, 0.0),
+                &p(1.0, 0.0, 0.0),
+                &p(1.0, 0.0, 0.0),
+                &p(1.0, 5.0, 0.0)
+            )
+            .0 < 1e-12
+        );
         let mut rng = SplitMix64::new(3);
         for _ in 0..200 {
             let mut q = || p(rng.range(-5.0, 5.0), rng.range(-5.0, 5.0), rng.range(-5.0, 5.0));
@@ -287,7 +326,10 @@ mod tests {
         // Above the cap, below the tip, inside (nearest the cap and nearest the side).
         assert!((cone.signed_distance(&p(3.0, 0.0, 12.0)) - 2.0).abs() < 1e-12);
         assert!((cone.signed_distance(&p(0.0, 3.0, -4.0)) - 5.0).abs() < 1e-12);
-        assert!((cone.signed_distance(&p(0.0, 0.0, 8.0)) + 2.0).abs() < 1e-12, "cap is 2 away");
+        assert!(
+            (cone.signed_distance(&p(0.0, 0.0, 8.0)) + 2.0).abs() < 1e-12,
+            "cap is 2 away"
+        );
         assert!((cone.signed_distance(&p(0.0, 0.0, 3.0)) + 3.0 / 2f64.sqrt()).abs() < 1e-12);
         // A horizontal segment at height 5 passing the axis at distance 8 clears the cone's
         // radius 5 there by (8 - 5) / sqrt(2); one through the axis is 5/sqrt(2) deep.
@@ -296,7 +338,10 @@ mod tests {
         let d = segment_solid(&p(-20.0, 0.0, 5.0), &p(20.0, 0.0, 5.0), &cone, 1e-6, f64::INFINITY);
         assert!((d + 5.0 / 2f64.sqrt()).abs() < 1e-6, "{d}");
         assert!(segment_solid(&p(-20.0, 30.0, 5.0), &p(20.0, 30.0, 5.0), &cone, 1e-6, 1.0) >= 1.0);
-        let g = box_gap(&[p(0.0, 0.0, 0.0), p(1.0, 1.0, 1.0)], &[p(4.0, 5.0, 0.5), p(6.0, 6.0, 2.0)]);
+        let g = box_gap(
+            &[p(0.0, 0.0, 0.0), p(1.0, 1.0, 1.0)],
+            &[p(4.0, 5.0, 0.5), p(6.0, 6.0, 2.0)],
+        );
         assert!((g - 5.0).abs() < 1e-12);
     }
 

@@ -163,7 +163,8 @@ pub fn choose(
             for s in 0..layer.usable.len() {
                 if layer.usable[s] {
                     layer.abs[s] = model.limits.best_turns(&layer.base[s]);
-                    layer.acc[s] = prev_best(&layers[p]) + CONFIG_CHANGE + node_cost(model, &layer, s, &candidates[v], k, margins);
+                    layer.acc[s] =
+                        prev_best(&layers[p]) + CONFIG_CHANGE + node_cost(model, &layer, s, &candidates[v], k, margins);
                     layer.pred[s] = u32::MAX;
                 }
             }
@@ -177,7 +178,13 @@ pub fn choose(
 }
 
 fn prev_best(layer: &Layer) -> f64 {
-    layer.acc.iter().zip(&layer.usable).filter(|(_, &u)| u).map(|(a, _)| *a).fold(f64::INFINITY, f64::min)
+    layer
+        .acc
+        .iter()
+        .zip(&layer.usable)
+        .filter(|(_, &u)| u)
+        .map(|(a, _)| *a)
+        .fold(f64::INFINITY, f64::min)
 }
 
 fn split_state(s: usize, k: usize) -> (usize, usize, usize) {

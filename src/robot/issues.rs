@@ -142,7 +142,15 @@ impl Collector {
     }
 
     /// Records a finding; a lower margin is worse.
-    pub fn report(&mut self, kind: IssueKind, level: Level, joint: Option<u8>, margin: f64, other: Option<u32>, at: At) {
+    pub fn report(
+        &mut self,
+        kind: IssueKind,
+        level: Level,
+        joint: Option<u8>,
+        margin: f64,
+        other: Option<u32>,
+        at: At,
+    ) {
         let slot = kind as usize * SLOTS + joint.map_or(6, usize::from);
         if let Some((i, m)) = self.open[slot] {
             let issue = &mut self.issues[i];
@@ -196,7 +204,10 @@ impl Collector {
                 line: format!(
                     "{:?} {}: {} stretches, {} samples, worst margin {:.3}{} at visit {} (sample {})",
                     level,
-                    serde_json::to_value(kind).ok().and_then(|v| v.as_str().map(str::to_owned)).unwrap_or_default(),
+                    serde_json::to_value(kind)
+                        .ok()
+                        .and_then(|v| v.as_str().map(str::to_owned))
+                        .unwrap_or_default(),
                     of.len(),
                     samples,
                     worst.margin,
@@ -227,7 +238,14 @@ mod tests {
     fn stretches_merge_within_a_move_and_every_one_is_kept() {
         let mut c = Collector::new();
         for s in 0..5 {
-            c.report(IssueKind::WristSingularity, Level::Warning, None, 4.0 - s as f64 * 0.5, None, at(s, 0));
+            c.report(
+                IssueKind::WristSingularity,
+                Level::Warning,
+                None,
+                4.0 - s as f64 * 0.5,
+                None,
+                at(s, 0),
+            );
         }
         // A gap, then the same kind again; another move; another joint of another kind.
         c.report(IssueKind::WristSingularity, Level::Warning, None, 4.5, None, at(7, 0));
@@ -236,11 +254,21 @@ mod tests {
         c.report(IssueKind::NearJointLimit, Level::Warning, Some(3), 2.0, None, at(8, 1));
         assert_eq!(c.issues.len(), 5);
         let first = &c.issues[0];
-        assert_eq!((first.first_sample, first.last_sample, first.sample, first.margin), (0, 4, 4, 2.0));
+        assert_eq!(
+            (first.first_sample, first.last_sample, first.sample, first.margin),
+            (0, 4, 4, 2.0)
+        );
         let s = c.summary();
         assert_eq!(s.len(), 2);
-        assert!(s[0].line.contains("(A4)") && s[0].line.contains("near_joint_limit"), "{}", s[0].line);
-        assert_eq!((s[1].kind, s[1].records, s[1].samples, s[1].worst_margin), (IssueKind::WristSingularity, 3, 7, 2.0));
+        assert!(
+            s[0].line.contains("(A4)") && s[0].line.contains("near_joint_limit"),
+            "{}",
+            s[0].line
+        );
+        assert_eq!(
+            (s[1].kind, s[1].records, s[1].samples, s[1].worst_margin),
+            (IssueKind::WristSingularity, 3, 7, 2.0)
+        );
         let json = serde_json::to_value(&c.issues[3]).unwrap();
         assert_eq!(json["kind"], "near_joint_limit");
         assert_eq!(json["level"], "warning");

@@ -70,9 +70,7 @@ pub fn nearest(solutions: &Solutions, previous: &Joints, inv_speed: &[f64; 6]) -
     solutions
         .iter()
         .map(|(c, q)| (c, continued(q, previous)))
-        .min_by(|a, b| {
-            distance2(&a.1, previous, inv_speed).total_cmp(&distance2(&b.1, previous, inv_speed))
-        })
+        .min_by(|a, b| distance2(&a.1, previous, inv_speed).total_cmp(&distance2(&b.1, previous, inv_speed)))
 }
 
 #[cfg(test)]

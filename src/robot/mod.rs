@@ -168,20 +168,35 @@ impl RobotOptions {
             }
         }
         if !(m.speed_fraction.is_finite() && m.speed_fraction > 0.0 && m.speed_fraction <= 1.0) {
-            return invalid(format!("margins.speed_fraction must be in (0, 1], got {}", m.speed_fraction));
+            return invalid(format!(
+                "margins.speed_fraction must be in (0, 1], got {}",
+                m.speed_fraction
+            ));
         }
         if let Some(j) = m.step_deg_per_mm.iter().position(|v| !(v.is_finite() && *v > 0.0)) {
-            return invalid(format!("margins.step_deg_per_mm[{j}] must be > 0, got {}", m.step_deg_per_mm[j]));
+            return invalid(format!(
+                "margins.step_deg_per_mm[{j}] must be > 0, got {}",
+                m.step_deg_per_mm[j]
+            ));
         }
         let s = &self.sampling;
         if !(s.max_step_mm.is_finite() && s.max_step_mm >= 0.01 && s.max_step_mm <= 100.0) {
-            return invalid(format!("sampling.max_step_mm must be in [0.01, 100] mm, got {}", s.max_step_mm));
+            return invalid(format!(
+                "sampling.max_step_mm must be in [0.01, 100] mm, got {}",
+                s.max_step_mm
+            ));
         }
         if !(s.max_step_deg.is_finite() && s.max_step_deg >= 0.01 && s.max_step_deg <= 45.0) {
-            return invalid(format!("sampling.max_step_deg must be in [0.01, 45] deg, got {}", s.max_step_deg));
+            return invalid(format!(
+                "sampling.max_step_deg must be in [0.01, 45] deg, got {}",
+                s.max_step_deg
+            ));
         }
         if !(self.travel_clearance.is_finite() && (0.0..=10_000.0).contains(&self.travel_clearance)) {
-            return invalid(format!("travel_clearance must be in [0, 10000] mm, got {}", self.travel_clearance));
+            return invalid(format!(
+                "travel_clearance must be in [0, 10000] mm, got {}",
+                self.travel_clearance
+            ));
         }
         crate::error::require_positive("orientation_speed_deg_s", self.orientation_speed_deg_s)
     }
@@ -281,7 +296,7 @@ impl Simulation {
         let started = Instant::now();
         let plate = options.cell.plate_rect(lattice.nodes.iter().map(|n| n.position));
         let model = Model::new(&options.arm, &options.tool.flange_to_tcp(), Isometry3::identity());
-        let collider = Collider::new(lattice, &options.tool, options.cell.strut_diameter, plate);
+        let collider = Collider::new(lattice, &options.tool, lattice.options.strut_diameter, plate);
         match &options.placement {
             Placement::Base(b) => {
                 let placed = model.placed(b.isometry());
@@ -340,9 +355,13 @@ impl Simulation {
     pub fn visit_frame(&self, v: usize) -> Rotation3<f64> {
         let a = &self.visit_axis[3 * v..3 * v + 3];
         let axis = Unit::new_normalize(Vector3::new(a[0], a[1], a[2]));
-        tcp_pose(&nalgebra::Point3::origin(), &axis, self.visit_rotation_deg[v].to_radians())
-            .rotation
-            .to_rotation_matrix()
+        tcp_pose(
+            &nalgebra::Point3::origin(),
+            &axis,
+            self.visit_rotation_deg[v].to_radians(),
+        )
+        .rotation
+        .to_rotation_matrix()
     }
 
     /// Quadrants floor(q / 90 deg) of A1, A4 and A6 at a sample (ABB confdata cf1, cf4, cf6).
@@ -361,22 +380,34 @@ fn better(a: &Summary, b: &Summary) -> bool {
             .flatten()
             .map(|w| w.value)
             .fold(f64::INFINITY, f64::min);
-        (s.reachable_share, -(s.config_changes_in_runs as f64), -(s.errors as f64), worst)
+        (
+            s.reachable_share,
+            -(s.config_changes_in_runs as f64),
+            -(s.errors as f64),
+            worst,
+        )
     };
     let (ka, kb) = (key(a), key(b));
     (ka.0, ka.1, ka.2, ka.3).partial_cmp(&(kb.0, kb.1, kb.2, kb.3)) == Some(std::cmp::Ordering::Greater)
 }
 
-fn report(model: &Model, path: &Path, base: BaseFrame, automatic: bool, simulated: usize, scale: Option<f64>) -> Result<PlacementReport> {
+fn report(
+    model: &Model,
+    path: &Path,
+    base: BaseFrame,
+    automatic: bool,
+    simulated: usize,
+    scale: Option<f64>,
+) -> Result<PlacementReport> {
     let misses = placement::misses(model, &path.visits);
     let feasible = misses.is_empty();
-    let required = misses
-        .first()
-        .map(|m| model.arm.wrist_reach() + m.by_mm);
+    let required = misses.first().map(|m| model.arm.wrist_reach() + m.by_mm);
     let message = if feasible {
         "every visit is within reach".to_string()
     } else {
-        let scale_text = scale.map_or("no scale down to 0.1 fits".into(), |s| format!("the part fits at a scale of {s:.2}"));
+        let scale_text = scale.map_or("no scale down to 0.1 fits".into(), |s| {
+            format!("the part fits at a scale of {s:.2}")
+        });
         format!(
             "{} visits are out of reach, the worst (visit {}) by {:.0} mm: {scale_text}, or use an arm whose wrist centre reaches {:.0} mm from the shoulder (this one {:.0})",
             misses.len(),
@@ -417,14 +448,21 @@ fn check_path(lattice: &Lattice, path: &Path, options: &RobotOptions) -> Result<
             return invalid(format!("visit {i} has a non-finite position or no tool axis"));
         }
         if v.node as usize >= lattice.nodes.len() {
-            return invalid(format!("visit {i} names node {}, the lattice has {}", v.node, lattice.nodes.len()));
+            return invalid(format!(
+                "visit {i} names node {}, the lattice has {}",
+                v.node,
+                lattice.nodes.len()
+            ));
         }
         if !(v.speed.is_finite() && v.speed > 0.0) {
             return invalid(format!("visit {i} has speed {} m/s", v.speed));
         }
         if let Some(s) = path.visit_strut[i] {
             if s as usize >= lattice.struts.len() {
-                return invalid(format!("visit {i} prints strut {s}, the lattice has {}", lattice.struts.len()));
+                return invalid(format!(
+                    "visit {i} prints strut {s}, the lattice has {}",
+                    lattice.struts.len()
+                ));
             }
         }
         if i > 0 {
@@ -441,7 +479,14 @@ fn check_path(lattice: &Lattice, path: &Path, options: &RobotOptions) -> Result<
 }
 
 /// Chooses rotations (and tilts), plans the motions and simulates them at one placement.
-fn simulate_at(model: &Model, collider: &Collider, lattice: &Lattice, path: &Path, options: &RobotOptions, monitor: &Monitor) -> Result<Simulation> {
+fn simulate_at(
+    model: &Model,
+    collider: &Collider,
+    lattice: &Lattice,
+    path: &Path,
+    options: &RobotOptions,
+    monitor: &Monitor,
+) -> Result<Simulation> {
     let visits = &path.visits;
     let run_start: Vec<bool> = visits.iter().enumerate().map(|(i, v)| i == 0 || !v.extrude).collect();
     let own: Vec<Vec<Candidate>> = visits
@@ -459,11 +504,27 @@ fn simulate_at(model: &Model, collider: &Collider, lattice: &Lattice, path: &Pat
         max_tilt_step_deg: tilt::STEP_DEG,
     };
     let mut candidates = own;
-    let mut choices = free_rotation::choose(model, visits, &candidates, &run_start, &programme, &options.margins, monitor)?;
+    let mut choices = free_rotation::choose(
+        model,
+        visits,
+        &candidates,
+        &run_start,
+        &programme,
+        &options.margins,
+        monitor,
+    )?;
     if options.free_tilt {
         if let Some(tilted) = tilt::candidates(model, path, &choices) {
             candidates = tilted;
-            choices = free_rotation::choose(model, visits, &candidates, &run_start, &programme, &options.margins, monitor)?;
+            choices = free_rotation::choose(
+                model,
+                visits,
+                &candidates,
+                &run_start,
+                &programme,
+                &options.margins,
+                monitor,
+            )?;
         }
     }
     let poses: Vec<Isometry3<f64>> = visits
@@ -504,7 +565,11 @@ fn simulate_at(model: &Model, collider: &Collider, lattice: &Lattice, path: &Pat
                 [a.x, a.y, a.z]
             })
             .collect(),
-        visit_tilt_deg: choices.iter().zip(&candidates).map(|(c, cands)| cands[c.candidate].tilt_deg).collect(),
+        visit_tilt_deg: choices
+            .iter()
+            .zip(&candidates)
+            .map(|(c, cands)| cands[c.candidate].tilt_deg)
+            .collect(),
         visit_config: visit_sample.iter().map(|&s| samples.config[s as usize]).collect(),
         visit_sample,
         motion_end_sample: ends,
@@ -555,7 +620,11 @@ fn summarise(s: &Samples, motions: &[Motion], issues: &[Issue]) -> Summary {
     };
     Summary {
         samples: n,
-        reachable_share: if n == 0 { 0.0 } else { s.reachable.iter().filter(|&&r| r).count() as f64 / n as f64 },
+        reachable_share: if n == 0 {
+            0.0
+        } else {
+            s.reachable.iter().filter(|&&r| r).count() as f64 / n as f64
+        },
         config_changes_in_runs: changes(Level::Error),
         config_changes_at_travels: changes(Level::Warning),
         worst_limit_margin: extreme(&s.limit_margin, Some(&s.limit_joint), false, false),
@@ -579,8 +648,8 @@ fn summarise(s: &Samples, motions: &[Motion], issues: &[Issue]) -> Summary {
 mod tests {
     use super::*;
     use crate::lattice::{synthetic, LatticeOptions};
-    use crate::path::PathOptions;
     use crate::monitor::CancelToken;
+    use crate::path::PathOptions;
 
     /// A small Y-shaped part: 6 layers of trunk, two branches of 5, 20 mm apart, radius 30.
     fn y_part() -> (Lattice, Path) {
@@ -608,7 +677,11 @@ mod tests {
         let (lattice, path) = y_part();
         let sim = run(&lattice, &path, &RobotOptions::default());
         let s = &sim.summary;
-        assert!(sim.placement.feasible && sim.placement.automatic, "{}", sim.placement.message);
+        assert!(
+            sim.placement.feasible && sim.placement.automatic,
+            "{}",
+            sim.placement.message
+        );
         assert_eq!(s.reachable_share, 1.0);
         assert_eq!(s.config_changes_in_runs, 0);
         assert!(s.worst_wrist.unwrap().value >= 5.0, "{:?}", s.worst_wrist);
@@ -619,10 +692,22 @@ mod tests {
         for (v, &i) in sim.visit_sample.iter().enumerate() {
             assert_eq!(sim.samples.visit[i as usize], v as u32);
         }
-        let print_len: f64 = path.visits.windows(2).map(|w| (w[1].position - w[0].position).norm()).sum();
-        assert!(s.samples as f64 >= print_len, "{} samples for {print_len} mm", s.samples);
+        let print_len: f64 = path
+            .visits
+            .windows(2)
+            .map(|w| (w[1].position - w[0].position).norm())
+            .sum();
+        assert!(
+            s.samples as f64 >= print_len,
+            "{} samples for {print_len} mm",
+            s.samples
+        );
         // The simulated joints put the nozzle where the path says, in the chosen frame.
-        let model = Model::new(&RobotOptions::default().arm, &Tool::default().flange_to_tcp(), sim.placement.base.isometry());
+        let model = Model::new(
+            &RobotOptions::default().arm,
+            &Tool::default().flange_to_tcp(),
+            sim.placement.base.isometry(),
+        );
         for v in (0..path.visits.len()).step_by(37) {
             let q = sim.samples.joints_of(sim.visit_sample[v] as usize).map(f64::to_radians);
             let tcp = model.tcp(&model.opw.forward(&q));
@@ -688,7 +773,11 @@ mod tests {
             ..RobotOptions::default()
         };
         let sim = run(&lattice, &path, &options);
-        let hits: Vec<&Issue> = sim.issues.iter().filter(|i| i.kind == IssueKind::NozzleCollision).collect();
+        let hits: Vec<&Issue> = sim
+            .issues
+            .iter()
+            .filter(|i| i.kind == IssueKind::NozzleCollision)
+            .collect();
         assert!(hits.len() > 10, "{} collisions", hits.len());
         for h in &hits {
             assert!(h.margin < 0.0 && h.level == Level::Error);
@@ -700,7 +789,12 @@ mod tests {
         assert!(worst.value < -40.0, "{worst:?}");
         // The default nozzle over the plate layer alone (flat struts meeting at its nodes) clears
         // everything: the node's own struts only touch the free tip.
-        let n = 1 + path.visits.iter().skip(1).take_while(|v| v.position.z.abs() < 1e-9).count();
+        let n = 1 + path
+            .visits
+            .iter()
+            .skip(1)
+            .take_while(|v| v.position.z.abs() < 1e-9)
+            .count();
         let mut flat = path.clone();
         flat.visits.truncate(n);
         flat.visit_strut.truncate(n);
@@ -746,10 +840,13 @@ mod tests {
             ),
         ];
         for (options, text) in cases {
-            let e = Simulation::run(&lattice, &path, &options, &Monitor::none()).unwrap_err().to_string();
+            let e = Simulation::run(&lattice, &path, &options, &Monitor::none())
+                .unwrap_err()
+                .to_string();
             assert!(e.contains(text), "{e}");
         }
-        let json = r#"{"placement": {"base": {"x": 600, "y": 0, "z": 0, "a": 0, "b": 0, "c": 0}}, "tool": {"length": 120}}"#;
+        let json =
+            r#"{"placement": {"base": {"x": 600, "y": 0, "z": 0, "a": 0, "b": 0, "c": 0}}, "tool": {"length": 120}}"#;
         let parsed: RobotOptions = serde_json::from_str(json).unwrap();
         assert_eq!(parsed.tool.length, 120.0);
         assert!(serde_json::from_str::<RobotOptions>(r#"{"robot": 1}"#).is_err());
@@ -773,14 +870,39 @@ mod debug_tests_off {
     #[ignore]
     fn debug_default_collisions() {
         let (layers, graph, order) = crate::lattice::synthetic::y_tree(6, 5, 30.0, 20.0);
-        let lattice = Lattice::build(&layers, &graph, &order, &crate::lattice::LatticeOptions { node_interval: 12.0, ..Default::default() }).unwrap();
+        let lattice = Lattice::build(
+            &layers,
+            &graph,
+            &order,
+            &crate::lattice::LatticeOptions {
+                node_interval: 12.0,
+                ..Default::default()
+            },
+        )
+        .unwrap();
         let path = Path::build(&lattice, &graph, &layers, &crate::path::PathOptions::default()).unwrap();
         let sim = Simulation::run(&lattice, &path, &RobotOptions::default(), &Monitor::none()).unwrap();
-        for k in &sim.issue_summary { println!("{}", k.line); }
-        for i in sim.issues.iter().filter(|i| i.kind == IssueKind::NozzleCollision).take(8) {
+        for k in &sim.issue_summary {
+            println!("{}", k.line);
+        }
+        for i in sim
+            .issues
+            .iter()
+            .filter(|i| i.kind == IssueKind::NozzleCollision)
+            .take(8)
+        {
             let m = &sim.motions[sim.samples.motion[i.sample as usize] as usize];
             let o = lattice.struts[i.other_strut.unwrap() as usize];
-            println!("{i:?}\n   motion {:?} nodes {:?} to {:?} other {:?} {:?}-{:?} axis {:?}", m.kind, m.nodes, m.to.translation.vector.as_slice(), o, lattice.nodes[o.a as usize].position.coords.as_slice(), lattice.nodes[o.b as usize].position.coords.as_slice(), path.visits[i.visit as usize].tool_axis.as_slice());
+            println!(
+                "{i:?}\n   motion {:?} nodes {:?} to {:?} other {:?} {:?}-{:?} axis {:?}",
+                m.kind,
+                m.nodes,
+                m.to.translation.vector.as_slice(),
+                o,
+                lattice.nodes[o.a as usize].position.coords.as_slice(),
+                lattice.nodes[o.b as usize].position.coords.as_slice(),
+                path.visits[i.visit as usize].tool_axis.as_slice()
+            );
         }
         println!("{:?}", sim.summary);
     }

@@ -25,7 +25,10 @@ pub fn reference_frame(axis: &Unit<Vector3<f64>>) -> Rotation3<f64> {
 /// The nozzle pose (part coordinates) of a tip position, axis and free rotation `phi` (rad).
 pub fn tcp_pose(tip: &Point3<f64>, axis: &Unit<Vector3<f64>>, phi: f64) -> Isometry3<f64> {
     let rot = reference_frame(axis) * Rotation3::from_axis_angle(&Vector3::z_axis(), phi);
-    Isometry3::from_parts(Translation3::from(tip.coords), UnitQuaternion::from_rotation_matrix(&rot))
+    Isometry3::from_parts(
+        Translation3::from(tip.coords),
+        UnitQuaternion::from_rotation_matrix(&rot),
+    )
 }
 
 /// How far a joint vector is from trouble.
@@ -44,7 +47,9 @@ pub struct PoseMargins {
 impl PoseMargins {
     /// The smallest limit margin and its joint.
     pub fn worst_limit(&self) -> (f64, usize) {
-        (0..6).map(|j| (self.limit[j], j)).fold((f64::INFINITY, 0), |a, b| if b.0 < a.0 { b } else { a })
+        (0..6)
+            .map(|j| (self.limit[j], j))
+            .fold((f64::INFINITY, 0), |a, b| if b.0 < a.0 { b } else { a })
     }
 
     /// The worst margin over the checks, each less its requirement (deg; the shoulder's mm
@@ -65,7 +70,10 @@ impl PoseMargins {
         }
         p + barrier(self.wrist, req.wrist_deg)
             + barrier(self.elbow, req.elbow_deg)
-            + barrier(self.shoulder / SHOULDER_MM_PER_DEG, req.shoulder_mm / SHOULDER_MM_PER_DEG)
+            + barrier(
+                self.shoulder / SHOULDER_MM_PER_DEG,
+                req.shoulder_mm / SHOULDER_MM_PER_DEG,
+            )
     }
 }
 
@@ -117,7 +125,13 @@ impl Model {
 
     /// The IK solutions and wrist centre of the nozzle at `tip` along `axis` for `bins` rotations
     /// about it, in turn: one IK in all when the nozzle is on the flange axis.
-    pub fn rotations(&self, tip: &Point3<f64>, axis: &Unit<Vector3<f64>>, bins: usize, mut each: impl FnMut(usize, &Solutions, &Point3<f64>)) {
+    pub fn rotations(
+        &self,
+        tip: &Point3<f64>,
+        axis: &Unit<Vector3<f64>>,
+        bins: usize,
+        mut each: impl FnMut(usize, &Solutions, &Point3<f64>),
+    ) {
         let phi = |r: usize| TAU * r as f64 / bins as f64;
         if let Some(sign6) = self.axial {
             let flange = self.flange(&tcp_pose(tip, axis, 0.0));
@@ -180,7 +194,10 @@ mod tests {
         let f = reference_frame(&down);
         assert!((f * Vector3::x() - Vector3::x()).norm() < 1e-12 && (f * Vector3::z() + Vector3::z()).norm() < 1e-12);
         let t = tcp_pose(&Point3::new(1.0, 2.0, 3.0), &down, std::f64::consts::FRAC_PI_2);
-        assert!((t.rotation * Vector3::x() + Vector3::y()).norm() < 1e-12, "phi turns tool X about tool Z (-Z)");
+        assert!(
+            (t.rotation * Vector3::x() + Vector3::y()).norm() < 1e-12,
+            "phi turns tool X about tool Z (-Z)"
+        );
         let arm = Arm::kr6_r900_sixx();
         let m = Model::new(&arm, &Tool::default().flange_to_tcp(), Isometry3::identity());
         let q = [10.0, -90.0, 90.0, 0.0, -3.0, 345.0].map(f64::to_radians);
@@ -193,13 +210,24 @@ mod tests {
         assert!((pm.score(&req) - (3.0 - req.wrist_deg)).abs() < 1e-9);
         assert!(pm.penalty(&req) > HARD_PER_DEG * 2.0 - 1e-9);
         // The one-IK shortcut of a nozzle on the flange axis gives the same solutions.
-        let tilted = Model::new(&arm, &Tool { tilt_deg: 1e-3, ..Tool::default() }.flange_to_tcp(), Isometry3::identity());
+        let tilted = Model::new(
+            &arm,
+            &Tool {
+                tilt_deg: 1e-3,
+                ..Tool::default()
+            }
+            .flange_to_tcp(),
+            Isometry3::identity(),
+        );
         let tip = Point3::new(550.0, 80.0, 150.0);
         let axis = Unit::new_normalize(Vector3::new(0.1, -0.2, -1.0));
         let mut fast = Vec::new();
         m.rotations(&tip, &axis, 6, |_, s, _| fast.push(*s));
         let mut slow = Vec::new();
-        let exact = Model { axial: None, ..m.clone() };
+        let exact = Model {
+            axial: None,
+            ..m.clone()
+        };
         exact.rotations(&tip, &axis, 6, |_, s, _| slow.push(*s));
         for (f, s) in fast.iter().zip(&slow) {
             assert_eq!(f.valid, s.valid);

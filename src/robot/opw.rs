@@ -334,7 +334,7 @@ mod tests {
         let mut t = Isometry3::identity();
         for (i, (o, a)) in joints.iter().enumerate() {
             let axis = nalgebra::Unit::new_normalize(Vector3::from(*a));
-            t = t * Isometry3::from_parts(
+            t *= Isometry3::from_parts(
                 Translation3::new(o[0], o[1], o[2]),
                 UnitQuaternion::from_axis_angle(&axis, q[i]),
             );
@@ -358,7 +358,10 @@ mod tests {
         let home = [0.0, -90.0, 90.0, 0.0, 0.0, 0.0].map(f64::to_radians);
         let f = opw.forward(&home);
         // robot-programs.md: {X 525, Y 0, Z 890, A 0, B 90, C 0}; B 90 is Ry(90 deg).
-        assert!((f.translation.vector - Vector3::new(525.0, 0.0, 890.0)).norm() < 1e-9, "{f}");
+        assert!(
+            (f.translation.vector - Vector3::new(525.0, 0.0, 890.0)).norm() < 1e-9,
+            "{f}"
+        );
         let ry90 = Rotation3::from_axis_angle(&Vector3::y_axis(), std::f64::consts::FRAC_PI_2);
         assert!((f.rotation.to_rotation_matrix().matrix() - ry90.matrix()).norm() < 1e-12);
         let p = opw.points(&home);
@@ -367,7 +370,9 @@ mod tests {
         assert!((p.forearm - Point3::new(25.0, 0.0, 890.0)).norm() < 1e-9);
         // HOME has A5 = 0: a singular wrist, still solved, HOME among the solutions.
         let s = opw.inverse(&f);
-        assert!(s.iter().any(|(_, q)| q.iter().zip(&home).all(|(a, b)| (a - b).abs() < 1e-9)));
+        assert!(s
+            .iter()
+            .any(|(_, q)| q.iter().zip(&home).all(|(a, b)| (a - b).abs() < 1e-9)));
     }
 
     #[test]
@@ -427,7 +432,11 @@ mod tests {
         let c = Point3::new(25.0 + reach + 10.0, 0.0, 400.0);
         assert!((opw.reach_margins(&c)[0] + 10.0).abs() < 1e-9);
         let flange = Isometry3::translation(c.x, c.y, c.z + arm.c4);
-        assert_eq!(opw.inverse(&flange).valid & 0b0101_0101, 0, "front branches out of reach");
+        assert_eq!(
+            opw.inverse(&flange).valid & 0b0101_0101,
+            0,
+            "front branches out of reach"
+        );
         let c = Point3::new(25.0 + reach - 10.0, 0.0, 400.0);
         assert!((opw.reach_margins(&c)[0] - 10.0).abs() < 1e-9);
         assert!((opw.shoulder_distance(&c) - (reach + 15.0)).abs() < 1e-9);

@@ -62,7 +62,14 @@ pub struct Miss {
 }
 
 /// Ranked placements, best first.
-pub fn search(model: &Model, part: &Part, plate_z: f64, max_riser: f64, margins: &Margins, monitor: &Monitor) -> Result<Vec<Candidate>> {
+pub fn search(
+    model: &Model,
+    part: &Part,
+    plate_z: f64,
+    max_riser: f64,
+    margins: &Margins,
+    monitor: &Monitor,
+) -> Result<Vec<Candidate>> {
     let coarse = subset(part.visits, COARSE_VISITS);
     let fine = subset(part.visits, FINE_VISITS);
     let reach = model.arm.a1 + model.arm.wrist_reach() + model.arm.c4 + model.tcp_to_flange.translation.vector.norm();
@@ -118,12 +125,26 @@ fn yaw_gap(a: f64, b: f64) -> f64 {
 }
 
 /// Pattern search around `start`, halving the steps until they are fine.
-fn refine(model: &Model, part: &Part, visits: &[usize], margins: &Margins, start: Candidate, riser: (f64, f64)) -> Candidate {
+fn refine(
+    model: &Model,
+    part: &Part,
+    visits: &[usize],
+    margins: &Margins,
+    start: Candidate,
+    riser: (f64, f64),
+) -> Candidate {
     let mut best = score(model, part, visits, FINE_BINS, margins, start).unwrap_or(start);
     let (mut dr, mut dyaw, mut dz) = (STEP_R / 2.0, STEP_YAW / 2.0, STEP_Z / 2.0);
     while dr >= 2.0 {
         let mut moved = false;
-        for (er, ey, ez) in [(1.0, 0.0, 0.0), (-1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, -1.0, 0.0), (0.0, 0.0, 1.0), (0.0, 0.0, -1.0)] {
+        for (er, ey, ez) in [
+            (1.0, 0.0, 0.0),
+            (-1.0, 0.0, 0.0),
+            (0.0, 1.0, 0.0),
+            (0.0, -1.0, 0.0),
+            (0.0, 0.0, 1.0),
+            (0.0, 0.0, -1.0),
+        ] {
             let z = best.z + ez * dz;
             if ez != 0.0 && (riser.1 <= riser.0 || z < riser.0 || z > riser.1) {
                 continue;
@@ -150,7 +171,14 @@ fn refine(model: &Model, part: &Part, visits: &[usize], margins: &Margins, start
 
 /// The candidate's worst visit score over `visits` in its best configuration, or None when the
 /// plate would overlap the arm's base.
-pub fn score(model: &Model, part: &Part, visits: &[usize], bins: usize, margins: &Margins, c: Candidate) -> Option<Candidate> {
+pub fn score(
+    model: &Model,
+    part: &Part,
+    visits: &[usize],
+    bins: usize,
+    margins: &Margins,
+    c: Candidate,
+) -> Option<Candidate> {
     let base = c.base(part.centre);
     if plate_distance_from_axis(part.plate, &base) < model.arm.link_radii.base {
         return None;
@@ -181,7 +209,11 @@ fn visit_scores(model: &Model, visit: &Visit, bins: usize, margins: &Margins) ->
     let mut best = [f64::NEG_INFINITY; 8];
     let axis = Unit::new_normalize(visit.tool_axis);
     model.rotations(&visit.position, &axis, bins, |_, sol, wrist| {
-        let miss = -model.opw.reach_margins(wrist).into_iter().fold(f64::NEG_INFINITY, f64::max);
+        let miss = -model
+            .opw
+            .reach_margins(wrist)
+            .into_iter()
+            .fold(f64::NEG_INFINITY, f64::max);
         for (c, slot) in best.iter_mut().enumerate() {
             let s = if sol.is_valid(Configuration(c as u8)) {
                 let q = model.limits.best_turns(&sol.joints[c]);
@@ -220,7 +252,13 @@ pub fn misses(model: &Model, visits: &[Visit]) -> Vec<Miss> {
 
 /// The largest uniform scale (about the plate centre, z from the plate) at which some coarse
 /// placement reaches every coarse visit, by bisection; None when even a tenth does not fit.
-pub fn fitting_scale(model: &Model, part: &Part, plate_z: f64, max_riser: f64, margins: &Margins) -> Result<Option<f64>> {
+pub fn fitting_scale(
+    model: &Model,
+    part: &Part,
+    plate_z: f64,
+    max_riser: f64,
+    margins: &Margins,
+) -> Result<Option<f64>> {
     let fits = |s: f64| -> Result<bool> {
         let visits: Vec<Visit> = part
             .visits
@@ -285,9 +323,9 @@ fn subset(visits: &[Visit], n: usize) -> Vec<usize> {
     if visits.len() <= n {
         return (0..visits.len()).collect();
     }
-    let (zmin, zmax) = visits
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v.position.z), b.max(v.position.z)));
+    let (zmin, zmax) = visits.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+        (a.min(v.position.z), b.max(v.position.z))
+    });
     let cx = visits.iter().map(|v| v.position.x).sum::<f64>() / visits.len() as f64;
     let cy = visits.iter().map(|v| v.position.y).sum::<f64>() / visits.len() as f64;
     const BANDS: usize = 4;
@@ -306,7 +344,13 @@ fn subset(visits: &[Visit], n: usize) -> Vec<usize> {
     let mut out: Vec<usize> = far.iter().flatten().map(|&(_, i)| i).collect();
     let by_z = |f: fn(f64, f64) -> bool| {
         (0..visits.len())
-            .reduce(|a, b| if f(visits[b].position.z, visits[a].position.z) { b } else { a })
+            .reduce(|a, b| {
+                if f(visits[b].position.z, visits[a].position.z) {
+                    b
+                } else {
+                    a
+                }
+            })
             .unwrap_or(0)
     };
     out.push(by_z(|a, b| a > b));

@@ -111,7 +111,13 @@ impl<'a> Simulator<'a> {
 
     /// Runs every motion from joint values `start` at the first motion's start pose (None: that
     /// pose is out of reach); returns each motion's last sample.
-    pub fn run(&mut self, motions: &[Motion], start: Option<Joints>, targets: &[Option<Joints>], monitor: &Monitor) -> Result<Vec<u32>> {
+    pub fn run(
+        &mut self,
+        motions: &[Motion],
+        start: Option<Joints>,
+        targets: &[Option<Joints>],
+        monitor: &Monitor,
+    ) -> Result<Vec<u32>> {
         let mut ends = Vec::with_capacity(motions.len());
         if let Some(first) = motions.first() {
             match start {
@@ -148,9 +154,15 @@ impl<'a> Simulator<'a> {
     /// A sample whose pose has no IK solution: the joints hold, the miss is reported.
     fn unreachable(&mut self, motion: &Motion, m: u32, tcp: &Isometry3<f64>, dt: f64) {
         let wrist = self.model.opw.wrist_centre(&self.model.flange(tcp));
-        let miss = self.model.opw.reach_margins(&wrist).into_iter().fold(f64::NEG_INFINITY, f64::max);
+        let miss = self
+            .model
+            .opw
+            .reach_margins(&wrist)
+            .into_iter()
+            .fold(f64::NEG_INFINITY, f64::max);
         let at = self.at(motion, m);
-        self.issues.report(IssueKind::OutOfReach, Level::Error, None, miss.min(0.0), None, at);
+        self.issues
+            .report(IssueKind::OutOfReach, Level::Error, None, miss.min(0.0), None, at);
         self.push_unreachable(motion, m, dt);
     }
 
@@ -165,7 +177,10 @@ impl<'a> Simulator<'a> {
         for i in 1..=n {
             let f = i as f64 / n as f64;
             let rot = a.rotation.try_slerp(&b.rotation, f, 1e-12).unwrap_or(b.rotation);
-            let tcp = Isometry3::from_parts(Translation3::from(a.translation.vector.lerp(&b.translation.vector, f)), rot);
+            let tcp = Isometry3::from_parts(
+                Translation3::from(a.translation.vector.lerp(&b.translation.vector, f)),
+                rot,
+            );
             let flange = self.model.flange(&tcp);
             let sol = self.model.opw.inverse(&flange);
             let found = match nearest(&sol, &self.q, &self.model.inv_speed) {
@@ -196,7 +211,9 @@ impl<'a> Simulator<'a> {
         let widest = (0..6).map(|j| (to[j] - from[j]).abs()).fold(0.0, f64::max).to_degrees();
         let n = ((widest / self.options.sampling.max_step_deg).ceil() as usize).max(1);
         let fraction = self.options.margins.speed_fraction;
-        let lead = (0..6).map(|j| (to[j] - from[j]).abs() * self.model.inv_speed[j]).fold(0.0, f64::max);
+        let lead = (0..6)
+            .map(|j| (to[j] - from[j]).abs() * self.model.inv_speed[j])
+            .fold(0.0, f64::max);
         let dt = (lead / n as f64 / fraction).max(1e-6);
         for i in 1..=n {
             let f = i as f64 / n as f64;
@@ -259,9 +276,11 @@ impl<'a> Simulator<'a> {
         for j in 0..6 {
             let l = margins.limit[j];
             if l < 0.0 {
-                self.issues.report(IssueKind::JointLimit, Level::Error, Some(j as u8), l, None, at);
+                self.issues
+                    .report(IssueKind::JointLimit, Level::Error, Some(j as u8), l, None, at);
             } else if l < req.limit_deg {
-                self.issues.report(IssueKind::NearJointLimit, Level::Warning, Some(j as u8), l, None, at);
+                self.issues
+                    .report(IssueKind::NearJointLimit, Level::Warning, Some(j as u8), l, None, at);
             }
         }
         for (kind, value, need) in [
@@ -275,7 +294,8 @@ impl<'a> Simulator<'a> {
         }
         if f.config != self.config && !self.samples.is_empty() {
             let level = if f.ptp { Level::Warning } else { Level::Error };
-            self.issues.report(IssueKind::ConfigurationChange, level, None, 0.0, None, at);
+            self.issues
+                .report(IssueKind::ConfigurationChange, level, None, 0.0, None, at);
         }
         // Joint speeds and steps of the move from the previous sample.
         let (mut ratio, mut ratio_joint, mut step) = (0.0f64, 0usize, 0.0f64);
@@ -291,13 +311,21 @@ impl<'a> Simulator<'a> {
                     step = step.max(per_mm);
                     if per_mm > req.step_deg_per_mm[j] {
                         let over = req.step_deg_per_mm[j] - per_mm;
-                        self.issues.report(IssueKind::JointStep, Level::Warning, Some(j as u8), over, None, at);
+                        self.issues
+                            .report(IssueKind::JointStep, Level::Warning, Some(j as u8), over, None, at);
                     }
                 }
             }
             if !f.ptp && ratio > req.speed_fraction {
                 let level = if ratio > 1.0 { Level::Error } else { Level::Warning };
-                self.issues.report(IssueKind::JointSpeed, level, Some(ratio_joint as u8), req.speed_fraction - ratio, None, at);
+                self.issues.report(
+                    IssueKind::JointSpeed,
+                    level,
+                    Some(ratio_joint as u8),
+                    req.speed_fraction - ratio,
+                    None,
+                    at,
+                );
             }
         }
         // Clearances, in part coordinates.
@@ -331,9 +359,9 @@ impl<'a> Simulator<'a> {
         let (nozzle_clearance, nozzle_hit) =
             self.nozzle
                 .update(collider, &nozzle, moved_nozzle, motion.done, laying, motion.nodes, m);
-        let (mut arm, mut arm_hit) = self
-            .arm
-            .update(ARM_CAP, moved_arm, motion.done, 0, |cap| collider.arm_printed(&links, motion.done, cap));
+        let (mut arm, mut arm_hit) = self.arm.update(ARM_CAP, moved_arm, motion.done, 0, |cap| {
+            collider.arm_printed(&links, motion.done, cap)
+        });
         if let Some(l) = laying {
             let d = collider.arm_laying(&links, l, &nozzle.tip);
             if d < arm {

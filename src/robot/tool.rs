@@ -45,20 +45,31 @@ const MAX_TOOL_MM: f64 = 5_000.0;
 impl Tool {
     pub fn validate(&self) -> Result<()> {
         if !(self.length.is_finite() && self.length > 0.0 && self.length <= MAX_TOOL_MM) {
-            return bad(format!("tool.length must be in (0, {MAX_TOOL_MM}] mm, got {}", self.length));
+            return bad(format!(
+                "tool.length must be in (0, {MAX_TOOL_MM}] mm, got {}",
+                self.length
+            ));
         }
         if !(self.tilt_deg.is_finite() && self.tilt_deg.abs() <= 90.0) {
             return bad(format!("tool.tilt_deg must be within +-90 deg, got {}", self.tilt_deg));
         }
         if self.profile.len() < 2 {
-            return bad(format!("tool.profile needs at least 2 points, got {}", self.profile.len()));
+            return bad(format!(
+                "tool.profile needs at least 2 points, got {}",
+                self.profile.len()
+            ));
         }
         for (i, &[h, r]) in self.profile.iter().enumerate() {
-            if !(h.is_finite() && r.is_finite() && (0.0..=MAX_TOOL_MM).contains(&h) && (0.0..=MAX_TOOL_MM).contains(&r)) {
-                return bad(format!("tool.profile[{i}] = [{h}, {r}] must be finite, >= 0 and at most {MAX_TOOL_MM} mm"));
+            if !(h.is_finite() && r.is_finite() && (0.0..=MAX_TOOL_MM).contains(&h) && (0.0..=MAX_TOOL_MM).contains(&r))
+            {
+                return bad(format!(
+                    "tool.profile[{i}] = [{h}, {r}] must be finite, >= 0 and at most {MAX_TOOL_MM} mm"
+                ));
             }
             if i == 0 && h != 0.0 {
-                return bad(format!("tool.profile must start at the tip (distance 0), starts at {h}"));
+                return bad(format!(
+                    "tool.profile must start at the tip (distance 0), starts at {h}"
+                ));
             }
             if i > 0 && h <= self.profile[i - 1][0] {
                 return bad(format!("tool.profile distances must increase, point {i} is at {h} mm"));
@@ -79,7 +90,6 @@ impl Tool {
         let rot = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), self.tilt_deg.to_radians());
         Isometry3::from_parts(Translation3::from(rot * Vector3::new(0.0, 0.0, self.length)), rot)
     }
-
 }
 
 fn bad(message: String) -> Result<()> {
@@ -110,11 +120,41 @@ mod tests {
     #[test]
     fn bad_tools_name_the_field() {
         let cases: [(Tool, &str); 5] = [
-            (Tool { length: f64::NAN, ..Tool::default() }, "tool.length"),
-            (Tool { tilt_deg: 120.0, ..Tool::default() }, "tool.tilt_deg"),
-            (Tool { profile: vec![[0.0, 1.0], [0.0, 2.0]], ..Tool::default() }, "increase"),
-            (Tool { profile: vec![[1.0, 1.0], [5.0, 2.0]], ..Tool::default() }, "start at the tip"),
-            (Tool { free_tip: 100.0, ..Tool::default() }, "tool.free_tip"),
+            (
+                Tool {
+                    length: f64::NAN,
+                    ..Tool::default()
+                },
+                "tool.length",
+            ),
+            (
+                Tool {
+                    tilt_deg: 120.0,
+                    ..Tool::default()
+                },
+                "tool.tilt_deg",
+            ),
+            (
+                Tool {
+                    profile: vec![[0.0, 1.0], [0.0, 2.0]],
+                    ..Tool::default()
+                },
+                "increase",
+            ),
+            (
+                Tool {
+                    profile: vec![[1.0, 1.0], [5.0, 2.0]],
+                    ..Tool::default()
+                },
+                "start at the tip",
+            ),
+            (
+                Tool {
+                    free_tip: 100.0,
+                    ..Tool::default()
+                },
+                "tool.free_tip",
+            ),
         ];
         for (tool, field) in cases {
             let e = tool.validate().unwrap_err().to_string();

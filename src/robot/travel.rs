@@ -71,7 +71,9 @@ pub fn plan(lattice: &Lattice, path: &Path, poses: &[Isometry3<f64>], clearance:
             });
             if let Some(i) = strut {
                 let s = lattice.struts[i as usize];
-                top = top.max(lattice.nodes[s.a as usize].position.z).max(lattice.nodes[s.b as usize].position.z);
+                top = top
+                    .max(lattice.nodes[s.a as usize].position.z)
+                    .max(lattice.nodes[s.b as usize].position.z);
                 done = done.max(i + 1);
             }
             continue;

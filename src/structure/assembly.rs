@@ -62,7 +62,11 @@ impl Assembly {
         if input.fixed.len() != n {
             return invalid_arg!("{} fixed flags for {n} nodes", input.fixed.len());
         }
-        if let Some(i) = input.positions.iter().position(|p| !p.coords.iter().all(|v| v.is_finite())) {
+        if let Some(i) = input
+            .positions
+            .iter()
+            .position(|p| !p.coords.iter().all(|v| v.is_finite()))
+        {
             return invalid_arg!("node {i} has a non-finite position");
         }
         let mut rank = vec![None; n];
@@ -73,7 +77,7 @@ impl Assembly {
                 return invalid_arg!("strut {m} joins nodes {a} and {b}, but there are {n} nodes");
             }
             let length = (input.positions[b as usize] - input.positions[a as usize]).norm();
-            if !(length > 0.0) {
+            if length.is_nan() || length <= 0.0 {
                 return invalid_arg!("strut {m} from node {a} to node {b} has no length");
             }
             for v in [a, b] {
@@ -319,7 +323,10 @@ mod tests {
         let asm = Assembly::new(&input).unwrap();
         assert_eq!(asm.nodes, vec![3, 1, 2]);
         assert_eq!((asm.rank(0), asm.rank(2)), (None, Some(2)));
-        assert_eq!((0..=5).map(|m| asm.ranks_touched(m)).collect::<Vec<_>>(), vec![0, 1, 2, 3, 3, 3]);
+        assert_eq!(
+            (0..=5).map(|m| asm.ranks_touched(m)).collect::<Vec<_>>(),
+            vec![0, 1, 2, 3, 3, 3]
+        );
         // Each prefix's leading block equals the dense assembly of its members.
         let mut values = vec![0.0; asm.nnz()];
         let mut rhs = vec![0.0; 6 * asm.n_ranks()];
@@ -342,11 +349,17 @@ mod tests {
             assert!((got - &expected).norm() <= 1e-12 * expected.norm(), "prefix {}", m + 1);
         }
         // Loads: the total vertical load on free nodes plus the fixed node's share is the weight.
-        let total: f64 = members.iter().map(|&[a, b]| (positions[b as usize] - positions[a as usize]).norm()).sum();
-        let on_fixed: f64 = [0usize, 4].iter().map(|&m| {
-            let [a, b] = members[m];
-            (positions[b as usize] - positions[a as usize]).norm() / 2.0
-        }).sum();
+        let total: f64 = members
+            .iter()
+            .map(|&[a, b]| (positions[b as usize] - positions[a as usize]).norm())
+            .sum();
+        let on_fixed: f64 = [0usize, 4]
+            .iter()
+            .map(|&m| {
+                let [a, b] = members[m];
+                (positions[b as usize] - positions[a as usize]).norm() / 2.0
+            })
+            .sum();
         let free_z: f64 = (0..asm.n_ranks()).map(|r| rhs[6 * r + 2]).sum();
         assert!((free_z + 1e-4 * (total - on_fixed)).abs() < 1e-15);
     }

@@ -45,7 +45,10 @@ impl OrderOutcome {
         if !self.stable {
             return f64::INFINITY;
         }
-        self.worst.as_ref().and_then(|s| s.max_displacement).map_or(0.0, |p| p.value)
+        self.worst
+            .as_ref()
+            .and_then(|s| s.max_displacement)
+            .map_or(0.0, |p| p.value)
     }
 }
 
@@ -144,7 +147,9 @@ pub fn sibling_orders(graph: &CurveGraph, layers: &Layers, order: &Order) -> Vec
         for (i, &child) in branch.children.iter().enumerate() {
             let mut stack = vec![child];
             while let Some(s) = stack.pop() {
-                let Some(sub) = graph.branches.get(s as usize) else { continue };
+                let Some(sub) = graph.branches.get(s as usize) else {
+                    continue;
+                };
                 for &c in &sub.curves {
                     if let Some(o) = owner.get_mut(c as usize) {
                         *o = Some(i);
@@ -169,7 +174,10 @@ pub fn sibling_orders(graph: &CurveGraph, layers: &Layers, order: &Order) -> Vec
         }
         let mut interleaved = sequence.clone();
         interleaved.sort_by_key(|&c| level(c));
-        variants.push((format!("interleave the branches on branch {b} level by level"), interleaved));
+        variants.push((
+            format!("interleave the branches on branch {b} level by level"),
+            interleaved,
+        ));
         let mut blocks: Vec<usize> = Vec::new();
         for &c in &sequence {
             if !blocks.contains(&of(c)) {
@@ -197,7 +205,7 @@ pub fn sibling_orders(graph: &CurveGraph, layers: &Layers, order: &Order) -> Vec
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::dfs::{validate, validate_flagged};
+    use crate::dfs::{check, validate, OrderRules};
     use crate::lattice::{synthetic, LatticeOptions};
 
     fn options() -> LatticeOptions {
@@ -218,9 +226,9 @@ mod tests {
             let mut sorted = curves.clone();
             sorted.sort_unstable();
             assert_eq!(sorted, (0..graph.n_curves as u32).collect::<Vec<_>>());
-            // Criteria 2, with jumps where the order leaves a branch (as LFS has them).
+            // Criteria 2 (printable), whatever jumps the order makes between branches.
             let o = Order::new(&graph, &layers, curves.clone()).unwrap();
-            validate_flagged(&graph, &o.curves, &o.jumps).unwrap();
+            check(&graph, &o.curves, OrderRules::Printable).unwrap();
         }
         let swapped = &candidates[0].1;
         // One sibling after the other still jumps only where it must (Criteria 1).
@@ -247,7 +255,11 @@ mod tests {
         let search = suggest_sibling_order(&graph, &layers, &order, &mut build, &so, &Monitor::none()).unwrap();
         assert_eq!(search.current.worst_deflection(), outcomes[0].worst_deflection());
         assert_eq!(search.candidates.len(), 2);
-        let best = search.candidates.iter().map(OrderOutcome::worst_deflection).fold(f64::INFINITY, f64::min);
+        let best = search
+            .candidates
+            .iter()
+            .map(OrderOutcome::worst_deflection)
+            .fold(f64::INFINITY, f64::min);
         match &search.suggestion {
             Some(s) => {
                 let gain = s.gain.unwrap();

@@ -71,7 +71,12 @@ impl Beam {
         // Bending: (deflection, rotation) dofs and the sign of the rotation = slope relation:
         // theta_z = dv/dx in the x-y plane, theta_y = -dw/dx in the x-z plane.
         for (v, r, i, sign) in [(1, 5, s.iz, 1.0), (2, 4, s.iy, -1.0)] {
-            let (k12, k6, k4, k2) = (12.0 * e * i / l.powi(3), 6.0 * e * i / l.powi(2), 4.0 * e * i / l, 2.0 * e * i / l);
+            let (k12, k6, k4, k2) = (
+                12.0 * e * i / l.powi(3),
+                6.0 * e * i / l.powi(2),
+                4.0 * e * i / l,
+                2.0 * e * i / l,
+            );
             let (v2, r2) = (v + 6, r + 6);
             pair(v, v, k12);
             pair(v2, v2, k12);
@@ -188,7 +193,10 @@ mod tests {
                     u.fixed_rows_mut::<3>(9).copy_from(&theta);
                     u.fixed_rows_mut::<3>(6).copy_from(&theta.cross(&axis));
                 }
-                assert!((k * u).norm() <= 1e-12 * k.norm() * u.norm(), "axis {axis:?} motion {i}");
+                assert!(
+                    (k * u).norm() <= 1e-12 * k.norm() * u.norm(),
+                    "axis {axis:?} motion {i}"
+                );
             }
         }
     }

@@ -92,10 +92,9 @@ impl Material {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct StructureOptions {
+    /// The struts' section is solid and circular, of the lattice's `strut_diameter` (read from the
+    /// lattice analysed, not set twice).
     pub material: Material,
-    /// Diameter of the extruded strut (mm), a solid circular section. 2 mm as the G-code export's
-    /// `strut_diameter` (FrameFab models 1.5 mm).
-    pub strut_diameter: f64,
     /// Largest node displacement a state may have (mm): pb-construction's `TRANS_TOL` of 1.5 mm
     /// (FrameFab uses 2 mm, conmech 1 mm).
     pub tolerance: f64,
@@ -112,7 +111,6 @@ impl Default for StructureOptions {
     fn default() -> Self {
         StructureOptions {
             material: Material::Pla,
-            strut_diameter: 2.0,
             tolerance: 1.5,
             gravity: [0.0, 0.0, -9.81],
             nozzle_force: None,
@@ -127,11 +125,6 @@ impl StructureOptions {
         if let Material::Custom(p) = &self.material {
             p.validate("material.custom.")?;
         }
-        require_positive("strut_diameter", self.strut_diameter)?;
-        // Struts are 10-80 mm long: a section of more than 50 mm is no strut.
-        if self.strut_diameter > 50.0 {
-            return invalid_arg!("strut_diameter must be at most 50 mm, got {}", self.strut_diameter);
-        }
         require_positive("tolerance", self.tolerance)?;
         if self.tolerance > 1000.0 {
             return invalid_arg!("tolerance must be at most 1000 mm, got {}", self.tolerance);
@@ -143,10 +136,10 @@ impl StructureOptions {
         Ok(())
     }
 
-    /// The self-weight of a strut per length (N/mm): rho A g.
-    pub fn strut_weight(&self) -> Vector3<f64> {
+    /// The self-weight per length (N/mm) of a strut of `diameter` mm: rho A g.
+    pub fn strut_weight(&self, diameter: f64) -> Vector3<f64> {
         let rho_per_mm3 = self.material.properties().density * 1e-9;
-        let area = std::f64::consts::PI * self.strut_diameter.powi(2) / 4.0;
+        let area = std::f64::consts::PI * diameter.powi(2) / 4.0;
         Vector3::from(self.gravity) * (rho_per_mm3 * area)
     }
 }
@@ -179,9 +172,10 @@ mod tests {
     #[test]
     fn json_takes_presets_custom_constants_and_refuses_unknown_fields() {
         let o: StructureOptions = serde_json::from_str(r#"{"material": "abs", "tolerance": 2}"#).unwrap();
-        assert_eq!((o.material, o.tolerance, o.strut_diameter), (Material::Abs, 2.0, 2.0));
+        assert_eq!((o.material, o.tolerance), (Material::Abs, 2.0));
         let o: StructureOptions =
-            serde_json::from_str(r#"{"material": {"custom": {"young_modulus": 3000, "shear_modulus": 1100}}}"#).unwrap();
+            serde_json::from_str(r#"{"material": {"custom": {"young_modulus": 3000, "shear_modulus": 1100}}}"#)
+                .unwrap();
         let p = o.material.properties();
         assert_eq!((p.young_modulus, p.shear_modulus, p.density), (3000.0, 1100.0, 1210.0));
         o.validate().unwrap();
@@ -194,28 +188,69 @@ mod tests {
     #[test]
     fn strut_weight_is_rho_a_g() {
         // PLA, 2 mm: 1210e-9 kg/mm^3 * pi mm^2 * 9.81 m/s^2 = 3.729e-5 N/mm.
-        let w = StructureOptions::default().strut_weight();
+        let w = StructureOptions::default().strut_weight(2.0);
         assert!((w.z + 1210e-9 * std::f64::consts::PI * 9.81).abs() < 1e-18 && w.x == 0.0 && w.y == 0.0);
     }
 
     #[test]
     fn bad_values_are_refused_naming_the_field() {
-        let custom = |young_modulus, shear_modulus, density| Material::Custom(Properties {
-            young_modulus,
-            shear_modulus,
-            density,
-        });
+        let custom = |young_modulus, shear_modulus, density| {
+            Material::Custom(Properties {
+                young_modulus,
+                shear_modulus,
+                density,
+            })
+        };
         let cases = [
-            (StructureOptions { strut_diameter: f64::NAN, ..Default::default() }, "strut_diameter"),
-            (StructureOptions { strut_diameter: 0.0, ..Default::default() }, "strut_diameter"),
-            (StructureOptions { strut_diameter: 2000.0, ..Default::default() }, "strut_diameter"),
-            (StructureOptions { tolerance: -1.0, ..Default::default() }, "tolerance"),
-            (StructureOptions { gravity: [0.0, 0.0, f64::INFINITY], ..Default::default() }, "gravity"),
-            (StructureOptions { gravity: [0.0, 0.0, -9810.0], ..Default::default() }, "gravity"),
-            (StructureOptions { nozzle_force: Some([f64::NAN, 0.0, 0.0]), ..Default::default() }, "nozzle_force"),
-            (StructureOptions { material: custom(3.457e9, 1.294e9, 1210.0), ..Default::default() }, "young_modulus"),
-            (StructureOptions { material: custom(3457.0, 3457.0, 1210.0), ..Default::default() }, "shear_modulus"),
-            (StructureOptions { material: custom(3457.0, 1294.0, 0.0), ..Default::default() }, "density"),
+            (
+                StructureOptions {
+                    tolerance: -1.0,
+                    ..Default::default()
+                },
+                "tolerance",
+            ),
+            (
+                StructureOptions {
+                    gravity: [0.0, 0.0, f64::INFINITY],
+                    ..Default::default()
+                },
+                "gravity",
+            ),
+            (
+                StructureOptions {
+                    gravity: [0.0, 0.0, -9810.0],
+                    ..Default::default()
+                },
+                "gravity",
+            ),
+            (
+                StructureOptions {
+                    nozzle_force: Some([f64::NAN, 0.0, 0.0]),
+                    ..Default::default()
+                },
+                "nozzle_force",
+            ),
+            (
+                StructureOptions {
+                    material: custom(3.457e9, 1.294e9, 1210.0),
+                    ..Default::default()
+                },
+                "young_modulus",
+            ),
+            (
+                StructureOptions {
+                    material: custom(3457.0, 3457.0, 1210.0),
+                    ..Default::default()
+                },
+                "shear_modulus",
+            ),
+            (
+                StructureOptions {
+                    material: custom(3457.0, 1294.0, 0.0),
+                    ..Default::default()
+                },
+                "density",
+            ),
         ];
         for (o, field) in cases {
             match o.validate() {
@@ -223,8 +258,12 @@ mod tests {
                 other => panic!("{o:?} gave {other:?}"),
             }
         }
-        StructureOptions { gravity: [0.0; 3], nozzle_force: Some([0.0, 0.0, -0.5]), ..Default::default() }
-            .validate()
-            .unwrap();
+        StructureOptions {
+            gravity: [0.0; 3],
+            nozzle_force: Some([0.0, 0.0, -0.5]),
+            ..Default::default()
+        }
+        .validate()
+        .unwrap();
     }
 }

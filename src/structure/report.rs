@@ -52,11 +52,18 @@ impl StructureReport {
         let start = Instant::now();
         let analysis = Analysis::new(lattice, options)?;
         let (states, stats) = analysis.states(monitor)?;
-        Ok(Self::from_states(lattice, options.tolerance, states, stats, start.elapsed().as_secs_f64()))
+        Ok(Self::from_states(
+            lattice,
+            options.tolerance,
+            states,
+            stats,
+            start.elapsed().as_secs_f64(),
+        ))
     }
 
     fn from_states(lattice: &Lattice, tolerance: f64, states: Vec<State>, stats: SolveStats, seconds: f64) -> Self {
-        let passes = |s: &State| s.verdict == Verdict::Stable && s.max_displacement.is_none_or(|p| p.value <= tolerance);
+        let passes =
+            |s: &State| s.verdict == Verdict::Stable && s.max_displacement.is_none_or(|p| p.value <= tolerance);
         let mut layers: Vec<LayerReport> = Vec::new();
         for s in &states {
             if layers.last().is_none_or(|l| l.layer != s.layer) {
@@ -107,7 +114,9 @@ impl StructureReport {
     /// singular stiffness: the figure orders are compared by.
     pub fn worst_deflection(&self) -> f64 {
         if self.unstable.is_empty() {
-            self.worst_state().and_then(|s| s.max_displacement).map_or(0.0, |p| p.value)
+            self.worst_state()
+                .and_then(|s| s.max_displacement)
+                .map_or(0.0, |p| p.value)
         } else {
             f64::INFINITY
         }
@@ -156,12 +165,24 @@ mod tests {
         assert!(report.unstable.is_empty());
         // The layer table carries each state's peak and path; the worst list is sorted.
         for (layer, s) in report.layers.iter().zip(&report.states) {
-            assert_eq!((layer.layer, layer.curve, layer.max_displacement), (s.layer, s.curve, s.max_displacement));
+            assert_eq!(
+                (layer.layer, layer.curve, layer.max_displacement),
+                (s.layer, s.curve, s.max_displacement)
+            );
         }
-        let values: Vec<f64> = report.worst.iter().map(|&i| report.states[i].max_displacement.unwrap().value).collect();
+        let values: Vec<f64> = report
+            .worst
+            .iter()
+            .map(|&i| report.states[i].max_displacement.unwrap().value)
+            .collect();
         assert_eq!(values.len(), WORST_STATES);
         assert!(values.windows(2).all(|w| w[0] >= w[1]));
-        let all_max = report.states.iter().filter_map(|s| s.max_displacement).map(|p| p.value).fold(0.0, f64::max);
+        let all_max = report
+            .states
+            .iter()
+            .filter_map(|s| s.max_displacement)
+            .map(|p| p.value)
+            .fold(0.0, f64::max);
         assert_eq!(report.worst_deflection(), all_max);
         assert!(report.pass, "a 40 mm PLA tube stands: {all_max} mm");
         // A tolerance just below the worst deflection fails the worst layer and any layer above it.

@@ -19,13 +19,13 @@
 use super::assembly::{Assembly, DOF_NAMES};
 use crate::error::{Error, Result};
 use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::cholesky::llt::factor::LltError;
 use faer::perm::Perm;
+use faer::sparse::linalg::amd;
 use faer::sparse::linalg::cholesky::supernodal::SupernodalLltRef;
 use faer::sparse::linalg::cholesky::{
     factorize_symbolic_cholesky, LltRef, SymbolicCholesky, SymbolicCholeskyRaw, SymmetricOrdering,
 };
-use faer::linalg::cholesky::llt::factor::LltError;
-use faer::sparse::linalg::amd;
 use faer::sparse::{SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Conj, MatMut, Par, Side};
 use serde::Serialize;
@@ -44,8 +44,14 @@ pub fn node_order(asm: &Assembly) -> Result<Vec<u32>> {
     let (mut fwd, mut inv) = (vec![0usize; n], vec![0usize; n]);
     let scratch = amd::order_scratch::<usize>(n, row_idx.len());
     let mut buffer = MemBuffer::try_new(scratch).map_err(|_| out_of_memory("the ordering"))?;
-    amd::order(&mut fwd, &mut inv, graph, Default::default(), MemStack::new(&mut buffer))
-        .map_err(|e| Error::SolverFailed(format!("AMD ordering of the structure failed: {e:?}")))?;
+    amd::order(
+        &mut fwd,
+        &mut inv,
+        graph,
+        Default::default(),
+        MemStack::new(&mut buffer),
+    )
+    .map_err(|e| Error::SolverFailed(format!("AMD ordering of the structure failed: {e:?}")))?;
     Ok(fwd.into_iter().map(|r| r as u32).collect())
 }
 
@@ -174,7 +180,11 @@ impl<'a> StateSolver<'a> {
         for &r in order {
             match seen.get_mut(r as usize) {
                 Some(s) if !*s => *s = true,
-                _ => return Err(Error::InvalidArgument(format!("node order repeats or exceeds rank {r}"))),
+                _ => {
+                    return Err(Error::InvalidArgument(format!(
+                        "node order repeats or exceeds rank {r}"
+                    )))
+                }
             }
         }
         if order.len() != asm.n_ranks() {
@@ -228,7 +238,9 @@ impl<'a> StateSolver<'a> {
         for &(r, load) in q.loads {
             let r = r as usize;
             if r >= q.ranks || !load.iter().all(|v| v.is_finite()) {
-                return Err(Error::InvalidArgument(format!("load {load:?} on rank {r}, outside the state")));
+                return Err(Error::InvalidArgument(format!(
+                    "load {load:?} on rank {r}, outside the state"
+                )));
             }
             b[6 * r..6 * r + 6].iter_mut().zip(load).for_each(|(x, l)| *x += l);
         }
@@ -253,11 +265,11 @@ impl<'a> StateSolver<'a> {
         let start = Instant::now();
         asm.leading_values(q.ranks, &self.values, &mut self.leading);
         for r in (0..q.ranks).filter(|&r| q.decoupled[r]) {
-            for c in 6 * r..6 * r + 6 {
+            for (c, bc) in b.iter_mut().enumerate().skip(6 * r).take(6) {
                 let col = &mut self.leading[analysis.col_ptr[c]..analysis.col_ptr[c + 1]];
                 col.iter_mut().for_each(|v| *v = 0.0);
                 col[0] = 1.0;
-                b[c] = 0.0;
+                *bc = 0.0;
             }
         }
         self.stats.values_s += start.elapsed().as_secs_f64();
@@ -306,10 +318,17 @@ impl<'a> StateSolver<'a> {
 
         let start = Instant::now();
         let mut u = b.clone();
-        solve_in_place(&LltRef::new(symbolic, &self.factor), symbolic, &mut u, &mut analysis.scratch);
+        solve_in_place(
+            &LltRef::new(symbolic, &self.factor),
+            symbolic,
+            &mut u,
+            &mut analysis.scratch,
+        );
         self.stats.solve_s += start.elapsed().as_secs_f64();
         if let Some(i) = u.iter().position(|v| !v.is_finite()) {
-            return Err(Error::SolverFailed(format!("the structure's solve gave a non-finite value at dof {i}")));
+            return Err(Error::SolverFailed(format!(
+                "the structure's solve gave a non-finite value at dof {i}"
+            )));
         }
         let compliance = b.iter().zip(&u).map(|(f, x)| f * x).sum();
         Ok(Outcome::Solved(Solved { u, compliance }))
@@ -390,7 +409,12 @@ fn weakest_pivot(symbolic: &SymbolicCholesky<usize>, l: &[f64], diagonal: impl F
     weakest
 }
 
-fn solve_in_place(llt: &LltRef<'_, usize, f64>, symbolic: &SymbolicCholesky<usize>, x: &mut [f64], scratch: &mut MemBuffer) {
+fn solve_in_place(
+    llt: &LltRef<'_, usize, f64>,
+    symbolic: &SymbolicCholesky<usize>,
+    x: &mut [f64],
+    scratch: &mut MemBuffer,
+) {
     let n = symbolic.nrows();
     llt.solve_in_place_with_conj(
         Conj::No,
@@ -478,7 +502,10 @@ mod tests {
     }
 
     fn small(v: f64, scale: f64, what: &str) {
-        assert!(v.abs() <= 1e-9 * scale.abs(), "{what}: {v} should vanish next to {scale}");
+        assert!(
+            v.abs() <= 1e-9 * scale.abs(),
+            "{what}: {v} should vanish next to {scale}"
+        );
     }
 
     #[test]
@@ -489,7 +516,14 @@ mod tests {
         for n in [1, 3, 8] {
             // Along x, load down: w(x) = P x^2 (3L - x) / 6EI, theta_y = -w' = P x (2L - x) / 2EI.
             let (pos, fixed, members) = chain(Point3::origin(), Vector3::x() * l, n);
-            let u = solve(&pos, &fixed, &members, beam(s), Vector3::zeros(), &[(n as u32, [0.0, 0.0, -p, 0.0, 0.0, 0.0])]);
+            let u = solve(
+                &pos,
+                &fixed,
+                &members,
+                beam(s),
+                Vector3::zeros(),
+                &[(n as u32, [0.0, 0.0, -p, 0.0, 0.0, 0.0])],
+            );
             for (i, ui) in u.iter().enumerate().skip(1) {
                 let x = pos[i].x;
                 close(-ui[2], p * x * x * (3.0 * l - x) / (6.0 * ei), "w(x)");
@@ -503,7 +537,14 @@ mod tests {
         }
         // Vertical, pushed sideways in y: the frame of a vertical strut.
         let (pos, fixed, members) = chain(Point3::new(5.0, 5.0, 0.0), Vector3::z() * l, 4);
-        let u = solve(&pos, &fixed, &members, beam(s), Vector3::zeros(), &[(4, [0.0, p, 0.0, 0.0, 0.0, 0.0])]);
+        let u = solve(
+            &pos,
+            &fixed,
+            &members,
+            beam(s),
+            Vector3::zeros(),
+            &[(4, [0.0, p, 0.0, 0.0, 0.0, 0.0])],
+        );
         close(u[4][1], p * l.powi(3) / (3.0 * ei), "vertical cantilever tip");
         close(-u[4][3], p * l * l / (2.0 * ei), "vertical cantilever rotation about x");
     }
@@ -528,15 +569,25 @@ mod tests {
                 let stretch = x * (2.0 * l - x) / (2.0 * ea);
                 let want = w_transverse * bend + axis * (w_axial * stretch);
                 let got = Vector3::new(ui[0], ui[1], ui[2]);
-                assert!((got - want).norm() <= 1e-6 * want.norm(), "node {i} of {n}: {got:?} vs {want:?}");
+                assert!(
+                    (got - want).norm() <= 1e-6 * want.norm(),
+                    "node {i} of {n}: {got:?} vs {want:?}"
+                );
                 // Rotation: w x (3L^2 - 3Lx + x^2) / 6EI about axis x w_transverse.
                 let slope = x * (3.0 * l * l - 3.0 * l * x + x * x) / (6.0 * ei);
                 let want_r = axis.cross(&w_transverse) * slope;
                 let got_r = Vector3::new(ui[3], ui[4], ui[5]);
-                assert!((got_r - want_r).norm() <= 1e-6 * want_r.norm(), "rotation at node {i} of {n}");
+                assert!(
+                    (got_r - want_r).norm() <= 1e-6 * want_r.norm(),
+                    "rotation at node {i} of {n}"
+                );
             }
             let tip = Vector3::new(u[n][0], u[n][1], u[n][2]);
-            close(tip.dot(&w_transverse.normalize()), w_transverse.norm() * l.powi(4) / (8.0 * ei), "w L^4 / 8EI");
+            close(
+                tip.dot(&w_transverse.normalize()),
+                w_transverse.norm() * l.powi(4) / (8.0 * ei),
+                "w L^4 / 8EI",
+            );
         }
     }
 
@@ -555,7 +606,10 @@ mod tests {
             for (i, ui) in u.iter().enumerate().skip(1) {
                 let r = Vector3::new(ui[3], ui[4], ui[5]);
                 close(r.dot(&axis), t * l * i as f64 / (n as f64 * gj), "T x / GJ");
-                assert!((r - axis * r.dot(&axis)).norm() <= 1e-9 * r.norm(), "twist only about the axis");
+                assert!(
+                    (r - axis * r.dot(&axis)).norm() <= 1e-9 * r.norm(),
+                    "twist only about the axis"
+                );
                 small(Vector3::new(ui[0], ui[1], ui[2]).norm(), r.norm() * l, "no translation");
             }
         }
@@ -600,7 +654,14 @@ mod tests {
                 members.push([prev, to]);
             }
             let fixed: Vec<bool> = positions.iter().map(|p| p.z == 0.0).collect();
-            let u = solve(&positions, &fixed, &members, beam(section), Vector3::zeros(), &[(1, [load, 0.0, 0.0, 0.0, 0.0, 0.0])]);
+            let u = solve(
+                &positions,
+                &fixed,
+                &members,
+                beam(section),
+                Vector3::zeros(),
+                &[(1, [load, 0.0, 0.0, 0.0, 0.0, 0.0])],
+            );
             let k = h / span;
             let sway = load * h.powi(3) * (2.0 + 3.0 * k) / (12.0 * ei * (1.0 + 6.0 * k));
             close(u[1][0], sway, "sway at B");
@@ -633,7 +694,14 @@ mod tests {
         }
         let fixed = [false, true, true, true];
         let members = [[1, 0], [2, 0], [3, 0]];
-        let u = solve(&positions, &fixed, &members, beam(s), Vector3::zeros(), &[(0, [0.0, 0.0, -p, 0.0, 0.0, 0.0])]);
+        let u = solve(
+            &positions,
+            &fixed,
+            &members,
+            beam(s),
+            Vector3::zeros(),
+            &[(0, [0.0, 0.0, -p, 0.0, 0.0, 0.0])],
+        );
         let axial = E * s.area / l * phi.cos().powi(2);
         let bending = 12.0 * E * s.iy / l.powi(3) * phi.sin().powi(2);
         close(-u[0][2], p / (3.0 * (axial + bending)), "apex drop");

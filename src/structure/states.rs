@@ -115,9 +115,9 @@ impl<'a> Analysis<'a> {
             beam: Beam {
                 young_modulus: properties.young_modulus,
                 shear_modulus: properties.shear_modulus,
-                section: Section::circular(options.strut_diameter),
+                section: Section::circular(lattice.options.strut_diameter),
             },
-            weight: options.strut_weight(),
+            weight: options.strut_weight(lattice.options.strut_diameter),
         };
         let asm = Assembly::new(&input)?;
         let order = node_order(&asm)?;
@@ -144,9 +144,11 @@ impl<'a> Analysis<'a> {
                     Some(s) => s,
                     None => sparse.insert(StateSolver::new(&self.asm, &self.order)?),
                 };
-                self.solve_state(&mut |q| solver.solve(q), struts, layer, layer_end, ranks)?.0
+                self.solve_state(&mut |q| solver.solve(q), struts, layer, layer_end, ranks)?
+                    .0
             } else {
-                self.solve_state(&mut |q| sweep.solve(q), struts, layer, layer_end, ranks)?.0
+                self.solve_state(&mut |q| sweep.solve(q), struts, layer, layer_end, ranks)?
+                    .0
             };
             states.push(state);
             monitor.checkpoint(i + 1, ends.len())?;
@@ -168,7 +170,11 @@ impl<'a> Analysis<'a> {
             .windows(2)
             .filter(|w| w[0].curve != w[1].curve)
             .count();
-        let layer_end = self.lattice.struts.get(struts).is_none_or(|next| next.curve != self.lattice.struts[struts - 1].curve);
+        let layer_end = self
+            .lattice
+            .struts
+            .get(struts)
+            .is_none_or(|next| next.curve != self.lattice.struts[struts - 1].curve);
         let mut solver = StateSolver::new(&self.asm, &self.order)?;
         let ranks = self.asm.ranks_touched(struts);
         let (state, u) = self.solve_state(&mut |q| solver.solve(q), struts, layer, layer_end, ranks)?;
@@ -306,7 +312,10 @@ mod tests {
         for s in &by_layer {
             let same = &by_strut[s.struts - 1];
             assert!(same.layer_end);
-            let (a, b) = (s.max_displacement.unwrap_or(Peak { value: 0.0, node: 0 }), same.max_displacement.unwrap_or(Peak { value: 0.0, node: 0 }));
+            let (a, b) = (
+                s.max_displacement.unwrap_or(Peak { value: 0.0, node: 0 }),
+                same.max_displacement.unwrap_or(Peak { value: 0.0, node: 0 }),
+            );
             assert_eq!(a.node, b.node);
             assert!((a.value - b.value).abs() <= 1e-9 * a.value.abs().max(1e-300));
         }
@@ -337,7 +346,10 @@ mod tests {
             nozzle_force: Some([1.0, 0.0, 0.0]),
             ..options
         };
-        let (_, u2) = Analysis::new(&l, &double).unwrap().displacements(states[3].struts).unwrap();
+        let (_, u2) = Analysis::new(&l, &double)
+            .unwrap()
+            .displacements(states[3].struts)
+            .unwrap();
         for (a, b) in u.iter().zip(&u2) {
             for d in 0..6 {
                 assert!((2.0 * a[d] - b[d]).abs() <= 1e-9 * b[d].abs().max(1e-12));
@@ -377,7 +389,10 @@ mod tests {
             }
         );
         // The supported lattice is solved as without the floating strut; no NaN anywhere.
-        let (a, b) = (last.max_displacement.unwrap(), before.last().unwrap().max_displacement.unwrap());
+        let (a, b) = (
+            last.max_displacement.unwrap(),
+            before.last().unwrap().max_displacement.unwrap(),
+        );
         assert_eq!(a.node, b.node);
         assert!((a.value - b.value).abs() <= 1e-12 * b.value);
         assert!(last.compliance.unwrap().is_finite());

@@ -103,7 +103,11 @@ impl<'a> Sweep<'a> {
     /// Solves the state `q` (`q.ranks` must be the ranks its members touch), later than the last.
     pub fn solve(&mut self, q: &StateQuery) -> Result<Outcome> {
         let asm = self.asm;
-        if self.broken || q.members < self.added || q.members > asm.n_members() || q.ranks != asm.ranks_touched(q.members) {
+        if self.broken
+            || q.members < self.added
+            || q.members > asm.n_members()
+            || q.ranks != asm.ranks_touched(q.members)
+        {
             return Err(Error::InvalidArgument(format!(
                 "the sweep cannot solve the state of {} members over {} ranks after {} members",
                 q.members, q.ranks, self.added
@@ -125,7 +129,11 @@ impl<'a> Sweep<'a> {
             .copied()
             .filter(|&r| self.last_touch[r as usize] < q.members && Some(r) != newest && !q.decoupled[r as usize])
             .collect();
-        let eliminated = if settled.is_empty() { Ok(()) } else { self.eliminate(&settled) };
+        let eliminated = if settled.is_empty() {
+            Ok(())
+        } else {
+            self.eliminate(&settled)
+        };
         self.stats.numeric_s += start.elapsed().as_secs_f64();
         if let Err((rank, dof)) = eliminated {
             self.broken = true;
@@ -256,11 +264,18 @@ impl<'a> Sweep<'a> {
         for &(r, load) in q.loads {
             let p = self.place.get(r as usize).copied().unwrap_or(NONE);
             if p == NONE || !load.iter().all(|v| v.is_finite()) {
-                return Err(Error::InvalidArgument(format!("load {load:?} on rank {r}, outside the front")));
+                return Err(Error::InvalidArgument(format!(
+                    "load {load:?} on rank {r}, outside the front"
+                )));
             }
-            b[6 * p as usize..6 * p as usize + 6].iter_mut().zip(load).for_each(|(x, l)| *x += l);
+            b[6 * p as usize..6 * p as usize + 6]
+                .iter_mut()
+                .zip(load)
+                .for_each(|(x, l)| *x += l);
         }
-        let held: Vec<usize> = (0..self.front.len()).filter(|&i| q.decoupled[self.front[i] as usize]).collect();
+        let held: Vec<usize> = (0..self.front.len())
+            .filter(|&i| q.decoupled[self.front[i] as usize])
+            .collect();
         for &i in &held {
             for d in 6 * i..6 * i + 6 {
                 for k in 0..n {
@@ -316,13 +331,18 @@ impl<'a> Sweep<'a> {
         let dofs = 6 * q.ranks;
         let u = self.u[..dofs].to_vec();
         // f . u: the running loads of every printed rank plus the point loads (none on held ranks).
-        let mut compliance: f64 = (0..dofs).filter(|&d| !q.decoupled[d / 6]).map(|d| self.loads[d] * u[d]).sum();
+        let mut compliance: f64 = (0..dofs)
+            .filter(|&d| !q.decoupled[d / 6])
+            .map(|d| self.loads[d] * u[d])
+            .sum();
         for &(r, load) in q.loads {
             compliance += (0..6).map(|d| load[d] * u[6 * r as usize + d]).sum::<f64>();
         }
         self.stats.solve_s += start.elapsed().as_secs_f64();
         if let Some(i) = u.iter().position(|v| !v.is_finite()) {
-            return Err(Error::SolverFailed(format!("the sweep's solve gave a non-finite value at dof {i}")));
+            return Err(Error::SolverFailed(format!(
+                "the sweep's solve gave a non-finite value at dof {i}"
+            )));
         }
         Ok(Outcome::Solved(Solved { u, compliance }))
     }
@@ -355,9 +375,13 @@ fn column(v: &mut [f64]) -> MatMut<'_, f64> {
 fn factor(a: &mut Mat<f64>, scale: impl Fn(usize) -> f64) -> std::result::Result<f64, usize> {
     let n = a.nrows();
     let mut buffer = MemBuffer::new(cholesky_in_place_scratch::<f64>(n, Par::Seq, Default::default()));
-    if let Err(LltError::NonPositivePivot { index }) =
-        cholesky_in_place(a.as_mut(), Default::default(), Par::Seq, MemStack::new(&mut buffer), Default::default())
-    {
+    if let Err(LltError::NonPositivePivot { index }) = cholesky_in_place(
+        a.as_mut(),
+        Default::default(),
+        Par::Seq,
+        MemStack::new(&mut buffer),
+        Default::default(),
+    ) {
         return Err(index);
     }
     let mut smallest = 1.0f64;
@@ -455,7 +479,11 @@ mod tests {
             agree(&asm, &layer_ends[1..], [0.0, 0.0, -0.2, 0.0, 0.0, 0.0]);
             // Strut by strut over the first layers above the plate (and the first joint, for DFS).
             let first = layer_ends[0] + 1;
-            agree(&asm, &(first..layer_ends[4]).collect::<Vec<_>>(), [0.1, 0.0, 0.0, 0.0, 0.0, 0.0]);
+            agree(
+                &asm,
+                &(first..layer_ends[4]).collect::<Vec<_>>(),
+                [0.1, 0.0, 0.0, 0.0, 0.0, 0.0],
+            );
         }
     }
 
