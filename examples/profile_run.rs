@@ -52,6 +52,7 @@ fn main() -> Res<()> {
         path: &r.path,
         layers: Some(&r.layers),
         graph: Some(&r.graph),
+        simulation: r.robot.as_ref(),
     };
     for &format in ExportFormat::ALL {
         table.sized(format.title(), || {

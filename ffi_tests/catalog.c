@@ -353,6 +353,29 @@ static void stage_cases(const chain *c) {
     CASE("path: NULL lattice", APPG_STATUS_NULL_ARGUMENT, "`lattice` is NULL",
          appg_path_build(NULL, c->graph, c->adjusted, &pao, NULL, &p, &err));
 
+    appg_simulation *sim = NULL;
+    CASE("robot: a nozzle of negative length", APPG_STATUS_INVALID_ARGUMENT, "tool.length",
+         appg_robot_simulate(c->lattice, c->path, "{\"tool\": {\"length\": -100}}", NULL, &sim, &err));
+    CASE("robot: an arm given in part", APPG_STATUS_INVALID_ARGUMENT, "missing field",
+         appg_robot_simulate(c->lattice, c->path, "{\"arm\": {\"name\": \"my_arm\", \"a1\": 25}}", NULL, &sim, &err));
+    CASE("robot: a misspelt option", APPG_STATUS_INVALID_ARGUMENT, "unknown field `free_rotaton`",
+         appg_robot_simulate(c->lattice, c->path, "{\"free_rotaton\": false}", NULL, &sim, &err));
+    CASE("robot: a joint speed share above 1", APPG_STATUS_INVALID_ARGUMENT, "margins.speed_fraction",
+         appg_robot_simulate(c->lattice, c->path, "{\"margins\": {\"speed_fraction\": 3}}", NULL, &sim, &err));
+    appg_lattice_options again = appg_lattice_options_default();
+    appg_lattice *other = NULL;
+    OK(appg_lattice_build(NULL, c->adjusted, c->graph, c->order, &again, NULL, &other, &err));
+    CASE("robot: a path sequenced from another lattice", APPG_STATUS_INVALID_ARGUMENT,
+         "the path was not sequenced from this lattice", appg_robot_simulate(other, c->path, NULL, NULL, &sim, &err));
+    appg_lattice_free(other);
+    appg_structure *st = NULL;
+    CASE("structure: a zero tolerance", APPG_STATUS_INVALID_ARGUMENT, "tolerance",
+         appg_structure_analyse(c->lattice, "{\"tolerance\": 0}", NULL, &st, &err));
+    CASE("structure: a shear modulus beyond E/2", APPG_STATUS_INVALID_ARGUMENT, "shear_modulus",
+         appg_structure_analyse(c->lattice, "{\"material\": {\"custom\": {\"young_modulus\": 3000, \"shear_modulus\": 2000}}}", NULL, &st, &err));
+    CASE("structure: options that are no object", APPG_STATUS_INVALID_ARGUMENT, "structure options",
+         appg_structure_analyse(c->lattice, "1.5", NULL, &st, &err));
+
     appg_export *x = NULL;
     CASE("export: unknown format", APPG_STATUS_INVALID_ARGUMENT, "format 9 is not an export format", appg_path_export(c->path, 9, NULL, &x, &err));
     double small[8];
@@ -427,11 +450,13 @@ int main(int argc, char **argv) {
     appg_path_free(NULL);
     appg_cancel_token_free(NULL);
     appg_export_free(NULL);
+    appg_simulation_free(NULL);
+    appg_structure_free(NULL);
     appg_error_free(NULL);
     CHECK(appg_test_panic(NULL) == APPG_STATUS_PANIC);
     fprintf(doc, "\nEvery `appg_*_free(NULL)` is a no-op (checked for all %d handle types and the error object); freeing a\n"
                  "handle twice is undefined. A NULL `err` is allowed everywhere: the status is still returned.\n",
-            11);
+            13);
     CHECK(fclose(doc) == 0);
     for (int i = 0; i < n_cases; i++) free(messages[i]);
     CHECK(n_cases >= 30);

@@ -125,6 +125,35 @@ int main(void) {
     SIZE(len, appg_path_visit_axes(NULL, NULL, 0, &len, &err));
     SIZE(len, appg_path_visits(NULL, NULL, 0, &len, NULL, 0, &len2, &err));
     SIZE(len, appg_path_report_json(NULL, NULL, 0, &len, &err));
+    SIZE(len, appg_path_checks_json(NULL, NULL, 0, &len, &err));
+
+    appg_simulation *sim = NULL;
+    HANDLE(appg_simulation, sim, appg_robot_simulate(NULL, NULL, NULL, NULL, &sim, &err));
+    appg_robot_summary rs;
+    rs.samples = 77;
+    rs.base[0] = 77;
+    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`simulation`", appg_simulation_summary(NULL, &rs, &err));
+    CHECK(rs.samples == 0 && rs.base[0] == 0);
+    n_checked++;
+    SIZE(len, appg_simulation_issues(NULL, NULL, 0, &len, &err));
+    SIZE(len, appg_simulation_joints(NULL, NULL, 0, &len, &err));
+    SIZE(len, appg_simulation_visit_samples(NULL, NULL, 0, &len, &err));
+    SIZE(len, appg_simulation_report_json(NULL, NULL, 0, &len, &err));
+    appg_export *krl = NULL;
+    HANDLE(appg_export, krl, appg_simulation_export_krl(NULL, NULL, NULL, &krl, &err));
+
+    appg_structure *structure = NULL;
+    HANDLE(appg_structure, structure, appg_structure_analyse(NULL, NULL, NULL, &structure, &err));
+    appg_structure_figures ss;
+    ss.states = 77;
+    ss.worst_mm = 77;
+    EXPECT(APPG_STATUS_NULL_ARGUMENT, "`structure`", appg_structure_summary(NULL, &ss, &err));
+    CHECK(ss.states == 0 && ss.worst_mm == 0);
+    n_checked++;
+    SIZE(len, appg_structure_layers(NULL, NULL, 0, &len, &err));
+    SIZE(len, appg_structure_unsupported(NULL, 0, NULL, 0, &len, NULL, 0, &len2, &err));
+    SIZE(len2, appg_structure_unsupported(NULL, 0, NULL, 0, &len, NULL, 0, &len2, &err));
+    SIZE(len, appg_structure_report_json(NULL, NULL, 0, &len, &err));
 
     appg_export *export = NULL;
     HANDLE(appg_export, export, appg_path_export(NULL, APPG_EXPORT_CSV, NULL, &export, &err));

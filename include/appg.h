@@ -207,6 +207,81 @@
 #define APPG_PROTOTYPE_MULTI_LEVEL 2
 
 /**
+ * `appg_robot_issue.kind`: no IK solution, the pose is beyond reach (margin: mm outside).
+ */
+#define APPG_ROBOT_ISSUE_OUT_OF_REACH 0
+
+/**
+ * A joint beyond its absolute limit (margin: deg, negative).
+ */
+#define APPG_ROBOT_ISSUE_JOINT_LIMIT 1
+
+/**
+ * A joint within the required margin of its limit (deg).
+ */
+#define APPG_ROBOT_ISSUE_NEAR_JOINT_LIMIT 2
+
+/**
+ * abs(A5) below the required margin (deg).
+ */
+#define APPG_ROBOT_ISSUE_WRIST_SINGULARITY 3
+
+/**
+ * A3 within the required margin of the stretched elbow (deg).
+ */
+#define APPG_ROBOT_ISSUE_ELBOW_SINGULARITY 4
+
+/**
+ * The wrist centre within the required distance of the A1 axis (mm).
+ */
+#define APPG_ROBOT_ISSUE_SHOULDER_SINGULARITY 5
+
+/**
+ * A configuration change: an error inside a LIN, a warning at a PTP travel.
+ */
+#define APPG_ROBOT_ISSUE_CONFIGURATION_CHANGE 6
+
+/**
+ * A joint faster than the allowed share of its limit (margin: share over).
+ */
+#define APPG_ROBOT_ISSUE_JOINT_SPEED 7
+
+/**
+ * A joint moves more per mm of path than allowed (margin: deg/mm over).
+ */
+#define APPG_ROBOT_ISSUE_JOINT_STEP 8
+
+/**
+ * The nozzle hits a printed strut (margin: clearance, mm, negative).
+ */
+#define APPG_ROBOT_ISSUE_NOZZLE_COLLISION 9
+
+/**
+ * The arm hits the printed part (mm).
+ */
+#define APPG_ROBOT_ISSUE_ARM_COLLISION 10
+
+/**
+ * The arm or the nozzle goes below the plate (mm).
+ */
+#define APPG_ROBOT_ISSUE_PLATE_COLLISION 11
+
+/**
+ * `appg_robot_issue.level`: the program runs, but with less margin than asked for.
+ */
+#define APPG_LEVEL_WARNING 0
+
+/**
+ * The program cannot run as simulated.
+ */
+#define APPG_LEVEL_ERROR 1
+
+/**
+ * "None" in the index fields of `appg_robot_issue` and `appg_structure_layer`.
+ */
+#define APPG_NONE UINT32_MAX
+
+/**
  * The ABI generation of this header. It grows whenever a function signature, a status number or
  * a `#[repr(C)]` struct changes (structs only gain fields at the end); a host compares it with
  * `appg_abi_version()` at load time and refuses a library of another generation.
@@ -343,6 +418,16 @@ typedef struct appg_order appg_order;
  * The printing path with its printability report and figures. Immutable; shareable between threads.
  */
 typedef struct appg_path appg_path;
+
+/**
+ * A simulated robot program. Immutable; shareable between threads.
+ */
+typedef struct appg_simulation appg_simulation;
+
+/**
+ * The structure check of every printed state of a lattice. Immutable; shareable between threads.
+ */
+typedef struct appg_structure appg_structure;
 
 /**
  * Options of `appg_heat_solver_new`; start from `appg_heat_options_default()`. The heat method
@@ -607,6 +692,148 @@ typedef struct appg_prototype_options {
   uint32_t smoothing_rounds;
 } appg_prototype_options;
 
+/**
+ * The figures of a simulation (`appg_simulation_summary`). A worst value that does not exist
+ * (no LIN move, no printed strut near) is NaN with its visit `APPG_NONE`.
+ */
+typedef struct appg_robot_summary {
+  /**
+   * Every visit is reachable at the placement.
+   */
+  uint32_t feasible;
+  /**
+   * The placement was searched (1) or given (0).
+   */
+  uint32_t automatic;
+  /**
+   * The part frame in the robot's base frame as KUKA `BASE_DATA`: X, Y, Z (mm), A, B, C (deg).
+   */
+  double base[6];
+  size_t samples;
+  /**
+   * Share of samples reachable, 0..1.
+   */
+  double reachable_share;
+  size_t config_changes_in_runs;
+  size_t config_changes_at_travels;
+  /**
+   * Smallest abs(A5) (deg) and its visit.
+   */
+  double worst_wrist_deg;
+  uint32_t worst_wrist_visit;
+  /**
+   * Smallest distance to a joint limit (deg), its visit and joint (0 = A1).
+   */
+  double worst_limit_margin_deg;
+  uint32_t worst_limit_visit;
+  uint32_t worst_limit_joint;
+  /**
+   * Largest joint speed as a share of its limit, and its visit.
+   */
+  double max_speed_ratio;
+  uint32_t max_speed_visit;
+  /**
+   * Smallest nozzle, arm and plate clearances (mm; negative: a collision) and their visits.
+   */
+  double min_nozzle_clearance_mm;
+  uint32_t min_nozzle_visit;
+  double min_arm_clearance_mm;
+  uint32_t min_arm_visit;
+  double min_plate_clearance_mm;
+  uint32_t min_plate_visit;
+  /**
+   * Program time at the programmed speeds (s).
+   */
+  double time_s;
+  size_t errors;
+  size_t warnings;
+} appg_robot_summary;
+
+/**
+ * One problem over a stretch of samples of one move (`appg_simulation_issues`).
+ */
+typedef struct appg_robot_issue {
+  /**
+   * `APPG_ROBOT_ISSUE_*`.
+   */
+  uint32_t kind;
+  /**
+   * `APPG_LEVEL_*`.
+   */
+  uint32_t level;
+  /**
+   * The visit the move reaches, the strut it prints (`APPG_NONE` for travels), the joint
+   * (0 = A1; `APPG_NONE` where the kind is not about one joint) and the printed strut hit
+   * (`APPG_NONE` but for collisions).
+   */
+  uint32_t visit;
+  uint32_t strut;
+  uint32_t joint;
+  uint32_t other_strut;
+  /**
+   * The sample of the worst margin, and the first and last sample of the stretch.
+   */
+  uint32_t sample;
+  uint32_t first_sample;
+  uint32_t last_sample;
+  /**
+   * The worst margin (unit by kind, see `APPG_ROBOT_ISSUE_*`).
+   */
+  double margin;
+} appg_robot_issue;
+
+/**
+ * The verdict of a structure check (`appg_structure_summary`).
+ */
+typedef struct appg_structure_figures {
+  /**
+   * Every state supported, solved and within the tolerance.
+   */
+  uint32_t pass;
+  /**
+   * The pass criterion (mm).
+   */
+  double tolerance;
+  size_t states;
+  /**
+   * States with a piece of printed struts without support, or a singular stiffness.
+   */
+  size_t unstable;
+  /**
+   * The largest node displacement of all states (mm; NaN when none moved), its node
+   * (`APPG_NONE`) and the state's strut count (the first `worst_struts` struts printed).
+   */
+  double worst_mm;
+  uint32_t worst_node;
+  size_t worst_struts;
+  /**
+   * Wall time of the check (s).
+   */
+  double seconds;
+} appg_structure_figures;
+
+/**
+ * One layer step of the print (`appg_structure_layers`), in printing order.
+ */
+typedef struct appg_structure_layer {
+  /**
+   * The curve printed, and its `{branch; layer}` path.
+   */
+  uint32_t curve;
+  uint32_t branch;
+  uint32_t layer;
+  /**
+   * The largest translation over the layer's states (mm; NaN when nothing moved) and its
+   * node (`APPG_NONE`).
+   */
+  double max_displacement_mm;
+  uint32_t node;
+  /**
+   * Every state of the layer supported, solved and within the tolerance.
+   */
+  uint32_t pass;
+} appg_structure_layer;
+
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus
@@ -730,6 +957,8 @@ appg_status appg_test_panic(struct appg_error **err);
  * unknown field is INVALID_ARGUMENT naming it), or NULL for the defaults. The G-code extrudes the
  * strut diameter of the path's lattice. Read the files with `appg_export_n_files`,
  * `appg_export_file_name` and `appg_export_file_text`, or write them with `appg_export_write_dir`.
+ * The KRL of a path from `appg_pipeline_run` that ran the robot check is the simulated program
+ * (as `appg_simulation_export_krl` gives it).
  *
  * Nullability: `settings_json` may be NULL. Ownership: on success `*out` is new; free it with
  * `appg_export_free`; on failure `*out` is NULL. Thread-safe.
@@ -1539,12 +1768,26 @@ appg_status appg_path_report_json(const struct appg_path *path,
                                   struct appg_error **err);
 
 /**
+ * What `appg_pipeline_run` checked after the path when its options asked (`"robot"`,
+ * `"structure"`): `{"robot": <result.json's robot section> | null, "structure": <its structure
+ * section> | null}`, NUL-terminated UTF-8; both null for a path of `appg_path_build` (whose
+ * checks are `appg_robot_simulate` and `appg_structure_analyse`). `*len` receives the bytes with
+ * the NUL. Thread-safe.
+ */
+appg_status appg_path_checks_json(const struct appg_path *path,
+                                  char *text,
+                                  size_t capacity,
+                                  size_t *len,
+                                  struct appg_error **err);
+
+/**
  * Runs the whole pipeline on `mesh` (source/sinks, heat method, slicing, graph, order, curve
  * adjust, lattice, path) for hosts that want one step. `options_json` is a JSON object of the
  * stages' options, nested by stage as docs/options.md lists them (fields missing take their
  * defaults, unknown ones are INVALID_ARGUMENT; e.g. `{"field": {"spacing": {"interval": 15}}}`
  * or `{"lattice": {"strut_min": 14}, "heat": {"intrinsic_delaunay": true}}`), or NULL for all
- * defaults. `monitor` (may be NULL) receives each stage's start and the fractions of the long
+ * defaults. `{"robot": {}, "structure": {}}` also runs the robot cell and structure checks
+ * after the path; `appg_path_checks_json` returns their reports. `monitor` (may be NULL) receives each stage's start and the fractions of the long
  * stages, with the stage's index in the pipeline; its cancel token stops the run within the
  * running stage (the longest step that cannot be interrupted is one Cholesky factorisation,
  * about 1 s at 300k vertices).
@@ -1596,12 +1839,166 @@ appg_status appg_prototype_from_skeleton(const double *xyz,
                                          struct appg_error **err);
 
 /**
+ * Simulates `path` (sequenced from `lattice`) on a robot cell: places the part (the given base
+ * frame or an automatic search), chooses the free rotation about the nozzle axis, and samples
+ * every move at <= 1 mm / 1 deg for reach, absolute joint limits, singularities, joint speeds and
+ * the nozzle's and the arm's clearance to everything printed so far. `options_json` is a JSON
+ * object of the robot options as docs/options.md's "Robot cell options" lists them (fields
+ * missing take their defaults: the KR6 R900 sixx, a 100 mm straight nozzle, automatic
+ * placement), or NULL for all defaults. The printing speeds and tilt cone are the path's, the
+ * strut diameter the lattice's. `monitor` (may be NULL) reports the placement search and the
+ * simulation and can cancel them.
+ *
+ * Nullability: `options_json`, `monitor` and `err` may be NULL. Ownership: on success `*out` is
+ * new; free it with `appg_simulation_free`. Thread-safe.
+ */
+appg_status appg_robot_simulate(const struct appg_lattice *lattice,
+                                const struct appg_path *path,
+                                const char *options_json,
+                                const struct appg_monitor *monitor,
+                                struct appg_simulation **out,
+                                struct appg_error **err);
+
+/**
+ * Frees a simulation. NULL is a no-op; freeing twice is undefined.
+ */
+void appg_simulation_free(struct appg_simulation *simulation);
+
+/**
+ * The placement and the figures of the simulation. Thread-safe.
+ */
+appg_status appg_simulation_summary(const struct appg_simulation *simulation,
+                                    struct appg_robot_summary *out,
+                                    struct appg_error **err);
+
+/**
+ * Every issue the simulation found, in sample order; `*len` receives their count. Thread-safe.
+ */
+appg_status appg_simulation_issues(const struct appg_simulation *simulation,
+                                   struct appg_robot_issue *issues,
+                                   size_t capacity,
+                                   size_t *len,
+                                   struct appg_error **err);
+
+/**
+ * The axis values A1..A6 (deg, absolute: turns kept) of every sample, six doubles per sample;
+ * `*len` receives `6 * samples`. Thread-safe.
+ */
+appg_status appg_simulation_joints(const struct appg_simulation *simulation,
+                                   double *joints,
+                                   size_t capacity,
+                                   size_t *len,
+                                   struct appg_error **err);
+
+/**
+ * Per visit: the sample it is reached at (an index into `appg_simulation_joints`'s rows);
+ * `*len` receives `n_visits`. Thread-safe.
+ */
+appg_status appg_simulation_visit_samples(const struct appg_simulation *simulation,
+                                          uint32_t *samples,
+                                          size_t capacity,
+                                          size_t *len,
+                                          struct appg_error **err);
+
+/**
+ * The KUKA KRL program as simulated, for `path` (the path the simulation ran): a PTP to the
+ * simulated first pose (no home with A5 = 0), every strut a LIN in the orientation the
+ * simulation chose, every travel its lift, PTP to the simulated axis values and descent, and the
+ * placement it assumed in the header. `settings_json` as for `appg_path_export` (may be NULL).
+ *
+ * Ownership: on success `*out` is new; free it with `appg_export_free`. Thread-safe.
+ */
+appg_status appg_simulation_export_krl(const struct appg_simulation *simulation,
+                                       const struct appg_path *path,
+                                       const char *settings_json,
+                                       struct appg_export **out,
+                                       struct appg_error **err);
+
+/**
+ * The simulation as result.json's `robot` section (placement with its message, summary, issues
+ * with their fixes, per-kind lines, start axes, per-visit rotation and tilt), NUL-terminated
+ * UTF-8; `*len` receives the bytes with the NUL. Thread-safe.
+ */
+appg_status appg_simulation_report_json(const struct appg_simulation *simulation,
+                                        char *text,
+                                        size_t capacity,
+                                        size_t *len,
+                                        struct appg_error **err);
+
+/**
  * The name of a status code (`"APPG_STATUS_TOPOLOGY"`), or `"APPG_STATUS_UNKNOWN"` for a number
  * that is not a status.
  *
  * Ownership: the string is static; never free it. Thread-safe.
  */
 const char *appg_status_str(int32_t status);
+
+/**
+ * Analyses every partially printed state of `lattice` (after each layer step; after each strut
+ * with `"strut_states": true`) as a 3D Euler-Bernoulli frame fixed at the build plate, under
+ * self-weight and an optional nozzle force. `options_json` is a JSON object of the structure
+ * options as docs/options.md's "Structure options" lists them (PLA, 1.5 mm tolerance by
+ * default), or NULL for all defaults; the strut section is the lattice's `strut_diameter`. A
+ * piece with no support is reported in its state, not as a failure. `monitor` (may be NULL)
+ * reports after each state and can cancel.
+ *
+ * Nullability: `options_json`, `monitor` and `err` may be NULL. Ownership: on success `*out` is
+ * new; free it with `appg_structure_free`. Thread-safe.
+ */
+appg_status appg_structure_analyse(const struct appg_lattice *lattice,
+                                   const char *options_json,
+                                   const struct appg_monitor *monitor,
+                                   struct appg_structure **out,
+                                   struct appg_error **err);
+
+/**
+ * Frees a structure check. NULL is a no-op; freeing twice is undefined.
+ */
+void appg_structure_free(struct appg_structure *structure);
+
+/**
+ * The verdict and the worst state. Thread-safe.
+ */
+appg_status appg_structure_summary(const struct appg_structure *structure,
+                                   struct appg_structure_figures *out,
+                                   struct appg_error **err);
+
+/**
+ * Per layer step in printing order: its largest deflection and verdict; `*len` receives the
+ * number of layer steps. Thread-safe.
+ */
+appg_status appg_structure_layers(const struct appg_structure *structure,
+                                  struct appg_structure_layer *layers,
+                                  size_t capacity,
+                                  size_t *len,
+                                  struct appg_error **err);
+
+/**
+ * The nodes of every piece without support in state `state` (0-based, printing order; the
+ * state count is `appg_structure_summary`'s `states`), as flat node lists with `n_pieces + 1`
+ * offsets (`*len` / `*offsets_len` receive the needed counts: 0 nodes and 1 offset for a
+ * supported state). Thread-safe.
+ */
+appg_status appg_structure_unsupported(const struct appg_structure *structure,
+                                       size_t state,
+                                       uint32_t *nodes,
+                                       size_t capacity,
+                                       size_t *len,
+                                       uint32_t *offsets,
+                                       size_t offsets_capacity,
+                                       size_t *offsets_len,
+                                       struct appg_error **err);
+
+/**
+ * The check as result.json's `structure` section (every state, per layer, the worst states,
+ * the solver's figures), NUL-terminated UTF-8; `*len` receives the bytes with the NUL.
+ * Thread-safe.
+ */
+appg_status appg_structure_report_json(const struct appg_structure *structure,
+                                       char *text,
+                                       size_t capacity,
+                                       size_t *len,
+                                       struct appg_error **err);
 
 /**
  * The library version, e.g. `"0.1.0"`.

@@ -415,14 +415,24 @@ mod tests {
             seen.push((i, name.to_string()))
         })
         .unwrap();
-        assert_eq!(seen.len(), STAGES.len());
+        // The two checks after the path were not asked for.
+        let generation = STAGES.len() - 2;
+        assert_eq!(seen.len(), generation);
         assert!(seen
             .iter()
             .enumerate()
             .all(|(i, (j, name))| i == *j && name == STAGES[i]));
-        assert_eq!(r.timings.len(), STAGES.len());
+        assert_eq!(r.timings.len(), generation);
         let staged: f64 = r.timings.iter().map(|t| t.seconds).sum();
         assert!(r.figures.ct_s >= staged, "CT covers every stage");
+        // A check asked for keeps its own index when the one before it is skipped.
+        let structure = PipelineOptions {
+            structure: Some(StructureOptions::default()),
+            ..PipelineOptions::default()
+        };
+        let mut last = None;
+        run_with_progress(&mesh, &structure, &mut |i, name| last = Some((i, name.to_string()))).unwrap();
+        assert_eq!(last, Some((STAGES.len() - 1, "structure".to_string())));
         assert_eq!(r.topology.n_branches, 1);
         assert!(!r.path.visits.is_empty());
     }

@@ -23,6 +23,8 @@ const LISTS: &[(&str, &str)] = &[
     ("APPG_PROTOTYPE_", "Prototype"),
     ("APPG_UNIT_", "LengthUnit"),
     ("APPG_ORDER_RULES_", "OrderRules"),
+    ("APPG_ROBOT_ISSUE_", "RobotIssueKind"),
+    ("APPG_LEVEL_", "IssueLevel"),
 ];
 
 /// `NAME_SUFFIX -> value` of the header's constants (`#define` and enum members) with `prefix`.

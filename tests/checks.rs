@@ -2,10 +2,14 @@
 //! simulation and the structure check of every printed state, and their sections of result.json.
 
 use appg::export::json::ResultDocument;
+use appg::export::settings::ExportSettings;
+use appg::export::{ExportFormat, ExportInput};
 use appg::pipeline::{self, PipelineOptions};
 use appg::prototype::{self, PrototypeOptions};
+use appg::robot::MotionKind;
 use appg::robot::{Level, RobotOptions};
 use appg::structure::{StructureOptions, StructureReport};
+use nalgebra::{Rotation3, Vector3};
 
 fn checked_run() -> (appg::Mesh, PipelineOptions, pipeline::PipelineResult) {
     let mesh = prototype::two_branch(&PrototypeOptions {
@@ -103,4 +107,118 @@ fn bad_check_options_are_refused_by_their_place_before_any_stage_runs() {
         let e = PipelineOptions::from_json(json).unwrap_err().to_string();
         assert!(e.contains(says), "{json}: {e}");
     }
+}
+
+/// The `{X .., Y .., Z .., A .., B .., C ..}` numbers of a KRL line.
+fn numbers(line: &str) -> Vec<f64> {
+    line.split(['{', '}', ','])
+        .filter_map(|f| f.split_whitespace().nth(1)?.parse().ok())
+        .collect()
+}
+
+#[test]
+fn the_krl_of_a_simulated_path_is_the_simulated_program() {
+    let (_, _, r) = checked_run();
+    let sim = r.robot.as_ref().unwrap();
+    let input = ExportInput {
+        path: &r.path,
+        layers: None,
+        graph: None,
+        simulation: Some(sim),
+    };
+    let settings = ExportSettings {
+        krl: appg::export::krl::KrlOptions {
+            max_moves_per_file: usize::MAX,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let files = ExportFormat::Krl.files(input, &settings).unwrap();
+    let (src, dat) = (&files[0].text, &files[1].text);
+    // It starts at the simulated first pose, not at a home with A5 = 0.
+    assert!(src.contains("PTP APPG_START"), "{}", &src[..400]);
+    let start_line = dat.lines().find(|l| l.contains("APPG_START=")).unwrap();
+    let start = numbers(start_line);
+    let first = sim.first_joints_deg().unwrap();
+    for (a, b) in start.iter().zip(first) {
+        assert!((a - b).abs() < 1e-3, "{start:?} vs {first:?}");
+    }
+    assert!(
+        start[4].abs() > 1.0,
+        "A5 of the start is off the wrist singularity: {start:?}"
+    );
+    // One LIN per printing, lift and descent motion, one PTP per transfer (plus start and end).
+    let lins: Vec<&str> = src.lines().filter(|l| l.trim_start().starts_with("LIN ")).collect();
+    let transfers = sim.motions.iter().filter(|m| m.kind == MotionKind::Transfer).count();
+    assert_eq!(lins.len(), sim.motions.len() - transfers);
+    assert_eq!(
+        src.lines().filter(|l| l.trim_start().starts_with("PTP ")).count(),
+        transfers + 2
+    );
+    // Every printing LIN holds the nozzle axis the simulation chose for its visit.
+    let lin_motions = sim.motions.iter().filter(|m| m.kind != MotionKind::Transfer);
+    let mut checked = 0;
+    for (line, m) in lins.iter().zip(lin_motions) {
+        if m.kind != MotionKind::Print {
+            continue;
+        }
+        let n = numbers(line);
+        let frame = Rotation3::from_euler_angles(n[5].to_radians(), n[4].to_radians(), n[3].to_radians());
+        let axis = frame * Vector3::z();
+        let v = m.visit as usize;
+        let chosen = Vector3::new(
+            sim.visit_axis[3 * v],
+            sim.visit_axis[3 * v + 1],
+            sim.visit_axis[3 * v + 2],
+        );
+        assert!(
+            (axis - chosen.normalize()).norm() < 1e-4,
+            "visit {v}: {axis:?} vs {chosen:?}"
+        );
+        checked += 1;
+    }
+    assert!(checked > 100, "{checked} printing moves checked");
+}
+
+#[test]
+fn the_pictures_of_the_checks_show_every_joint_and_every_layer_step() {
+    let (_, options, r) = checked_run();
+    let (sim, robot) = (r.robot.as_ref().unwrap(), options.robot.as_ref().unwrap());
+    let picture = appg::render::robot_picture(sim, &robot.arm, robot.margins.limit_deg).unwrap();
+    let trajectories: Vec<usize> = picture
+        .items
+        .iter()
+        .filter_map(|i| match i {
+            appg::render::Item::Line { points, width, .. } if *width == 1.2 => Some(points.len()),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(trajectories.len(), 6, "one trajectory per joint");
+    // Bounded by the picture's columns, not by the samples.
+    assert!(
+        trajectories.iter().all(|&n| n > 100 && n <= 2 * 1500),
+        "{trajectories:?}"
+    );
+    let mut svg = Vec::new();
+    picture.write_svg(&mut svg).unwrap();
+    assert!(svg.len() < 10_000_000, "{} bytes", svg.len());
+
+    let st = r.structure.as_ref().unwrap();
+    let worst = &st.states[st.worst[0]];
+    let (_, u) = appg::structure::Analysis::new(&r.lattice, options.structure.as_ref().unwrap())
+        .unwrap()
+        .displacements(worst.struts)
+        .unwrap();
+    let peak = u
+        .iter()
+        .map(|d| (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt())
+        .fold(0.0, f64::max);
+    assert!(
+        (peak - worst.max_displacement.unwrap().value).abs() < 1e-9 * peak.max(1.0),
+        "the state solved alone is the swept one"
+    );
+    let picture = appg::render::structure_picture(&r.lattice, st, &u).unwrap();
+    let mut png = Vec::new();
+    picture.write_png(&mut png).unwrap();
+    assert!(png.starts_with(b"\x89PNG"));
 }

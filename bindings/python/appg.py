@@ -245,6 +245,104 @@ class OrderRules(enum.IntEnum):
     PAPER = 1
 
 
+class RobotIssueKind(enum.IntEnum):
+    OUT_OF_REACH = 0
+    JOINT_LIMIT = 1
+    NEAR_JOINT_LIMIT = 2
+    WRIST_SINGULARITY = 3
+    ELBOW_SINGULARITY = 4
+    SHOULDER_SINGULARITY = 5
+    CONFIGURATION_CHANGE = 6
+    JOINT_SPEED = 7
+    JOINT_STEP = 8
+    NOZZLE_COLLISION = 9
+    ARM_COLLISION = 10
+    PLATE_COLLISION = 11
+
+
+class IssueLevel(enum.IntEnum):
+    WARNING = 0
+    ERROR = 1
+
+
+NONE = 0xFFFFFFFF  # APPG_NONE: no visit, strut, joint or node
+
+
+class RobotSummary(ctypes.Structure):
+    """appg_robot_summary: the placement and figures of a simulation (NaN: no such worst value)."""
+
+    _fields_ = [
+        ("feasible", c_uint32),
+        ("automatic", c_uint32),
+        ("base", c_double * 6),
+        ("samples", c_size_t),
+        ("reachable_share", c_double),
+        ("config_changes_in_runs", c_size_t),
+        ("config_changes_at_travels", c_size_t),
+        ("worst_wrist_deg", c_double),
+        ("worst_wrist_visit", c_uint32),
+        ("worst_limit_margin_deg", c_double),
+        ("worst_limit_visit", c_uint32),
+        ("worst_limit_joint", c_uint32),
+        ("max_speed_ratio", c_double),
+        ("max_speed_visit", c_uint32),
+        ("min_nozzle_clearance_mm", c_double),
+        ("min_nozzle_visit", c_uint32),
+        ("min_arm_clearance_mm", c_double),
+        ("min_arm_visit", c_uint32),
+        ("min_plate_clearance_mm", c_double),
+        ("min_plate_visit", c_uint32),
+        ("time_s", c_double),
+        ("errors", c_size_t),
+        ("warnings", c_size_t),
+    ]
+
+
+class RobotIssue(ctypes.Structure):
+    """appg_robot_issue: one problem over a stretch of samples (kind: RobotIssueKind, level: IssueLevel)."""
+
+    _fields_ = [
+        ("kind", c_uint32),
+        ("level", c_uint32),
+        ("visit", c_uint32),
+        ("strut", c_uint32),
+        ("joint", c_uint32),
+        ("other_strut", c_uint32),
+        ("sample", c_uint32),
+        ("first_sample", c_uint32),
+        ("last_sample", c_uint32),
+        ("margin", c_double),
+    ]
+
+
+class StructureFigures(ctypes.Structure):
+    """appg_structure_figures: the verdict and the worst state of a structure check."""
+
+    _fields_ = [
+        ("pass_", c_uint32),
+        ("tolerance", c_double),
+        ("states", c_size_t),
+        ("unstable", c_size_t),
+        ("worst_mm", c_double),
+        ("worst_node", c_uint32),
+        ("worst_struts", c_size_t),
+        ("seconds", c_double),
+    ]
+
+
+class StructureLayer(ctypes.Structure):
+    """appg_structure_layer: one layer step's largest deflection and verdict."""
+
+    _fields_ = [
+        ("curve", c_uint32),
+        ("branch", c_uint32),
+        ("layer", c_uint32),
+        ("max_displacement_mm", c_double),
+        ("node", c_uint32),
+        ("pass_", c_uint32),
+    ]
+
+
 _ERR = POINTER(POINTER(_Error))
 _MESH = POINTER(_Mesh)
 _D, _U = POINTER(c_double), POINTER(c_uint32)
@@ -259,6 +357,7 @@ def _handle_type(name):
 _ENDS, _SOLVER, _FIELD, _LAYERS = (_handle_type(n) for n in ("_Ends", "_Solver", "_Field", "_Layers"))
 _GRAPH, _ORDER, _LATTICE, _PATH = (_handle_type(n) for n in ("_Graph", "_Order", "_Lattice", "_Path"))
 _TOKEN, _EXPORT = _handle_type("_CancelToken"), _handle_type("_Export")
+_SIMULATION, _STRUCTURE = _handle_type("_Simulation"), _handle_type("_Structure")
 _TEXT = POINTER(c_char)
 PROGRESS_FN = ctypes.CFUNCTYPE(None, c_void_p, c_uint32, c_char_p, c_double)
 
@@ -371,6 +470,21 @@ _SIGNATURES = {
     "appg_export_file_text": (c_int32, [_EXPORT, c_size_t, _TEXT, c_size_t, _SZ, _ERR]),
     "appg_export_write_dir": (c_int32, [_EXPORT, c_char_p, _ERR]),
     "appg_pipeline_run": (c_int32, [_MESH, c_char_p, POINTER(_Monitor), POINTER(_PATH), _ERR]),
+    "appg_path_checks_json": (c_int32, [_PATH, _TEXT, c_size_t, _SZ, _ERR]),
+    "appg_robot_simulate": (c_int32, [_LATTICE, _PATH, c_char_p, POINTER(_Monitor), POINTER(_SIMULATION), _ERR]),
+    "appg_simulation_free": (None, [_SIMULATION]),
+    "appg_simulation_summary": (c_int32, [_SIMULATION, POINTER(RobotSummary), _ERR]),
+    "appg_simulation_issues": (c_int32, [_SIMULATION, POINTER(RobotIssue), c_size_t, _SZ, _ERR]),
+    "appg_simulation_joints": (c_int32, [_SIMULATION, _D, c_size_t, _SZ, _ERR]),
+    "appg_simulation_visit_samples": (c_int32, [_SIMULATION, _U, c_size_t, _SZ, _ERR]),
+    "appg_simulation_report_json": (c_int32, [_SIMULATION, _TEXT, c_size_t, _SZ, _ERR]),
+    "appg_simulation_export_krl": (c_int32, [_SIMULATION, _PATH, c_char_p, POINTER(_EXPORT), _ERR]),
+    "appg_structure_analyse": (c_int32, [_LATTICE, c_char_p, POINTER(_Monitor), POINTER(_STRUCTURE), _ERR]),
+    "appg_structure_free": (None, [_STRUCTURE]),
+    "appg_structure_summary": (c_int32, [_STRUCTURE, POINTER(StructureFigures), _ERR]),
+    "appg_structure_layers": (c_int32, [_STRUCTURE, POINTER(StructureLayer), c_size_t, _SZ, _ERR]),
+    "appg_structure_unsupported": (c_int32, [_STRUCTURE, c_size_t, _U, c_size_t, _SZ, _U, c_size_t, _SZ, _ERR]),
+    "appg_structure_report_json": (c_int32, [_STRUCTURE, _TEXT, c_size_t, _SZ, _ERR]),
     "appg_cancel_token_new": (c_int32, [POINTER(_TOKEN), _ERR]),
     "appg_cancel_token_cancel": (c_int32, [_TOKEN, _ERR]),
     "appg_cancel_token_free": (None, [_TOKEN]),
@@ -470,9 +584,8 @@ def _out(typecode, ctype, n):
     return data, ((ctype * n).from_buffer(data) if n else None)
 
 
-def _read(name, handle, typecode, ctype, *inputs):
-    """The two-call buffer pattern: ask for the length, then fill an array of exactly that length.
-    `inputs`: arguments between the handle and the buffer."""
+def _needed(name, handle, *inputs):
+    """The length a buffer result needs (the first call of the two-call buffer pattern)."""
     lib = load()
     n = c_size_t()
     err = POINTER(_Error)()
@@ -480,9 +593,24 @@ def _read(name, handle, typecode, ctype, *inputs):
     if status not in (Status.OK, Status.BUFFER_TOO_SMALL):
         raise _take(status, err)
     lib.appg_error_free(err)
-    data, buf = _out(typecode, ctype, n.value)
-    _call(name, handle, *inputs, buf, n.value, byref(n))
+    return n.value
+
+
+def _read(name, handle, typecode, ctype, *inputs):
+    """The two-call buffer pattern: ask for the length, then fill an array of exactly that length.
+    `inputs`: arguments between the handle and the buffer."""
+    n = _needed(name, handle, *inputs)
+    data, buf = _out(typecode, ctype, n)
+    _call(name, handle, *inputs, buf, n, byref(c_size_t()))
     return data
+
+
+def _read_structs(name, handle, ctype):
+    """An array of C structs through the two-call buffer pattern."""
+    n = _needed(name, handle)
+    data = (ctype * n)()
+    _call(name, handle, data, n, byref(c_size_t()))
+    return list(data)
 
 
 def _read_groups(name, handle, typecode, ctype):
@@ -491,18 +619,19 @@ def _read_groups(name, handle, typecode, ctype):
     return [values[offsets[i] : offsets[i + 1]] for i in range(len(offsets) - 1)]
 
 
-def _read_pair(name, handle, typecode, ctype, typecode2, ctype2):
-    """A result in two buffers written together (values + offsets, or two parallel arrays)."""
+def _read_pair(name, handle, typecode, ctype, typecode2, ctype2, *inputs):
+    """A result in two buffers written together (values + offsets, or two parallel arrays).
+    `inputs`: arguments between the handle and the buffers."""
     lib = load()
     nv, no = c_size_t(), c_size_t()
     err = POINTER(_Error)()
-    status = getattr(lib, name)(handle, None, 0, byref(nv), None, 0, byref(no), byref(err))
+    status = getattr(lib, name)(handle, *inputs, None, 0, byref(nv), None, 0, byref(no), byref(err))
     if status not in (Status.OK, Status.BUFFER_TOO_SMALL):
         raise _take(status, err)
     lib.appg_error_free(err)
     values, vbuf = _out(typecode, ctype, nv.value)
     second, sbuf = _out(typecode2, ctype2, no.value)
-    _call(name, handle, vbuf, nv.value, byref(nv), sbuf, no.value, byref(no))
+    _call(name, handle, *inputs, vbuf, nv.value, byref(nv), sbuf, no.value, byref(no))
     return values, second
 
 
@@ -1013,6 +1142,83 @@ class Path(_Handle):
     def report(self):
         """{"printability": ..., "figures": ...}"""
         return json.loads(_text("appg_path_report_json", self))
+
+    def checks(self):
+        """{"robot": ..., "structure": ...}: what Path.pipeline checked after the path when its
+        options had "robot" / "structure" (None where not asked, and for a Path built by stage)."""
+        return json.loads(_text("appg_path_checks_json", self))
+
+
+def _options_json(options):
+    """Stage options as NUL-terminated UTF-8 JSON from a dict or JSON text; None for the defaults."""
+    return None if options is None else _settings_json(options)
+
+
+class Simulation(_Handle):
+    """The path simulated on a robot cell (appg_simulation). `options`: the robot cell options as
+    a dict or JSON text (docs/options.md, "Robot cell options"; None: the KR6 R900 sixx with
+    automatic placement)."""
+
+    _free = "appg_simulation_free"
+
+    def __init__(self, lattice, path, options=None, monitor=None):
+        out = _SIMULATION()
+        _call("appg_robot_simulate", lattice, path, _options_json(options), _monitor(monitor), byref(out))
+        super().__init__(out)
+
+    def summary(self):
+        s = RobotSummary()
+        _call("appg_simulation_summary", self, byref(s))
+        return s
+
+    def issues(self):
+        return _read_structs("appg_simulation_issues", self, RobotIssue)
+
+    def joints(self):
+        """A1..A6 (deg) per sample, as 6-tuples."""
+        q = _read("appg_simulation_joints", self, "d", c_double)
+        return [tuple(q[i : i + 6]) for i in range(0, len(q), 6)]
+
+    def visit_samples(self):
+        return _read("appg_simulation_visit_samples", self, _UINT32, c_uint32)
+
+    def report(self):
+        return json.loads(_text("appg_simulation_report_json", self))
+
+    def export_krl(self, path, settings=None):
+        """The KUKA KRL program as simulated, for the path it simulated, as an Export."""
+        text = None if settings is None else _settings_json(settings)
+        return _make(Export, _EXPORT, "appg_simulation_export_krl", self, path, text)
+
+
+class Structure(_Handle):
+    """The stiffness check of every printed state of a lattice (appg_structure). `options`: the
+    structure options as a dict or JSON text (docs/options.md, "Structure options"; None: PLA,
+    1.5 mm)."""
+
+    _free = "appg_structure_free"
+
+    def __init__(self, lattice, options=None, monitor=None):
+        out = _STRUCTURE()
+        _call("appg_structure_analyse", lattice, _options_json(options), _monitor(monitor), byref(out))
+        super().__init__(out)
+
+    def summary(self):
+        s = StructureFigures()
+        _call("appg_structure_summary", self, byref(s))
+        return s
+
+    def layers(self):
+        return _read_structs("appg_structure_layers", self, StructureLayer)
+
+    def unsupported(self, state):
+        """The pieces without support in state `state`, each a list of nodes."""
+        values, offsets = _read_pair("appg_structure_unsupported", self, _UINT32, c_uint32, _UINT32, c_uint32, state)
+        return [list(values[offsets[i] : offsets[i + 1]]) for i in range(len(offsets) - 1)]
+
+    def report(self):
+        return json.loads(_text("appg_structure_report_json", self))
+
 
 
 class Export(_Handle):

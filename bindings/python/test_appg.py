@@ -446,5 +446,74 @@ class GrasshopperTest(BindingTest):
                 self.assertLess(max(abs(p * 1000.0 - q) for pa, pb in zip(xa, xb) for p, q in zip(pa, pb)), 1e-6)
 
 
+class ChecksTest(BindingTest):
+    """The checks after the path: the robot cell simulation and the structure check, by stage and
+    from the one-call pipeline."""
+
+    ROBOT = {
+        "sampling": {"max_step_mm": 5, "max_step_deg": 5},
+        "placement": {"base": {"x": 780, "y": 0, "z": 0, "a": -90, "b": 0, "c": 0}},
+    }
+
+    @classmethod
+    def setUpClass(cls):
+        options = appg.PrototypeOptions.default()
+        options.height = 250
+        options.resolution.kind = appg.ResolutionKind.SEGMENTS_AROUND_ROOT
+        options.resolution.value = 16
+        cls.mesh = Mesh.two_branch(options)
+        ends = Ends(cls.mesh)
+        with HeatSolver(cls.mesh) as solver, solver.layer_field(ends) as field:
+            cls.layers = Layers.slice(cls.mesh, field)
+            cls.graph = Graph(cls.mesh, field.values(), cls.layers)
+        ends.close()
+        cls.order = Order.dfs(cls.graph, cls.layers)
+        cls.adjusted = cls.layers.adjust(cls.graph, cls.order)
+        cls.lattice = Lattice(cls.adjusted, cls.graph, cls.order)
+        cls.path = Path(cls.lattice, cls.graph, cls.adjusted)
+
+    @classmethod
+    def tearDownClass(cls):
+        for name in ("path", "lattice", "adjusted", "order", "graph", "layers", "mesh"):
+            cls.__dict__[name].close()
+
+    def test_the_robot_cell_figures_agree_with_its_issues_and_samples(self):
+        with appg.Simulation(self.lattice, self.path, self.ROBOT) as sim:
+            s = sim.summary()
+            self.assertEqual((s.automatic, s.feasible, tuple(s.base)[:4]), (0, 1, (780.0, 0.0, 0.0, -90.0)))
+            issues = sim.issues()
+            self.assertEqual(s.errors, sum(i.level == appg.IssueLevel.ERROR for i in issues))
+            self.assertEqual(s.warnings, sum(i.level == appg.IssueLevel.WARNING for i in issues))
+            self.assertTrue(all(appg.RobotIssueKind(i.kind) is not None and i.last_sample < s.samples for i in issues))
+            joints = sim.joints()
+            self.assertEqual(len(joints), s.samples)
+            at = sim.visit_samples()
+            self.assertEqual(len(at), len(self.path.visits_xyz()))
+            self.assertTrue(all(a < b for a, b in zip(at, at[1:])))
+            self.assertEqual(sim.report()["summary"]["errors"], s.errors)
+            with sim.export_krl(self.path) as krl:
+                self.assertIn("PTP APPG_START", krl.files()[0][1])
+        self.assertRaisesAppg(Status.INVALID_ARGUMENT, "tool.length", appg.Simulation, self.lattice, self.path, {"tool": {"length": -1}})
+
+    def test_the_structure_check_has_one_state_per_layer_step_in_order(self):
+        with appg.Structure(self.lattice) as st:
+            s = st.summary()
+            layers = st.layers()
+            self.assertEqual([l.curve for l in layers], list(self.order.curves()))
+            self.assertEqual((s.states, s.pass_, s.unstable), (len(layers), 1, 0))
+            # NaN: a layer step where nothing moves (on the plate).
+            self.assertEqual(max(l.max_displacement_mm for l in layers if not math.isnan(l.max_displacement_mm)), s.worst_mm)
+            self.assertEqual(st.unsupported(0), [])
+            self.assertEqual(len(st.report()["states"]), s.states)
+        self.assertRaisesAppg(Status.INVALID_ARGUMENT, "tolerance", appg.Structure, self.lattice, {"tolerance": 0})
+
+    def test_the_pipeline_returns_the_checks_it_was_asked_for(self):
+        with Path.pipeline(self.mesh, {"structure": {"tolerance": 2.0}}) as path:
+            checks = path.checks()
+        self.assertIsNone(checks["robot"])
+        self.assertEqual(checks["structure"]["tolerance"], 2.0)
+        self.assertEqual(self.path.checks(), {"robot": None, "structure": None})
+
+
 if __name__ == "__main__":
     unittest.main(verbosity=1)

@@ -5,7 +5,8 @@ use appg::export::settings::ExportSettings;
 use appg::export::{ExportFormat, ExportInput};
 use appg::options::Vocabulary;
 use appg::pipeline::{PipelineOptions, PipelineResult};
-use appg::render::{field_picture, lattice_picture, skeleton_picture, Picture};
+use appg::render::{field_picture, lattice_picture, robot_picture, skeleton_picture, structure_picture, Picture};
+use appg::structure::Analysis;
 use appg::{Error, Mesh, Result};
 use std::fs::File;
 use std::io::{BufWriter, Write};
@@ -53,6 +54,7 @@ pub fn write_all(
         path: &r.path,
         layers: Some(&r.layers),
         graph: Some(&r.graph),
+        simulation: r.robot.as_ref(),
     };
     for &format in ExportFormat::ALL {
         let files = format.files(input, settings)?;
@@ -70,5 +72,20 @@ pub fn write_all(
         "field picture (Fig. 4)".into(),
         pictures(dir, "field", &field_picture(mesh, &r.field.values, &r.layers)?)?.to_vec(),
     ));
+    if let (Some(sim), Some(robot)) = (&r.robot, &options.robot) {
+        let picture = robot_picture(sim, &robot.arm, robot.margins.limit_deg)?;
+        written.push(("robot picture".into(), pictures(dir, "robot", &picture)?.to_vec()));
+    }
+    if let (Some(report), Some(structure)) = (&r.structure, &options.structure) {
+        if let Some(&worst) = report.worst.first() {
+            // The worst state solved once more, alone, for the displacement of every node.
+            let (_, u) = Analysis::new(&r.lattice, structure)?.displacements(report.states[worst].struts)?;
+            let picture = structure_picture(&r.lattice, report, &u)?;
+            written.push((
+                "structure picture".into(),
+                pictures(dir, "structure", &picture)?.to_vec(),
+            ));
+        }
+    }
     Ok(written)
 }

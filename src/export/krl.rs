@@ -7,10 +7,17 @@
 //! (or stops) extruding, so the advance run is never stopped; `$VEL.CP` (m/s) is set whenever the
 //! speed changes; `WAIT SEC` dwells. An axis-specific PTP to a home position fixes the robot's
 //! configuration (S/T) before the first LIN, since LIN keeps whatever configuration it starts in.
+//!
+//! From a robot cell simulation ([`KrlProgram::simulated`]) the program is the simulated one: an
+//! axis-specific PTP to the simulated first pose (never a home with A5 = 0), every strut a LIN in
+//! the orientation the simulation chose (free rotation, tilt), every travel the simulated lift, a
+//! PTP to the simulated axis values and the descent; the placement it assumed is in the header.
 
 use super::{check_identifier, check_visits, fixed, parts, rotation, ExportFile};
 use crate::error::{Error, Result};
 use crate::path::Visit;
+use crate::robot::{MotionKind, Simulation};
+use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -95,21 +102,91 @@ enum KrlFile {
     PartDat(usize),
 }
 
-/// A planned KRL program: which visits go in which file; [`KrlProgram::files`] generates them.
-pub struct KrlProgram<'a> {
-    visits: &'a [Visit],
+/// One move of a program.
+#[derive(Debug, Clone, Copy)]
+enum Move {
+    /// LIN to a nozzle pose (part coordinates), at `speed` m/s, extruding or not, then a dwell (s).
+    Lin {
+        pose: Isometry3<f64>,
+        speed: f64,
+        extrude: bool,
+        dwell: f64,
+    },
+    /// Axis-specific PTP to axis values A1..A6 (deg), extruder off.
+    Ptp([f64; 6]),
+}
+
+/// A planned KRL program: its moves and which go in which file; [`KrlProgram::files`] generates them.
+pub struct KrlProgram {
+    moves: Vec<Move>,
     options: KrlOptions,
-    /// Visit ranges of the sub-programs; empty when everything fits in the main program.
+    /// Where a simulated program starts (A1..A6, deg) and the placement it assumed (X, Y, Z, A,
+    /// B, C of the part's base frame, and whether it was found automatically).
+    start: Option<[f64; 6]>,
+    placement: Option<([f64; 6], bool)>,
+    /// Move ranges of the sub-programs; empty when everything fits in the main program.
     parts: Vec<std::ops::Range<usize>>,
 }
 
-impl<'a> KrlProgram<'a> {
-    /// Checks the path and options and plans the split.
-    pub fn new(visits: &'a [Visit], options: &KrlOptions) -> Result<Self> {
+impl KrlProgram {
+    /// Checks the path and options and plans the split: one LIN per visit, the nozzle in the
+    /// exports' reference frame about its axis.
+    pub fn new(visits: &[Visit], options: &KrlOptions) -> Result<Self> {
         check_visits(visits)?;
+        let moves = visits
+            .iter()
+            .map(|v| {
+                Ok(Move::Lin {
+                    pose: pose(v.position.coords.into(), rotation::tool_frame(&v.tool_axis)?.into()),
+                    speed: v.speed,
+                    extrude: v.extrude,
+                    dwell: v.dwell,
+                })
+            })
+            .collect::<Result<Vec<_>>>()?;
+        KrlProgram::planned(moves, options, None, None)
+    }
+
+    /// The program `simulation` ran for `visits` (the path it simulated): its start pose, its
+    /// motions with their orientations, and its placement in the header.
+    pub fn simulated(visits: &[Visit], simulation: &Simulation, options: &KrlOptions) -> Result<Self> {
+        check_visits(visits)?;
+        let start = simulation
+            .first_joints_deg()
+            .ok_or_else(|| Error::EmptyResult("the simulation has no sample to start from".into()))?;
+        let mut moves = Vec::with_capacity(simulation.motions.len());
+        for (m, &end) in simulation.motions.iter().zip(&simulation.motion_end_sample) {
+            let visit = visits.get(m.visit as usize).ok_or_else(|| {
+                Error::InvalidArgument(format!(
+                    "the simulation serves visit {}, the path has {}: export the path it simulated",
+                    m.visit,
+                    visits.len()
+                ))
+            })?;
+            moves.push(match m.kind {
+                MotionKind::Transfer => Move::Ptp(simulation.samples.joints_of(end as usize)),
+                kind => Move::Lin {
+                    pose: m.to,
+                    speed: m.speed / 1000.0,
+                    extrude: kind == MotionKind::Print,
+                    dwell: if kind == MotionKind::Print { visit.dwell } else { 0.0 },
+                },
+            });
+        }
+        let b = simulation.placement.base;
+        let placement = Some(([b.x, b.y, b.z, b.a, b.b, b.c], simulation.placement.automatic));
+        KrlProgram::planned(moves, options, Some(start), placement)
+    }
+
+    fn planned(
+        moves: Vec<Move>,
+        options: &KrlOptions,
+        start: Option<[f64; 6]>,
+        placement: Option<([f64; 6], bool)>,
+    ) -> Result<Self> {
         options.check()?;
-        let parts = if visits.len() > options.max_moves_per_file {
-            parts(visits.len(), options.max_moves_per_file)
+        let parts = if moves.len() > options.max_moves_per_file {
+            parts(moves.len(), options.max_moves_per_file)
         } else {
             Vec::new()
         };
@@ -120,8 +197,10 @@ impl<'a> KrlProgram<'a> {
             )));
         }
         Ok(KrlProgram {
-            visits,
+            moves,
             options: options.clone(),
+            start,
+            placement,
             parts,
         })
     }
@@ -170,15 +249,33 @@ impl<'a> KrlProgram<'a> {
         let o = &self.options;
         let mut s = format!("DEF {}()\n", o.name);
         s += &format!(
-            "  ; appg {}: {} visits{}\n",
+            "  ; appg {}: {} moves{}\n",
             env!("CARGO_PKG_VERSION"),
-            self.visits.len(),
+            self.moves.len(),
             if self.parts.is_empty() {
                 String::new()
             } else {
                 format!(" in {} sub-programs", self.parts.len())
             }
         );
+        if let Some((b, automatic)) = self.placement {
+            let b = b.map(|v| fixed(v, 3));
+            s += &format!(
+                "  ; simulated with the part at BASE_DATA[{}] = {{X {}, Y {}, Z {}, A {}, B {}, C {}}}{}\n",
+                o.base,
+                b[0],
+                b[1],
+                b[2],
+                b[3],
+                b[4],
+                b[5],
+                if automatic {
+                    " (automatic placement: set it there)"
+                } else {
+                    ""
+                }
+            );
+        }
         s += "  BAS(#INITMOV, 0) ; default PTP speeds and accelerations\n";
         s += &format!("  $BASE = BASE_DATA[{}]\n  $TOOL = TOOL_DATA[{}]\n", o.base, o.tool);
         s += &format!(
@@ -190,9 +287,12 @@ impl<'a> KrlProgram<'a> {
             s += &format!("  $APO.CDIS = {}\n", fixed(d, 3));
         }
         s += &format!("  $OUT[{}] = FALSE\n", o.extruder_output);
-        s += "  PTP APPG_HOME ; axis-specific start: fixes the configuration the LIN moves keep\n";
+        s += match self.start {
+            Some(_) => "  PTP APPG_START ; the simulated first pose: fixes the configuration the LIN moves keep\n",
+            None => "  PTP APPG_HOME ; axis-specific start: fixes the configuration the LIN moves keep\n",
+        };
         if self.parts.is_empty() {
-            self.moves(0..self.visits.len(), &mut s)?;
+            self.write_moves(0..self.moves.len(), &mut s)?;
         } else {
             for p in 0..self.parts.len() {
                 s += &format!("  {}()\n", self.part_name(p));
@@ -204,23 +304,25 @@ impl<'a> KrlProgram<'a> {
     }
 
     fn main_dat(&self) -> Result<String> {
-        let h = self.options.home.map(|a| fixed(a, 3));
-        Ok(format!(
-            "DEFDAT {} PUBLIC\n  DECL AXIS APPG_HOME={{A1 {},A2 {},A3 {},A4 {},A5 {},A6 {}}}\nENDDAT\n",
-            self.options.name, h[0], h[1], h[2], h[3], h[4], h[5]
-        ))
+        let mut s = format!("DEFDAT {} PUBLIC\n", self.options.name);
+        s += &format!("  DECL AXIS APPG_HOME={}\n", axes(&self.options.home));
+        if let Some(start) = &self.start {
+            s += &format!("  DECL AXIS APPG_START={}\n", axes(start));
+        }
+        s += "ENDDAT\n";
+        Ok(s)
     }
 
     fn part_src(&self, p: usize) -> Result<String> {
         let range = self.part_range(p)?;
         let mut s = format!(
-            "DEF {}()\n  ; visits {}..{} of {}\n",
+            "DEF {}()\n  ; moves {}..{} of {}\n",
             self.part_name(p),
             range.start,
             range.end - 1,
-            self.visits.len()
+            self.moves.len()
         );
-        self.moves(range, &mut s)?;
+        self.write_moves(range, &mut s)?;
         s += "END\n";
         Ok(s)
     }
@@ -239,45 +341,66 @@ impl<'a> KrlProgram<'a> {
         })
     }
 
-    /// The moves into visits `range`. Speed and extruder state are carried from the visit
-    /// before the range, so each part sets what it needs and nothing more.
-    fn moves(&self, range: std::ops::Range<usize>, s: &mut String) -> Result<()> {
+    /// The moves `range`. Speed and extruder state are carried from the move before the range,
+    /// so each part sets what it needs and nothing more.
+    fn write_moves(&self, range: std::ops::Range<usize>, s: &mut String) -> Result<()> {
         let o = &self.options;
-        let before = range.start.checked_sub(1).and_then(|i| self.visits.get(i));
-        let mut extruding = before.is_some_and(|v| v.extrude);
+        let extrudes = |m: &Move| matches!(m, Move::Lin { extrude: true, .. });
+        let before = range.start.checked_sub(1).and_then(|i| self.moves.get(i));
+        let mut extruding = before.is_some_and(extrudes);
         let mut speed = None;
-        for v in &self.visits[range] {
-            if speed != Some(v.speed) {
-                *s += &format!("  $VEL.CP = {}\n", fixed(v.speed, 5));
-                speed = Some(v.speed);
+        for m in &self.moves[range] {
+            if let Move::Lin { speed: v, .. } = *m {
+                if speed != Some(v) {
+                    *s += &format!("  $VEL.CP = {}\n", fixed(v, 5));
+                    speed = Some(v);
+                }
             }
-            if v.extrude != extruding {
+            // The switch goes right before the move it belongs to.
+            if extrudes(m) != extruding {
+                extruding = extrudes(m);
                 *s += &format!(
                     "  TRIGGER WHEN DISTANCE=0 DELAY=0 DO $OUT[{}]={}\n",
                     o.extruder_output,
-                    if v.extrude { "TRUE" } else { "FALSE" }
+                    if extruding { "TRUE" } else { "FALSE" }
                 );
-                extruding = v.extrude;
             }
-            let frame = rotation::tool_frame(&v.tool_axis)?;
-            let [a, b, c] = rotation::krl_abc(&frame);
-            let p = v.position;
-            *s += &format!(
-                "  LIN {{X {}, Y {}, Z {}, A {}, B {}, C {}}}{}\n",
-                fixed(p.x, 3),
-                fixed(p.y, 3),
-                fixed(p.z, 3),
-                fixed(a, 4),
-                fixed(b, 4),
-                fixed(c, 4),
-                if o.cdis.is_some() { " C_DIS" } else { "" }
-            );
-            if o.dwell && v.dwell > 0.0 {
-                *s += &format!("  WAIT SEC {}\n", fixed(v.dwell, 3));
+            match *m {
+                Move::Ptp(q) => *s += &format!("  PTP {}\n", axes(&q)),
+                Move::Lin { pose, dwell, .. } => {
+                    let [a, b, c] = rotation::krl_abc(&pose.rotation.to_rotation_matrix());
+                    let p = pose.translation.vector;
+                    *s += &format!(
+                        "  LIN {{X {}, Y {}, Z {}, A {}, B {}, C {}}}{}\n",
+                        fixed(p.x, 3),
+                        fixed(p.y, 3),
+                        fixed(p.z, 3),
+                        fixed(a, 4),
+                        fixed(b, 4),
+                        fixed(c, 4),
+                        if o.cdis.is_some() { " C_DIS" } else { "" }
+                    );
+                    if o.dwell && dwell > 0.0 {
+                        *s += &format!("  WAIT SEC {}\n", fixed(dwell, 3));
+                    }
+                }
             }
         }
         Ok(())
     }
+}
+
+fn pose(position: Translation3<f64>, rotation: UnitQuaternion<f64>) -> Isometry3<f64> {
+    Isometry3::from_parts(position, rotation)
+}
+
+/// Axis values as a KRL AXIS aggregate.
+fn axes(q: &[f64; 6]) -> String {
+    let q = q.map(|a| fixed(a, 3));
+    format!(
+        "{{A1 {},A2 {},A3 {},A4 {},A5 {},A6 {}}}",
+        q[0], q[1], q[2], q[3], q[4], q[5]
+    )
 }
 
 /// Removes `NAME_NNN.src` / `.dat` files in `dir` that `files` does not hold: an earlier, longer

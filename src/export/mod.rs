@@ -38,7 +38,8 @@ pub enum ExportFormat {
     Obj,
     /// ASCII PLY of the struts as edges with a kind property (and the layer curves when given).
     Ply,
-    /// KUKA KRL: a main program `.src` + `.dat`, and numbered sub-programs when long.
+    /// KUKA KRL: a main program `.src` + `.dat`, and numbered sub-programs when long; the
+    /// simulated program when the path was simulated on the robot cell.
     Krl,
 }
 
@@ -61,12 +62,14 @@ pub struct ExportFile {
     pub text: String,
 }
 
-/// What an export reads: the path, and for the geometry formats the layers and graph to add.
+/// What an export reads: the path, for the geometry formats the layers and graph to add, and for
+/// KRL the robot cell simulation of the path (the program is then the simulated one).
 #[derive(Clone, Copy)]
 pub struct ExportInput<'a> {
     pub path: &'a Path,
     pub layers: Option<&'a Layers>,
     pub graph: Option<&'a CurveGraph>,
+    pub simulation: Option<&'a crate::robot::Simulation>,
 }
 
 impl ExportFormat {
@@ -106,7 +109,10 @@ impl ExportFormat {
                 obj::write(visits, input.layers, input.graph, w)
             }),
             ExportFormat::Ply => one("lattice.ply".into(), &|w| ply::write(visits, input.layers, w)),
-            ExportFormat::Krl => krl::KrlProgram::new(visits, &settings.krl)?.files(),
+            ExportFormat::Krl => match input.simulation {
+                Some(sim) => krl::KrlProgram::simulated(visits, sim, &settings.krl)?.files(),
+                None => krl::KrlProgram::new(visits, &settings.krl)?.files(),
+            },
         }
     }
 }

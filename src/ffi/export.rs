@@ -47,6 +47,8 @@ pub struct appg_export {
 /// unknown field is INVALID_ARGUMENT naming it), or NULL for the defaults. The G-code extrudes the
 /// strut diameter of the path's lattice. Read the files with `appg_export_n_files`,
 /// `appg_export_file_name` and `appg_export_file_text`, or write them with `appg_export_write_dir`.
+/// The KRL of a path from `appg_pipeline_run` that ran the robot check is the simulated program
+/// (as `appg_simulation_export_krl` gives it).
 ///
 /// Nullability: `settings_json` may be NULL. Ownership: on success `*out` is new; free it with
 /// `appg_export_free`; on failure `*out` is NULL. Thread-safe.
@@ -70,22 +72,35 @@ pub unsafe extern "C" fn appg_path_export(
                 ),
             )
         })?;
-        let settings = settings(settings_json)?;
-        let input = ExportInput {
-            path: &path.path,
-            layers: None,
-            graph: None,
-        };
-        let files = format.files(input, &settings)?;
-        put_handle(
-            out,
-            appg_export {
-                format,
-                settings,
-                files,
-            },
-        );
+        let export = made(format, settings_json, &path.path, path.checks.robot.as_ref())?;
+        put_handle(out, export);
         Ok(())
+    })
+}
+
+/// The export of `path` in `format` with the settings `settings_json` (NULL: the defaults), the
+/// KRL following `simulation` when there is one.
+///
+/// # Safety
+/// `settings_json` is NULL or a NUL-terminated string.
+pub(crate) unsafe fn made(
+    format: ExportFormat,
+    settings_json: *const c_char,
+    path: &crate::path::Path,
+    simulation: Option<&crate::robot::Simulation>,
+) -> FfiResult<appg_export> {
+    let settings = settings(settings_json)?;
+    let input = ExportInput {
+        path,
+        layers: None,
+        graph: None,
+        simulation,
+    };
+    let files = format.files(input, &settings)?;
+    Ok(appg_export {
+        format,
+        settings,
+        files,
     })
 }
 

@@ -34,5 +34,7 @@ mod origin;
 mod path;
 mod pipeline;
 mod prototype;
+mod robot;
 mod status;
+mod structure;
 mod version;

@@ -22,6 +22,8 @@ pub(crate) struct Origin {
     /// The graph and order it was built on or adjusted along.
     pub graph: u64,
     pub order: u64,
+    /// The lattice a path was sequenced from.
+    pub lattice: u64,
 }
 
 fn next_id() -> u64 {
@@ -73,6 +75,10 @@ impl Origin {
 
     pub fn order(self, order: u64) -> Origin {
         Origin { order, ..self }
+    }
+
+    pub fn lattice(self, lattice: u64) -> Origin {
+        Origin { lattice, ..self }
     }
 }
 

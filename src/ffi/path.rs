@@ -46,7 +46,16 @@ pub extern "C" fn appg_path_options_default() -> appg_path_options {
 pub struct appg_path {
     pub(crate) path: Path,
     pub(crate) figures: Figures,
+    /// What `appg_pipeline_run` checked after the path, when its options asked.
+    pub(crate) checks: Checks,
     pub(crate) origin: Origin,
+}
+
+/// The checks a pipeline run made after the path (none for `appg_path_build`).
+#[derive(Default)]
+pub(crate) struct Checks {
+    pub robot: Option<crate::robot::Simulation>,
+    pub structure: Option<crate::structure::StructureReport>,
 }
 
 /// Sequences the lattice into node visits with tool axes, speeds and travels, and checks
@@ -87,8 +96,17 @@ pub unsafe extern "C" fn appg_path_build(
         let figures = Figures::compute(&lattice.lattice, &path, &layers.layers);
         let origin = Origin::on(&lattice.origin)
             .layers(layers.origin.id)
-            .graph(graph.origin.id);
-        put_handle(out, appg_path { path, figures, origin });
+            .graph(graph.origin.id)
+            .lattice(lattice.origin.id);
+        put_handle(
+            out,
+            appg_path {
+                path,
+                figures,
+                checks: Checks::default(),
+                origin,
+            },
+        );
         Ok(())
     })
 }
@@ -172,5 +190,29 @@ pub unsafe extern "C" fn appg_path_report_json(
         let path = input(path, "path")?;
         let doc = serde_json::json!({"printability": &path.path.report, "figures": &path.figures});
         fill_json(json_out, &doc)
+    })
+}
+
+/// What `appg_pipeline_run` checked after the path when its options asked (`"robot"`,
+/// `"structure"`): `{"robot": <result.json's robot section> | null, "structure": <its structure
+/// section> | null}`, NUL-terminated UTF-8; both null for a path of `appg_path_build` (whose
+/// checks are `appg_robot_simulate` and `appg_structure_analyse`). `*len` receives the bytes with
+/// the NUL. Thread-safe.
+#[no_mangle]
+pub unsafe extern "C" fn appg_path_checks_json(
+    path: *const appg_path,
+    text: *mut c_char,
+    capacity: usize,
+    len: *mut usize,
+    err: *mut *mut appg_error,
+) -> appg_status {
+    guard(err, || {
+        let out = Buffer::new(text, capacity, len, "text")?;
+        let checks = &input(path, "path")?.checks;
+        let document = serde_json::json!({
+            "robot": checks.robot.as_ref().map(crate::export::json::RobotSection::of),
+            "structure": checks.structure.as_ref(),
+        });
+        fill_json(out, &document)
     })
 }

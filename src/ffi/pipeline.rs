@@ -5,7 +5,7 @@ use super::error::{appg_error, guard};
 use super::mesh::appg_mesh;
 use super::monitor::{self, appg_monitor};
 use super::origin::Origin;
-use super::path::appg_path;
+use super::path::{appg_path, Checks};
 use super::status::appg_status;
 use crate::pipeline::{self, PipelineOptions};
 use libc::c_char;
@@ -15,7 +15,8 @@ use libc::c_char;
 /// stages' options, nested by stage as docs/options.md lists them (fields missing take their
 /// defaults, unknown ones are INVALID_ARGUMENT; e.g. `{"field": {"spacing": {"interval": 15}}}`
 /// or `{"lattice": {"strut_min": 14}, "heat": {"intrinsic_delaunay": true}}`), or NULL for all
-/// defaults. `monitor` (may be NULL) receives each stage's start and the fractions of the long
+/// defaults. `{"robot": {}, "structure": {}}` also runs the robot cell and structure checks
+/// after the path; `appg_path_checks_json` returns their reports. `monitor` (may be NULL) receives each stage's start and the fractions of the long
 /// stages, with the stage's index in the pipeline; its cancel token stops the run within the
 /// running stage (the longest step that cannot be interrupted is one Cholesky factorisation,
 /// about 1 s at 300k vertices).
@@ -47,6 +48,10 @@ pub unsafe extern "C" fn appg_pipeline_run(
             appg_path {
                 path: result.path,
                 figures: result.figures,
+                checks: Checks {
+                    robot: result.robot,
+                    structure: result.structure,
+                },
                 origin: Origin::on(&mesh.origin),
             },
         );

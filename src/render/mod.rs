@@ -1,6 +1,7 @@
 //! Pictures of the stages, as PNG and SVG from one drawing: the lattice coloured by strut angle
-//! (paper Fig. 12), the skeleton graph with its joints (Fig. 5) and the layers over the field
-//! (Fig. 4). A figure is a [`Picture`]: a list of 2-D items in pixel coordinates laid out in
+//! (paper Fig. 12), the skeleton graph with its joints (Fig. 5), the layers over the field
+//! (Fig. 4), and for the checks the robot's joint trajectories and the worst printed state
+//! coloured by displacement with the per-layer deflection plot. A figure is a [`Picture`]: a list of 2-D items in pixel coordinates laid out in
 //! orthographic views; [`Picture::write_png`] rasterises it with tiny-skia (legend text from the
 //! embedded Noto Sans Mono glyphs, so no system font is needed), [`Picture::write_svg`] writes
 //! the same items as SVG.
@@ -20,7 +21,9 @@ mod field;
 mod lattice;
 mod legend;
 mod raster;
+mod robot;
 mod skeleton;
+mod structure;
 mod svg;
 mod view;
 
@@ -28,7 +31,9 @@ pub use colour::Colour;
 pub use depth_raster::DepthRaster;
 pub use field::field_picture;
 pub use lattice::lattice_picture;
+pub use robot::robot_picture;
 pub use skeleton::skeleton_picture;
+pub use structure::structure_picture;
 
 use crate::error::Result;
 use std::io::Write;

@@ -1,10 +1,11 @@
 //! Every problem the simulation finds, as records: one per kind (and joint) per stretch of
 //! consecutive samples of one move, never only the first; plus a summary line per kind.
 
-use serde::Serialize;
+use crate::options::Vocabulary;
+use serde::{Deserialize, Serialize};
 
 /// What went wrong.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum IssueKind {
     /// No IK solution: the nozzle pose is beyond the arm's reach (margin: mm outside).
@@ -74,11 +75,21 @@ impl IssueKind {
     }
 }
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Level {
     Warning,
     Error,
+}
+
+impl Vocabulary for IssueKind {
+    const ALL: &'static [Self] = &IssueKind::ALL;
+    const WHAT: &'static str = "robot issue kind";
+}
+
+impl Vocabulary for Level {
+    const ALL: &'static [Self] = &[Level::Warning, Level::Error];
+    const WHAT: &'static str = "issue level";
 }
 
 /// One problem over a stretch of consecutive samples of one move.

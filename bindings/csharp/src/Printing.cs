@@ -214,6 +214,11 @@ namespace Appg
         public string ReportJson() =>
             Utf8.FromBuffer(Buffers.Read((byte[] b, UIntPtr c, out UIntPtr l, out IntPtr e) => Native.appg_path_report_json(Handle, b, c, out l, out e)));
 
+        /// <summary>What PrintPath.Run checked after the path when its options had "robot" / "structure":
+        /// {"robot": ... | null, "structure": ... | null} as JSON text (both null for a path built by stage).</summary>
+        public string ChecksJson() =>
+            Utf8.FromBuffer(Buffers.Read((byte[] b, UIntPtr c, out UIntPtr l, out IntPtr e) => Native.appg_path_checks_json(Handle, b, c, out l, out e)));
+
         /// <summary>The path exported in `format` with the robot and printer settings `settingsJson`
         /// ({"krl": {...}, "rapid": {...}, "gcode": {...}}, fields missing take their defaults; null: the defaults).</summary>
         public Export Export(ExportFormat format, string settingsJson = null)

@@ -44,6 +44,7 @@ namespace Appg.Tests
             MeshTests.Run(r);
             ChainTests.Run(r);
             GrasshopperTests.Run(r);
+            ChecksTests.Run();
         }
     }
 }
