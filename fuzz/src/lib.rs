@@ -87,14 +87,27 @@ pub fn flat_arrays(data: &[u8]) -> (Vec<f64>, Vec<u32>, Vec<u32>) {
     (xyz, indices, sizes)
 }
 
+/// The faces as a mesh keeps them: Rhino's quads `A, B, C, C` are the triangles `A, B, C`.
+fn kept_faces(indices: &[u32], sizes: &[u32]) -> (Vec<u32>, Vec<u32>) {
+    let (mut kept, mut kept_sizes) = (Vec::new(), Vec::new());
+    let mut start = 0;
+    for &size in sizes {
+        let face = &indices[start..start + size as usize];
+        start += size as usize;
+        let face = match face {
+            [a, b, c, d] if c == d => &[*a, *b, *c][..],
+            _ => face,
+        };
+        kept.extend_from_slice(face);
+        kept_sizes.push(face.len() as u32);
+    }
+    (kept, kept_sizes)
+}
+
 /// On success, exercises what later stages read.
 fn check_mesh(mesh: Result<Mesh>, indices: &[u32], sizes: &[u32]) {
     let Ok(mesh) = mesh else { return };
-    assert_eq!(
-        mesh.polygons(),
-        (indices.to_vec(), sizes.to_vec()),
-        "faces do not come back"
-    );
+    assert_eq!(mesh.polygons(), kept_faces(indices, sizes), "faces do not come back");
     assert!(!mesh.boundary_loops().is_empty());
     for l in mesh.boundary_loops() {
         assert!(
