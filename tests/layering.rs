@@ -20,6 +20,9 @@ const FLOORS: &[(&str, u32)] = &[
     ("curve_adjust", 7),
     ("lattice", 8),
     ("path", 9),
+    // The checks of what the path generation made.
+    ("robot", 10),
+    ("structure", 10),
     ("pipeline", 20),
     ("export", 21),
     ("render", 22),
