@@ -133,7 +133,7 @@ static void robot_cell(const chain *c) {
 
     /* The KRL as simulated: it starts at the simulated first pose, not at a home with A5 = 0. */
     appg_export *krl = NULL;
-    OK(appg_simulation_export_krl(sim, c->path, NULL, &krl, &err));
+    OK(appg_simulation_export(sim, c->path, APPG_EXPORT_KRL, NULL, &krl, &err));
     EXPECT(APPG_STATUS_BUFFER_TOO_SMALL, NULL, appg_export_file_text(krl, 0, NULL, 0, &len, &err));
     char *src = malloc(len);
     CHECK(src != NULL);
@@ -141,11 +141,23 @@ static void robot_cell(const chain *c) {
     CHECK(strstr(src, "PTP APPG_START") != NULL && strstr(src, "simulated with the part at BASE_DATA[1]") != NULL);
     free(src);
     appg_export_free(krl);
+    /* The RAPID as simulated: from the simulated first pose, with the configuration monitored. */
+    OK(appg_simulation_export(sim, c->path, APPG_EXPORT_RAPID, NULL, &krl, &err));
+    EXPECT(APPG_STATUS_BUFFER_TOO_SMALL, NULL, appg_export_file_text(krl, 0, NULL, 0, &len, &err));
+    src = malloc(len);
+    CHECK(src != NULL);
+    OK(appg_export_file_text(krl, 0, src, len, &len, &err));
+    CHECK(strstr(src, "MoveAbsJ appg_start") != NULL && strstr(src, "ConfL \\On;") != NULL);
+    free(src);
+    appg_export_free(krl);
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "is not an export format",
+           appg_simulation_export(sim, c->path, 99, NULL, &krl, &err));
+    CHECK(krl == NULL);
     appg_path *other_path = NULL;
     appg_path_options pao = appg_path_options_default();
     OK(appg_path_build(c->lattice, c->graph, c->adjusted, &pao, NULL, &other_path, &err));
     EXPECT(APPG_STATUS_INVALID_ARGUMENT, "the simulation ran another path than this one",
-           appg_simulation_export_krl(sim, other_path, NULL, &krl, &err));
+           appg_simulation_export(sim, other_path, APPG_EXPORT_KRL, NULL, &krl, &err));
     CHECK(krl == NULL);
     appg_path_free(other_path);
     appg_simulation_free(sim);

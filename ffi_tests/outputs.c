@@ -140,7 +140,7 @@ int main(void) {
     SIZE(len, appg_simulation_visit_samples(NULL, NULL, 0, &len, &err));
     SIZE(len, appg_simulation_report_json(NULL, NULL, 0, &len, &err));
     appg_export *krl = NULL;
-    HANDLE(appg_export, krl, appg_simulation_export_krl(NULL, NULL, NULL, &krl, &err));
+    HANDLE(appg_export, krl, appg_simulation_export(NULL, NULL, APPG_EXPORT_KRL, NULL, &krl, &err));
 
     appg_structure *structure = NULL;
     HANDLE(appg_structure, structure, appg_structure_analyse(NULL, NULL, NULL, &structure, &err));

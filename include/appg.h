@@ -957,8 +957,8 @@ appg_status appg_test_panic(struct appg_error **err);
  * unknown field is INVALID_ARGUMENT naming it), or NULL for the defaults. The G-code extrudes the
  * strut diameter of the path's lattice. Read the files with `appg_export_n_files`,
  * `appg_export_file_name` and `appg_export_file_text`, or write them with `appg_export_write_dir`.
- * The KRL of a path from `appg_pipeline_run` that ran the robot check is the simulated program
- * (as `appg_simulation_export_krl` gives it).
+ * The KRL and RAPID of a path from `appg_pipeline_run` that ran the robot check are the simulated
+ * programs (as `appg_simulation_export` gives them).
  *
  * Nullability: `settings_json` may be NULL. Ownership: on success `*out` is new; free it with
  * `appg_export_free`; on failure `*out` is NULL. Thread-safe.
@@ -1901,18 +1901,21 @@ appg_status appg_simulation_visit_samples(const struct appg_simulation *simulati
                                           struct appg_error **err);
 
 /**
- * The KUKA KRL program as simulated, for `path` (the path the simulation ran): a PTP to the
- * simulated first pose (no home with A5 = 0), every strut a LIN in the orientation the
- * simulation chose, every travel its lift, PTP to the simulated axis values and descent, and the
- * placement it assumed in the header. `settings_json` as for `appg_path_export` (may be NULL).
+ * The export of `path` (the path the simulation ran) in `format` as simulated: the robot
+ * programs (`APPG_EXPORT_KRL`, `APPG_EXPORT_RAPID`) start with a joint move to the simulated first
+ * pose (no home with A5 = 0), hold every strut in the orientation the simulation chose, make every
+ * travel its lift, joint transfer and descent, and carry the placement it assumed in the header;
+ * the RAPID names the simulated configuration of every pose. The other formats are the path's.
+ * `settings_json` as for `appg_path_export` (may be NULL).
  *
  * Ownership: on success `*out` is new; free it with `appg_export_free`. Thread-safe.
  */
-appg_status appg_simulation_export_krl(const struct appg_simulation *simulation,
-                                       const struct appg_path *path,
-                                       const char *settings_json,
-                                       struct appg_export **out,
-                                       struct appg_error **err);
+appg_status appg_simulation_export(const struct appg_simulation *simulation,
+                                   const struct appg_path *path,
+                                   uint32_t format,
+                                   const char *settings_json,
+                                   struct appg_export **out,
+                                   struct appg_error **err);
 
 /**
  * The simulation as result.json's `robot` section (placement with its message, summary, issues

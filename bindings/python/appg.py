@@ -478,7 +478,7 @@ _SIGNATURES = {
     "appg_simulation_joints": (c_int32, [_SIMULATION, _D, c_size_t, _SZ, _ERR]),
     "appg_simulation_visit_samples": (c_int32, [_SIMULATION, _U, c_size_t, _SZ, _ERR]),
     "appg_simulation_report_json": (c_int32, [_SIMULATION, _TEXT, c_size_t, _SZ, _ERR]),
-    "appg_simulation_export_krl": (c_int32, [_SIMULATION, _PATH, c_char_p, POINTER(_EXPORT), _ERR]),
+    "appg_simulation_export": (c_int32, [_SIMULATION, _PATH, c_uint32, c_char_p, POINTER(_EXPORT), _ERR]),
     "appg_structure_analyse": (c_int32, [_LATTICE, c_char_p, POINTER(_Monitor), POINTER(_STRUCTURE), _ERR]),
     "appg_structure_free": (None, [_STRUCTURE]),
     "appg_structure_summary": (c_int32, [_STRUCTURE, POINTER(StructureFigures), _ERR]),
@@ -1185,10 +1185,10 @@ class Simulation(_Handle):
     def report(self):
         return json.loads(_text("appg_simulation_report_json", self))
 
-    def export_krl(self, path, settings=None):
-        """The KUKA KRL program as simulated, for the path it simulated, as an Export."""
+    def export(self, path, format, settings=None):
+        """The path it simulated in `format` as simulated (KRL and RAPID: the simulated programs), as an Export."""
         text = None if settings is None else _settings_json(settings)
-        return _make(Export, _EXPORT, "appg_simulation_export_krl", self, path, text)
+        return _make(Export, _EXPORT, "appg_simulation_export", self, path, int(format), text)
 
 
 class Structure(_Handle):

@@ -491,8 +491,10 @@ class ChecksTest(BindingTest):
             self.assertEqual(len(at), len(self.path.visits_xyz()))
             self.assertTrue(all(a < b for a, b in zip(at, at[1:])))
             self.assertEqual(sim.report()["summary"]["errors"], s.errors)
-            with sim.export_krl(self.path) as krl:
+            with sim.export(self.path, appg.ExportFormat.KRL) as krl:
                 self.assertIn("PTP APPG_START", krl.files()[0][1])
+            with sim.export(self.path, appg.ExportFormat.RAPID) as rapid:
+                self.assertIn("MoveAbsJ appg_start", rapid.files()[0][1])
         self.assertRaisesAppg(Status.INVALID_ARGUMENT, "tool.length", appg.Simulation, self.lattice, self.path, {"tool": {"length": -1}})
 
     def test_the_structure_check_has_one_state_per_layer_step_in_order(self):

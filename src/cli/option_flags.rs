@@ -24,6 +24,8 @@ enum Form {
     Switch,
     /// Present: the field's section runs, with its defaults where `--options FILE` set nothing.
     Enable,
+    /// `X,Y,Z,A,B,C` (mm, deg): a KUKA frame, written as `{"base": {"x": .., ..}}`.
+    Frame,
 }
 
 /// One flag: `--name` writes `field` (dotted path); `wrap` puts the value under that key (the
@@ -200,7 +202,36 @@ const CHECKS: &[Flag] = &[
         Form::Enable,
         "Check the stiffness of every partially printed state (PLA, 1.5 mm tolerance; set the material and loads under \"structure\" in --options FILE)",
     ),
+    flag(
+        "tool-length",
+        "robot.tool.length",
+        Form::Number,
+        "Flange to nozzle tip along the nozzle (mm; runs the robot check)",
+    ),
+    flag(
+        "tool-tilt",
+        "robot.tool.tilt_deg",
+        Form::Number,
+        "Nozzle axis from the flange axis, about flange Y (deg; runs the robot check)",
+    ),
+    flag(
+        "base",
+        "robot.placement",
+        Form::Frame,
+        "The part's base frame X,Y,Z,A,B,C (mm, deg; the lab's BASE_DATA) instead of the automatic placement (runs the robot check)",
+    ),
+    flag(
+        "place",
+        "robot.placement",
+        Form::Word(placements),
+        "Where the part goes: auto searches position and yaw for the largest worst margin (runs the robot check)",
+    ),
 ];
+
+/// The `--place` words: the placements without a frame (a frame is `--base`).
+fn placements() -> Vec<String> {
+    vec!["auto".into()]
+}
 
 fn flags(group: Group) -> &'static [Flag] {
     match group {
@@ -231,15 +262,25 @@ fn default_text(flag: &Flag, defaults: &Value) -> String {
     }
 }
 
+/// The defaults with every check on: the values a check's flags start from.
+fn checked_defaults() -> PipelineOptions {
+    PipelineOptions {
+        robot: Some(Default::default()),
+        structure: Some(Default::default()),
+        ..PipelineOptions::default()
+    }
+}
+
 /// Adds the flags of `groups` to `command`, each help ending with its default.
 pub fn add(command: Command, groups: &[Group]) -> Command {
-    let defaults = serde_json::to_value(PipelineOptions::default()).unwrap_or_default();
+    let defaults = serde_json::to_value(checked_defaults()).unwrap_or_default();
     let mut command = command;
     for &group in groups {
         for flag in flags(group) {
             let mut arg = Arg::new(flag.name).long(flag.name);
             arg = match flag.form {
                 Form::Switch | Form::Enable => arg.action(ArgAction::SetTrue).help(flag.help.to_string()),
+                Form::Frame => arg.value_name("X,Y,Z,A,B,C").help(flag.help.to_string()),
                 form => {
                     let arg = arg.help(format!("{} [default: {}]", flag.help, default_text(flag, &defaults)));
                     match form {
@@ -252,8 +293,10 @@ pub fn add(command: Command, groups: &[Group]) -> Command {
                     }
                 }
             };
-            if flag.name == "layers" {
-                arg = arg.conflicts_with("layer-interval");
+            match flag.name {
+                "layers" => arg = arg.conflicts_with("layer-interval"),
+                "place" => arg = arg.conflicts_with("base"),
+                _ => {}
             }
             command = command.arg(arg);
         }
@@ -320,12 +363,37 @@ fn flag_value(flag: &Flag, matches: &ArgMatches) -> Result<Option<Value>> {
             Some(&n) => Value::from(n),
             None => return Ok(None),
         },
+        Form::Frame => match matches.get_one::<String>(flag.name) {
+            Some(text) => frame(flag.name, text)?,
+            None => return Ok(None),
+        },
         Form::Word(_) | Form::Switch | Form::Enable => match matches.get_one::<String>(flag.name) {
             Some(text) => Value::String(text.clone()),
             None => return Ok(None),
         },
     };
     Ok(Some(value))
+}
+
+/// `X,Y,Z,A,B,C` as the base frame's JSON.
+fn frame(name: &str, text: &str) -> Result<Value> {
+    let numbers: Vec<f64> = text
+        .split(',')
+        .map(|x| x.trim().parse::<f64>())
+        .collect::<std::result::Result<_, _>>()
+        .map_err(|_| Error::InvalidArgument(format!("--{name} needs six numbers X,Y,Z,A,B,C, got {text:?}")))?;
+    let [x, y, z, a, b, c] = numbers[..] else {
+        return Err(Error::InvalidArgument(format!(
+            "--{name} needs six numbers X,Y,Z,A,B,C (mm, deg), got {}",
+            numbers.len()
+        )));
+    };
+    if ![x, y, z, a, b, c].iter().all(|v| v.is_finite()) {
+        return Err(Error::InvalidArgument(format!(
+            "--{name} must be finite numbers, got {text:?}"
+        )));
+    }
+    Ok(serde_json::json!({"base": {"x": x, "y": y, "z": z, "a": a, "b": b, "c": c}}))
 }
 
 /// Writes `v` at the dotted path `field` of `value`, creating objects on the way.
@@ -347,7 +415,7 @@ mod tests {
 
     #[test]
     fn every_flag_names_a_field_of_the_options() {
-        let defaults = serde_json::to_value(PipelineOptions::default()).unwrap();
+        let defaults = serde_json::to_value(checked_defaults()).unwrap();
         for group in [Group::Heat, Group::Layers, Group::Print, Group::Checks] {
             for flag in flags(group) {
                 let v = at(&defaults, flag.field);
@@ -373,11 +441,59 @@ mod tests {
         let options = apply(file.clone(), &both, &[Group::Checks]).unwrap();
         assert_eq!(options.structure.map(|s| s.tolerance), Some(0.5));
         assert_eq!(options.robot.map(|r| r.free_tilt), Some(false));
-        let none = command.get_matches_from(["run"]);
+        let none = command.clone().get_matches_from(["run"]);
         let options = apply(file, &none, &[Group::Checks]).unwrap();
         assert!(
             options.robot.is_some(),
             "an options file turns a check on without the flag"
         );
+    }
+
+    #[test]
+    fn the_cell_flags_set_the_tool_and_the_base_frame_and_run_the_robot_check() {
+        let command = add(Command::new("run"), &[Group::Checks]);
+        let m = command
+            .clone()
+            .get_matches_from(["run", "--tool-length", "150", "--base", "500, -20, 0, 90, 0, 0"]);
+        let robot = apply(serde_json::json!({}), &m, &[Group::Checks])
+            .unwrap()
+            .robot
+            .unwrap();
+        assert_eq!(robot.tool.length, 150.0);
+        let expected = appg::robot::BaseFrame {
+            x: 500.0,
+            y: -20.0,
+            a: 90.0,
+            ..Default::default()
+        };
+        assert_eq!(robot.placement, appg::robot::Placement::Base(expected));
+        let file =
+            serde_json::json!({"robot": {"placement": {"base": {"x": 1, "y": 2, "z": 3, "a": 0, "b": 0, "c": 0}}}});
+        let auto = command.clone().get_matches_from(["run", "--place", "auto"]);
+        let robot = apply(file, &auto, &[Group::Checks]).unwrap().robot.unwrap();
+        assert_eq!(
+            robot.placement,
+            appg::robot::Placement::Auto,
+            "--place auto overrides the file"
+        );
+        for (args, says) in [
+            (
+                &["run", "--base", "1,2,3"][..],
+                "six numbers X,Y,Z,A,B,C (mm, deg), got 3",
+            ),
+            (&["run", "--base", "1,2,3,a,0,0"][..], "needs six numbers"),
+            (
+                &["run", "--tool-length", "-5"][..],
+                "tool.length must be in (0, 5000] mm, got -5 (set by --tool-length)",
+            ),
+        ] {
+            let m = command.clone().get_matches_from(args);
+            let e = apply(serde_json::json!({}), &m, &[Group::Checks])
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains(says), "{args:?}: {e}");
+        }
+        let both = command.try_get_matches_from(["run", "--place", "auto", "--base", "0,0,0,0,0,0"]);
+        assert!(both.is_err(), "--place and --base conflict");
     }
 }

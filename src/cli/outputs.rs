@@ -5,7 +5,9 @@ use appg::export::settings::ExportSettings;
 use appg::export::{ExportFormat, ExportInput};
 use appg::options::Vocabulary;
 use appg::pipeline::{PipelineOptions, PipelineResult};
-use appg::render::{field_picture, lattice_picture, robot_picture, skeleton_picture, structure_picture, Picture};
+use appg::render::{
+    cell_picture, field_picture, lattice_picture, robot_picture, skeleton_picture, structure_picture, Picture,
+};
 use appg::structure::Analysis;
 use appg::{Error, Mesh, Result};
 use std::fs::File;
@@ -75,6 +77,8 @@ pub fn write_all(
     if let (Some(sim), Some(robot)) = (&r.robot, &options.robot) {
         let picture = robot_picture(sim, &robot.arm, robot.margins.limit_deg)?;
         written.push(("robot picture".into(), pictures(dir, "robot", &picture)?.to_vec()));
+        let picture = cell_picture(sim, &r.path, robot)?;
+        written.push(("robot cell picture".into(), pictures(dir, "cell", &picture)?.to_vec()));
     }
     if let (Some(report), Some(structure)) = (&r.structure, &options.structure) {
         if let Some(&worst) = report.worst.first() {

@@ -13,11 +13,11 @@
 //! the orientation the simulation chose (free rotation, tilt), every travel the simulated lift, a
 //! PTP to the simulated axis values and the descent; the placement it assumed is in the header.
 
-use super::{check_identifier, check_visits, fixed, parts, rotation, ExportFile};
+use super::program::{bounded_approximation, Move, Moves};
+use super::{check_identifier, fixed, parts, rotation, ExportFile};
 use crate::error::{Error, Result};
 use crate::path::Visit;
-use crate::robot::{MotionKind, Simulation};
-use nalgebra::{Isometry3, Translation3, UnitQuaternion};
+use crate::robot::Simulation;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -37,7 +37,9 @@ pub struct KrlOptions {
     pub home: [f64; 6],
     /// Orientation speed `$VEL.ORI1`/`$VEL.ORI2` (deg/s).
     pub vel_ori: f64,
-    /// Approximate positioning distance (mm) for `C_DIS`; `None` stops exactly at every node.
+    /// Approximate positioning distance (mm) for `C_DIS`, lowered to half the shortest move (so no
+    /// corner is rounded by more than half a strut; the header says so); `None` stops exactly at
+    /// every node.
     pub cdis: Option<f64>,
     /// Emit `WAIT SEC` for visits with a dwell.
     pub dwell: bool,
@@ -102,28 +104,12 @@ enum KrlFile {
     PartDat(usize),
 }
 
-/// One move of a program.
-#[derive(Debug, Clone, Copy)]
-enum Move {
-    /// LIN to a nozzle pose (part coordinates), at `speed` m/s, extruding or not, then a dwell (s).
-    Lin {
-        pose: Isometry3<f64>,
-        speed: f64,
-        extrude: bool,
-        dwell: f64,
-    },
-    /// Axis-specific PTP to axis values A1..A6 (deg), extruder off.
-    Ptp([f64; 6]),
-}
-
 /// A planned KRL program: its moves and which go in which file; [`KrlProgram::files`] generates them.
 pub struct KrlProgram {
-    moves: Vec<Move>,
+    program: Moves,
     options: KrlOptions,
-    /// Where a simulated program starts (A1..A6, deg) and the placement it assumed (X, Y, Z, A,
-    /// B, C of the part's base frame, and whether it was found automatically).
-    start: Option<[f64; 6]>,
-    placement: Option<([f64; 6], bool)>,
+    /// `$APO.CDIS` (mm) and, when it was lowered to half the shortest move, why.
+    cdis: Option<(f64, Option<String>)>,
     /// Move ranges of the sub-programs; empty when everything fits in the main program.
     parts: Vec<std::ops::Range<usize>>,
 }
@@ -132,61 +118,20 @@ impl KrlProgram {
     /// Checks the path and options and plans the split: one LIN per visit, the nozzle in the
     /// exports' reference frame about its axis.
     pub fn new(visits: &[Visit], options: &KrlOptions) -> Result<Self> {
-        check_visits(visits)?;
-        let moves = visits
-            .iter()
-            .map(|v| {
-                Ok(Move::Lin {
-                    pose: pose(v.position.coords.into(), rotation::tool_frame(&v.tool_axis)?.into()),
-                    speed: v.speed,
-                    extrude: v.extrude,
-                    dwell: v.dwell,
-                })
-            })
-            .collect::<Result<Vec<_>>>()?;
-        KrlProgram::planned(moves, options, None, None)
+        KrlProgram::planned(Moves::of_visits(visits)?, options)
     }
 
     /// The program `simulation` ran for `visits` (the path it simulated): its start pose, its
     /// motions with their orientations, and its placement in the header.
     pub fn simulated(visits: &[Visit], simulation: &Simulation, options: &KrlOptions) -> Result<Self> {
-        check_visits(visits)?;
-        let start = simulation
-            .first_joints_deg()
-            .ok_or_else(|| Error::EmptyResult("the simulation has no sample to start from".into()))?;
-        let mut moves = Vec::with_capacity(simulation.motions.len());
-        for (m, &end) in simulation.motions.iter().zip(&simulation.motion_end_sample) {
-            let visit = visits.get(m.visit as usize).ok_or_else(|| {
-                Error::InvalidArgument(format!(
-                    "the simulation serves visit {}, the path has {}: export the path it simulated",
-                    m.visit,
-                    visits.len()
-                ))
-            })?;
-            moves.push(match m.kind {
-                MotionKind::Transfer => Move::Ptp(simulation.samples.joints_of(end as usize)),
-                kind => Move::Lin {
-                    pose: m.to,
-                    speed: m.speed / 1000.0,
-                    extrude: kind == MotionKind::Print,
-                    dwell: if kind == MotionKind::Print { visit.dwell } else { 0.0 },
-                },
-            });
-        }
-        let b = simulation.placement.base;
-        let placement = Some(([b.x, b.y, b.z, b.a, b.b, b.c], simulation.placement.automatic));
-        KrlProgram::planned(moves, options, Some(start), placement)
+        KrlProgram::planned(Moves::simulated(visits, simulation)?, options)
     }
 
-    fn planned(
-        moves: Vec<Move>,
-        options: &KrlOptions,
-        start: Option<[f64; 6]>,
-        placement: Option<([f64; 6], bool)>,
-    ) -> Result<Self> {
+    fn planned(program: Moves, options: &KrlOptions) -> Result<Self> {
         options.check()?;
-        let parts = if moves.len() > options.max_moves_per_file {
-            parts(moves.len(), options.max_moves_per_file)
+        let n = program.moves.len();
+        let parts = if n > options.max_moves_per_file {
+            parts(n, options.max_moves_per_file)
         } else {
             Vec::new()
         };
@@ -196,11 +141,13 @@ impl KrlProgram {
                 parts.len()
             )));
         }
+        let cdis = options
+            .cdis
+            .map(|d| bounded_approximation(d, program.approximation_limit()));
         Ok(KrlProgram {
-            moves,
+            program,
             options: options.clone(),
-            start,
-            placement,
+            cdis,
             parts,
         })
     }
@@ -251,14 +198,14 @@ impl KrlProgram {
         s += &format!(
             "  ; appg {}: {} moves{}\n",
             env!("CARGO_PKG_VERSION"),
-            self.moves.len(),
+            self.program.moves.len(),
             if self.parts.is_empty() {
                 String::new()
             } else {
                 format!(" in {} sub-programs", self.parts.len())
             }
         );
-        if let Some((b, automatic)) = self.placement {
+        if let Some((b, automatic)) = self.program.placement {
             let b = b.map(|v| fixed(v, 3));
             s += &format!(
                 "  ; simulated with the part at BASE_DATA[{}] = {{X {}, Y {}, Z {}, A {}, B {}, C {}}}{}\n",
@@ -283,16 +230,19 @@ impl KrlProgram {
             fixed(o.vel_ori, 1),
             fixed(o.vel_ori, 1)
         );
-        if let Some(d) = o.cdis {
-            s += &format!("  $APO.CDIS = {}\n", fixed(d, 3));
+        if let Some((d, note)) = &self.cdis {
+            if let Some(note) = note {
+                s += &format!("  ; {note}\n");
+            }
+            s += &format!("  $APO.CDIS = {}\n", fixed(*d, 3));
         }
         s += &format!("  $OUT[{}] = FALSE\n", o.extruder_output);
-        s += match self.start {
+        s += match self.program.start {
             Some(_) => "  PTP APPG_START ; the simulated first pose: fixes the configuration the LIN moves keep\n",
             None => "  PTP APPG_HOME ; axis-specific start: fixes the configuration the LIN moves keep\n",
         };
         if self.parts.is_empty() {
-            self.write_moves(0..self.moves.len(), &mut s)?;
+            self.write_moves(0..self.program.moves.len(), &mut s)?;
         } else {
             for p in 0..self.parts.len() {
                 s += &format!("  {}()\n", self.part_name(p));
@@ -306,7 +256,7 @@ impl KrlProgram {
     fn main_dat(&self) -> Result<String> {
         let mut s = format!("DEFDAT {} PUBLIC\n", self.options.name);
         s += &format!("  DECL AXIS APPG_HOME={}\n", axes(&self.options.home));
-        if let Some(start) = &self.start {
+        if let Some(start) = &self.program.start {
             s += &format!("  DECL AXIS APPG_START={}\n", axes(start));
         }
         s += "ENDDAT\n";
@@ -320,7 +270,7 @@ impl KrlProgram {
             self.part_name(p),
             range.start,
             range.end - 1,
-            self.moves.len()
+            self.program.moves.len()
         );
         self.write_moves(range, &mut s)?;
         s += "END\n";
@@ -345,11 +295,11 @@ impl KrlProgram {
     /// so each part sets what it needs and nothing more.
     fn write_moves(&self, range: std::ops::Range<usize>, s: &mut String) -> Result<()> {
         let o = &self.options;
-        let extrudes = |m: &Move| matches!(m, Move::Lin { extrude: true, .. });
-        let before = range.start.checked_sub(1).and_then(|i| self.moves.get(i));
-        let mut extruding = before.is_some_and(extrudes);
+        let moves = &self.program.moves;
+        let before = range.start.checked_sub(1).and_then(|i| moves.get(i));
+        let mut extruding = before.is_some_and(Move::extrudes);
         let mut speed = None;
-        for m in &self.moves[range] {
+        for m in &moves[range] {
             if let Move::Lin { speed: v, .. } = *m {
                 if speed != Some(v) {
                     *s += &format!("  $VEL.CP = {}\n", fixed(v, 5));
@@ -357,8 +307,8 @@ impl KrlProgram {
                 }
             }
             // The switch goes right before the move it belongs to.
-            if extrudes(m) != extruding {
-                extruding = extrudes(m);
+            if m.extrudes() != extruding {
+                extruding = m.extrudes();
                 *s += &format!(
                     "  TRIGGER WHEN DISTANCE=0 DELAY=0 DO $OUT[{}]={}\n",
                     o.extruder_output,
@@ -366,7 +316,7 @@ impl KrlProgram {
                 );
             }
             match *m {
-                Move::Ptp(q) => *s += &format!("  PTP {}\n", axes(&q)),
+                Move::Joint(q) => *s += &format!("  PTP {}\n", axes(&q)),
                 Move::Lin { pose, dwell, .. } => {
                     let [a, b, c] = rotation::krl_abc(&pose.rotation.to_rotation_matrix());
                     let p = pose.translation.vector;
@@ -378,7 +328,7 @@ impl KrlProgram {
                         fixed(a, 4),
                         fixed(b, 4),
                         fixed(c, 4),
-                        if o.cdis.is_some() { " C_DIS" } else { "" }
+                        if self.cdis.is_some() { " C_DIS" } else { "" }
                     );
                     if o.dwell && dwell > 0.0 {
                         *s += &format!("  WAIT SEC {}\n", fixed(dwell, 3));
@@ -388,10 +338,6 @@ impl KrlProgram {
         }
         Ok(())
     }
-}
-
-fn pose(position: Translation3<f64>, rotation: UnitQuaternion<f64>) -> Isometry3<f64> {
-    Isometry3::from_parts(position, rotation)
 }
 
 /// Axis values as a KRL AXIS aggregate.
@@ -516,6 +462,29 @@ mod tests {
             "parts 004.. of the longer program are gone, other programs stay"
         );
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn c_dis_is_at_most_half_the_shortest_move() {
+        let v = visits();
+        let limit = Moves::of_visits(&v).unwrap().approximation_limit().unwrap();
+        let with = |d: f64| {
+            let o = KrlOptions {
+                cdis: Some(d),
+                ..KrlOptions::default()
+            };
+            text(&KrlProgram::new(&v, &o).unwrap(), KrlFile::MainSrc)
+        };
+        let lowered = with(limit * 4.0);
+        assert!(
+            lowered.contains(&format!("$APO.CDIS = {}\n", fixed(limit, 3))),
+            "{lowered}"
+        );
+        assert!(lowered.contains("half the shortest move"));
+        let kept = with(limit / 2.0);
+        assert!(kept.contains(&format!("$APO.CDIS = {}\n", fixed(limit / 2.0, 3))));
+        assert!(!kept.contains("half the shortest move"));
+        assert_eq!(kept.matches(" C_DIS\n").count(), v.len());
     }
 
     #[test]

@@ -9,6 +9,7 @@ pub mod json;
 pub mod krl;
 pub mod obj;
 pub mod ply;
+mod program;
 pub mod rapid;
 pub mod rotation;
 pub mod settings;
@@ -28,7 +29,8 @@ use std::ops::Range;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ExportFormat {
-    /// ABB RAPID module (MoveL, quaternions w-first, SetDO).
+    /// ABB RAPID module (MoveL, quaternions w-first, SetDO); the simulated program, with its
+    /// configurations, when the path was simulated on the robot cell.
     Rapid,
     /// G-code for 5-axis printers (tool axis as A/B, RTCP assumed).
     Gcode,
@@ -63,7 +65,8 @@ pub struct ExportFile {
 }
 
 /// What an export reads: the path, for the geometry formats the layers and graph to add, and for
-/// KRL the robot cell simulation of the path (the program is then the simulated one).
+/// the robot programs (KRL, RAPID) the robot cell simulation of the path (the program is then the
+/// simulated one).
 #[derive(Clone, Copy)]
 pub struct ExportInput<'a> {
     pub path: &'a Path,
@@ -98,8 +101,9 @@ impl ExportFormat {
             Ok(vec![ExportFile { name, text }])
         };
         match self {
-            ExportFormat::Rapid => one(format!("{}.mod", settings.rapid.module), &|w| {
-                rapid::write(visits, &settings.rapid, w)
+            ExportFormat::Rapid => one(format!("{}.mod", settings.rapid.module), &|w| match input.simulation {
+                Some(sim) => rapid::write_simulated(visits, sim, &settings.rapid, w),
+                None => rapid::write(visits, &settings.rapid, w),
             }),
             ExportFormat::Gcode => one("appg_print.gcode".into(), &|w| {
                 gcode::write(visits, input.path.lattice_options.strut_diameter, &settings.gcode, w)

@@ -47,8 +47,8 @@ pub struct appg_export {
 /// unknown field is INVALID_ARGUMENT naming it), or NULL for the defaults. The G-code extrudes the
 /// strut diameter of the path's lattice. Read the files with `appg_export_n_files`,
 /// `appg_export_file_name` and `appg_export_file_text`, or write them with `appg_export_write_dir`.
-/// The KRL of a path from `appg_pipeline_run` that ran the robot check is the simulated program
-/// (as `appg_simulation_export_krl` gives it).
+/// The KRL and RAPID of a path from `appg_pipeline_run` that ran the robot check are the simulated
+/// programs (as `appg_simulation_export` gives them).
 ///
 /// Nullability: `settings_json` may be NULL. Ownership: on success `*out` is new; free it with
 /// `appg_export_free`; on failure `*out` is NULL. Thread-safe.
@@ -63,23 +63,28 @@ pub unsafe extern "C" fn appg_path_export(
     guard(err, || {
         let out = output(out, "out")?;
         let path = input(path, "path")?;
-        let format = ExportFormat::from_code(format).ok_or_else(|| {
-            Failure::new(
-                appg_status::InvalidArgument,
-                format!(
-                    "format {format} is not an export format: give one of {}",
-                    ExportFormat::listing()
-                ),
-            )
-        })?;
+        let format = export_format(format)?;
         let export = made(format, settings_json, &path.path, path.checks.robot.as_ref())?;
         put_handle(out, export);
         Ok(())
     })
 }
 
+/// The export format numbered `code` (`APPG_EXPORT_*`).
+pub(crate) fn export_format(code: u32) -> FfiResult<ExportFormat> {
+    ExportFormat::from_code(code).ok_or_else(|| {
+        Failure::new(
+            appg_status::InvalidArgument,
+            format!(
+                "format {code} is not an export format: give one of {}",
+                ExportFormat::listing()
+            ),
+        )
+    })
+}
+
 /// The export of `path` in `format` with the settings `settings_json` (NULL: the defaults), the
-/// KRL following `simulation` when there is one.
+/// robot programs following `simulation` when there is one.
 ///
 /// # Safety
 /// `settings_json` is NULL or a NUL-terminated string.

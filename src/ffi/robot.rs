@@ -3,7 +3,7 @@
 
 use super::args::{self, fill, fill_json, input, output, put_handle, Buffer, Cleared};
 use super::error::{appg_error, free_handle, guard};
-use super::export::{appg_export, made};
+use super::export::{appg_export, export_format, made};
 use super::lattice::appg_lattice;
 use super::mirror::codes;
 use super::monitor::{appg_monitor, stage};
@@ -11,7 +11,6 @@ use super::origin::belongs;
 use super::path::appg_path;
 use super::status::appg_status;
 use crate::export::json::RobotSection;
-use crate::export::ExportFormat;
 use crate::options::{self, Vocabulary};
 use crate::robot::{IssueKind, Level, RobotOptions, Simulation, Worst};
 use libc::c_char;
@@ -333,16 +332,19 @@ pub unsafe extern "C" fn appg_simulation_visit_samples(
     })
 }
 
-/// The KUKA KRL program as simulated, for `path` (the path the simulation ran): a PTP to the
-/// simulated first pose (no home with A5 = 0), every strut a LIN in the orientation the
-/// simulation chose, every travel its lift, PTP to the simulated axis values and descent, and the
-/// placement it assumed in the header. `settings_json` as for `appg_path_export` (may be NULL).
+/// The export of `path` (the path the simulation ran) in `format` as simulated: the robot
+/// programs (`APPG_EXPORT_KRL`, `APPG_EXPORT_RAPID`) start with a joint move to the simulated first
+/// pose (no home with A5 = 0), hold every strut in the orientation the simulation chose, make every
+/// travel its lift, joint transfer and descent, and carry the placement it assumed in the header;
+/// the RAPID names the simulated configuration of every pose. The other formats are the path's.
+/// `settings_json` as for `appg_path_export` (may be NULL).
 ///
 /// Ownership: on success `*out` is new; free it with `appg_export_free`. Thread-safe.
 #[no_mangle]
-pub unsafe extern "C" fn appg_simulation_export_krl(
+pub unsafe extern "C" fn appg_simulation_export(
     simulation: *const appg_simulation,
     path: *const appg_path,
+    format: u32,
     settings_json: *const c_char,
     out: *mut *mut appg_export,
     err: *mut *mut appg_error,
@@ -355,7 +357,8 @@ pub unsafe extern "C" fn appg_simulation_export_krl(
             path.origin.id,
             "the simulation ran another path than this one",
         )?;
-        let export = made(ExportFormat::Krl, settings_json, &path.path, Some(&sim.simulation))?;
+        let format = export_format(format)?;
+        let export = made(format, settings_json, &path.path, Some(&sim.simulation))?;
         put_handle(out, export);
         Ok(())
     })

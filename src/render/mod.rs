@@ -15,6 +15,7 @@
 //! 5.4 MB in base64) plus the legend (a few kB): under 10 MB. Its PNG is at most the canvas,
 //! 1500 x 900 RGBA (5.4 MB uncompressed).
 
+mod cell;
 mod colour;
 mod depth_raster;
 mod field;
@@ -27,6 +28,7 @@ mod structure;
 mod svg;
 mod view;
 
+pub use cell::cell_picture;
 pub use colour::Colour;
 pub use depth_raster::DepthRaster;
 pub use field::field_picture;

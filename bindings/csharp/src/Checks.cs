@@ -145,13 +145,14 @@ namespace Appg
         public string ReportJson() =>
             Utf8.FromBuffer(Buffers.Read((byte[] b, UIntPtr c, out UIntPtr l, out IntPtr e) => Native.appg_simulation_report_json(Handle, b, c, out l, out e)));
 
-        /// <summary>The KUKA KRL program as simulated, for the path it simulated (`settingsJson` as for PrintPath.Export).</summary>
-        public Export ExportKrl(PrintPath path, string settingsJson = null)
+        /// <summary>The path it simulated in `format` as simulated: KRL and RAPID are the simulated programs
+        /// (`settingsJson` as for PrintPath.Export).</summary>
+        public Export Export(PrintPath path, ExportFormat format, string settingsJson = null)
         {
             ExportHandle h;
             IntPtr err;
             byte[] settings = settingsJson == null ? null : Utf8.ToNative(settingsJson);
-            Errors.Check(Native.appg_simulation_export_krl(Handle, path.Handle, settings, out h, out err), err);
+            Errors.Check(Native.appg_simulation_export(Handle, path.Handle, (uint)format, settings, out h, out err), err);
             return new Export(h);
         }
 
@@ -241,7 +242,7 @@ namespace Appg
         internal static extern int appg_simulation_report_json(SimulationHandle simulation, byte[] json, UIntPtr capacity, out UIntPtr len,
             out IntPtr err);
         [DllImport(Lib, CallingConvention = Cdecl)]
-        internal static extern int appg_simulation_export_krl(SimulationHandle simulation, PathHandle path, byte[] settingsJson,
+        internal static extern int appg_simulation_export(SimulationHandle simulation, PathHandle path, uint format, byte[] settingsJson,
             out ExportHandle export, out IntPtr err);
         [DllImport(Lib, CallingConvention = Cdecl)]
         internal static extern int appg_structure_analyse(LatticeHandle lattice, byte[] optionsJson, ref MonitorStruct monitor,

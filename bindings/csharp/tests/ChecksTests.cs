@@ -48,8 +48,10 @@ namespace Appg.Tests
                 uint[] at = sim.VisitSamples();
                 Check.Equal(path.Visits().Length, at.Length, "a sample per visit");
                 Check.That(sim.ReportJson().Contains("\"placement\""), "the report has the placement");
-                using (Export krl = sim.ExportKrl(path))
+                using (Export krl = sim.Export(path, ExportFormat.Krl))
                     Check.That(krl.Files()[0].Text.Contains("PTP APPG_START"), "the KRL starts at the simulated pose");
+                using (Export rapid = sim.Export(path, ExportFormat.Rapid))
+                    Check.That(rapid.Files()[0].Text.Contains("MoveAbsJ appg_start"), "the RAPID starts at the simulated pose");
             }
             Check.Throws(Status.InvalidArgument, "tool.length",
                 () => new Simulation(lattice, path, "{\"tool\": {\"length\": -1}}").Dispose(), "a negative nozzle length");
