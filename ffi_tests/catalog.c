@@ -362,6 +362,16 @@ static void stage_cases(const chain *c) {
          appg_robot_simulate(c->lattice, c->path, "{\"free_rotaton\": false}", NULL, &sim, &err));
     CASE("robot: a joint speed share above 1", APPG_STATUS_INVALID_ARGUMENT, "margins.speed_fraction",
          appg_robot_simulate(c->lattice, c->path, "{\"margins\": {\"speed_fraction\": 3}}", NULL, &sim, &err));
+    CASE("robot: a nozzle longer than the arm reaches", APPG_STATUS_INVALID_ARGUMENT, "longer than the arm's reach",
+         appg_robot_simulate(c->lattice, c->path, "{\"tool\": {\"length\": 2000}}", NULL, &sim, &err));
+    CASE("robot: a NaN in the base frame", APPG_STATUS_INVALID_ARGUMENT, "JSON has only finite numbers",
+         appg_robot_simulate(c->lattice, c->path,
+                             "{\"placement\": {\"base\": {\"x\": NaN, \"y\": 0, \"z\": 0, \"a\": 0, \"b\": 0, \"c\": 0}}}",
+                             NULL, &sim, &err));
+    CASE("robot: a base frame beyond any cell", APPG_STATUS_INVALID_ARGUMENT, "placement base frame must be finite",
+         appg_robot_simulate(c->lattice, c->path,
+                             "{\"placement\": {\"base\": {\"x\": 1e300, \"y\": 0, \"z\": 0, \"a\": 0, \"b\": 0, \"c\": 0}}}",
+                             NULL, &sim, &err));
     appg_lattice_options again = appg_lattice_options_default();
     appg_lattice *other = NULL;
     OK(appg_lattice_build(NULL, c->adjusted, c->graph, c->order, &again, NULL, &other, &err));

@@ -52,8 +52,26 @@ pub trait Vocabulary: Copy + PartialEq + Serialize + DeserializeOwned + 'static 
 /// fields are refused, and every place where `T` has a struct must hold a JSON object (serde
 /// alone would also take an array there). `what` names the document in messages.
 pub fn from_json<T: Serialize + DeserializeOwned + Default>(what: &str, text: &str) -> Result<T> {
-    let value: Value = serde_json::from_str(text).map_err(|e| Error::InvalidArgument(format!("{what}: {e}")))?;
+    let value: Value = serde_json::from_str(text).map_err(|e| syntax_error(what, text, &e))?;
     from_value(what, value)
+}
+
+/// A JSON syntax error, with a hint where a host wrote a NaN or an infinity (which JSON lacks).
+fn syntax_error(what: &str, text: &str, e: &serde_json::Error) -> Error {
+    let line = text.lines().nth(e.line().saturating_sub(1)).unwrap_or("");
+    let at = line
+        .get(e.column().saturating_sub(1)..)
+        .unwrap_or("")
+        .trim_start_matches(['-', '+']);
+    let not_finite = ["nan", "inf"]
+        .iter()
+        .any(|w| at.get(..3).is_some_and(|h| h.eq_ignore_ascii_case(w)));
+    let hint = if not_finite {
+        " (a NaN or an infinity: JSON has only finite numbers, give one)"
+    } else {
+        ""
+    };
+    Error::InvalidArgument(format!("{what}: {e}{hint}"))
 }
 
 /// [`from_json`] for a parsed document.
@@ -161,6 +179,20 @@ mod tests {
             .unwrap_err()
             .to_string()
             .starts_with("invalid argument: options:"));
+    }
+
+    #[test]
+    fn a_nan_or_an_infinity_is_named_as_such() {
+        for text in [
+            r#"{"inner": {"a": NaN}}"#,
+            "{\"inner\":\n {\"a\": -inf}}",
+            r#"{"b": Infinity}"#,
+        ] {
+            let e = from_json::<Outer>("options", text).unwrap_err().to_string();
+            assert!(e.contains("JSON has only finite numbers"), "{text}: {e}");
+        }
+        let e = from_json::<Outer>("options", r#"{"b": x}"#).unwrap_err().to_string();
+        assert!(!e.contains("finite"), "{e}");
     }
 
     #[test]
