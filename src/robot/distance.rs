@@ -49,9 +49,42 @@ pub fn segment_segment(p1: &Point3<f64>, q1: &Point3<f64>, p2: &Point3<f64>, q2:
 #[derive(Debug, Clone, PartialEq)]
 pub struct Solid {
     pub profile: Vec<[f64; 2]>,
+    /// The profile's edges, kept for the distance queries (millions per simulation).
+    edges: Vec<Edge>,
+}
+
+/// A profile edge from `[h, r]` along `(sx, sy)`, with its squared length and length.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Edge {
+    h: f64,
+    r: f64,
+    sx: f64,
+    sy: f64,
+    len2: f64,
+    len: f64,
 }
 
 impl Solid {
+    /// The solid under `profile` (its edges derived once: change a profile by building anew).
+    pub fn new(profile: Vec<[f64; 2]>) -> Solid {
+        let edges = profile
+            .windows(2)
+            .map(|w| {
+                let (sx, sy) = (w[1][0] - w[0][0], w[1][1] - w[0][1]);
+                let len2 = sx * sx + sy * sy;
+                Edge {
+                    h: w[0][0],
+                    r: w[0][1],
+                    sx,
+                    sy,
+                    len2,
+                    len: len2.sqrt(),
+                }
+            })
+            .collect();
+        Solid { profile, edges }
+    }
+
     /// The profile cut into convex parts (where its slope grows, a new part starts).
     pub fn convex_parts(profile: &[[f64; 2]]) -> Vec<Solid> {
         let slope = |a: &[f64; 2], b: &[f64; 2]| (b[1] - a[1]) / (b[0] - a[0]);
@@ -60,13 +93,11 @@ impl Solid {
         for w in profile.windows(2) {
             let n = current.len();
             if n >= 2 && slope(&w[0], &w[1]) > slope(&current[n - 2], &current[n - 1]) + 1e-12 {
-                parts.push(Solid {
-                    profile: std::mem::replace(&mut current, vec![w[0]]),
-                });
+                parts.push(Solid::new(std::mem::replace(&mut current, vec![w[0]])));
             }
             current.push(w[1]);
         }
-        parts.push(Solid { profile: current });
+        parts.push(Solid::new(current));
         parts
     }
 
@@ -96,7 +127,7 @@ impl Solid {
         let r = a[1] + (h - a[0]) / (b[0] - a[0]) * (b[1] - a[1]);
         let mut profile = vec![[h, r]];
         profile.extend_from_slice(&self.profile[i..]);
-        Some(Solid { profile })
+        Some(Solid::new(profile))
     }
 }
 
@@ -127,15 +158,13 @@ impl Placed<'_> {
         let mut inside = t >= lo && t <= hi;
         let mut deepest = (lo - t).max(t - hi);
         let mut nearest2 = f64::INFINITY;
-        for w in p.windows(2) {
-            let (sx, sy) = (w[1][0] - w[0][0], w[1][1] - w[0][1]);
-            let len2 = sx * sx + sy * sy;
-            let (px, py) = (t - w[0][0], rho - w[0][1]);
-            let side = (py * sx - px * sy) / len2.sqrt();
+        for e in &self.solid.edges {
+            let (px, py) = (t - e.h, rho - e.r);
+            let side = (py * e.sx - px * e.sy) / e.len;
             inside &= side <= 0.0;
             deepest = deepest.max(side);
-            let along = ((px * sx + py * sy) / len2).clamp(0.0, 1.0);
-            let (ex, ey) = (px - along * sx, py - along * sy);
+            let along = ((px * e.sx + py * e.sy) / e.len2).clamp(0.0, 1.0);
+            let (ex, ey) = (px - along * e.sx, py - along * e.sy);
             nearest2 = nearest2.min(ex * ex + ey * ey);
         }
         if inside {
@@ -313,9 +342,7 @@ mod tests {
     #[test]
     fn cone_distance_is_exact_on_the_axis_plane() {
         // A cone standing on its tip: radius 0 at the tip, 10 at height 10 (45 deg), capped there.
-        let solid = Solid {
-            profile: vec![[0.0, 0.0], [10.0, 10.0]],
-        };
+        let solid = Solid::new(vec![[0.0, 0.0], [10.0, 10.0]]);
         let cone = Placed {
             tip: p(0.0, 0.0, 0.0),
             up: Vector3::z(),
@@ -348,9 +375,7 @@ mod tests {
     #[test]
     fn the_segment_search_matches_brute_force() {
         let r = 20.0 * 30f64.to_radians().tan();
-        let solid = Solid {
-            profile: vec![[2.0, 2.0 * 30f64.to_radians().tan()], [20.0, r], [100.0, r]],
-        };
+        let solid = Solid::new(vec![[2.0, 2.0 * 30f64.to_radians().tan()], [20.0, r], [100.0, r]]);
         let placed = Placed {
             tip: p(1.0, -2.0, 3.0),
             up: Vector3::new(0.2, -0.1, 1.0).normalize(),

@@ -63,17 +63,25 @@ const TILT_STEP: f64 = 2.0;
 /// visit has nothing better.
 const HOPELESS: f64 = 5.0e3;
 
+/// What the programme keeps of a visit for the backtrack.
 struct Layer {
     /// Per state (candidate, rotation, configuration): whether it is usable.
     usable: Vec<bool>,
-    base: Vec<Joints>,
-    wrist: Vec<nalgebra::Point3<f64>>,
     acc: Vec<f64>,
     abs: Vec<Joints>,
     pred: Vec<u32>,
     score: Vec<f64>,
     /// The layer of the previous visit that had a usable state.
     prev: Option<usize>,
+}
+
+/// Per state of the visit at hand: IK joints (each in (-pi, pi]) and wrist centre. Only the
+/// current visit needs them, so one buffer serves every visit (the layers of a long path would
+/// otherwise hold hundreds of MB).
+#[derive(Default)]
+struct Poses {
+    base: Vec<Joints>,
+    wrist: Vec<nalgebra::Point3<f64>>,
 }
 
 /// Chooses every visit's state. `candidates[v]` lists the axes visit v may use (index 0 its
@@ -89,17 +97,18 @@ pub fn choose(
 ) -> Result<Vec<Choice>> {
     let k = programme.bins.max(1);
     let mut layers: Vec<Layer> = Vec::with_capacity(visits.len());
+    let mut poses = Poses::default();
     let mut last: Option<usize> = None;
     for (v, visit) in visits.iter().enumerate() {
         if v % 256 == 0 {
             monitor.checkpoint(v, visits.len())?;
         }
-        let mut layer = states(model, visit, &candidates[v], k, margins);
+        let mut layer = states(model, visit, &candidates[v], k, margins, &mut poses);
         let Some(p) = last else {
             for s in 0..layer.usable.len() {
                 if layer.usable[s] {
-                    layer.abs[s] = model.limits.best_turns(&layer.base[s]);
-                    layer.acc[s] = node_cost(model, &layer, s, &candidates[v], k, margins);
+                    layer.abs[s] = model.limits.best_turns(&poses.base[s]);
+                    layer.acc[s] = node_cost(model, &layer, &poses, s, &candidates[v], k, margins);
                 }
             }
             if layer.usable.iter().any(|&u| u) {
@@ -117,17 +126,19 @@ pub fn choose(
                 continue;
             }
             let (j, r, c) = split_state(s, k);
+            let base = &poses.base[s];
+            // After a travel the state starts on its best turns, whichever state came before.
+            let fresh_abs = fresh.then(|| model.limits.best_turns(base));
             let mut best = (f64::INFINITY, u32::MAX, [0.0; 6]);
             let mut consider = |sp: usize| {
                 if !prev.usable[sp] || !prev.acc[sp].is_finite() {
                     return;
                 }
-                let (cost, abs) = if fresh {
-                    let abs = model.limits.best_turns(&layer.base[s]);
+                let (cost, abs) = if let Some(abs) = fresh_abs {
                     let change = if sp % 8 == c { 0.0 } else { CONFIG_CHANGE };
                     (change + 1e-3 * motion_cost(model, &prev.abs[sp], &abs, dt, 1.0), abs)
                 } else {
-                    let abs = continued(&layer.base[s], &prev.abs[sp]);
+                    let abs = continued(base, &prev.abs[sp]);
                     (motion_cost(model, &prev.abs[sp], &abs, dt, margins.speed_fraction), abs)
                 };
                 let tilt_step = candidates[v][j].tilt_deg - candidates[p][sp / (8 * k)].tilt_deg;
@@ -153,7 +164,7 @@ pub fn choose(
             if best.1 != u32::MAX {
                 layer.pred[s] = best.1;
                 layer.abs[s] = best.2;
-                layer.acc[s] = best.0 + node_cost(model, &layer, s, &candidates[v], k, margins);
+                layer.acc[s] = best.0 + node_cost(model, &layer, &poses, s, &candidates[v], k, margins);
             }
         }
         if layer.usable.iter().zip(&layer.acc).any(|(&u, a)| u && a.is_finite()) {
@@ -162,9 +173,10 @@ pub fn choose(
             // Nothing reachable continues the previous visit's states: start afresh here.
             for s in 0..layer.usable.len() {
                 if layer.usable[s] {
-                    layer.abs[s] = model.limits.best_turns(&layer.base[s]);
-                    layer.acc[s] =
-                        prev_best(&layers[p]) + CONFIG_CHANGE + node_cost(model, &layer, s, &candidates[v], k, margins);
+                    layer.abs[s] = model.limits.best_turns(&poses.base[s]);
+                    layer.acc[s] = prev_best(&layers[p])
+                        + CONFIG_CHANGE
+                        + node_cost(model, &layer, &poses, s, &candidates[v], k, margins);
                     layer.pred[s] = u32::MAX;
                 }
             }
@@ -206,18 +218,36 @@ fn motion_cost(model: &Model, from: &Joints, to: &Joints, dt: f64, fraction: f64
     cost
 }
 
-fn node_cost(model: &Model, layer: &Layer, s: usize, candidates: &[Candidate], k: usize, margins: &Margins) -> f64 {
+fn node_cost(
+    model: &Model,
+    layer: &Layer,
+    poses: &Poses,
+    s: usize,
+    candidates: &[Candidate],
+    k: usize,
+    margins: &Margins,
+) -> f64 {
     let tilt = candidates[s / (8 * k)].tilt_deg;
-    model.margins(&layer.abs[s], &layer.wrist[s]).penalty(margins) + TILT * tilt * tilt
+    model.margins(&layer.abs[s], &poses.wrist[s]).penalty(margins) + TILT * tilt * tilt
 }
 
-/// Every state of a visit: IK per candidate axis and rotation, all eight configurations.
-fn states(model: &Model, visit: &Visit, candidates: &[Candidate], k: usize, margins: &Margins) -> Layer {
+/// Every state of a visit: IK per candidate axis and rotation, all eight configurations (the
+/// joints and wrist centres into `poses`).
+fn states(
+    model: &Model,
+    visit: &Visit,
+    candidates: &[Candidate],
+    k: usize,
+    margins: &Margins,
+    poses: &mut Poses,
+) -> Layer {
     let n = candidates.len() * k * 8;
+    poses.base.clear();
+    poses.base.resize(n, [0.0; 6]);
+    poses.wrist.clear();
+    poses.wrist.resize(n, nalgebra::Point3::origin());
     let mut layer = Layer {
         usable: vec![false; n],
-        base: vec![[0.0; 6]; n],
-        wrist: vec![nalgebra::Point3::origin(); n],
         acc: vec![f64::INFINITY; n],
         abs: vec![[0.0; 6]; n],
         pred: vec![u32::MAX; n],
@@ -230,8 +260,8 @@ fn states(model: &Model, visit: &Visit, candidates: &[Candidate], k: usize, marg
             for (c, q) in sol.iter() {
                 let s = (j * k + r) * 8 + c.index();
                 layer.usable[s] = true;
-                layer.base[s] = *q;
-                layer.wrist[s] = *wrist;
+                poses.base[s] = *q;
+                poses.wrist[s] = *wrist;
                 let m = model.margins(&model.limits.best_turns(q), wrist);
                 layer.score[s] = m.score(margins);
                 hopeful[s] = m.penalty(margins) < HOPELESS;

@@ -107,6 +107,10 @@ const WRIST_SINGULAR: f64 = 1e-12;
 
 /// `x` wrapped into (-pi, pi].
 pub fn wrap(x: f64) -> f64 {
+    // Most angles are in range already; the formula gives them back unchanged, bit for bit.
+    if x > -PI && x <= PI {
+        return x;
+    }
     let y = x - TAU * ((x + PI) / TAU).floor();
     if y <= -PI {
         y + TAU
@@ -441,5 +445,19 @@ mod tests {
         assert!((opw.reach_margins(&c)[0] - 10.0).abs() < 1e-9);
         assert!((opw.shoulder_distance(&c) - (reach + 15.0)).abs() < 1e-9);
         assert!(wrap(3.0 * PI) == PI && wrap(-PI) == PI && (wrap(0.5) - 0.5).abs() < 1e-15);
+        // The in-range shortcut is the formula's own value, bit for bit, up to the ends.
+        let formula = |x: f64| {
+            let y = x - TAU * ((x + PI) / TAU).floor();
+            if y <= -PI {
+                y + TAU
+            } else {
+                y
+            }
+        };
+        let ends = [PI, -PI].map(|e| [e.next_down(), e, e.next_up()]);
+        let inside = (0..=10_000).map(|i| -PI + TAU * f64::from(i) / 10_000.0);
+        for x in ends.into_iter().flatten().chain(inside) {
+            assert_eq!(wrap(x).to_bits(), formula(x).to_bits(), "{x}");
+        }
     }
 }
