@@ -6,13 +6,13 @@
 //! at a travel (a PTP move) any state may follow, a configuration change at a cost.
 
 use super::joints::continued;
-use super::model::Model;
+use super::model::{Model, PoseMargins};
 use super::opw::{Configuration, Joints};
 use super::Margins;
 use crate::error::Result;
 use crate::monitor::Monitor;
 use crate::path::Visit;
-use nalgebra::{Unit, Vector3};
+use nalgebra::{Point3, Unit, Vector3};
 use std::f64::consts::TAU;
 
 /// One nozzle axis a visit may use: the path's own (tilt 0) or one tilted from it.
@@ -81,7 +81,7 @@ struct Layer {
 #[derive(Default)]
 struct Poses {
     base: Vec<Joints>,
-    wrist: Vec<nalgebra::Point3<f64>>,
+    wrist: Vec<Point3<f64>>,
 }
 
 /// Chooses every visit's state. `candidates[v]` lists the axes visit v may use (index 0 its
@@ -245,7 +245,7 @@ fn states(
     poses.base.clear();
     poses.base.resize(n, [0.0; 6]);
     poses.wrist.clear();
-    poses.wrist.resize(n, nalgebra::Point3::origin());
+    poses.wrist.resize(n, Point3::origin());
     let mut layer = Layer {
         usable: vec![false; n],
         acc: vec![f64::INFINITY; n],
@@ -256,13 +256,23 @@ fn states(
     };
     let mut hopeful = vec![false; n];
     for (j, cand) in candidates.iter().enumerate() {
+        // Per configuration, the last rotation's joints, wrist centre and margins: a nozzle on
+        // the flange axis turns A6 alone (see `Model::rotations`), and the other margins stay.
+        let mut known: [Option<(Joints, Point3<f64>, PoseMargins)>; 8] = [None; 8];
         model.rotations(&visit.position, &cand.axis, k, |r, sol, wrist| {
             for (c, q) in sol.iter() {
                 let s = (j * k + r) * 8 + c.index();
                 layer.usable[s] = true;
                 poses.base[s] = *q;
                 poses.wrist[s] = *wrist;
-                let m = model.margins(&model.limits.best_turns(q), wrist);
+                let m = match known[c.index()] {
+                    Some((kq, kw, mut m)) if kq[..5] == q[..5] && kw == *wrist => {
+                        m.limit[5] = model.limit_margin_deg(5, model.limits.best_turn(5, q[5]));
+                        m
+                    }
+                    _ => model.margins(&model.limits.best_turns(q), wrist),
+                };
+                known[c.index()] = Some((*q, *wrist, m));
                 layer.score[s] = m.score(margins);
                 hopeful[s] = m.penalty(margins) < HOPELESS;
             }

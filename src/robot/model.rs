@@ -171,11 +171,16 @@ impl Model {
         self.base_inv * flange * self.tcp_to_flange.inverse()
     }
 
+    /// Distance of joint j at absolute value `x` (rad) from its nearer limit (deg).
+    pub fn limit_margin_deg(&self, j: usize, x: f64) -> f64 {
+        self.limits.margin(j, x).to_degrees()
+    }
+
     /// Margins of joint values `q` (absolute, rad) whose wrist centre is `wrist`.
     pub fn margins(&self, q: &Joints, wrist: &Point3<f64>) -> PoseMargins {
         let theta = |j: usize| f64::from(self.arm.signs[j]) * q[j] - self.arm.offsets_deg[j].to_radians();
         PoseMargins {
-            limit: std::array::from_fn(|j| self.limits.margin(j, q[j]).to_degrees()),
+            limit: std::array::from_fn(|j| self.limit_margin_deg(j, q[j])),
             wrist: wrap(theta(4)).abs().to_degrees(),
             elbow: wrap(theta(2) - self.stretched).abs().to_degrees(),
             shoulder: self.opw.shoulder_distance(wrist),
