@@ -94,6 +94,8 @@ impl Tracked {
 pub struct NozzleTracker {
     /// (strut, at the motion's nodes, lower bound of its clearance)
     candidates: Vec<(u32, bool, f64)>,
+    /// The candidates below the cap in the order a sample searches them (kept for its buffer).
+    order: Vec<u32>,
     moved: f64,
     motion: Option<u32>,
 }
@@ -121,16 +123,28 @@ impl NozzleTracker {
         } else {
             self.candidates.iter_mut().for_each(|x| x.2 -= moved);
         }
+        // A searched strut's bound becomes its clearance, never below the best after it, so no
+        // strut is searched twice: the search goes once through the bounds in rising order
+        // (ties in set order) and ends at the first that is no lower than the best.
         let (mut best, mut hit) = (NOZZLE_CAP, None);
-        while let Some(k) = (0..self.candidates.len())
-            .filter(|&k| self.candidates[k].2 < best)
-            .min_by(|&a, &b| self.candidates[a].2.total_cmp(&self.candidates[b].2))
-        {
-            let (i, at_node, _) = self.candidates[k];
+        let Self { candidates, order, .. } = self;
+        order.clear();
+        order.extend((0..candidates.len() as u32).filter(|&k| candidates[k as usize].2 < best));
+        order.sort_unstable_by(|&a, &b| {
+            candidates[a as usize]
+                .2
+                .total_cmp(&candidates[b as usize].2)
+                .then(a.cmp(&b))
+        });
+        for &k in order.iter() {
+            let (i, at_node, bound) = candidates[k as usize];
+            if bound >= best {
+                break;
+            }
             let [a, b] = &c.segments[i as usize];
             // Exact below `best`; a value at or above it is a valid bound all the same.
             let d = c.to_segment(n, a, b, at_node, best);
-            self.candidates[k].2 = d;
+            candidates[k as usize].2 = d;
             if d < best {
                 (best, hit) = (d, Some(i));
             }
