@@ -467,3 +467,44 @@ fn run_help_shows_every_option_flag_with_the_librarys_default() {
         assert!(entry.contains(default), "{flag}: {entry}");
     }
 }
+
+#[test]
+fn a_run_with_a_failed_check_writes_everything_and_exits_3() {
+    let dir = tmp("not_printable");
+    let mesh = cylinder_obj(&dir);
+    let printable = appg(&[
+        "run",
+        mesh.to_str().unwrap(),
+        "-q",
+        "-o",
+        dir.join("ok").to_str().unwrap(),
+    ]);
+    assert_eq!(
+        printable.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&printable.stderr)
+    );
+    // Struts of at least 60 mm cannot be had at 20 mm node spacing: violations.
+    let out = dir.join("short");
+    let run = appg(&[
+        "run",
+        mesh.to_str().unwrap(),
+        "-q",
+        "--strut-min",
+        "60",
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert_one_line_error(&run, 3, "not printable: the path has ");
+    assert!(String::from_utf8_lossy(&run.stdout).contains("NOT printable"));
+    assert!(
+        out.join("result.json").is_file() && out.join("lattice.png").is_file(),
+        "outputs written"
+    );
+    let result: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("result.json")).unwrap()).unwrap();
+    assert!(result["figures"]["n_violations"].as_u64().unwrap() > 0);
+    let help = appg(&["--help"]);
+    assert!(String::from_utf8_lossy(&help.stdout).contains("3 done, every output written, but a check failed"));
+}

@@ -1,6 +1,7 @@
 //! Argument parsing (clap derive), dispatch and the error policy: every failure is one line
 //! `appg: ...` on stderr and a non-zero exit (2 for usage, 1 for everything else), never a
-//! panic message.
+//! panic message. A run that finishes with a check failed (path violations, robot cell errors,
+//! structure over tolerance) writes everything and exits 3.
 
 mod distance;
 mod option_flags;
@@ -21,11 +22,20 @@ use serde_json::Value;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+/// The exit codes, for `--help` and the README.
+const EXIT_CODES: &str = "Exit codes: 0 done and printable; 1 failed (bad input, I/O; one line on stderr); \
+2 usage error; 3 done, every output written, but a check failed: the path has violations, the \
+robot cell found errors or the structure check failed (the summary and stderr say which).";
+
+/// The exit code of a finished run whose checks failed.
+const NOT_PRINTABLE: u8 = 3;
+
 #[derive(Parser)]
 #[command(
     name = "appg",
     version,
-    about = "Robotic spatial printing paths for branching tube meshes (Shi et al. 2022)"
+    about = "Robotic spatial printing paths for branching tube meshes (Shi et al. 2022)",
+    after_help = EXIT_CODES
 )]
 struct Cli {
     /// No progress on stderr.
@@ -223,7 +233,7 @@ pub fn main() -> ExitCode {
     let groups = groups(name);
     let result = match cli.command {
         Command::Demo { out } => run::demo(&out, &progress),
-        Command::Prototype(args) => prototype::run(&args),
+        Command::Prototype(args) => prototype::run(&args).map(|()| run::Verdict::printable()),
         Command::Run(args) => args.stages.options(sub, groups).and_then(|o| {
             let settings = match &args.export_settings {
                 Some(file) => ExportSettings::load(file)?,
@@ -232,16 +242,22 @@ pub fn main() -> ExitCode {
             run::run(&args.stages.mesh, &o, &settings, &args.out, args.json, &progress)
         }),
         Command::Distance(args) => option_flags::apply(Value::Object(Default::default()), sub, groups)
-            .and_then(|o| distance::run(&args, &o.heat)),
+            .and_then(|o| distance::run(&args, &o.heat))
+            .map(|()| run::Verdict::printable()),
         Command::Topology(args) => args
             .stages
             .options(sub, groups)
-            .and_then(|o| topology::run(&args.stages.mesh, &o, args.json)),
+            .and_then(|o| topology::run(&args.stages.mesh, &o, args.json))
+            .map(|()| run::Verdict::printable()),
     };
     // Ends an open stage line, so an error message starts on its own line.
     drop(progress);
     match result {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(verdict) if verdict.failed.is_empty() => ExitCode::SUCCESS,
+        Ok(verdict) => {
+            eprintln!("appg: not printable: {}", verdict.failed.join("; "));
+            ExitCode::from(NOT_PRINTABLE)
+        }
         Err(e) => {
             eprintln!("appg: {e}");
             ExitCode::FAILURE

@@ -3,7 +3,7 @@
 use super::progress::Progress;
 use super::{outputs, summary};
 use appg::export::settings::ExportSettings;
-use appg::pipeline::{run_monitored, PipelineOptions};
+use appg::pipeline::{run_monitored, PipelineOptions, PipelineResult};
 use appg::prototype::{Preset, PrototypeOptions};
 use appg::{Mesh, Result};
 use std::path::Path;
@@ -16,7 +16,7 @@ fn run_mesh(
     json: bool,
     with_paper: bool,
     progress: &Progress,
-) -> Result<()> {
+) -> Result<Verdict> {
     let result = run_monitored(mesh, options, &mut |p| progress.report(&p), None)?;
     progress.note(&format!("writing exports into {}", out.display()));
     let written = outputs::write_all(out, mesh, options, settings, &result)?;
@@ -26,7 +26,38 @@ fn run_mesh(
         summary::print_table(&result, with_paper);
         summary::print_files(&written);
     }
-    Ok(())
+    Ok(Verdict::of(&result))
+}
+
+/// What a finished run says about printing: the checks that failed (none: printable). A run with
+/// failed checks still writes every output; its exit code (3) lets a script tell.
+pub struct Verdict {
+    pub failed: Vec<String>,
+}
+
+impl Verdict {
+    pub fn printable() -> Verdict {
+        Verdict { failed: Vec::new() }
+    }
+
+    fn of(r: &PipelineResult) -> Verdict {
+        let mut failed = Vec::new();
+        let violations = r.path.report.violations.len();
+        if violations > 0 {
+            failed.push(format!("the path has {violations} violations"));
+        }
+        if let Some(sim) = r.robot.as_ref().filter(|s| s.summary.errors > 0) {
+            failed.push(format!("the robot cell found {} errors", sim.summary.errors));
+        }
+        if let Some(st) = r.structure.as_ref().filter(|s| !s.pass) {
+            failed.push(format!(
+                "the structure check failed ({} unstable states, tolerance {} mm)",
+                st.unstable.len(),
+                st.tolerance
+            ));
+        }
+        Verdict { failed }
+    }
 }
 
 pub fn run(
@@ -36,14 +67,14 @@ pub fn run(
     out: &Path,
     json: bool,
     progress: &Progress,
-) -> Result<()> {
+) -> Result<Verdict> {
     progress.note(&format!("reading {}", mesh.display()));
     let mesh = Mesh::load(mesh)?;
     run_mesh(&mesh, options, settings, out, json, false, progress)
 }
 
 /// The README's main job: the 700 mm two-branch prototype with every default.
-pub fn demo(out: &Path, progress: &Progress) -> Result<()> {
+pub fn demo(out: &Path, progress: &Progress) -> Result<Verdict> {
     progress.note("building the two-branch prototype (700 mm)");
     let mesh = Preset::TwoBranch.build(&PrototypeOptions::default(), &appg::monitor::Monitor::none())?;
     std::fs::create_dir_all(out).map_err(|e| appg::Error::Io {
@@ -52,7 +83,7 @@ pub fn demo(out: &Path, progress: &Progress) -> Result<()> {
     })?;
     let mesh_path = out.join("two_branch.obj");
     super::prototype::write_mesh(&mesh, &mesh_path)?;
-    run_mesh(
+    let verdict = run_mesh(
         &mesh,
         &PipelineOptions::default(),
         &ExportSettings::default(),
@@ -63,5 +94,5 @@ pub fn demo(out: &Path, progress: &Progress) -> Result<()> {
     )?;
     println!("  {:<30} {}", "input mesh", mesh_path.display());
     println!("Picture of the lattice: {}", out.join("lattice.png").display());
-    Ok(())
+    Ok(verdict)
 }
