@@ -1,7 +1,7 @@
 //! Robot cell benchmark: the paper's three prototypes through the default pipeline, then placed
 //! automatically on the KR6 R900 sixx and simulated (issue 12's figures), plus the IK's speed.
 //!
-//! `cargo run --release --example bench_robot -- [--heights 700,600,500] [--issues N]`
+//! `cargo run --release --example bench_robot -- [--heights 700,600,500] [--only NAME] [--issues N]`
 //!
 //! Per prototype and height: visits, samples, share reachable, configuration changes inside print
 //! runs (and at PTP travels), worst |A5|, worst joint-limit margin, largest joint speed as a share
@@ -22,12 +22,17 @@ use std::time::Instant;
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut heights = vec![700.0];
     let mut issues = 0usize;
+    let mut only: Option<String> = None;
     let args: Vec<String> = std::env::args().skip(1).collect();
     let mut i = 0;
     while i < args.len() {
         match args[i].as_str() {
             "--heights" => {
                 heights = args[i + 1].split(',').map(str::parse).collect::<Result<_, _>>()?;
+                i += 1;
+            }
+            "--only" => {
+                only = Some(args[i + 1].clone());
                 i += 1;
             }
             "--issues" => {
@@ -50,12 +55,22 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         "prototype", "height", "visits", "samples", "reach%", "cfgR", "cfgT", "min|A5|deg", "limit deg(A)", "speed/lim(A)", "nozzle", "arm", "plate", "err", "warn", "base x,y,z,A", "place", "sim_s"
     );
     for (name, build) in builders {
+        if only.as_ref().is_some_and(|o| o != name) {
+            continue;
+        }
         for &height in &heights {
             let mesh = build(&PrototypeOptions {
                 height,
                 ..PrototypeOptions::default()
             })?;
-            let result = pipeline::run(&mesh, &PipelineOptions::default())?;
+            // A height whose branches are too thin for the lattice is a row, not the end of the run.
+            let result = match pipeline::run(&mesh, &PipelineOptions::default()) {
+                Ok(r) => r,
+                Err(e) => {
+                    println!("{name:<13} {height:>6.0} the pipeline fails at this height: {e}");
+                    continue;
+                }
+            };
             let sim = Simulation::run(
                 &result.lattice,
                 &result.path,

@@ -508,3 +508,15 @@ fn a_run_with_a_failed_check_writes_everything_and_exits_3() {
     let help = appg(&["--help"]);
     assert!(String::from_utf8_lossy(&help.stdout).contains("3 done, every output written, but a check failed"));
 }
+
+#[test]
+fn garbage_bytes_are_never_echoed_raw_to_the_terminal() {
+    let dir = tmp("garbage");
+    let file = dir.join("garbage.obj");
+    std::fs::write(&file, b"v 0 0 0\x1b[31mRED\xff\nf 1 2 3\n").unwrap();
+    let run = appg(&["run", file.to_str().unwrap(), "-q", "-o", dir.to_str().unwrap()]);
+    assert_one_line_error(&run, 1, "is not a number");
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(stderr.contains("\\u{1b}[31mRED\\xff"), "{stderr}");
+    assert!(!run.stderr.iter().any(|&b| b == 0x1b || b == 0xff), "{stderr:?}");
+}

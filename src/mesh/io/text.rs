@@ -78,14 +78,26 @@ pub(super) fn words(line: &[u8]) -> impl Iterator<Item = &[u8]> {
     line.split(|b| b.is_ascii_whitespace()).filter(|w| !w.is_empty())
 }
 
-/// A token as text for messages, shortened and with invalid UTF-8 replaced.
+/// A token as text for messages, shortened to 40 characters, harmless on a terminal: control
+/// characters (an escape sequence from a garbage file would recolour it or move the cursor) as
+/// `\u{..}`, bytes that are not UTF-8 as `\xNN`.
 pub(super) fn shown(token: &[u8]) -> String {
-    let s = String::from_utf8_lossy(token);
-    if s.chars().count() > 40 {
-        format!("{}...", s.chars().take(40).collect::<String>())
-    } else {
-        s.into_owned()
+    let mut pieces = Vec::new();
+    for chunk in token.utf8_chunks() {
+        for c in chunk.valid().chars() {
+            pieces.push(if c.is_control() {
+                c.escape_unicode().to_string()
+            } else {
+                c.to_string()
+            });
+        }
+        pieces.extend(chunk.invalid().iter().map(|b| format!("\\x{b:02x}")));
     }
+    let mut out: String = pieces.iter().take(40).map(String::as_str).collect();
+    if pieces.len() > 40 {
+        out += "...";
+    }
+    out
 }
 
 pub(super) fn parse_f64(token: &[u8]) -> Option<f64> {
@@ -106,6 +118,15 @@ mod tests {
         let got: Vec<(String, usize)> = std::iter::from_fn(|| t.next().map(|w| (shown(w), t.line()))).collect();
         let want = [("a", 1), ("b", 1), ("c", 3), ("#", 3), ("x", 3), ("d", 4)];
         assert_eq!(got, want.map(|(w, l)| (w.to_string(), l)));
+    }
+
+    #[test]
+    fn messages_show_control_and_broken_bytes_as_escapes() {
+        assert_eq!(shown(b"0\x1b[31mRED"), "0\\u{1b}[31mRED");
+        assert_eq!(shown(b"a\xff\xfeb"), "a\\xff\\xfeb");
+        assert_eq!(shown("h\u{e9}llo".as_bytes()), "h\u{e9}llo", "text stays text");
+        let long = shown(&[b'\x07'; 100]);
+        assert!(long.ends_with("...") && long.matches("\\u{7}").count() == 40, "{long}");
     }
 
     #[test]
