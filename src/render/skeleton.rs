@@ -6,9 +6,9 @@
 use super::colour::Colour;
 use super::legend::{canvas, captions, key_disc, key_line, scale_bar, LEGEND_Y, PANEL_AREA};
 use super::view::{layout, View};
-use super::{thinned, Item, Picture};
+use super::{thinned, Item, Picture, TextSize};
 use crate::error::{Error, Result};
-use crate::graph_gen::CurveGraph;
+use crate::graph_gen::{CurveGraph, TopologyReport};
 use crate::slicing::Layers;
 
 /// Qualitative colours for branches (Tableau 10), reused cyclically.
@@ -47,15 +47,17 @@ pub fn skeleton_picture(layers: &Layers, graph: &CurveGraph) -> Result<Picture> 
         .flat_map(|c| c.points.iter().chain(std::iter::once(&c.centre)));
     let panels = layout(all_points, &[View::Front, View::Side], PANEL_AREA, 40.0)?;
     let degree = |c: usize| graph.lower[c].len() + graph.upper[c].len();
-    let leaves = (0..graph.n_curves).filter(|&c| degree(c) == 1).count();
+    // Counted as the topology report counts them, so the picture and `appg topology` agree.
+    let report = TopologyReport::new(graph);
     let mut p = canvas(
         "Skeleton graph of the layers (paper Fig. 5)",
         &format!(
-            "{} nodes (layer centres), {} edges, {} joints, {} leaves, {} branches, {} cycles",
+            "{} nodes (layer centres), {} edges, {} joints, {} leaves (sink ends), {} roots (source ends), {} branches, {} cycles",
             graph.n_curves,
             graph.edges.len(),
             graph.joints.len(),
-            leaves,
+            report.n_leaves,
+            report.n_roots,
             graph.branches.len(),
             graph.cycles.len()
         ),
@@ -129,7 +131,7 @@ pub fn skeleton_picture(layers: &Layers, graph: &CurveGraph) -> Result<Picture> 
         Colour::rgb(255, 255, 255),
         5.5,
         Some(Colour::TEXT),
-        "leaf: source or sink end",
+        "end: the source (root) or a sink (leaf)",
     );
     key_line(
         &mut p,
@@ -138,6 +140,48 @@ pub fn skeleton_picture(layers: &Layers, graph: &CurveGraph) -> Result<Picture> 
         2.0,
         "graph edge (adjacent layers)",
     );
+    branch_key(&mut p, graph.branches.len(), [1000.0, LEGEND_Y]);
     scale_bar(&mut p, panels[0].scale());
     Ok(p)
+}
+
+/// The branch colours and their branch numbers (colours repeat after the palette's length).
+fn branch_key(p: &mut Picture, branches: usize, at: [f32; 2]) {
+    p.text(at, "branches (by colour):", TextSize::Small);
+    for b in 0..branches.min(BRANCH_COLOURS.len()) {
+        let x = at[0] + 28.0 + 48.0 * b as f32;
+        p.push(Item::Disc {
+            centre: [x, at[1] + 36.0],
+            radius: 6.0,
+            fill: BRANCH_COLOURS[b],
+            outline: None,
+        });
+        p.text([x + 9.0, at[1] + 27.0], b.to_string(), TextSize::Small);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_subtitle_counts_as_the_topology_report_and_every_branch_has_a_key() {
+        let (layers, graph, _) = crate::lattice::synthetic::y_tree(6, 5, 30.0, 20.0);
+        let p = skeleton_picture(&layers, &graph).unwrap();
+        let report = TopologyReport::new(&graph);
+        let texts: Vec<&str> = p
+            .items
+            .iter()
+            .filter_map(|i| match i {
+                Item::Text { text, .. } => Some(text.as_str()),
+                _ => None,
+            })
+            .collect();
+        let counts = format!("{} leaves (sink ends), {} roots", report.n_leaves, report.n_roots);
+        assert!(texts.iter().any(|t| t.contains(&counts)), "{texts:?}");
+        assert_eq!((report.n_leaves, report.n_roots), (2, 1));
+        for b in 0..graph.branches.len() {
+            assert!(texts.contains(&b.to_string().as_str()), "branch {b} in the key");
+        }
+    }
 }
