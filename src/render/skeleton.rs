@@ -148,12 +148,12 @@ pub fn skeleton_picture(layers: &Layers, graph: &CurveGraph) -> Result<Picture> 
 /// The branch colours and their branch numbers (colours repeat after the palette's length).
 fn branch_key(p: &mut Picture, branches: usize, at: [f32; 2]) {
     p.text(at, "branches (by colour):", TextSize::Small);
-    for b in 0..branches.min(BRANCH_COLOURS.len()) {
+    for (b, &fill) in BRANCH_COLOURS.iter().take(branches).enumerate() {
         let x = at[0] + 28.0 + 48.0 * b as f32;
         p.push(Item::Disc {
             centre: [x, at[1] + 36.0],
             radius: 6.0,
-            fill: BRANCH_COLOURS[b],
+            fill,
             outline: None,
         });
         p.text([x + 9.0, at[1] + 27.0], b.to_string(), TextSize::Small);
