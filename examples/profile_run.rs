@@ -7,7 +7,8 @@
 #[path = "support/process.rs"]
 mod process;
 
-use appg::export::json::ResultDocument;
+use appg::export::json::{FieldPlacement, ResultDocument, FIELD_FILE};
+use appg::export::npy;
 use appg::export::settings::ExportSettings;
 use appg::export::{ExportFormat, ExportInput};
 use appg::options::Vocabulary;
@@ -46,8 +47,11 @@ fn main() -> Res<()> {
         w.flush()?;
         Ok(std::fs::metadata(&path)?.len())
     };
-    let doc = ResultDocument::of_run(&r, &mesh, &options);
+    let doc = ResultDocument::of_run(&r, &mesh, &options, FieldPlacement::Companion);
     table.sized("result.json", || file("result.json", &|w| doc.write(w)))?;
+    table.sized(FIELD_FILE, || {
+        file(FIELD_FILE, &|w| npy::write(&r.field.values, FIELD_FILE, w))
+    })?;
     let input = ExportInput {
         path: &r.path,
         layers: Some(&r.layers),

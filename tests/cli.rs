@@ -520,3 +520,27 @@ fn garbage_bytes_are_never_echoed_raw_to_the_terminal() {
     assert!(stderr.contains("\\u{1b}[31mRED\\xff"), "{stderr}");
     assert!(!run.stderr.iter().any(|&b| b == 0x1b || b == 0xff), "{stderr:?}");
 }
+
+#[test]
+fn the_field_goes_to_a_companion_file_holding_exactly_what_the_json_held() {
+    let dir = tmp("companion");
+    let mesh = cylinder_obj(&dir);
+    let (apart, inline) = (dir.join("apart"), dir.join("inline"));
+    for (out, extra) in [(&apart, None), (&inline, Some("--inline-field"))] {
+        let mut args = vec!["run", mesh.to_str().unwrap(), "-q", "-o", out.to_str().unwrap()];
+        args.extend(extra);
+        let run = appg(&args);
+        assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    }
+    let json = |d: &Path| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(d.join("result.json")).unwrap()).unwrap()
+    };
+    let (a, i) = (json(&apart), json(&inline));
+    assert!(a.get("field").is_none() && i.get("field_file").is_none());
+    assert_eq!(a["field_file"]["file"], "field.npy");
+    let values = appg::export::npy::read(&std::fs::read(apart.join("field.npy")).unwrap()).unwrap();
+    let inline_values: Vec<f64> = serde_json::from_value(i["field"].clone()).unwrap();
+    assert_eq!(a["field_file"]["count"].as_u64(), Some(values.len() as u64));
+    assert_eq!(values, inline_values, "bit for bit");
+    assert!(!inline.join("field.npy").exists());
+}

@@ -12,6 +12,7 @@ mod run;
 mod summary;
 mod topology;
 
+use appg::export::json::FieldPlacement;
 use appg::export::settings::ExportSettings;
 use appg::mesh::SourceSelection;
 use appg::pipeline::PipelineOptions;
@@ -107,6 +108,10 @@ struct RunArgs {
     /// A JSON summary on stdout instead of the table.
     #[arg(long)]
     json: bool,
+    /// The per-vertex layer field inline in result.json (one number per vertex) instead of in
+    /// field.npy next to it.
+    #[arg(long)]
+    inline_field: bool,
 }
 
 #[derive(Args)]
@@ -239,7 +244,18 @@ pub fn main() -> ExitCode {
                 Some(file) => ExportSettings::load(file)?,
                 None => ExportSettings::default(),
             };
-            run::run(&args.stages.mesh, &o, &settings, &args.out, args.json, &progress)
+            let field = if args.inline_field {
+                FieldPlacement::Inline
+            } else {
+                FieldPlacement::Companion
+            };
+            let report = run::Report {
+                out: &args.out,
+                field,
+                json: args.json,
+                with_paper: false,
+            };
+            run::run(&args.stages.mesh, &o, &settings, &report, &progress)
         }),
         Command::Distance(args) => option_flags::apply(Value::Object(Default::default()), sub, groups)
             .and_then(|o| distance::run(&args, &o.heat))

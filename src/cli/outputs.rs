@@ -1,6 +1,7 @@
 //! Writes every export and picture of a run into one directory.
 
-use appg::export::json::ResultDocument;
+use appg::export::json::{FieldPlacement, ResultDocument, FIELD_FILE};
+use appg::export::npy;
 use appg::export::settings::ExportSettings;
 use appg::export::{ExportFormat, ExportInput};
 use appg::options::Vocabulary;
@@ -33,13 +34,15 @@ fn pictures(dir: &Path, name: &str, picture: &Picture) -> Result<[PathBuf; 2]> {
     ])
 }
 
-/// Writes everything into `dir` (created if missing); returns what was written, by kind.
+/// Writes everything into `dir` (created if missing), the field inline in result.json or next to
+/// it; returns what was written, by kind.
 pub fn write_all(
     dir: &Path,
     mesh: &Mesh,
     options: &PipelineOptions,
     settings: &ExportSettings,
     r: &PipelineResult,
+    field: FieldPlacement,
 ) -> Result<Vec<(String, Vec<PathBuf>)>> {
     std::fs::create_dir_all(dir).map_err(|e| Error::Io {
         path: dir.display().to_string(),
@@ -47,11 +50,14 @@ pub fn write_all(
     })?;
     let visits = &r.path.visits;
     let mut written = Vec::new();
-    let doc = ResultDocument::of_run(r, mesh, options);
-    written.push((
-        "result (JSON)".to_string(),
-        vec![write_file(&dir.join("result.json"), |w| doc.write(w))?],
-    ));
+    let doc = ResultDocument::of_run(r, mesh, options, field);
+    let mut files = vec![write_file(&dir.join("result.json"), |w| doc.write(w))?];
+    if field == FieldPlacement::Companion {
+        files.push(write_file(&dir.join(FIELD_FILE), |w| {
+            npy::write(&r.field.values, FIELD_FILE, w)
+        })?);
+    }
+    written.push(("result (JSON; the field as .npy)".to_string(), files));
     let input = ExportInput {
         path: &r.path,
         layers: Some(&r.layers),

@@ -2,28 +2,37 @@
 
 use super::progress::Progress;
 use super::{outputs, summary};
+use appg::export::json::FieldPlacement;
 use appg::export::settings::ExportSettings;
 use appg::pipeline::{run_monitored, PipelineOptions, PipelineResult};
 use appg::prototype::{Preset, PrototypeOptions};
 use appg::{Mesh, Result};
 use std::path::Path;
 
+/// Where and how a run reports: its output directory, where the field goes, the summary's form.
+pub struct Report<'a> {
+    pub out: &'a Path,
+    pub field: FieldPlacement,
+    /// A JSON summary on stdout instead of the table.
+    pub json: bool,
+    /// The table with the paper's Table 1 row next to appg's.
+    pub with_paper: bool,
+}
+
 fn run_mesh(
     mesh: &Mesh,
     options: &PipelineOptions,
     settings: &ExportSettings,
-    out: &Path,
-    json: bool,
-    with_paper: bool,
+    report: &Report,
     progress: &Progress,
 ) -> Result<Verdict> {
     let result = run_monitored(mesh, options, &mut |p| progress.report(&p), None)?;
-    progress.note(&format!("writing exports into {}", out.display()));
-    let written = outputs::write_all(out, mesh, options, settings, &result)?;
-    if json {
+    progress.note(&format!("writing exports into {}", report.out.display()));
+    let written = outputs::write_all(report.out, mesh, options, settings, &result, report.field)?;
+    if report.json {
         println!("{}", summary::json(&result, &written));
     } else {
-        summary::print_table(&result, with_paper);
+        summary::print_table(&result, report.with_paper);
         summary::print_files(&written);
     }
     Ok(Verdict::of(&result))
@@ -64,13 +73,12 @@ pub fn run(
     mesh: &Path,
     options: &PipelineOptions,
     settings: &ExportSettings,
-    out: &Path,
-    json: bool,
+    report: &Report,
     progress: &Progress,
 ) -> Result<Verdict> {
     progress.note(&format!("reading {}", mesh.display()));
     let mesh = Mesh::load(mesh)?;
-    run_mesh(&mesh, options, settings, out, json, false, progress)
+    run_mesh(&mesh, options, settings, report, progress)
 }
 
 /// The README's main job: the 700 mm two-branch prototype with every default.
@@ -87,9 +95,12 @@ pub fn demo(out: &Path, progress: &Progress) -> Result<Verdict> {
         &mesh,
         &PipelineOptions::default(),
         &ExportSettings::default(),
-        out,
-        false,
-        true,
+        &Report {
+            out,
+            field: FieldPlacement::Companion,
+            json: false,
+            with_paper: true,
+        },
         progress,
     )?;
     println!("  {:<30} {}", "input mesh", mesh_path.display());

@@ -24,8 +24,28 @@ use std::io::Write;
 pub const SCHEMA: &str = "appg.result";
 /// The value of the document's `schema_version` key.
 /// 2: every enum value snake_case (`"horizontal_zigzag"`, `{"loop": 2}`), the options nested
-/// by stage.
-pub const SCHEMA_VERSION: u32 = 2;
+/// by stage. 3: a run's per-vertex field is in the companion file `field_file` names, unless
+/// asked for inline.
+pub const SCHEMA_VERSION: u32 = 3;
+
+/// The companion file of a run's per-vertex field, next to `result.json`.
+pub const FIELD_FILE: &str = "field.npy";
+
+/// Where a run's document puts the per-vertex layer field: inline (one JSON number per vertex:
+/// 20 bytes each, 47 MB at a million vertices) or in [`FIELD_FILE`] (8 bytes each).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FieldPlacement {
+    Inline,
+    Companion,
+}
+
+/// A companion file the document names: its name (next to the document), format and values.
+#[derive(Debug, Clone, Serialize)]
+pub struct Companion {
+    pub file: &'static str,
+    pub format: &'static str,
+    pub count: usize,
+}
 
 /// What the document says about the robot cell simulation: the placement, the figures, every
 /// issue with its fix, and the axis values the program starts at. The per-sample joint values
@@ -101,9 +121,11 @@ pub struct ResultDocument<'a> {
     pub mesh: Option<MeshSummary>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub source_sinks: Option<&'a SourceSinks>,
-    /// The layer field, one value (mm) per mesh vertex.
+    /// The layer field, one value (mm) per mesh vertex, inline or in the companion file.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub field: Option<&'a [f64]>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub field_file: Option<Companion>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub layers: Option<&'a Layers>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -144,6 +166,7 @@ impl<'a> ResultDocument<'a> {
             mesh: None,
             source_sinks: None,
             field: None,
+            field_file: None,
             layers: None,
             graph: None,
             topology: None,
@@ -159,13 +182,27 @@ impl<'a> ResultDocument<'a> {
         }
     }
 
-    /// The document of a whole pipeline run on `mesh` with `options`.
-    pub fn of_run(result: &'a PipelineResult, mesh: &Mesh, options: &PipelineOptions) -> Self {
+    /// The document of a whole pipeline run on `mesh` with `options`; with the field as a
+    /// companion, the caller writes it with [`npy::write`](super::npy::write) into [`FIELD_FILE`].
+    pub fn of_run(result: &'a PipelineResult, mesh: &Mesh, options: &PipelineOptions, field: FieldPlacement) -> Self {
+        let values = &result.field.values;
+        let (field, field_file) = match field {
+            FieldPlacement::Inline => (Some(&values[..]), None),
+            FieldPlacement::Companion => (
+                None,
+                Some(Companion {
+                    file: FIELD_FILE,
+                    format: "npy <f8",
+                    count: values.len(),
+                }),
+            ),
+        };
         ResultDocument {
             options: serde_json::to_value(options).ok(),
             mesh: Some(MeshSummary::of(mesh)),
             source_sinks: Some(&result.source_sinks),
-            field: Some(&result.field.values),
+            field,
+            field_file,
             layers: Some(&result.layers),
             graph: Some(&result.graph),
             topology: Some(&result.topology),

@@ -7,6 +7,7 @@ pub mod csv;
 pub mod gcode;
 pub mod json;
 pub mod krl;
+pub mod npy;
 pub mod obj;
 pub mod ply;
 mod program;
