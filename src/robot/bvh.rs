@@ -3,7 +3,7 @@
 //! one tree built over the whole lattice serves every moment of the print (struts appear in index
 //! order) without rebuilding.
 
-use super::distance::{box_gap, segment_box};
+use super::distance::{box_gap, point_segment, segment_box};
 use nalgebra::Point3;
 
 const LEAF: usize = 4;
@@ -11,6 +11,10 @@ const LEAF: usize = 4;
 #[derive(Debug, Clone)]
 struct Node {
     bounds: [Point3<f64>; 2],
+    /// The box's centre and half diagonal: the ball around it bounds a long, slanted query
+    /// capsule far better than its box does.
+    centre: Point3<f64>,
+    reach: f64,
     /// Lowest strut index in the subtree.
     first: u32,
     /// Leaf: `items[start..start + count]`; inner: children `start` and `start + 1` (count 0).
@@ -34,6 +38,8 @@ impl Bvh {
         if !items.is_empty() {
             nodes.push(Node {
                 bounds: boxes[0],
+                centre: boxes[0][0],
+                reach: 0.0,
                 first: 0,
                 start: 0,
                 count: 0,
@@ -43,13 +49,12 @@ impl Bvh {
         Bvh { nodes, items }
     }
 
-    /// The smallest `exact(strut, best)` over struts with index below `limit` whose box is closer
-    /// than the current best to `query` (the shape's box; boxes include the radii, so a box gap
-    /// bounds the clearance); starts from `best` and returns it with the strut that gave it.
-    /// `exact` may return any value >= `best` for a strut it can rule out.
+    /// The smallest `exact(strut, best)` over struts with index below `limit` whose lower bound
+    /// (see [`Query::bound`]) is below the current best; starts from `best` and returns it with
+    /// the strut that gave it. `exact` may return any value >= `best` for a strut it can rule out.
     pub fn nearest(
         &self,
-        query: &[Point3<f64>; 2],
+        query: &Query,
         limit: u32,
         mut best: f64,
         mut exact: impl FnMut(u32, f64) -> f64,
@@ -63,9 +68,7 @@ impl Bvh {
         while top > 0 {
             top -= 1;
             let node = &self.nodes[stack[top] as usize];
-            // Boxes apart by g bound the clearance below by g; overlapping boxes bound nothing
-            // (the shapes may overlap), so a negative best prunes only boxes apart.
-            if node.first >= limit || box_gap(&node.bounds, query) >= best.max(f64::MIN_POSITIVE) {
+            if node.first >= limit || query.bound(node) >= best {
                 continue;
             }
             if node.count > 0 {
@@ -80,10 +83,10 @@ impl Bvh {
                     }
                 }
             } else {
-                // Nearer child last, so it is searched first.
+                // Nearer child (by box gap) last, so it is searched first.
                 let (a, b) = (node.start, node.start + 1);
-                let ga = box_gap(&self.nodes[a as usize].bounds, query);
-                let gb = box_gap(&self.nodes[b as usize].bounds, query);
+                let ga = box_gap(&self.nodes[a as usize].bounds, &query.bounds);
+                let gb = box_gap(&self.nodes[b as usize].bounds, &query.bounds);
                 let (far, near) = if ga < gb { (b, a) } else { (a, b) };
                 stack[top] = far;
                 stack[top + 1] = near;
@@ -92,12 +95,10 @@ impl Bvh {
         }
         (best, hit)
     }
-}
 
-impl Bvh {
-    /// Calls `each` for every strut with index below `limit` whose box is within `gap` of
-    /// `query`.
-    pub fn within(&self, query: &[Point3<f64>; 2], limit: u32, gap: f64, mut each: impl FnMut(u32)) {
+    /// Calls `each` for every strut with index below `limit` whose lower bound (see
+    /// [`Query::bound`]) is below `gap`.
+    pub fn within(&self, query: &Query, limit: u32, gap: f64, mut each: impl FnMut(u32)) {
         if self.nodes.is_empty() {
             return;
         }
@@ -106,7 +107,7 @@ impl Bvh {
         while top > 0 {
             top -= 1;
             let node = &self.nodes[stack[top] as usize];
-            if node.first >= limit || box_gap(&node.bounds, query) >= gap {
+            if node.first >= limit || query.bound(node) >= gap {
                 continue;
             }
             if node.count > 0 {
@@ -117,6 +118,44 @@ impl Bvh {
                 stack[top + 1] = node.start + 1;
                 top += 2;
             }
+        }
+    }
+}
+
+/// A shape the tree is searched against, as a capsule containing it (segment `a b`, radius `r`)
+/// and that capsule's box.
+#[derive(Debug, Clone, Copy)]
+pub struct Query {
+    a: Point3<f64>,
+    b: Point3<f64>,
+    r: f64,
+    bounds: [Point3<f64>; 2],
+}
+
+impl Query {
+    pub fn capsule(a: &Point3<f64>, b: &Point3<f64>, r: f64) -> Query {
+        Query {
+            a: *a,
+            b: *b,
+            r,
+            bounds: segment_box(a, b, r),
+        }
+    }
+
+    /// A lower bound of the (signed) clearance between the capsule and any strut below `node`.
+    /// Boxes apart by g bound it by g, overlapping boxes bound nothing (the shapes may overlap);
+    /// the node's ball bounds it by the axis' distance to its centre less both radii, negative
+    /// too, which is what prunes while the shape is inside the part. (A box grown by the strut
+    /// radius has a half diagonal at least the strut box's plus that radius, so the ball holds
+    /// the strut capsules.) The small allowance keeps rounding from ruling out a strut exactly
+    /// at the bound.
+    fn bound(&self, node: &Node) -> f64 {
+        let ball = point_segment(&node.centre, &self.a, &self.b) - node.reach - self.r - 1e-9;
+        let gap = box_gap(&node.bounds, &self.bounds);
+        if gap > 0.0 {
+            gap.max(ball)
+        } else {
+            ball
         }
     }
 }
@@ -134,6 +173,8 @@ fn split(nodes: &mut Vec<Node>, at: usize, items: &mut [u32], offset: usize, box
     let first = *items.iter().min().unwrap_or(&0);
     nodes[at] = Node {
         bounds: [lo, hi],
+        centre: nalgebra::center(&lo, &hi),
+        reach: (hi - lo).norm() / 2.0,
         first,
         start: offset as u32,
         count: items.len() as u32,
@@ -187,12 +228,12 @@ mod tests {
             let rq = 3.0;
             let limit = 10 * q as u32;
             let clearance = |i: u32| segment_segment(&a, &b, &segs[i as usize][0], &segs[i as usize][1]).0 - r - rq;
-            let (got, hit) = bvh.nearest(&segment_box(&a, &b, rq), limit, 40.0, |i, _| clearance(i));
+            let (got, hit) = bvh.nearest(&Query::capsule(&a, &b, rq), limit, 40.0, |i, _| clearance(i));
             let brute = (0..limit).map(clearance).fold(40.0, f64::min);
             assert!((got - brute).abs() < 1e-12, "prefix {limit}: {got} vs {brute}");
             assert_eq!(hit.is_some(), brute < 40.0);
             let mut near = Vec::new();
-            bvh.within(&segment_box(&a, &b, rq), limit, 40.0, |i| near.push(i));
+            bvh.within(&Query::capsule(&a, &b, rq), limit, 40.0, |i| near.push(i));
             assert!((0..limit).filter(|&i| clearance(i) < 40.0).all(|i| near.contains(&i)));
             if let Some(h) = hit {
                 assert!(h < limit && (clearance(h) - got).abs() < 1e-12);

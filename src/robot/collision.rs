@@ -3,8 +3,8 @@
 //! against the build plate. Printed struts are capsules of the strut diameter, found through a
 //! [`Bvh`]; clearances beyond [`NOZZLE_CAP`] / [`ARM_CAP`] are reported as the cap.
 
-use super::bvh::Bvh;
-use super::distance::{segment_box, segment_segment, segment_solid, Placed, Solid};
+use super::bvh::{Bvh, Query};
+use super::distance::{segment_segment, segment_solid, Placed, Solid};
 use super::tool::Tool;
 use super::travel::NO_NODE;
 use crate::lattice::Lattice;
@@ -165,7 +165,7 @@ impl NozzleTracker {
         let (p, q) = (n.tip, n.tip + n.up * c.length);
         let reach = NOZZLE_CAP + Self::SLACK;
         let candidates = &mut self.candidates;
-        c.bvh.within(&segment_box(&p, &q, c.widest), done, reach, |i| {
+        c.bvh.within(&Query::capsule(&p, &q, c.widest), done, reach, |i| {
             let [a, b] = &c.segments[i as usize];
             let bound = segment_segment(a, b, &p, &q).0 - c.widest - c.radius;
             if bound < reach {
@@ -282,7 +282,7 @@ impl Collider {
 
     /// The nozzle against the other printed struts, up to `cap`.
     pub fn nozzle_far(&self, n: &Nozzle, done: u32, nodes: [u32; 2], cap: f64) -> (f64, Option<u32>) {
-        let query = segment_box(&n.tip, &(n.tip + n.up * self.length), self.widest);
+        let query = Query::capsule(&n.tip, &(n.tip + n.up * self.length), self.widest);
         self.bvh.nearest(&query, done, cap, |i, best| {
             if self.nodes[i as usize]
                 .iter()
@@ -313,7 +313,7 @@ impl Collider {
     pub fn arm_printed(&self, links: &[Capsule], done: u32, cap: f64) -> (f64, Option<u32>) {
         let (mut best, mut hit) = (cap, None);
         for (a, b, r) in links {
-            let (d, h) = self.bvh.nearest(&segment_box(a, b, *r), done, best, |i, _| {
+            let (d, h) = self.bvh.nearest(&Query::capsule(a, b, *r), done, best, |i, _| {
                 let [p, q] = &self.segments[i as usize];
                 segment_segment(a, b, p, q).0 - r - self.radius
             });

@@ -44,6 +44,13 @@ pub fn segment_segment(p1: &Point3<f64>, q1: &Point3<f64>, p2: &Point3<f64>, q2:
     (gap.norm(), s, t)
 }
 
+/// Distance from point `p` to segment `a b`.
+pub fn point_segment(p: &Point3<f64>, a: &Point3<f64>, b: &Point3<f64>) -> f64 {
+    let d = b - a;
+    let t = ((p - a).dot(&d) / d.norm_squared().max(1e-300)).clamp(0.0, 1.0);
+    (a + d * t - p).norm()
+}
+
 /// A convex solid of revolution around an axis: the region under a concave, piecewise linear
 /// radius profile `[h, r]` (h increasing) between its first and last height.
 #[derive(Debug, Clone, PartialEq)]
