@@ -142,7 +142,7 @@ impl NozzleTracker {
                 break;
             }
             let [a, b] = &c.segments[i as usize];
-            // Exact below `best`; a value at or above it is a valid bound all the same.
+            // Exact below `best`, else a lower bound: either way the strut's new bound.
             let d = c.to_segment(n, a, b, at_node, best);
             candidates[k as usize].2 = d;
             if d < best {
@@ -238,11 +238,13 @@ impl Collider {
         (b.tip - a.tip).norm() + (self.length + self.widest) * (b.up - a.up).norm()
     }
 
-    /// Clearance of the nozzle to segment `a b` (the shape above the free tip when `at_node`),
-    /// if below `best`.
+    /// Clearance of the nozzle to segment `a b` (the shape above the free tip when `at_node`)
+    /// where it is below `best`; otherwise a lower bound of it that is >= `best` (what the
+    /// tracker keeps, so a ruled-out strut stays ruled out while the nozzle moves less than
+    /// their difference).
     fn to_segment(&self, n: &Nozzle, a: &Point3<f64>, b: &Point3<f64>, at_node: bool, best: f64) -> f64 {
         let parts = if at_node { &self.above_tip } else { &self.whole };
-        let mut out = best;
+        let (mut below, mut low) = (best, f64::INFINITY);
         for solid in parts {
             let placed = Placed {
                 tip: n.tip,
@@ -251,11 +253,15 @@ impl Collider {
             };
             let (p, q) = placed.axis();
             let bound = segment_segment(a, b, &p, &q).0 - solid.max_radius() - self.radius;
-            if bound < out {
-                out = out.min(segment_solid(a, b, &placed, TOLERANCE_MM, out + self.radius) - self.radius);
-            }
+            let d = if bound < below {
+                segment_solid(a, b, &placed, TOLERANCE_MM, below + self.radius) - self.radius
+            } else {
+                bound
+            };
+            low = low.min(d);
+            below = below.min(d);
         }
-        out
+        low
     }
 
     /// The nozzle against what touches its node(s): the printed struts at `nodes` (the node it

@@ -187,9 +187,9 @@ impl Placed<'_> {
 
 /// Smallest signed distance from the segment `a b` to the solid (mm). The signed distance of a
 /// convex solid is convex along a line, so Brent's minimisation (parabolic steps, golden-section
-/// steps where they fail) finds it, to `tolerance` mm along the segment. It gives up, returning a
-/// value >= `above`, once the distance (1-Lipschitz in space) cannot fall below `above` inside
-/// the bracket.
+/// steps where they fail) finds it, to `tolerance` mm along the segment. It gives up once the
+/// distance (1-Lipschitz in space) cannot fall below `above` inside the bracket, which holds the
+/// minimum, and returns that bracket's lower bound: a value >= `above` and <= the distance.
 pub fn segment_solid(a: &Point3<f64>, b: &Point3<f64>, solid: &Placed, tolerance: f64, above: f64) -> f64 {
     const GOLD: f64 = 0.381_966_011_250_105;
     let d = b - a;
@@ -207,11 +207,12 @@ pub fn segment_solid(a: &Point3<f64>, b: &Point3<f64>, solid: &Placed, tolerance
         let mid = 0.5 * (lo + hi);
         // Converged: x within tol of the bracket's ends (Brent's test).
         if (x - mid).abs() <= 2.0 * tol - 0.5 * (hi - lo) {
-            break;
+            return fx.min(ends);
         }
         // Every point of the bracket is within its length of x.
-        if fx - (hi - lo) * length >= above.min(ends) {
-            break;
+        let low = fx - (hi - lo) * length;
+        if low >= above.min(ends) {
+            return low.min(ends);
         }
         let mut golden = true;
         if e.abs() > tol {
@@ -264,7 +265,6 @@ pub fn segment_solid(a: &Point3<f64>, b: &Point3<f64>, solid: &Placed, tolerance
             }
         }
     }
-    fx.min(ends)
 }
 
 /// Gap between two axis-aligned boxes `[min, max]` (0 when they overlap).
@@ -397,10 +397,12 @@ mod tests {
                 .map(|i| placed.signed_distance(&(a + (b - a) * (i as f64 / 20_000.0))))
                 .fold(f64::INFINITY, f64::min);
             assert!(got >= brute - 1e-3 && got - brute < 1e-2, "{got} vs {brute}");
-            // A bar above the minimum still gets the exact value; one below it never gets less.
+            // A bar above the minimum still gets the exact value; below it, a bound between the
+            // bar and the minimum.
             let beaten = segment_solid(&a, &b, &placed, 1e-3, brute + 0.5);
             assert!((beaten - brute).abs() < 1e-2, "{beaten} vs {brute}");
-            assert!(segment_solid(&a, &b, &placed, 1e-3, brute - 5.0) >= brute - 1e-3);
+            let bound = segment_solid(&a, &b, &placed, 1e-3, brute - 5.0);
+            assert!(bound >= brute - 5.0 && bound <= brute + 1e-2, "{bound} vs {brute}");
         }
     }
 
