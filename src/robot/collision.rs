@@ -3,8 +3,8 @@
 //! against the build plate. Printed struts are capsules of the strut diameter, found through a
 //! [`Bvh`]; clearances beyond [`NOZZLE_CAP`] / [`ARM_CAP`] are reported as the cap.
 
-use super::bvh::Bvh;
-use super::distance::{segment_box, segment_segment, segment_solid, Placed, Solid};
+use super::bvh::{Bvh, Query};
+use super::distance::{segment_segment, segment_solid, Placed, Solid};
 use super::tool::Tool;
 use super::travel::NO_NODE;
 use crate::lattice::Lattice;
@@ -142,7 +142,7 @@ impl NozzleTracker {
                 break;
             }
             let [a, b] = &c.segments[i as usize];
-            // Exact below `best`; a value at or above it is a valid bound all the same.
+            // Exact below `best`, else a lower bound: either way the strut's new bound.
             let d = c.to_segment(n, a, b, at_node, best);
             candidates[k as usize].2 = d;
             if d < best {
@@ -165,7 +165,7 @@ impl NozzleTracker {
         let (p, q) = (n.tip, n.tip + n.up * c.length);
         let reach = NOZZLE_CAP + Self::SLACK;
         let candidates = &mut self.candidates;
-        c.bvh.within(&segment_box(&p, &q, c.widest), done, reach, |i| {
+        c.bvh.within(&Query::capsule(&p, &q, c.widest), done, reach, |i| {
             let [a, b] = &c.segments[i as usize];
             let bound = segment_segment(a, b, &p, &q).0 - c.widest - c.radius;
             if bound < reach {
@@ -238,11 +238,13 @@ impl Collider {
         (b.tip - a.tip).norm() + (self.length + self.widest) * (b.up - a.up).norm()
     }
 
-    /// Clearance of the nozzle to segment `a b` (the shape above the free tip when `at_node`),
-    /// if below `best`.
+    /// Clearance of the nozzle to segment `a b` (the shape above the free tip when `at_node`)
+    /// where it is below `best`; otherwise a lower bound of it that is >= `best` (what the
+    /// tracker keeps, so a ruled-out strut stays ruled out while the nozzle moves less than
+    /// their difference).
     fn to_segment(&self, n: &Nozzle, a: &Point3<f64>, b: &Point3<f64>, at_node: bool, best: f64) -> f64 {
         let parts = if at_node { &self.above_tip } else { &self.whole };
-        let mut out = best;
+        let (mut below, mut low) = (best, f64::INFINITY);
         for solid in parts {
             let placed = Placed {
                 tip: n.tip,
@@ -251,11 +253,15 @@ impl Collider {
             };
             let (p, q) = placed.axis();
             let bound = segment_segment(a, b, &p, &q).0 - solid.max_radius() - self.radius;
-            if bound < out {
-                out = out.min(segment_solid(a, b, &placed, TOLERANCE_MM, out + self.radius) - self.radius);
-            }
+            let d = if bound < below {
+                segment_solid(a, b, &placed, TOLERANCE_MM, below + self.radius) - self.radius
+            } else {
+                bound
+            };
+            low = low.min(d);
+            below = below.min(d);
         }
-        out
+        low
     }
 
     /// The nozzle against what touches its node(s): the printed struts at `nodes` (the node it
@@ -282,7 +288,7 @@ impl Collider {
 
     /// The nozzle against the other printed struts, up to `cap`.
     pub fn nozzle_far(&self, n: &Nozzle, done: u32, nodes: [u32; 2], cap: f64) -> (f64, Option<u32>) {
-        let query = segment_box(&n.tip, &(n.tip + n.up * self.length), self.widest);
+        let query = Query::capsule(&n.tip, &(n.tip + n.up * self.length), self.widest);
         self.bvh.nearest(&query, done, cap, |i, best| {
             if self.nodes[i as usize]
                 .iter()
@@ -313,7 +319,7 @@ impl Collider {
     pub fn arm_printed(&self, links: &[Capsule], done: u32, cap: f64) -> (f64, Option<u32>) {
         let (mut best, mut hit) = (cap, None);
         for (a, b, r) in links {
-            let (d, h) = self.bvh.nearest(&segment_box(a, b, *r), done, best, |i, _| {
+            let (d, h) = self.bvh.nearest(&Query::capsule(a, b, *r), done, best, |i, _| {
                 let [p, q] = &self.segments[i as usize];
                 segment_segment(a, b, p, q).0 - r - self.radius
             });
