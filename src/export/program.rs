@@ -10,11 +10,13 @@ use crate::robot::opw::Configuration;
 use crate::robot::{MotionKind, Simulation};
 use nalgebra::Isometry3;
 
-/// Where the arm is at the end of a simulated move: axis values A1..A6 (deg) and the IK branch.
+/// How the arm arrives at the end of a simulated move: the quadrants of A1, A4 and A6
+/// ([`Simulation::quadrants`]), the IK branch and the sign of A5.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Arrival {
-    pub joints_deg: [f64; 6],
+    pub quadrants: [i32; 3],
     pub config: Configuration,
+    pub a5_negative: bool,
 }
 
 /// One move of a program.
@@ -97,8 +99,9 @@ impl Moves {
                     extrude: kind == MotionKind::Print,
                     dwell: if kind == MotionKind::Print { visit.dwell } else { 0.0 },
                     arrival: Some(Arrival {
-                        joints_deg,
+                        quadrants: simulation.quadrants(end),
                         config: Configuration(samples.config[end]),
+                        a5_negative: joints_deg[4] < 0.0,
                     }),
                 },
             });

@@ -275,11 +275,10 @@ fn jointtarget(q: &[f64; 6]) -> String {
 /// cfx = 4 (wrist centre behind axis 1) + 2 (behind the lower arm: elbow down) + 1 (A5 < 0), the
 /// order of the controller's cfx table.
 fn confdata(arrival: &Arrival) -> [i32; 4] {
-    let q = arrival.joints_deg;
-    let quadrant = |a: f64| (a / 90.0).floor() as i32;
     let c = arrival.config;
-    let cfx = 4 * i32::from(c.back()) + 2 * i32::from(c.elbow_down()) + i32::from(q[4] < 0.0);
-    [quadrant(q[0]), quadrant(q[3]), quadrant(q[5]), cfx]
+    let cfx = 4 * i32::from(c.back()) + 2 * i32::from(c.elbow_down()) + i32::from(arrival.a5_negative);
+    let [cf1, cf4, cf6] = arrival.quadrants;
+    [cf1, cf4, cf6, cfx]
 }
 
 fn robtarget(pose: &Isometry3<f64>, arrival: Option<&Arrival>) -> String {
