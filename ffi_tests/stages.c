@@ -317,7 +317,7 @@ int main(void) {
     /* --- lattice --- */
     appg_lattice_options lo = appg_lattice_options_default();
     CHECK(lo.offset == 30.0 && lo.offset_mode == APPG_OFFSET_CENTRE_VECTOR && lo.weave_pattern == APPG_WEAVE_ZERO_ONE);
-    CHECK(lo.strut_min == 10.0 && lo.strut_max == 80.0 && lo.strut_diameter == 2.0);
+    CHECK(lo.strut_min == 10.0 && lo.strut_max == 80.0 && lo.strut_diameter == 2.0 && lo.density == APPG_DENSITY_FULL);
     appg_lattice *lattice = NULL;
     OK(appg_lattice_build(NULL, adjusted, graph, order, &lo, NULL, &lattice, &err));
     size_t n_xyz = 0, n_paths = 0, n_struts2 = 0, n_kinds = 0;
@@ -335,6 +335,14 @@ int main(void) {
     for (size_t i = 0; i < n_paths; i += 4) CHECK(npaths[i] < 3 && npaths[i + 3] <= 1); /* {branch<3; layer; k}, external flag */
     for (size_t i = 0; i < n_struts2; i++) CHECK(struts[i] < n_xyz / 3);
     for (size_t i = 0; i < n_kinds; i++) CHECK(kinds[i] <= APPG_STRUT_INCLINED_ZIGZAG);
+    appg_lattice_options sparse_lo = lo;
+    sparse_lo.density = APPG_DENSITY_SPARSE;
+    appg_lattice *sparse = NULL;
+    size_t n_sparse = 0;
+    OK(appg_lattice_build(NULL, adjusted, graph, order, &sparse_lo, NULL, &sparse, &err));
+    EXPECT(APPG_STATUS_BUFFER_TOO_SMALL, NULL, appg_lattice_strut_kinds(sparse, NULL, 0, &n_sparse, &err));
+    CHECK(2 * n_sparse < n_kinds && n_sparse >= n_xyz / 3); /* about 1.5 struts per node against 4.4 */
+    appg_lattice_free(sparse);
     appg_lattice *no_lattice = NULL;
     appg_lattice_options bad_lo = lo;
     bad_lo.offset_mode = 7;
@@ -342,6 +350,9 @@ int main(void) {
     bad_lo = lo;
     bad_lo.weave_pattern = 2;
     EXPECT(APPG_STATUS_INVALID_ARGUMENT, "2 is not a known weave pattern", appg_lattice_build(NULL, adjusted, graph, order, &bad_lo, NULL, &no_lattice, &err));
+    bad_lo = lo;
+    bad_lo.density = 2;
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "2 is not a known weave density", appg_lattice_build(NULL, adjusted, graph, order, &bad_lo, NULL, &no_lattice, &err));
     bad_lo = lo;
     bad_lo.node_interval = -1;
     EXPECT(APPG_STATUS_INVALID_ARGUMENT, "node_interval", appg_lattice_build(NULL, adjusted, graph, order, &bad_lo, NULL, &no_lattice, &err));

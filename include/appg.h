@@ -144,6 +144,16 @@
 #define APPG_WEAVE_ONE_ZERO 1
 
 /**
+ * `appg_lattice_options.density`: all four strut types on every layer step (the default).
+ */
+#define APPG_DENSITY_FULL 0
+
+/**
+ * `appg_lattice_options.density`: vertical and horizontal zigzags alone, 1.5 struts per node.
+ */
+#define APPG_DENSITY_SPARSE 1
+
+/**
  * `appg_mesh_options.unit`: millimetres.
  */
 #define APPG_UNIT_MILLIMETRE 0
@@ -538,6 +548,10 @@ typedef struct appg_lattice_options {
    * Diameter of an extruded strut (mm; default 2): the G-code's flow.
    */
   double strut_diameter;
+  /**
+   * `APPG_DENSITY_FULL` (every strut type on every layer) or `APPG_DENSITY_SPARSE`.
+   */
+  uint32_t density;
 } appg_lattice_options;
 
 /**
@@ -1242,7 +1256,7 @@ appg_status appg_layer_field_warnings(const struct appg_layer_field *field,
 
 /**
  * The default lattice options (15 mm nodes, 30 mm offset, centre vectors, pattern {0;1},
- * struts 10-80 mm of 2 mm diameter). Thread-safe.
+ * struts 10-80 mm of 2 mm diameter, full density). Thread-safe.
  */
 struct appg_lattice_options appg_lattice_options_default(void);
 

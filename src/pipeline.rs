@@ -12,8 +12,8 @@ use crate::curve_adjust;
 use crate::dfs::{self, Order, OrderKind};
 use crate::error::{Error, Result};
 use crate::graph_gen::{self, CurveGraph, TopologyReport};
-use crate::heat_method::{FieldOptions, HeatOptions, HeatSolver, LayerField};
-use crate::lattice::{Lattice, LatticeOptions};
+use crate::heat_method::{FieldOptions, HeatOptions, HeatSolver, LayerField, LayerSpacing};
+use crate::lattice::{Lattice, LatticeOptions, WeaveDensity};
 use crate::mesh::{EndsOptions, Mesh, SourceSinks};
 use crate::monitor::Monitor;
 use crate::path::{Figures, Path, PathOptions};
@@ -46,6 +46,16 @@ pub struct PipelineOptions {
 }
 
 impl PipelineOptions {
+    /// The paper's Table 1 experiment (`appg demo`): its 10-80 mm struts, 30 mm offset, 30 deg
+    /// clamp and 0.03 m/s are the defaults; its layers are 22 mm apart
+    /// ([`LatticeOptions::PAPER_LAYER_INTERVAL`]).
+    pub fn paper_experiment(density: WeaveDensity) -> PipelineOptions {
+        let mut options = PipelineOptions::default();
+        options.field.spacing = LayerSpacing::Interval(LatticeOptions::PAPER_LAYER_INTERVAL);
+        options.lattice.density = density;
+        options
+    }
+
     /// Parses a JSON options document (see [`crate::options::from_json`]) and validates it.
     pub fn from_json(text: &str) -> Result<PipelineOptions> {
         let options: PipelineOptions = crate::options::from_json("options", text)?;

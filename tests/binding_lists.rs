@@ -19,6 +19,7 @@ const LISTS: &[(&str, &str)] = &[
     ("APPG_SPACING_", "SpacingKind"),
     ("APPG_OFFSET_", "OffsetMode"),
     ("APPG_WEAVE_", "WeavePattern"),
+    ("APPG_DENSITY_", "WeaveDensity"),
     ("APPG_RESOLUTION_", "ResolutionKind"),
     ("APPG_PROTOTYPE_", "Prototype"),
     ("APPG_UNIT_", "LengthUnit"),

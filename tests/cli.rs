@@ -364,6 +364,23 @@ fn demo_writes_everything_and_the_table() {
         stdout.contains("N_node") && stdout.contains("2628"),
         "Table 1 with the paper's column: {stdout}"
     );
+    // The row a reader compares: path per node at both densities, the sparse one within 15% of
+    // the paper's 40.6 mm, the full one some three times it.
+    let row: Vec<f64> = stdout
+        .lines()
+        .find(|l| l.trim_start().starts_with("L_path / N_node"))
+        .expect("path per node row")
+        .split_whitespace()
+        .filter_map(|w| w.parse().ok())
+        .collect();
+    let [full, sparse, paper] = row[..] else {
+        panic!("three columns: {row:?}")
+    };
+    assert!((sparse / paper - 1.0).abs() < 0.15 && full > 2.5 * paper, "{row:?}");
+    assert!(
+        stdout.contains("appg sparse:") && stdout.contains("printable"),
+        "{stdout}"
+    );
     for f in [
         "two_branch.obj",
         "result.json",
@@ -408,6 +425,8 @@ fn flags_and_the_options_file_write_the_same_nested_fields() {
         "14",
         "--weave-pattern",
         "one_zero",
+        "--density",
+        "sparse",
         "--json",
     ]);
     assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
@@ -420,6 +439,11 @@ fn flags_and_the_options_file_write_the_same_nested_fields() {
         "the file's other fields stay"
     );
     assert_eq!(options["lattice"]["weave_pattern"], "one_zero");
+    assert_eq!(options["lattice"]["density"], "sparse");
+    assert_eq!(
+        doc["figures"]["struts_per_type"]["inclined_zigzag"], 0,
+        "the density reached the weave"
+    );
     assert_eq!(options["field"]["spacing"]["count"], 8);
     assert_eq!(options["order"], "lfs");
     assert_eq!(

@@ -189,6 +189,11 @@ fn chain_reference(r: &mut Reference) {
     let narrow = pipeline::run(&mesh, &narrow).expect("pipeline with a narrow strut range");
     r.put("strut14.min", [STRUT_MIN]);
     r.put("strut14.violations", [narrow.path.report.violations.len()]);
+    let mut sparse = PipelineOptions::default();
+    sparse.lattice.density = appg::lattice::WeaveDensity::Sparse;
+    let sparse = pipeline::run(&mesh, &sparse).expect("pipeline at the sparse density");
+    r.put("sparse.n_struts", [sparse.lattice.struts.len()]);
+    r.put("sparse.violations", [sparse.path.report.violations.len()]);
 }
 
 /// The layer count and strut minimum of issue 11's regressions.

@@ -4,7 +4,7 @@ use appg::dfs::Order;
 use appg::graph_gen::CurveGraph;
 use appg::heat_method::{FieldOptions, HeatOptions, HeatSolver};
 use appg::lattice::StrutKind;
-use appg::lattice::{node_division, Lattice, LatticeOptions};
+use appg::lattice::{node_division, Lattice, LatticeOptions, WeaveDensity};
 use appg::mesh::{EndsOptions, SourceSinks};
 use appg::path::{Figures, Path, PathOptions};
 use appg::prototype::{self, PrototypeOptions};
@@ -18,9 +18,14 @@ struct Built {
     order: Order,
     lattice: Lattice,
     path: Path,
+    density: WeaveDensity,
 }
 
 fn pipeline(mesh: &Mesh) -> Built {
+    pipeline_at(mesh, WeaveDensity::Full)
+}
+
+fn pipeline_at(mesh: &Mesh, density: WeaveDensity) -> Built {
     let interval = LatticeOptions::PAPER_LAYER_INTERVAL;
     let ends = SourceSinks::select(mesh, &EndsOptions::default()).unwrap();
     let solver = HeatSolver::new(mesh, &HeatOptions::default()).unwrap();
@@ -29,7 +34,11 @@ fn pipeline(mesh: &Mesh) -> Built {
     let graph = graph_gen::build(mesh, &field.values, &sliced).unwrap();
     let order = dfs::dfs(&graph, &sliced).unwrap();
     let layers = curve_adjust::adjust(&sliced, &graph, &order).unwrap();
-    let lattice = Lattice::build(&layers, &graph, &order, &LatticeOptions::default()).unwrap();
+    let options = LatticeOptions {
+        density,
+        ..LatticeOptions::default()
+    };
+    let lattice = Lattice::build(&layers, &graph, &order, &options).unwrap();
     let path = Path::build(&lattice, &graph, &layers, &PathOptions::default()).unwrap();
     Built {
         layers,
@@ -37,6 +46,7 @@ fn pipeline(mesh: &Mesh) -> Built {
         order,
         lattice,
         path,
+        density,
     }
 }
 
@@ -72,15 +82,33 @@ fn check(b: &Built, what: &str) {
     // Travels only where the layer order jumps.
     let travels = b.path.visits.iter().skip(1).filter(|v| !v.extrude).count();
     assert_eq!(travels, b.order.jumps.len(), "{what}: travels vs order jumps");
-    for kind in [
-        StrutKind::HorizontalZigzag,
-        StrutKind::Horizontal,
-        StrutKind::VerticalZigzag,
-        StrutKind::InclinedZigzag,
-    ] {
+    // The full weave lays all four types; the sparse one zigzags (Fig. 8a, c) alone, but for the
+    // walks along a lower ring between layer steps.
+    let (laid, absent): (&[StrutKind], &[StrutKind]) = match b.density {
+        WeaveDensity::Full => (
+            &[
+                StrutKind::HorizontalZigzag,
+                StrutKind::Horizontal,
+                StrutKind::VerticalZigzag,
+                StrutKind::InclinedZigzag,
+            ],
+            &[],
+        ),
+        WeaveDensity::Sparse => (
+            &[StrutKind::HorizontalZigzag, StrutKind::VerticalZigzag],
+            &[StrutKind::InclinedZigzag],
+        ),
+    };
+    for kind in laid {
         assert!(
-            b.lattice.struts.iter().any(|s| s.kind == kind),
+            b.lattice.struts.iter().any(|s| s.kind == *kind),
             "{what}: {kind:?} missing"
+        );
+    }
+    for kind in absent {
+        assert!(
+            b.lattice.struts.iter().all(|s| s.kind != *kind),
+            "{what}: {kind:?} laid"
         );
     }
     // Node counts change gradually within a branch; at each joint, children add up and every child
@@ -166,6 +194,46 @@ fn random_trees_are_printable() {
         })
         .collect();
     assert!(failing.is_empty(), "failing random trees: {failing:?}");
+}
+
+#[test]
+fn the_sparse_density_is_printable_and_lays_the_papers_path_per_node() {
+    let o = PrototypeOptions::default();
+    let meshes = [
+        ("two-branch".to_string(), prototype::two_branch(&o).unwrap()),
+        ("multi-branch".to_string(), prototype::multi_branch(&o).unwrap()),
+        ("multi-level".to_string(), prototype::multi_level(&o).unwrap()),
+    ]
+    .into_iter()
+    .chain((0..12u64).map(|seed| {
+        let mesh = prototype::from_skeleton(&prototype::random_skeleton(seed, 3), &o).unwrap();
+        (format!("random tree {seed}"), mesh)
+    }));
+    for (what, mesh) in meshes {
+        let sparse = pipeline_at(&mesh, WeaveDensity::Sparse);
+        check(&sparse, &format!("{what}, sparse"));
+        let full = pipeline(&mesh);
+        let per_node = |b: &Built| b.lattice.struts.len() as f64 / b.lattice.nodes.len() as f64;
+        assert_eq!(
+            sparse.lattice.nodes.len(),
+            full.lattice.nodes.len(),
+            "{what}: the same nodes"
+        );
+        assert!(
+            per_node(&sparse) < 1.6 && per_node(&full) > 4.0,
+            "{what}: struts per node"
+        );
+        if what == "two-branch" {
+            // The paper's Table 1: 106,739 mm of path over 2628 nodes.
+            let f = Figures::compute(&sparse.lattice, &sparse.path, &sparse.layers);
+            let per_node_mm = f.l_path_mm / f.n_node as f64;
+            let paper = 106_739.0 / 2628.0;
+            assert!(
+                (per_node_mm / paper - 1.0).abs() < 0.15,
+                "{per_node_mm:.1} mm per node against the paper's {paper:.1}"
+            );
+        }
+    }
 }
 
 #[test]

@@ -1,9 +1,10 @@
 //! The README's pictures are the demo's: rendered again from the demo's run (the 700 mm two-branch
-//! prototype, every default) they must equal the checked-in files pixel for pixel (up to
+//! prototype, the paper's experiment as the demo runs it) they must equal the checked-in files pixel for pixel (up to
 //! anti-aliasing noise: another CPU's SIMD kernels may round differently), so a change to any
 //! stage or to the rendering that the pictures would show fails here until they are regenerated
 //! with `APPG_UPDATE_PICTURES=1 cargo test --test readme_pictures`.
 
+use appg::lattice::WeaveDensity;
 use appg::monitor::Monitor;
 use appg::pipeline::{self, PipelineOptions};
 use appg::prototype::{Preset, PrototypeOptions};
@@ -15,7 +16,7 @@ fn the_readme_pictures_are_the_demos() {
     let mesh = Preset::TwoBranch
         .build(&PrototypeOptions::default(), &Monitor::none())
         .unwrap();
-    let r = pipeline::run(&mesh, &PipelineOptions::default()).unwrap();
+    let r = pipeline::run(&mesh, &PipelineOptions::paper_experiment(WeaveDensity::Full)).unwrap();
     let pictures: [(&str, Picture); 3] = [
         ("demo-lattice.png", lattice_picture(&r.path.visits).unwrap()),
         ("demo-skeleton.png", skeleton_picture(&r.layers, &r.graph).unwrap()),

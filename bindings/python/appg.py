@@ -127,6 +127,7 @@ class LatticeOptions(_Options):
         ("strut_min", c_double),
         ("strut_max", c_double),
         ("strut_diameter", c_double),
+        ("density", c_uint32),
     ]
 
 
@@ -219,6 +220,11 @@ class OffsetMode(enum.IntEnum):
 class WeavePattern(enum.IntEnum):
     ZERO_ONE = 0
     ONE_ZERO = 1
+
+
+class WeaveDensity(enum.IntEnum):
+    FULL = 0
+    SPARSE = 1
 
 
 class ResolutionKind(enum.IntEnum):

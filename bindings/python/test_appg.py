@@ -251,6 +251,13 @@ class ChainTest(BindingTest):
             with Lattice(adjusted, self.graph, self.order, narrow) as lattice, Path(lattice, self.graph, adjusted) as path:
                 # The path checks the lattice's own strut range: nothing to keep equal by hand.
                 self.assertEqual(path.report()["figures"]["n_violations"], one("strut14.violations"))
+            sparse = appg.LatticeOptions.default()
+            sparse.density = appg.WeaveDensity.SPARSE
+            with Lattice(adjusted, self.graph, self.order, sparse) as lattice, Path(lattice, self.graph, adjusted) as path:
+                figures = path.report()["figures"]
+                self.assertEqual(figures["n_strut"], one("sparse.n_struts"))
+                self.assertEqual(figures["n_violations"], one("sparse.violations"))
+                self.assertEqual(figures["struts_per_type"]["inclined_zigzag"], 0)
 
     def test_pipeline_with_progress(self):
         stages = []

@@ -3,7 +3,7 @@
 
 use appg::dfs::OrderKind;
 use appg::heat_method::{FieldKind, FieldOptions, HeatBoundary, HeatOptions, LayerSpacing};
-use appg::lattice::{LatticeOptions, OffsetMode, WeavePattern};
+use appg::lattice::{LatticeOptions, OffsetMode, WeaveDensity, WeavePattern};
 use appg::mesh::io::{self, PolygonSoup};
 use appg::mesh::{EndsOptions, SourceSelection, SourceSinks};
 use appg::options::Vocabulary;
@@ -174,6 +174,7 @@ pub fn pipeline(data: &[u8]) {
             // The high bits of the offset and strut bytes: the lattice's vocabulary.
             offset_mode: OffsetMode::ALL[byte(2) as usize / 8 % 3],
             weave_pattern: WeavePattern::ALL[byte(6) as usize / 8 % 2],
+            density: WeaveDensity::ALL[byte(7) as usize / 8 % 2],
             ..LatticeOptions::default()
         },
         path: PathOptions {

@@ -5,7 +5,7 @@
 
 use appg::dfs::OrderKind;
 use appg::heat_method::{FieldKind, HeatBoundary};
-use appg::lattice::{OffsetMode, WeavePattern};
+use appg::lattice::{OffsetMode, WeaveDensity, WeavePattern};
 use appg::options::Vocabulary;
 use appg::pipeline::PipelineOptions;
 use appg::{Error, Result};
@@ -143,6 +143,12 @@ const PRINT: &[Flag] = &[
         "lattice.weave_pattern",
         Form::Word(names::<WeavePattern>),
         "The weave's pattern: the paper's {0;1} or {1;0}",
+    ),
+    flag(
+        "density",
+        "lattice.density",
+        Form::Word(names::<WeaveDensity>),
+        "Strut types per layer: all four, or sparse (1.5 struts per node, a third of the print time)",
     ),
     flag(
         "strut-min",

@@ -4,6 +4,8 @@ use super::progress::Progress;
 use super::{outputs, summary};
 use appg::export::json::FieldPlacement;
 use appg::export::settings::ExportSettings;
+use appg::lattice::WeaveDensity;
+use appg::path::Figures;
 use appg::pipeline::{run_monitored, PipelineOptions, PipelineResult};
 use appg::prototype::{Preset, PrototypeOptions};
 use appg::{Mesh, Result};
@@ -15,8 +17,9 @@ pub struct Report<'a> {
     pub field: FieldPlacement,
     /// A JSON summary on stdout instead of the table.
     pub json: bool,
-    /// The table with the paper's Table 1 row next to appg's.
-    pub with_paper: bool,
+    /// The demo's table: appg's figures next to these (the same run at the sparse weave density)
+    /// and the paper's Table 1 row.
+    pub compare: Option<&'a Figures>,
 }
 
 fn run_mesh(
@@ -32,7 +35,7 @@ fn run_mesh(
     if report.json {
         println!("{}", summary::json(&result, &written));
     } else {
-        summary::print_table(&result, report.with_paper);
+        summary::print_table(&result, report.compare);
         summary::print_files(&written);
     }
     Ok(Verdict::of(&result))
@@ -81,7 +84,8 @@ pub fn run(
     run_mesh(&mesh, options, settings, report, progress)
 }
 
-/// The README's main job: the 700 mm two-branch prototype with every default.
+/// The README's main job: the paper's experiment on the 700 mm two-branch prototype, at the
+/// default (full) weave density, with the sparse density's figures next to it.
 pub fn demo(out: &Path, progress: &Progress) -> Result<Verdict> {
     progress.note("building the two-branch prototype (700 mm)");
     let mesh = Preset::TwoBranch.build(&PrototypeOptions::default(), &appg::monitor::Monitor::none())?;
@@ -91,15 +95,17 @@ pub fn demo(out: &Path, progress: &Progress) -> Result<Verdict> {
     })?;
     let mesh_path = out.join("two_branch.obj");
     super::prototype::write_mesh(&mesh, &mesh_path)?;
+    progress.note("the sparse weave density, for the second column");
+    let sparse = appg::pipeline::run(&mesh, &PipelineOptions::paper_experiment(WeaveDensity::Sparse))?;
     let verdict = run_mesh(
         &mesh,
-        &PipelineOptions::default(),
+        &PipelineOptions::paper_experiment(WeaveDensity::Full),
         &ExportSettings::default(),
         &Report {
             out,
             field: FieldPlacement::Companion,
             json: false,
-            with_paper: true,
+            compare: Some(&sparse.figures),
         },
         progress,
     )?;

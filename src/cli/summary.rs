@@ -1,40 +1,66 @@
 //! What `run` and `demo` print: the Table 1 row (next to the paper's for the demo), the stage
 //! times and the files; or, with `--json`, a machine-readable summary.
 
+use appg::path::Figures;
 use appg::pipeline::PipelineResult;
 use std::path::PathBuf;
 
-/// The paper's Table 1 row for its method (APSP) on the 700 mm two-branch prototype.
-const PAPER: [(&str, &str); 6] = [
+/// The paper's Table 1 row for its method (APSP) on the 700 mm two-branch prototype, with the
+/// path length per node it implies (106,739 mm / 2628 nodes); "-" where the paper gives nothing.
+const PAPER: [(&str, &str); 8] = [
     ("CT (s)", "2.4"),
     ("L_path (mm)", "106739"),
+    ("L_path / N_node (mm)", "40.6"),
     ("Time_unit (s)", "50"),
-    ("N_layer", "31"),
+    ("N_layer (levels; curves)", "31"),
     ("N_node", "2628"),
+    ("struts per node", "-"),
     ("mean L_strut (mm)", "-"),
 ];
 
-/// Prints the Table 1 figures, with the paper's column when `with_paper`.
-pub fn print_table(r: &PipelineResult, with_paper: bool) {
-    let f = &r.figures;
-    let ours = [
+/// One run's figures in the rows of [`PAPER`].
+fn column(f: &Figures) -> [String; 8] {
+    let per_node = |x: f64| x / f.n_node.max(1) as f64;
+    [
         format!("{:.3}", f.ct_s),
         format!("{:.0}", f.l_path_mm),
+        format!("{:.1}", per_node(f.l_path_mm)),
         format!("{:.1}", f.time_unit_s),
-        f.n_layer.to_string(),
+        format!("{}; {}", f.n_level, f.n_layer),
         f.n_node.to_string(),
+        format!("{:.2}", per_node(f.n_strut as f64)),
         format!("{:.1}", f.mean_strut_mm),
-    ];
-    if with_paper {
-        println!("Table 1 (two-branch prototype, 700 mm)   appg        paper (APSP)");
-    } else {
-        println!("Table 1 figures                          appg");
-    }
-    for ((name, paper), value) in PAPER.iter().zip(&ours) {
-        if with_paper {
-            println!("  {name:<38} {value:<11} {paper}");
-        } else {
-            println!("  {name:<38} {value}");
+    ]
+}
+
+/// Prints the Table 1 figures; the demo's table also has the run at the sparse weave density
+/// (`sparse`) and the paper's row.
+pub fn print_table(r: &PipelineResult, sparse: Option<&Figures>) {
+    let f = &r.figures;
+    let ours = column(f);
+    match sparse {
+        Some(sparse) => {
+            println!("Table 1 (700 mm two-branch, paper's parameters)  appg full   appg sparse  paper (APSP)");
+            for ((name, paper), (full, sparse)) in PAPER.iter().zip(ours.iter().zip(column(sparse))) {
+                println!("  {name:<46} {full:<11} {sparse:<12} {paper}");
+            }
+            println!("  N_layer: the field's levels, then the curves over all branches (the paper does not say which its 31 counts)");
+            println!(
+                "  appg sparse: {} struts, {} travels, {}",
+                sparse.n_strut,
+                sparse.n_travel,
+                match sparse.n_violations {
+                    0 => "printable".to_string(),
+                    n => format!("NOT printable: {n} violations"),
+                }
+            );
+            println!("  appg full:");
+        }
+        None => {
+            println!("Table 1 figures                          appg");
+            for ((name, _), value) in PAPER.iter().zip(&ours) {
+                println!("  {name:<38} {value}");
+            }
         }
     }
     println!(

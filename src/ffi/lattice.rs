@@ -10,7 +10,7 @@ use super::monitor::{appg_monitor, stage};
 use super::order::appg_order;
 use super::origin::{belongs, Origin};
 use super::status::appg_status;
-use crate::lattice::{Lattice, LatticeOptions, OffsetMode, StrutKind, WeavePattern};
+use crate::lattice::{Lattice, LatticeOptions, OffsetMode, StrutKind, WeaveDensity, WeavePattern};
 use crate::options::Vocabulary;
 use serde::{Deserialize, Serialize};
 
@@ -55,6 +55,15 @@ codes!(WeavePattern {
     APPG_WEAVE_ONE_ZERO => WeavePattern::OneZero,
 });
 
+/// `appg_lattice_options.density`: all four strut types on every layer step (the default).
+pub const APPG_DENSITY_FULL: u32 = 0;
+/// `appg_lattice_options.density`: vertical and horizontal zigzags alone, 1.5 struts per node.
+pub const APPG_DENSITY_SPARSE: u32 = 1;
+codes!(WeaveDensity {
+    APPG_DENSITY_FULL => WeaveDensity::Full,
+    APPG_DENSITY_SPARSE => WeaveDensity::Sparse,
+});
+
 /// Options of `appg_lattice_build`; start from `appg_lattice_options_default()`. The lattice owns
 /// the strut facts: `appg_path_build` checks the struts against this range, and the exports
 /// extrude this diameter, read from the lattice (no later stage asks for them again).
@@ -78,6 +87,10 @@ pub struct appg_lattice_options {
     pub strut_max: f64,
     /// Diameter of an extruded strut (mm; default 2): the G-code's flow.
     pub strut_diameter: f64,
+    /// `APPG_DENSITY_FULL` (every strut type on every layer) or `APPG_DENSITY_SPARSE`.
+    #[serde(serialize_with = "code::serialize::<WeaveDensity, _>")]
+    #[serde(deserialize_with = "code::deserialize::<WeaveDensity, _>")]
+    pub density: u32,
 }
 
 impl Mirror for appg_lattice_options {
@@ -86,7 +99,7 @@ impl Mirror for appg_lattice_options {
 }
 
 /// The default lattice options (15 mm nodes, 30 mm offset, centre vectors, pattern {0;1},
-/// struts 10-80 mm of 2 mm diameter). Thread-safe.
+/// struts 10-80 mm of 2 mm diameter, full density). Thread-safe.
 #[no_mangle]
 pub extern "C" fn appg_lattice_options_default() -> appg_lattice_options {
     guard_options(appg_lattice_options::defaults)

@@ -64,8 +64,8 @@ pub enum LayerSpacing {
 }
 
 impl Default for LayerSpacing {
-    /// 20 mm: 36 levels on the 700 mm two-branch prototype (the paper's 31 layers need 22 mm,
-    /// `LatticeOptions::PAPER_LAYER_INTERVAL`).
+    /// 20 mm: 36 levels on the 700 mm two-branch prototype (the paper's experiment, `appg demo`,
+    /// runs 22 mm: `LatticeOptions::PAPER_LAYER_INTERVAL`).
     fn default() -> Self {
         LayerSpacing::Interval(20.0)
     }

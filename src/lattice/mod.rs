@@ -45,6 +45,30 @@ impl Vocabulary for WeavePattern {
     const WHAT: &'static str = "weave pattern";
 }
 
+/// How many of Fig. 8's strut types the weave lays on each layer step: the choice between stiffness
+/// and robot time.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum WeaveDensity {
+    /// All four types on every layer step, about 4.4 struts per node: the stiffest, and the
+    /// default because every node hangs on three or more struts while the part grows.
+    #[default]
+    Full,
+    /// Per column a vertical strut up from the layer below (c), the horizontal zigzag across the
+    /// column (a) and a vertical zigzag down the other side to the next column (c), the sides
+    /// alternating; past a node-count increase the zigzag runs on over the columns without a rung.
+    /// 1.5 struts per node, still one walk per layer step without travels. On the
+    /// 700 mm two-branch prototype at the paper's parameters it makes 40.8 mm of path per node
+    /// against the paper's 40.6 (106,739 mm / 2628 nodes), a third of the full weave's print time
+    /// (`appg demo`); the path is as printable as the full weave's.
+    Sparse,
+}
+
+impl Vocabulary for WeaveDensity {
+    const ALL: &'static [Self] = &[WeaveDensity::Full, WeaveDensity::Sparse];
+    const WHAT: &'static str = "weave density";
+}
+
 /// Options of the lattice (in JSON, fields missing take their defaults). The lattice owns the
 /// strut facts: the path, its printability report, the exports and the later checks read the
 /// strut range and diameter from the lattice they are given.
@@ -58,6 +82,7 @@ pub struct LatticeOptions {
     pub offset: f64,
     pub offset_mode: OffsetMode,
     pub weave_pattern: WeavePattern,
+    pub density: WeaveDensity,
     /// Printable strut length range (mm; the paper's tool prints 10 to 80): node counts keep the
     /// ring spacing at least `strut_min` and the external spacing at most `EXT_SPACING_SHARE *
     /// strut_max`, so that ring struts and the zigzag diagonals over them stay printable; the
@@ -74,7 +99,9 @@ impl LatticeOptions {
     /// Share of `strut_max` left to the external ring spacing: the diagonal over it also climbs one
     /// layer (up to 0.6 of `strut_max`), and sqrt(0.8^2 + 0.6^2) = 1.
     pub const EXT_SPACING_SHARE: f64 = 0.8;
-    /// Layer interval (mm) at which the 700 mm two-branch prototype gets the paper's 31 layers.
+    /// Layer interval (mm) of the paper's experiment as `appg demo` runs it: with the default node
+    /// interval the 700 mm two-branch prototype gets 2622 nodes against the paper's 2628, on 34
+    /// levels (47 curves; the paper reports 31 layers without saying what it counts).
     pub const PAPER_LAYER_INTERVAL: f64 = 22.0;
     /// More nodes than this is refused as absurd parameters: a million nodes is about 4 million
     /// struts, some fifty days of printing at the paper's speed, and gigabytes of path.
@@ -112,6 +139,7 @@ impl Default for LatticeOptions {
             offset: 30.0,
             offset_mode: OffsetMode::CentreVector,
             weave_pattern: WeavePattern::ZeroOne,
+            density: WeaveDensity::Full,
             strut_min: 10.0,
             strut_max: 80.0,
             strut_diameter: 2.0,
@@ -443,6 +471,7 @@ fn build(
         positions: &positions,
         order: &order.curves,
         reverse: options.weave_pattern == WeavePattern::OneZero,
+        density: options.density,
     });
     if struts.is_empty() {
         return Err(Error::EmptyResult("the weave produced no strut".into()));

@@ -23,6 +23,18 @@
 //! the parent's last node to the child's first goes along the parent's external ring (b), which no
 //! layer step uses.
 //!
+//! At the sparse density ([`WeaveDensity::Sparse`]) a column is three struts, from the lower node
+//! on one side (internal or external) to the next rung's lower node on the other: up (c), across
+//! (a), down to the next column (c), so the sides alternate from column to column:
+//!
+//! ```text
+//! I_L[k] -> I_U[k]  (c)     I_U[k] -> E_U[k]  (a)     E_U[k] -> E_L[k']  (c)     E_L[k'] -> E_U[k'] ..
+//! ```
+//!
+//! The plate layer is the zigzag I[k] -> E[k] -> I[k']. The last rung does not go down: it zigzags
+//! on to the first rung's column, so the step ends on the new layer and never reaches across a
+//! crotch; the walk between layer steps follows the lower ring of the side it stands on.
+//!
 //! Where a branch's node count changes between two layers (a count-transition step), the columns
 //! above are the rungs of [`rung_pairs`]: each node of the smaller ring paired with the
 //! proportionally nearest node of the larger one. Per rung the walk is the one above, the diagonal
@@ -30,8 +42,7 @@
 //! to the next rung (I -> E -> I' .. then back along the internal ring), lower nodes without one
 //! stay as printed below. Equal counts give the rungs (k, k), the plain walk.
 
-use super::CurveRing;
-use super::StrutKind;
+use super::{CurveRing, StrutKind, WeaveDensity};
 use nalgebra::Point3;
 use serde::Serialize;
 use std::collections::HashSet;
@@ -65,127 +76,262 @@ pub struct WeaveInput<'a> {
     pub order: &'a [u32],
     /// Pattern {1;0}: the zigzags lean the other way (columns walked against the curve orientation).
     pub reverse: bool,
+    pub density: WeaveDensity,
 }
 
 /// All struts in printing order.
 pub fn weave(input: &WeaveInput) -> Vec<Strut> {
-    let mut out = Vec::new();
-    let mut walked: HashSet<(u32, u32)> = HashSet::new();
-    let mut current: Option<u32> = None;
+    let mut walk = Walk {
+        input,
+        out: Vec::new(),
+        walked: HashSet::new(),
+        current: None,
+    };
     for &c in input.order {
-        let ring = &input.rings[c as usize];
-        let n = ring.int.len();
-        let step = |j: usize, c0: usize| -> usize {
-            if input.reverse {
-                (c0 + n * (j / n + 1) - j % n) % n
-            } else {
-                (c0 + j) % n
-            }
-        };
-        let mut push = |a: u32, b: u32, kind: StrutKind| out.push(Strut { a, b, kind, curve: c });
         match &input.beneath[c as usize] {
-            Beneath::Plate => {
-                let c0 = current.map_or(0, |p| nearest(input.positions, &ring.ext, p));
-                for j in 0..n {
-                    let (k, k1) = (step(j, c0), step(j + 1, c0));
-                    push(ring.ext[k], ring.int[k], StrutKind::HorizontalZigzag);
-                    push(ring.int[k], ring.int[k1], StrutKind::Horizontal);
-                    push(ring.int[k1], ring.ext[k], StrutKind::HorizontalZigzag);
-                    push(ring.ext[k], ring.ext[k1], StrutKind::Horizontal);
-                    walked.insert((ring.ext[k].min(ring.ext[k1]), ring.ext[k].max(ring.ext[k1])));
-                }
-                current = Some(ring.ext[c0]);
-            }
-            Beneath::Curve { curve, columns } => {
-                let below = &input.rings[*curve as usize];
-                let col = |k: usize| columns.as_ref().map_or(k, |m| m[k] as usize);
-                let n_lower = columns.as_ref().map_or(below.int.len(), Vec::len);
-                let li: Vec<u32> = (0..n_lower).map(|k| below.int[col(k)]).collect();
-                let le: Vec<u32> = (0..n_lower).map(|k| below.ext[col(k)]).collect();
-                let rungs = rung_pairs(n, n_lower);
-                let r = rungs.len();
-                let step = |j: usize, c0: usize| -> usize {
-                    if input.reverse {
-                        (c0 + r * (j / r + 1) - j % r) % r
-                    } else {
-                        (c0 + j) % r
-                    }
-                };
-                // An articulated base is an arc of the parent ring: the column whose successor
-                // jumps from one arc end to the other (across the crotch) is walked last.
-                let wrap = columns.as_ref().and_then(|m| {
-                    let np = below.int.len();
-                    (0..n).find(|&k| {
-                        let (a, b) = (m[k] as usize, m[step(1, k)] as usize);
-                        (a + 1) % np != b && (b + 1) % np != a
-                    })
-                });
-                let at = current.and_then(|p| rungs.iter().position(|&(_, l)| le[l] == p));
-                let c0 = match (wrap, at) {
-                    (None, Some(k)) => k,
-                    (Some(w), Some(k)) if k == step(1, w) => k,
-                    _ => {
-                        let start = match (wrap, current) {
-                            (Some(w), _) => step(1, w),
-                            (None, Some(p)) => {
-                                let feet: Vec<u32> = rungs.iter().map(|&(_, l)| le[l]).collect();
-                                nearest(input.positions, &feet, p)
-                            }
-                            (None, None) => 0,
-                        };
-                        if let Some(p) = current {
-                            for (a, b) in ring_walk(&below.ext, p, le[rungs[start].1], &walked) {
-                                walked.insert((a.min(b), a.max(b)));
-                                push(a, b, StrutKind::Horizontal);
-                            }
-                        }
-                        start
-                    }
-                };
-                for j in 0..r {
-                    let ((u, l), (u1, l1)) = (rungs[step(j, c0)], rungs[step(j + 1, c0)]);
-                    let (ui, ue) = (ring.int[u], ring.ext[u]);
-                    push(le[l], ue, StrutKind::VerticalZigzag);
-                    push(ue, li[l], StrutKind::InclinedZigzag);
-                    push(li[l], ui, StrutKind::VerticalZigzag);
-                    // The upper columns from this rung's to the next one's (more than one past a
-                    // count increase: those between have no rung of their own).
-                    let gap = (if input.reverse { u + n - u1 } else { u1 + n - u }) % n;
-                    let cols: Vec<usize> = (0..=gap)
-                        .map(|s| if input.reverse { (u + n - s) % n } else { (u + s) % n })
-                        .collect();
-                    if wrap.is_some() && j + 1 == r {
-                        // Nothing reaches across the crotch; the ring closes and the walk ends on E_U.
-                        for w in cols.windows(2) {
-                            push(ring.int[w[0]], ring.int[w[1]], StrutKind::Horizontal);
-                        }
-                        for w in cols.windows(2).rev() {
-                            push(ring.int[w[1]], ring.ext[w[0]], StrutKind::HorizontalZigzag);
-                            if w[0] != u {
-                                push(ring.ext[w[0]], ring.int[w[0]], StrutKind::HorizontalZigzag);
-                            }
-                        }
-                        continue;
-                    }
-                    // Zigzag out along the layer, then back along its internal ring.
-                    for w in cols.windows(2) {
-                        push(ring.int[w[0]], ring.ext[w[0]], StrutKind::HorizontalZigzag);
-                        push(ring.ext[w[0]], ring.int[w[1]], StrutKind::HorizontalZigzag);
-                    }
-                    for w in cols.windows(2).rev() {
-                        push(ring.int[w[1]], ring.int[w[0]], StrutKind::Horizontal);
-                    }
-                    push(ui, li[l1], StrutKind::VerticalZigzag);
-                    push(li[l1], ue, StrutKind::InclinedZigzag);
-                    if j + 1 < r {
-                        push(ue, le[l1], StrutKind::VerticalZigzag);
-                    }
-                }
-                current = Some(ring.ext[rungs[step(r - 1, c0)].0]);
-            }
+            Beneath::Plate => walk.plate(c, input.density),
+            Beneath::Curve { curve, columns } => walk.step(c, *curve, columns.as_deref(), input.density),
         }
     }
-    out
+    walk.out
+}
+
+/// The weave so far: the struts, the ring struts walked between layer steps, and the node the
+/// nozzle stands on.
+struct Walk<'a> {
+    input: &'a WeaveInput<'a>,
+    out: Vec<Strut>,
+    walked: HashSet<(u32, u32)>,
+    current: Option<u32>,
+}
+
+/// Column `j` of `count` after the start column `c0`, walked with or against the curve orientation.
+fn column(j: usize, c0: usize, count: usize, reverse: bool) -> usize {
+    if reverse {
+        (c0 + count * (j / count + 1) - j % count) % count
+    } else {
+        (c0 + j) % count
+    }
+}
+
+impl Walk<'_> {
+    fn push(&mut self, a: u32, b: u32, kind: StrutKind, curve: u32) {
+        self.out.push(Strut { a, b, kind, curve });
+    }
+
+    /// The build-plate layer of curve `c`: at full density E[k] -> I[k] -> I[k'] -> E[k] -> E[k'],
+    /// at sparse density the zigzag I[k] -> E[k] -> I[k'] alone.
+    fn plate(&mut self, c: u32, density: WeaveDensity) {
+        let ring = &self.input.rings[c as usize];
+        let n = ring.int.len();
+        let start_side = side(ring, density == WeaveDensity::Full);
+        let c0 = self.current.map_or(0, |p| nearest(self.input.positions, start_side, p));
+        for j in 0..n {
+            let (k, k1) = (
+                column(j, c0, n, self.input.reverse),
+                column(j + 1, c0, n, self.input.reverse),
+            );
+            match density {
+                WeaveDensity::Full => {
+                    self.push(ring.ext[k], ring.int[k], StrutKind::HorizontalZigzag, c);
+                    self.push(ring.int[k], ring.int[k1], StrutKind::Horizontal, c);
+                    self.push(ring.int[k1], ring.ext[k], StrutKind::HorizontalZigzag, c);
+                    self.push(ring.ext[k], ring.ext[k1], StrutKind::Horizontal, c);
+                    self.walked
+                        .insert((ring.ext[k].min(ring.ext[k1]), ring.ext[k].max(ring.ext[k1])));
+                }
+                WeaveDensity::Sparse => {
+                    self.push(ring.int[k], ring.ext[k], StrutKind::HorizontalZigzag, c);
+                    self.push(ring.ext[k], ring.int[k1], StrutKind::HorizontalZigzag, c);
+                }
+            }
+        }
+        self.current = Some(start_side[c0]);
+    }
+
+    /// The layer step of curve `c` over curve `below` (through `columns` when articulated).
+    fn step(&mut self, c: u32, below: u32, columns: Option<&[u32]>, density: WeaveDensity) {
+        let input = self.input;
+        let (ring, below) = (&input.rings[c as usize], &input.rings[below as usize]);
+        let n = ring.int.len();
+        let col = |k: usize| columns.map_or(k, |m| m[k] as usize);
+        let n_lower = columns.map_or(below.int.len(), <[u32]>::len);
+        let li: Vec<u32> = (0..n_lower).map(|k| below.int[col(k)]).collect();
+        let le: Vec<u32> = (0..n_lower).map(|k| below.ext[col(k)]).collect();
+        let rungs = rung_pairs(n, n_lower);
+        let r = rungs.len();
+        let step = |j: usize, c0: usize| column(j, c0, r, input.reverse);
+        // An articulated base is an arc of the parent ring: the column whose successor jumps from
+        // one arc end to the other (across the crotch) is walked last.
+        let wrap = columns.and_then(|m| {
+            let np = below.int.len();
+            (0..n).find(|&k| {
+                let (a, b) = (m[k] as usize, m[step(1, k)] as usize);
+                (a + 1) % np != b && (b + 1) % np != a
+            })
+        });
+        // The full weave starts its columns on the external lower ring; the sparse one on the ring
+        // the nozzle stands on (it alternates). The walk from the previous step goes along it.
+        let external = match density {
+            WeaveDensity::Full => true,
+            WeaveDensity::Sparse => self.current.is_some_and(|p| below.ext.contains(&p)),
+        };
+        let (feet, lower_ring) = if external { (&le, &below.ext) } else { (&li, &below.int) };
+        let at = self.current.and_then(|p| rungs.iter().position(|&(_, l)| feet[l] == p));
+        let c0 = match (wrap, at) {
+            (None, Some(k)) => k,
+            (Some(w), Some(k)) if k == step(1, w) => k,
+            _ => {
+                let start = match (wrap, self.current) {
+                    (Some(w), _) => step(1, w),
+                    (None, Some(p)) => {
+                        let rung_feet: Vec<u32> = rungs.iter().map(|&(_, l)| feet[l]).collect();
+                        nearest(input.positions, &rung_feet, p)
+                    }
+                    (None, None) => 0,
+                };
+                if let Some(p) = self.current {
+                    for (a, b) in ring_walk(lower_ring, p, feet[rungs[start].1], &self.walked) {
+                        self.walked.insert((a.min(b), a.max(b)));
+                        self.push(a, b, StrutKind::Horizontal, c);
+                    }
+                }
+                start
+            }
+        };
+        // The upper columns from rung j's to the next one's (more than one past a count increase:
+        // those between have no rung of their own; the whole ring for a single rung).
+        let upper_columns = |j: usize| -> Vec<usize> {
+            let (u, u1) = (rungs[step(j, c0)].0, rungs[step(j + 1, c0)].0);
+            let gap = (if input.reverse { u + n - u1 } else { u1 + n - u }) % n;
+            let gap = if gap == 0 { n } else { gap };
+            (0..=gap)
+                .map(|s| if input.reverse { (u + n - s) % n } else { (u + s) % n })
+                .collect()
+        };
+        let steps = Columns {
+            ring,
+            li: &li,
+            le: &le,
+            rungs: &rungs,
+            c0,
+            wrap: wrap.is_some(),
+        };
+        let mut foot_external = external;
+        for j in 0..r {
+            let cols = upper_columns(j);
+            match density {
+                WeaveDensity::Full => self.full_column(c, &steps, j, &cols, step(j + 1, c0)),
+                WeaveDensity::Sparse => {
+                    foot_external = self.sparse_column(c, &steps, j, &cols, step(j + 1, c0), foot_external);
+                }
+            }
+        }
+        self.current = Some(match density {
+            WeaveDensity::Full => ring.ext[rungs[step(r - 1, c0)].0],
+            WeaveDensity::Sparse => side(ring, foot_external)[rungs[c0].0],
+        });
+    }
+
+    /// Rung j of a full layer step (the walk of the module doc), from E_L to the next rung's E_L;
+    /// the last rung ends on E_U.
+    fn full_column(&mut self, c: u32, s: &Columns, j: usize, cols: &[usize], next: usize) {
+        let (ring, li, le) = (s.ring, s.li, s.le);
+        let r = s.rungs.len();
+        let (u, l) = s.rungs[column(j, s.c0, r, self.input.reverse)];
+        let l1 = s.rungs[next].1;
+        let (ui, ue) = (ring.int[u], ring.ext[u]);
+        self.push(le[l], ue, StrutKind::VerticalZigzag, c);
+        self.push(ue, li[l], StrutKind::InclinedZigzag, c);
+        self.push(li[l], ui, StrutKind::VerticalZigzag, c);
+        if s.wrap && j + 1 == r {
+            // Nothing reaches across the crotch; the ring closes and the walk ends on E_U.
+            for w in cols.windows(2) {
+                self.push(ring.int[w[0]], ring.int[w[1]], StrutKind::Horizontal, c);
+            }
+            for w in cols.windows(2).rev() {
+                self.push(ring.int[w[1]], ring.ext[w[0]], StrutKind::HorizontalZigzag, c);
+                if w[0] != u {
+                    self.push(ring.ext[w[0]], ring.int[w[0]], StrutKind::HorizontalZigzag, c);
+                }
+            }
+            return;
+        }
+        // Zigzag out along the layer, then back along its internal ring.
+        for w in cols.windows(2) {
+            self.push(ring.int[w[0]], ring.ext[w[0]], StrutKind::HorizontalZigzag, c);
+            self.push(ring.ext[w[0]], ring.int[w[1]], StrutKind::HorizontalZigzag, c);
+        }
+        for w in cols.windows(2).rev() {
+            self.push(ring.int[w[1]], ring.int[w[0]], StrutKind::Horizontal, c);
+        }
+        self.push(ui, li[l1], StrutKind::VerticalZigzag, c);
+        self.push(li[l1], ue, StrutKind::InclinedZigzag, c);
+        if j + 1 < r {
+            self.push(ue, le[l1], StrutKind::VerticalZigzag, c);
+        }
+    }
+
+    /// Rung j of a sparse layer step from the lower node on the `external` side or the internal:
+    /// up that side (c), across the column (a), zigzag over the upper columns to the next rung (a),
+    /// and down the other side to the next rung's lower node (c), whose side it returns. The last
+    /// rung zigzags on to the first rung's column instead, so the step ends on the new layer and
+    /// nothing reaches across a crotch, and returns the side of the node it ends on.
+    fn sparse_column(&mut self, c: u32, s: &Columns, j: usize, cols: &[usize], next: usize, external: bool) -> bool {
+        let last = j + 1 == s.rungs.len();
+        let (u, l) = s.rungs[column(j, s.c0, s.rungs.len(), self.input.reverse)];
+        let (feet, ring) = (if external { s.le } else { s.li }, s.ring);
+        self.push(feet[l], side(ring, external)[u], StrutKind::VerticalZigzag, c);
+        for (i, w) in cols.windows(2).enumerate() {
+            self.push(
+                side(ring, external)[w[0]],
+                side(ring, !external)[w[0]],
+                StrutKind::HorizontalZigzag,
+                c,
+            );
+            if !last && i + 2 == cols.len() {
+                let next_feet = if external { s.li } else { s.le };
+                self.push(
+                    side(ring, !external)[w[0]],
+                    next_feet[s.rungs[next].1],
+                    StrutKind::VerticalZigzag,
+                    c,
+                );
+            } else {
+                self.push(
+                    side(ring, !external)[w[0]],
+                    side(ring, external)[w[1]],
+                    StrutKind::HorizontalZigzag,
+                    c,
+                );
+            }
+        }
+        if last {
+            external
+        } else {
+            !external
+        }
+    }
+}
+
+/// The external nodes of a ring, or the internal.
+fn side(ring: &CurveRing, external: bool) -> &[u32] {
+    if external {
+        &ring.ext
+    } else {
+        &ring.int
+    }
+}
+
+/// What every rung of one layer step reads: the new ring, the lower nodes under its columns,
+/// the rungs and the start column.
+struct Columns<'a> {
+    ring: &'a CurveRing,
+    li: &'a [u32],
+    le: &'a [u32],
+    rungs: &'a [(usize, usize)],
+    c0: usize,
+    wrap: bool,
 }
 
 /// The rungs of a layer step from a lower ring of `n_lower` nodes to an upper ring of `n_upper`,

@@ -38,6 +38,12 @@ namespace Appg
         OneZero = 1,
     }
 
+    public enum WeaveDensity : uint
+    {
+        Full = 0,
+        Sparse = 1,
+    }
+
     public enum ResolutionKind : uint
     {
         SegmentsAroundRoot = 0,
@@ -118,6 +124,7 @@ namespace Appg
         public double StrutMin;
         public double StrutMax;
         public double StrutDiameter;
+        public WeaveDensity Density;
 
         public static LatticeOptions Default => Native.appg_lattice_options_default();
     }

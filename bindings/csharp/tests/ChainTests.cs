@@ -126,6 +126,15 @@ namespace Appg.Tests
                     using (var narrowPath = new PrintPath(narrowLattice, graph, adjusted, PathOptions.Default))
                         Check.That(narrowPath.ReportJson().Contains("\"n_violations\":" + r.Int("strut14.violations")),
                             "the path checks the lattice's own strut range");
+                    LatticeOptions sparse = LatticeOptions.Default;
+                    sparse.Density = WeaveDensity.Sparse;
+                    using (var sparseLattice = new Lattice(adjusted, graph, order, sparse))
+                    using (var sparsePath = new PrintPath(sparseLattice, graph, adjusted, PathOptions.Default))
+                    {
+                        Check.Equal(r.Int("sparse.n_struts"), sparseLattice.StrutKinds().Length, "sparse lattice struts");
+                        Check.That(sparsePath.ReportJson().Contains("\"n_violations\":" + r.Int("sparse.violations")),
+                            "the sparse weave's path report");
+                    }
                 }
                 int n = mesh.VertexCount;
                 Check.Throws(Status.InvalidArgument, "source loop 99 does not exist: the mesh has 3 boundary loops",
