@@ -62,9 +62,13 @@ impl Verdict {
             failed.push(format!("the robot cell found {} errors", sim.summary.errors));
         }
         if let Some(st) = r.structure.as_ref().filter(|s| !s.pass) {
+            let worst = st.worst.first().and_then(|&i| st.states[i].max_displacement);
+            let why = match (st.unstable.len(), worst) {
+                (0, Some(p)) => format!("deflects {:.2} mm at node {}", p.value, p.node),
+                (n, _) => format!("{n} states without support"),
+            };
             failed.push(format!(
-                "the structure check failed ({} unstable states, tolerance {} mm)",
-                st.unstable.len(),
+                "the structure check failed: it {why}, tolerance {} mm",
                 st.tolerance
             ));
         }

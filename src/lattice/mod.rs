@@ -60,7 +60,10 @@ pub enum WeaveDensity {
     /// 1.5 struts per node, still one walk per layer step without travels. On the
     /// 700 mm two-branch prototype at the paper's parameters it makes 40.8 mm of path per node
     /// against the paper's 40.6 (106,739 mm / 2628 nodes), a third of the full weave's print time
-    /// (`appg demo`); the path is as printable as the full weave's.
+    /// (`appg demo`); the path is as printable as the full weave's. It is not stiff: 1.5 struts
+    /// per node is half the 3 a rigid space truss needs (Maxwell's rule), so the part stands on
+    /// the struts' bending. `appg run --structure` on that prototype: worst state 5.9 mm against
+    /// the 1.5 mm tolerance, where the full weave's is 0.10 mm.
     Sparse,
 }
 
