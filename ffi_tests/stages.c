@@ -351,8 +351,8 @@ int main(void) {
     bad_lo.weave_pattern = 2;
     EXPECT(APPG_STATUS_INVALID_ARGUMENT, "2 is not a known weave pattern", appg_lattice_build(NULL, adjusted, graph, order, &bad_lo, NULL, &no_lattice, &err));
     bad_lo = lo;
-    bad_lo.density = 2;
-    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "2 is not a known weave density", appg_lattice_build(NULL, adjusted, graph, order, &bad_lo, NULL, &no_lattice, &err));
+    bad_lo.density = 3;
+    EXPECT(APPG_STATUS_INVALID_ARGUMENT, "3 is not a known weave density", appg_lattice_build(NULL, adjusted, graph, order, &bad_lo, NULL, &no_lattice, &err));
     bad_lo = lo;
     bad_lo.node_interval = -1;
     EXPECT(APPG_STATUS_INVALID_ARGUMENT, "node_interval", appg_lattice_build(NULL, adjusted, graph, order, &bad_lo, NULL, &no_lattice, &err));

@@ -149,9 +149,16 @@
 #define APPG_DENSITY_FULL 0
 
 /**
- * `appg_lattice_options.density`: vertical and horizontal zigzags alone, 1.5 struts per node.
+ * `appg_lattice_options.density`: the full walk without each column's loop E_U, I_L, I_U: 2.9
+ * struts per node, two thirds of the path, still stiff.
  */
-#define APPG_DENSITY_SPARSE 1
+#define APPG_DENSITY_BRACED 1
+
+/**
+ * `appg_lattice_options.density`: vertical and horizontal zigzags alone, 1.5 struts per node
+ * (the paper's path length per node), not stiff.
+ */
+#define APPG_DENSITY_SPARSE 2
 
 /**
  * `appg_mesh_options.unit`: millimetres.
@@ -549,7 +556,8 @@ typedef struct appg_lattice_options {
    */
   double strut_diameter;
   /**
-   * `APPG_DENSITY_FULL` (every strut type on every layer) or `APPG_DENSITY_SPARSE`.
+   * `APPG_DENSITY_FULL` (every strut type on every layer), `APPG_DENSITY_BRACED` or
+   * `APPG_DENSITY_SPARSE`.
    */
   uint32_t density;
 } appg_lattice_options;

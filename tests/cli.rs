@@ -364,8 +364,8 @@ fn demo_writes_everything_and_the_table() {
         stdout.contains("N_node") && stdout.contains("2628"),
         "Table 1 with the paper's column: {stdout}"
     );
-    // The row a reader compares: path per node at both densities, the sparse one within 15% of
-    // the paper's 40.6 mm, the full one some three times it.
+    // The row a reader compares: path per node at every density, the sparse one within 15% of
+    // the paper's 40.6 mm, the full one some three times it, the braced one between.
     let row: Vec<f64> = stdout
         .lines()
         .find(|l| l.trim_start().starts_with("L_path / N_node"))
@@ -373,14 +373,12 @@ fn demo_writes_everything_and_the_table() {
         .split_whitespace()
         .filter_map(|w| w.parse().ok())
         .collect();
-    let [full, sparse, paper] = row[..] else {
-        panic!("three columns: {row:?}")
+    let [full, braced, sparse, paper] = row[..] else {
+        panic!("four columns: {row:?}")
     };
     assert!((sparse / paper - 1.0).abs() < 0.15 && full > 2.5 * paper, "{row:?}");
-    assert!(
-        stdout.contains("appg sparse:") && stdout.contains("printable"),
-        "{stdout}"
-    );
+    assert!(sparse < braced && braced < full, "{row:?}");
+    assert!(stdout.contains("sparse: 3") && stdout.contains("printable"), "{stdout}");
     for f in [
         "two_branch.obj",
         "result.json",

@@ -85,7 +85,7 @@ fn check(b: &Built, what: &str) {
     // The full weave lays all four types; the sparse one zigzags (Fig. 8a, c) alone, but for the
     // walks along a lower ring between layer steps.
     let (laid, absent): (&[StrutKind], &[StrutKind]) = match b.density {
-        WeaveDensity::Full => (
+        WeaveDensity::Full | WeaveDensity::Braced => (
             &[
                 StrutKind::HorizontalZigzag,
                 StrutKind::Horizontal,
@@ -197,7 +197,7 @@ fn random_trees_are_printable() {
 }
 
 #[test]
-fn the_sparse_density_is_printable_and_lays_the_papers_path_per_node() {
+fn the_lighter_densities_are_printable_and_sparse_lays_the_papers_path_per_node() {
     let o = PrototypeOptions::default();
     let meshes = [
         ("two-branch".to_string(), prototype::two_branch(&o).unwrap()),
@@ -212,16 +212,24 @@ fn the_sparse_density_is_printable_and_lays_the_papers_path_per_node() {
     for (what, mesh) in meshes {
         let sparse = pipeline_at(&mesh, WeaveDensity::Sparse);
         check(&sparse, &format!("{what}, sparse"));
+        let braced = pipeline_at(&mesh, WeaveDensity::Braced);
+        check(&braced, &format!("{what}, braced"));
         let full = pipeline(&mesh);
         let per_node = |b: &Built| b.lattice.struts.len() as f64 / b.lattice.nodes.len() as f64;
-        assert_eq!(
-            sparse.lattice.nodes.len(),
-            full.lattice.nodes.len(),
-            "{what}: the same nodes"
-        );
+        for lighter in [&sparse, &braced] {
+            assert_eq!(
+                lighter.lattice.nodes.len(),
+                full.lattice.nodes.len(),
+                "{what}: the same nodes"
+            );
+        }
+        // Full about 4.4, braced about 2.9 (above the 3 a rigid truss needs only near joints), sparse 1.5.
         assert!(
-            per_node(&sparse) < 1.6 && per_node(&full) > 4.0,
-            "{what}: struts per node"
+            per_node(&sparse) < 1.6 && (2.5..3.2).contains(&per_node(&braced)) && per_node(&full) > 4.0,
+            "{what}: struts per node {:.2} / {:.2} / {:.2}",
+            per_node(&sparse),
+            per_node(&braced),
+            per_node(&full)
         );
         if what == "two-branch" {
             // The paper's Table 1: 106,739 mm of path over 2628 nodes.

@@ -224,7 +224,8 @@ class WeavePattern(enum.IntEnum):
 
 class WeaveDensity(enum.IntEnum):
     FULL = 0
-    SPARSE = 1
+    BRACED = 1
+    SPARSE = 2
 
 
 class ResolutionKind(enum.IntEnum):

@@ -174,7 +174,7 @@ pub fn pipeline(data: &[u8]) {
             // The high bits of the offset and strut bytes: the lattice's vocabulary.
             offset_mode: OffsetMode::ALL[byte(2) as usize / 8 % 3],
             weave_pattern: WeavePattern::ALL[byte(6) as usize / 8 % 2],
-            density: WeaveDensity::ALL[byte(7) as usize / 8 % 2],
+            density: WeaveDensity::ALL[byte(7) as usize / 8 % 3],
             ..LatticeOptions::default()
         },
         path: PathOptions {

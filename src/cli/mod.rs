@@ -253,7 +253,7 @@ pub fn main() -> ExitCode {
                 out: &args.out,
                 field,
                 json: args.json,
-                compare: None,
+                compare: &[],
             };
             run::run(&args.stages.mesh, &o, &settings, &report, &progress)
         }),

@@ -148,7 +148,7 @@ const PRINT: &[Flag] = &[
         "density",
         "lattice.density",
         Form::Word(names::<WeaveDensity>),
-        "Strut types per layer: all four, or sparse (1.5 struts per node, a third of the print time)",
+        "Struts per layer step: full (4.4 per node), braced (2.9, stiff) or sparse (1.5, the paper's path length, not stiff)",
     ),
     flag(
         "strut-min",

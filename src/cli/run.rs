@@ -5,6 +5,7 @@ use super::{outputs, summary};
 use appg::export::json::FieldPlacement;
 use appg::export::settings::ExportSettings;
 use appg::lattice::WeaveDensity;
+use appg::options::Vocabulary;
 use appg::path::Figures;
 use appg::pipeline::{run_monitored, PipelineOptions, PipelineResult};
 use appg::prototype::{Preset, PrototypeOptions};
@@ -17,9 +18,9 @@ pub struct Report<'a> {
     pub field: FieldPlacement,
     /// A JSON summary on stdout instead of the table.
     pub json: bool,
-    /// The demo's table: appg's figures next to these (the same run at the sparse weave density)
-    /// and the paper's Table 1 row.
-    pub compare: Option<&'a Figures>,
+    /// The demo's table: appg's figures next to these (the same run at other weave densities)
+    /// and the paper's Table 1 row; none for a plain run.
+    pub compare: &'a [(WeaveDensity, Figures)],
 }
 
 fn run_mesh(
@@ -89,7 +90,7 @@ pub fn run(
 }
 
 /// The README's main job: the paper's experiment on the 700 mm two-branch prototype, at the
-/// default (full) weave density, with the sparse density's figures next to it.
+/// default (full) weave density, with the other densities' figures next to it.
 pub fn demo(out: &Path, progress: &Progress) -> Result<Verdict> {
     progress.note("building the two-branch prototype (700 mm)");
     let mesh = Preset::TwoBranch.build(&PrototypeOptions::default(), &appg::monitor::Monitor::none())?;
@@ -99,8 +100,16 @@ pub fn demo(out: &Path, progress: &Progress) -> Result<Verdict> {
     })?;
     let mesh_path = out.join("two_branch.obj");
     super::prototype::write_mesh(&mesh, &mesh_path)?;
-    progress.note("the sparse weave density, for the second column");
-    let sparse = appg::pipeline::run(&mesh, &PipelineOptions::paper_experiment(WeaveDensity::Sparse))?;
+    progress.note("the other weave densities, for their columns");
+    let compare = WeaveDensity::ALL[1..]
+        .iter()
+        .map(|&d| {
+            Ok((
+                d,
+                appg::pipeline::run(&mesh, &PipelineOptions::paper_experiment(d))?.figures,
+            ))
+        })
+        .collect::<Result<Vec<_>>>()?;
     let verdict = run_mesh(
         &mesh,
         &PipelineOptions::paper_experiment(WeaveDensity::Full),
@@ -109,7 +118,7 @@ pub fn demo(out: &Path, progress: &Progress) -> Result<Verdict> {
             out,
             field: FieldPlacement::Companion,
             json: false,
-            compare: Some(&sparse.figures),
+            compare: &compare,
         },
         progress,
     )?;

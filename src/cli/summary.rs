@@ -1,6 +1,8 @@
 //! What `run` and `demo` print: the Table 1 row (next to the paper's for the demo), the stage
 //! times and the files; or, with `--json`, a machine-readable summary.
 
+use appg::lattice::WeaveDensity;
+use appg::options::Vocabulary;
 use appg::path::Figures;
 use appg::pipeline::PipelineResult;
 use std::path::PathBuf;
@@ -33,35 +35,47 @@ fn column(f: &Figures) -> [String; 8] {
     ]
 }
 
-/// Prints the Table 1 figures; the demo's table also has the run at the sparse weave density
-/// (`sparse`) and the paper's row.
-pub fn print_table(r: &PipelineResult, sparse: Option<&Figures>) {
+/// Prints the Table 1 figures; the demo's table also has the runs at the other weave densities
+/// (`compare`) and the paper's row.
+pub fn print_table(r: &PipelineResult, compare: &[(WeaveDensity, Figures)]) {
     let f = &r.figures;
     let ours = column(f);
-    match sparse {
-        Some(sparse) => {
-            println!("Table 1 (700 mm two-branch, paper's parameters)  appg full   appg sparse  paper (APSP)");
-            for ((name, paper), (full, sparse)) in PAPER.iter().zip(ours.iter().zip(column(sparse))) {
-                println!("  {name:<46} {full:<11} {sparse:<12} {paper}");
+    if compare.is_empty() {
+        println!("Table 1 figures                          appg");
+        for ((name, _), value) in PAPER.iter().zip(&ours) {
+            println!("  {name:<38} {value}");
+        }
+    } else {
+        let mut head = format!(
+            "{:<48} {:<11}",
+            "Table 1 (700 mm two-branch, paper's parameters)", "full"
+        );
+        for (d, _) in compare {
+            head += &format!(" {:<11}", d.name());
+        }
+        println!("{head} paper (APSP)");
+        let others: Vec<[String; 8]> = compare.iter().map(|(_, f)| column(f)).collect();
+        for (i, (name, paper)) in PAPER.iter().enumerate() {
+            let mut line = format!("  {name:<46} {:<11}", ours[i]);
+            for o in &others {
+                line += &format!(" {:<11}", o[i]);
             }
-            println!("  N_layer: the field's levels, then the curves over all branches (the paper does not say which its 31 counts)");
+            println!("{line} {paper}");
+        }
+        println!("  N_layer: the field's levels, then the curves over all branches (the paper does not say which its 31 counts)");
+        for (d, f) in compare {
+            let verdict = match f.n_violations {
+                0 => "printable".to_string(),
+                n => format!("NOT printable: {n} violations"),
+            };
             println!(
-                "  appg sparse: {} struts, {} travels, {}",
-                sparse.n_strut,
-                sparse.n_travel,
-                match sparse.n_violations {
-                    0 => "printable".to_string(),
-                    n => format!("NOT printable: {n} violations"),
-                }
+                "  {}: {} struts, {} travels, {verdict}",
+                d.name(),
+                f.n_strut,
+                f.n_travel
             );
-            println!("  appg full:");
         }
-        None => {
-            println!("Table 1 figures                          appg");
-            for ((name, _), value) in PAPER.iter().zip(&ours) {
-                println!("  {name:<38} {value}");
-            }
-        }
+        println!("  full (the default, written below):");
     }
     println!(
         "  struts {} ({} mm extruded), travels {} ({:.0} mm), max tilt {:.1} deg",

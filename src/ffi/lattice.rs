@@ -57,10 +57,15 @@ codes!(WeavePattern {
 
 /// `appg_lattice_options.density`: all four strut types on every layer step (the default).
 pub const APPG_DENSITY_FULL: u32 = 0;
-/// `appg_lattice_options.density`: vertical and horizontal zigzags alone, 1.5 struts per node.
-pub const APPG_DENSITY_SPARSE: u32 = 1;
+/// `appg_lattice_options.density`: the full walk without each column's loop E_U, I_L, I_U: 2.9
+/// struts per node, two thirds of the path, still stiff.
+pub const APPG_DENSITY_BRACED: u32 = 1;
+/// `appg_lattice_options.density`: vertical and horizontal zigzags alone, 1.5 struts per node
+/// (the paper's path length per node), not stiff.
+pub const APPG_DENSITY_SPARSE: u32 = 2;
 codes!(WeaveDensity {
     APPG_DENSITY_FULL => WeaveDensity::Full,
+    APPG_DENSITY_BRACED => WeaveDensity::Braced,
     APPG_DENSITY_SPARSE => WeaveDensity::Sparse,
 });
 
@@ -87,7 +92,8 @@ pub struct appg_lattice_options {
     pub strut_max: f64,
     /// Diameter of an extruded strut (mm; default 2): the G-code's flow.
     pub strut_diameter: f64,
-    /// `APPG_DENSITY_FULL` (every strut type on every layer) or `APPG_DENSITY_SPARSE`.
+    /// `APPG_DENSITY_FULL` (every strut type on every layer), `APPG_DENSITY_BRACED` or
+    /// `APPG_DENSITY_SPARSE`.
     #[serde(serialize_with = "code::serialize::<WeaveDensity, _>")]
     #[serde(deserialize_with = "code::deserialize::<WeaveDensity, _>")]
     pub density: u32,

@@ -54,6 +54,12 @@ pub enum WeaveDensity {
     /// default because every node hangs on three or more struts while the part grows.
     #[default]
     Full,
+    /// The full walk without each column's loop E_U -> I_L -> I_U -> E_U (the inclined strut, the
+    /// internal vertical and the zigzag across the column): 2.94 struts per node, still all four
+    /// types. On the 700 mm two-branch prototype at the paper's parameters: 84.0 mm of path per
+    /// node, Time_unit 100 s against the full weave's 152 s, and it stands (`--structure`: worst
+    /// state 0.17 mm against the full weave's 0.10 mm and the 1.5 mm tolerance).
+    Braced,
     /// Per column a vertical strut up from the layer below (c), the horizontal zigzag across the
     /// column (a) and a vertical zigzag down the other side to the next column (c), the sides
     /// alternating; past a node-count increase the zigzag runs on over the columns without a rung.
@@ -68,7 +74,7 @@ pub enum WeaveDensity {
 }
 
 impl Vocabulary for WeaveDensity {
-    const ALL: &'static [Self] = &[WeaveDensity::Full, WeaveDensity::Sparse];
+    const ALL: &'static [Self] = &[WeaveDensity::Full, WeaveDensity::Braced, WeaveDensity::Sparse];
     const WHAT: &'static str = "weave density";
 }
 

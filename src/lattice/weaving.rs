@@ -23,6 +23,9 @@
 //! the parent's last node to the child's first goes along the parent's external ring (b), which no
 //! layer step uses.
 //!
+//! At the braced density ([`WeaveDensity::Braced`]) each column but a crotch's wrap column leaves
+//! out the loop E_U[k] -> I_L[k] -> I_U[k] -> E_U[k]: six struts where the full walk has nine.
+//!
 //! At the sparse density ([`WeaveDensity::Sparse`]) a column is three struts, from the lower node
 //! on one side (internal or external) to the next rung's lower node on the other: up (c), across
 //! (a), down to the next column (c), so the sides alternate from column to column:
@@ -119,12 +122,12 @@ impl Walk<'_> {
         self.out.push(Strut { a, b, kind, curve });
     }
 
-    /// The build-plate layer of curve `c`: at full density E[k] -> I[k] -> I[k'] -> E[k] -> E[k'],
-    /// at sparse density the zigzag I[k] -> E[k] -> I[k'] alone.
+    /// The build-plate layer of curve `c`: at full (and braced) density E[k] -> I[k] -> I[k'] ->
+    /// E[k] -> E[k'], at sparse density the zigzag I[k] -> E[k] -> I[k'] alone.
     fn plate(&mut self, c: u32, density: WeaveDensity) {
         let ring = &self.input.rings[c as usize];
         let n = ring.int.len();
-        let start_side = side(ring, density == WeaveDensity::Full);
+        let start_side = side(ring, density != WeaveDensity::Sparse);
         let c0 = self.current.map_or(0, |p| nearest(self.input.positions, start_side, p));
         for j in 0..n {
             let (k, k1) = (
@@ -132,7 +135,7 @@ impl Walk<'_> {
                 column(j + 1, c0, n, self.input.reverse),
             );
             match density {
-                WeaveDensity::Full => {
+                WeaveDensity::Full | WeaveDensity::Braced => {
                     self.push(ring.ext[k], ring.int[k], StrutKind::HorizontalZigzag, c);
                     self.push(ring.int[k], ring.int[k1], StrutKind::Horizontal, c);
                     self.push(ring.int[k1], ring.ext[k], StrutKind::HorizontalZigzag, c);
@@ -173,7 +176,7 @@ impl Walk<'_> {
         // The full weave starts its columns on the external lower ring; the sparse one on the ring
         // the nozzle stands on (it alternates). The walk from the previous step goes along it.
         let external = match density {
-            WeaveDensity::Full => true,
+            WeaveDensity::Full | WeaveDensity::Braced => true,
             WeaveDensity::Sparse => self.current.is_some_and(|p| below.ext.contains(&p)),
         };
         let (feet, lower_ring) = if external { (&le, &below.ext) } else { (&li, &below.int) };
@@ -221,30 +224,39 @@ impl Walk<'_> {
         for j in 0..r {
             let cols = upper_columns(j);
             match density {
-                WeaveDensity::Full => self.full_column(c, &steps, j, &cols, step(j + 1, c0)),
+                WeaveDensity::Full | WeaveDensity::Braced => {
+                    let braced = density == WeaveDensity::Braced;
+                    self.full_column(c, &steps, j, &cols, step(j + 1, c0), braced);
+                }
                 WeaveDensity::Sparse => {
                     foot_external = self.sparse_column(c, &steps, j, &cols, step(j + 1, c0), foot_external);
                 }
             }
         }
         self.current = Some(match density {
-            WeaveDensity::Full => ring.ext[rungs[step(r - 1, c0)].0],
+            WeaveDensity::Full | WeaveDensity::Braced => ring.ext[rungs[step(r - 1, c0)].0],
             WeaveDensity::Sparse => side(ring, foot_external)[rungs[c0].0],
         });
     }
 
     /// Rung j of a full layer step (the walk of the module doc), from E_L to the next rung's E_L;
-    /// the last rung ends on E_U.
-    fn full_column(&mut self, c: u32, s: &Columns, j: usize, cols: &[usize], next: usize) {
+    /// the last rung ends on E_U. `braced` leaves out the loop E_U -> I_L -> I_U -> E_U (d, c, a)
+    /// but at a crotch's wrap column: the column's I_U is then reached along the internal ring
+    /// from the next column (b), and the step keeps every other strut of the full walk.
+    fn full_column(&mut self, c: u32, s: &Columns, j: usize, cols: &[usize], next: usize, braced: bool) {
         let (ring, li, le) = (s.ring, s.li, s.le);
         let r = s.rungs.len();
         let (u, l) = s.rungs[column(j, s.c0, r, self.input.reverse)];
         let l1 = s.rungs[next].1;
         let (ui, ue) = (ring.int[u], ring.ext[u]);
         self.push(le[l], ue, StrutKind::VerticalZigzag, c);
-        self.push(ue, li[l], StrutKind::InclinedZigzag, c);
-        self.push(li[l], ui, StrutKind::VerticalZigzag, c);
-        if s.wrap && j + 1 == r {
+        let wrap_column = s.wrap && j + 1 == r;
+        let braced = braced && !wrap_column;
+        if !braced {
+            self.push(ue, li[l], StrutKind::InclinedZigzag, c);
+            self.push(li[l], ui, StrutKind::VerticalZigzag, c);
+        }
+        if wrap_column {
             // Nothing reaches across the crotch; the ring closes and the walk ends on E_U.
             for w in cols.windows(2) {
                 self.push(ring.int[w[0]], ring.int[w[1]], StrutKind::Horizontal, c);
@@ -259,7 +271,9 @@ impl Walk<'_> {
         }
         // Zigzag out along the layer, then back along its internal ring.
         for w in cols.windows(2) {
-            self.push(ring.int[w[0]], ring.ext[w[0]], StrutKind::HorizontalZigzag, c);
+            if !(braced && w[0] == u) {
+                self.push(ring.int[w[0]], ring.ext[w[0]], StrutKind::HorizontalZigzag, c);
+            }
             self.push(ring.ext[w[0]], ring.int[w[1]], StrutKind::HorizontalZigzag, c);
         }
         for w in cols.windows(2).rev() {

@@ -41,7 +41,8 @@ namespace Appg
     public enum WeaveDensity : uint
     {
         Full = 0,
-        Sparse = 1,
+        Braced = 1,
+        Sparse = 2,
     }
 
     public enum ResolutionKind : uint
