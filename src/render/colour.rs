@@ -42,9 +42,17 @@ fn mix(a: Colour, b: Colour, t: f64) -> Colour {
     Colour::rgb(f(a.r, b.r), f(a.g, b.g), f(a.b, b.b))
 }
 
-/// Strut angle to the horizontal (degrees, 0..90) to red..blue.
-pub fn angle_colour(angle_deg: f64) -> Colour {
-    mix(Colour::FLAT, Colour::STEEP, angle_deg / 90.0)
+/// Strut angle to the horizontal (degrees) from red (flat) to blue (`top_deg` and steeper),
+/// through orange, gold and green: a straight red-blue mix reads as one purple over most angles.
+pub fn angle_colour(angle_deg: f64, top_deg: f64) -> Colour {
+    const STOPS: [Colour; 5] = [
+        Colour::FLAT,
+        Colour::rgb(235, 130, 30),
+        Colour::rgb(196, 186, 40),
+        Colour::rgb(40, 160, 120),
+        Colour::STEEP,
+    ];
+    ramp(&STOPS, angle_deg / top_deg)
 }
 
 /// A value in [0, 1] on the viridis ramp.
@@ -56,10 +64,15 @@ pub fn field_colour(t: f64) -> Colour {
         Colour::rgb(94, 201, 98),
         Colour::rgb(253, 231, 37),
     ];
+    ramp(&STOPS, t)
+}
+
+/// `t` in [0, 1] (clamped; NaN is 0) mixed between evenly spaced `stops`.
+fn ramp(stops: &[Colour], t: f64) -> Colour {
     let t = if t.is_finite() { t.clamp(0.0, 1.0) } else { 0.0 };
-    let x = t * (STOPS.len() - 1) as f64;
-    let i = (x.floor() as usize).min(STOPS.len() - 2);
-    mix(STOPS[i], STOPS[i + 1], x - i as f64)
+    let x = t * (stops.len() - 1) as f64;
+    let i = (x.floor() as usize).min(stops.len() - 2);
+    mix(stops[i], stops[i + 1], x - i as f64)
 }
 
 #[cfg(test)]
@@ -68,12 +81,13 @@ mod tests {
 
     #[test]
     fn ramps_hit_their_ends() {
-        assert_eq!(angle_colour(0.0), Colour::FLAT);
-        assert_eq!(angle_colour(90.0), Colour::STEEP);
-        assert_eq!(angle_colour(200.0), Colour::STEEP);
+        assert_eq!(angle_colour(0.0, 60.0), Colour::FLAT);
+        assert_eq!(angle_colour(60.0, 60.0), Colour::STEEP);
+        assert_eq!(angle_colour(200.0, 90.0), Colour::STEEP);
+        assert_eq!(angle_colour(f64::NAN, 90.0), Colour::FLAT);
         assert_eq!(field_colour(0.0), Colour::rgb(68, 1, 84));
         assert_eq!(field_colour(1.0), Colour::rgb(253, 231, 37));
         assert_eq!(field_colour(f64::NAN), field_colour(0.0));
-        assert!(angle_colour(45.0).r < Colour::FLAT.r && angle_colour(45.0).b > Colour::FLAT.b);
+        assert!(angle_colour(45.0, 90.0).r < Colour::FLAT.r && angle_colour(45.0, 90.0).g > Colour::FLAT.g);
     }
 }

@@ -1,14 +1,27 @@
 //! The printed lattice, every strut coloured by its angle to the horizontal from red (flat) to
-//! blue (steep), as in the paper's Fig. 12; travels (extruder off) in light grey. One line per
-//! move and view, drawn into one image past the vector budget (see the module `render`).
+//! blue (the steepest), as in the paper's Fig. 12. Two overview panels (front and side) in thin
+//! lines, where the whole part shows but single struts do not, and a detail of the lowest layers
+//! at a larger scale, where each strut of the weave can be told apart; travels (extruder off) in
+//! black over the struts, their ends marked. One line per move and panel, drawn into one image
+//! past the vector budget (see the module `render`).
 
 use super::colour::{angle_colour, Colour};
 use super::legend::{canvas, captions, colour_bar, key_line, scale_bar, LEGEND_Y, PANEL_AREA};
-use super::view::{layout, View};
-use super::{Item, Picture};
+use super::view::{layout, Panel, View};
+use super::{Item, Picture, TextSize};
 use crate::error::Result;
 use crate::export::check_visits;
 use crate::path::Visit;
+
+/// Share of the part's height, from its lowest point, that the detail panel shows: on the
+/// prototypes four to seven layers, whose struts are 3-4 px apart at the detail's scale.
+const DETAIL_SHARE: f64 = 0.15;
+/// Share of the panel area's width the two overview panels take; the detail takes the rest.
+const OVERVIEW_SHARE: f32 = 0.56;
+/// Line widths (px): overview struts, detail struts, travels.
+const OVERVIEW_WIDTH: f32 = 0.6;
+const DETAIL_WIDTH: f32 = 1.2;
+const TRAVEL_WIDTH: f32 = 2.0;
 
 /// Angle of the segment a-b to the horizontal plane (degrees, 0..90).
 pub fn strut_angle_deg(a: &nalgebra::Point3<f64>, b: &nalgebra::Point3<f64>) -> f64 {
@@ -24,9 +37,39 @@ pub fn strut_angle_deg(a: &nalgebra::Point3<f64>, b: &nalgebra::Point3<f64>) -> 
 /// The lattice picture of a printing path.
 pub fn lattice_picture(visits: &[Visit]) -> Result<Picture> {
     check_visits(visits)?;
-    let views = [View::Front, View::Side, View::Axonometric];
-    let panels = layout(visits.iter().map(|v| &v.position), &views, PANEL_AREA, 30.0)?;
     let n_struts = visits.iter().skip(1).filter(|v| v.extrude).count();
+    let all: Vec<usize> = (1..visits.len()).collect();
+    // The colour scale ends at the steepest strut, rounded up to 15 deg, so its blue end shows.
+    let steepest = all
+        .iter()
+        .filter(|&&i| visits[i].extrude)
+        .map(|&i| strut_angle_deg(&visits[i - 1].position, &visits[i].position))
+        .fold(0.0, f64::max);
+    let top = ((steepest / 15.0).ceil() * 15.0).clamp(15.0, 90.0);
+    let [x, y, w, h] = PANEL_AREA;
+    let overview_w = w * OVERVIEW_SHARE;
+    let panels = layout(
+        visits.iter().map(|v| &v.position),
+        &[View::Front, View::Side],
+        [x, y, overview_w, h],
+        30.0,
+    )?;
+    let (z_lo, z_hi) = visits.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+        (lo.min(v.position.z), hi.max(v.position.z))
+    });
+    let z_cut = z_lo + DETAIL_SHARE * (z_hi - z_lo);
+    let low: Vec<usize> = all
+        .iter()
+        .copied()
+        .filter(|&i| visits[i - 1].position.z <= z_cut && visits[i].position.z <= z_cut)
+        .collect();
+    let band = if low.is_empty() { &all } else { &low };
+    let band_points = band
+        .iter()
+        .flat_map(|&i| [&visits[i - 1].position, &visits[i].position]);
+    let detail_area = [x + overview_w + 40.0, y, w - overview_w - 40.0, h];
+    let detail = layout(band_points, &[View::Axonometric], detail_area, 0.0)?[0];
+    let magnification = detail.scale() / panels[0].scale();
     let mut p = canvas(
         "Lattice coloured by strut angle (paper Fig. 12)",
         &format!(
@@ -37,45 +80,89 @@ pub fn lattice_picture(visits: &[Visit]) -> Result<Picture> {
         ),
     );
     captions(&mut p, &panels);
+    detail_caption(
+        &mut p,
+        &detail,
+        &format!(
+            "axonometric detail: z up to {:.0} mm, {magnification:.1}x",
+            z_cut - z_lo
+        ),
+    );
     let first = p.items.len();
     for panel in &panels {
-        // Far struts first, so nearer ones are drawn over them.
-        let mut moves: Vec<(f64, usize)> = (1..visits.len())
-            .map(|i| {
-                (
-                    panel.depth(&visits[i - 1].position) + panel.depth(&visits[i].position),
-                    i,
-                )
-            })
-            .collect();
-        moves.sort_by(|a, b| a.0.total_cmp(&b.0));
-        for &(_, i) in &moves {
-            let (a, b) = (&visits[i - 1], &visits[i]);
-            let (colour, width) = if b.extrude {
-                (angle_colour(strut_angle_deg(&a.position, &b.position)), 1.3)
-            } else {
-                (Colour::GREY.with_alpha(140), 0.8)
-            };
-            p.push(Item::Line {
-                points: vec![panel.px(&a.position), panel.px(&b.position)],
-                colour,
-                width,
-                closed: false,
+        draw_moves(&mut p, panel, visits, &all, OVERVIEW_WIDTH, top);
+    }
+    draw_moves(&mut p, &detail, visits, band, DETAIL_WIDTH, top);
+    let end = p.items.len();
+    p.bound_vectors(first..end, PANEL_AREA)?;
+    let ticks: Vec<(f64, String)> = (0..4)
+        .map(|k| (k as f64 / 3.0, format!("{:.0}°", top * k as f64 / 3.0)))
+        .collect();
+    let next = colour_bar(&mut p, [40.0, LEGEND_Y], "strut angle to the horizontal", &ticks, |t| {
+        angle_colour(t * top, top)
+    });
+    key_line(
+        &mut p,
+        [next, LEGEND_Y + 24.0],
+        Colour::TEXT,
+        TRAVEL_WIDTH,
+        "travel (extruder off)",
+    );
+    scale_bar(&mut p, panels[0].scale());
+    Ok(p)
+}
+
+/// The caption and frame line of the detail panel, as [`captions`] draws them for views.
+fn detail_caption(p: &mut Picture, panel: &Panel, text: &str) {
+    let [x, y, w, _] = panel.frame;
+    p.text([x + 4.0, y - 26.0], text, TextSize::Small);
+    p.push(Item::Line {
+        points: vec![[x, y - 6.0], [x + w, y - 6.0]],
+        colour: Colour::LIGHT,
+        width: 1.0,
+        closed: false,
+    });
+}
+
+/// The moves into `visits[i]` for `i` in `moves`: struts far first (nearer ones over them), then
+/// travels over every strut with a disc at each end.
+fn draw_moves(p: &mut Picture, panel: &Panel, visits: &[Visit], moves: &[usize], width: f32, top: f64) {
+    let ends = |i: usize| (&visits[i - 1].position, &visits[i].position);
+    let mut struts: Vec<(f64, usize)> = moves
+        .iter()
+        .filter(|&&i| visits[i].extrude)
+        .map(|&i| {
+            let (a, b) = ends(i);
+            (panel.depth(a) + panel.depth(b), i)
+        })
+        .collect();
+    struts.sort_by(|a, b| a.0.total_cmp(&b.0));
+    for &(_, i) in &struts {
+        let (a, b) = ends(i);
+        p.push(Item::Line {
+            points: vec![panel.px(a), panel.px(b)],
+            colour: angle_colour(strut_angle_deg(a, b), top),
+            width,
+            closed: false,
+        });
+    }
+    for &i in moves.iter().filter(|&&i| !visits[i].extrude) {
+        let (a, b) = ends(i);
+        p.push(Item::Line {
+            points: vec![panel.px(a), panel.px(b)],
+            colour: Colour::TEXT,
+            width: TRAVEL_WIDTH,
+            closed: false,
+        });
+        for q in [a, b] {
+            p.push(Item::Disc {
+                centre: panel.px(q),
+                radius: 2.5,
+                fill: Colour::TEXT,
+                outline: None,
             });
         }
     }
-    let end = p.items.len();
-    p.bound_vectors(first..end, PANEL_AREA)?;
-    let ticks: Vec<(f64, String)> = [0.0, 30.0, 60.0, 90.0]
-        .iter()
-        .map(|&d| (d / 90.0, format!("{d}°")))
-        .collect();
-    let x = colour_bar(&mut p, [40.0, LEGEND_Y], "strut angle to the horizontal", &ticks, |t| {
-        angle_colour(t * 90.0)
-    });
-    key_line(&mut p, [x, LEGEND_Y + 24.0], Colour::GREY, 1.5, "travel (extruder off)");
-    scale_bar(&mut p, panels[0].scale());
-    Ok(p)
 }
 
 #[cfg(test)]
@@ -92,8 +179,18 @@ mod tests {
     }
 
     #[test]
-    fn every_move_in_every_view() {
-        let v = visits();
+    fn every_move_in_both_overviews_and_the_low_moves_in_the_detail() {
+        // A zigzag climbing 2 mm a visit, with a travel at the 10th.
+        let mut v = visits();
+        let template = v[1].clone();
+        v = (0..20)
+            .map(|i| Visit {
+                node: i,
+                position: nalgebra::Point3::new(10.0 * (i % 2) as f64, 0.0, 2.0 * i as f64),
+                extrude: i != 0 && i != 10,
+                ..template.clone()
+            })
+            .collect();
         let p = lattice_picture(&v).unwrap();
         let count = |w: f32| {
             p.items
@@ -101,8 +198,23 @@ mod tests {
                 .filter(|i| matches!(i, Item::Line { width, .. } if *width == w))
                 .count()
         };
-        let struts = v.iter().skip(1).filter(|v| v.extrude).count();
-        assert_eq!(count(1.3), 3 * struts);
-        assert_eq!(count(0.8), 3 * (v.len() - 1 - struts));
+        let is_strut = |i: usize| v[i].extrude;
+        let struts = (1..v.len()).filter(|&i| is_strut(i)).count();
+        let travels = v.len() - 1 - struts;
+        assert_eq!(count(OVERVIEW_WIDTH), 2 * struts);
+        let (lo, hi) = v.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), q| {
+            (lo.min(q.position.z), hi.max(q.position.z))
+        });
+        let cut = lo + DETAIL_SHARE * (hi - lo);
+        let low = (1..v.len())
+            .filter(|&i| is_strut(i) && v[i - 1].position.z <= cut && v[i].position.z <= cut)
+            .count();
+        assert!(low > 0 && low < struts, "{low} of {struts} struts in the detail");
+        assert_eq!(count(DETAIL_WIDTH), low);
+        // Travels in both overviews (the legend's key line besides), each end marked.
+        assert!(travels > 0);
+        assert!(count(TRAVEL_WIDTH) > 2 * travels);
+        let discs = p.items.iter().filter(|i| matches!(i, Item::Disc { .. })).count();
+        assert!(discs >= 4 * travels, "{discs} discs for {travels} travels");
     }
 }
