@@ -43,16 +43,7 @@ impl<'a> LevelSet<'a> {
         let tol = on_level_tolerance(field, levels);
         let field: Vec<f64> = field.iter().map(|&f| snap(f, levels, tol)).collect();
         let edges = mesh.topology().edges();
-        // A vertex on a level lies above it only when no neighbour is higher: a plateau top.
-        let mut has_higher = vec![false; field.len()];
-        for &[a, b] in edges {
-            let (fa, fb) = (field[a as usize], field[b as usize]);
-            if fb > fa {
-                has_higher[a as usize] = true;
-            } else if fa > fb {
-                has_higher[b as usize] = true;
-            }
-        }
+        let has_higher = plateau_has_higher(&field, edges);
         let above: Vec<u32> = field
             .iter()
             .zip(&has_higher)
@@ -198,6 +189,48 @@ impl<'a> LevelSet<'a> {
     }
 }
 
+/// For each vertex, whether its plateau (the vertices joined to it by edges of equal value) has a
+/// higher neighbour. A vertex on a level lies above it only when its plateau has none: a plateau
+/// top, such as a sink loop. Judged per plateau, not per vertex, because a plateau's inner
+/// vertices have no higher neighbour whichever way it faces: on the source's plateau (the source
+/// loop with the vertices next to it that the distance clamps to 0, or a loop vertex whose
+/// neighbours are all on the loop or clamped) they would count as tops, and level 0 would run
+/// between them and the rest of the loop, out to the boundary: an open first layer.
+fn plateau_has_higher(field: &[f64], edges: &[[u32; 2]]) -> Vec<bool> {
+    let mut has_higher = vec![false; field.len()];
+    // Union-find over the edges of equal value (few: plateaus are thin), with path halving.
+    let mut parent: Vec<u32> = (0..field.len() as u32).collect();
+    let root = |parent: &mut [u32], mut v: u32| {
+        while parent[v as usize] != v {
+            let up = parent[parent[v as usize] as usize];
+            parent[v as usize] = up;
+            v = up;
+        }
+        v
+    };
+    for &[a, b] in edges {
+        let (fa, fb) = (field[a as usize], field[b as usize]);
+        if fb > fa {
+            has_higher[a as usize] = true;
+        } else if fa > fb {
+            has_higher[b as usize] = true;
+        } else {
+            let (ra, rb) = (root(&mut parent, a), root(&mut parent, b));
+            // The smaller index is the root: the same partition whatever the edge order.
+            parent[ra.max(rb) as usize] = ra.min(rb);
+        }
+    }
+    for v in 0..field.len() as u32 {
+        let r = root(&mut parent, v);
+        has_higher[r as usize] |= has_higher[v as usize];
+    }
+    for v in 0..field.len() as u32 {
+        let r = root(&mut parent, v);
+        has_higher[v as usize] = has_higher[r as usize];
+    }
+    has_higher
+}
+
 /// Distance within which a field value counts as on a level.
 pub(crate) fn on_level_tolerance(field: &[f64], levels: &[f64]) -> f64 {
     let scale = levels.iter().chain(field).fold(0.0f64, |m, &x| m.max(x.abs()));
@@ -219,4 +252,21 @@ fn snap(f: f64, levels: &[f64], tol: f64) -> f64 {
         .find(|&&l| (l - f).abs() <= tol)
         .copied()
         .unwrap_or(f)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::plateau_has_higher;
+
+    #[test]
+    fn a_plateau_has_a_higher_neighbour_when_any_of_its_vertices_has() {
+        // A path 0 - 1 - 2 - 3 - 4 with values 0 0 0 1 1: the plateau {0, 1, 2} rises at 2; the
+        // plateau {3, 4} is a top.
+        let field = [0.0, 0.0, 0.0, 1.0, 1.0];
+        let edges = [[0, 1], [1, 2], [2, 3], [3, 4]];
+        assert_eq!(plateau_has_higher(&field, &edges), [true, true, true, false, false]);
+        // Edge order does not matter.
+        let reversed = [[3, 4], [2, 3], [1, 2], [0, 1]];
+        assert_eq!(plateau_has_higher(&field, &reversed), [true, true, true, false, false]);
+    }
 }

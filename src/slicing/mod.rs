@@ -8,9 +8,10 @@
 //!   maximum is snapped onto it, so a sink loop at the top value becomes the last layer
 //!   ([`levels`]).
 //! - Vertex values within `1e-10` (relative to the field's magnitude) of a level count as exactly on
-//!   it. A vertex exactly on a level lies below it, unless no neighbour is higher (a plateau top, such
-//!   as a sink loop): so the source loop and sink loops exactly on a level are extracted as curves
-//!   ([`marching`]).
+//!   it. A vertex exactly on a level lies below it, unless no neighbour of its plateau (the vertices
+//!   joined to it by edges of equal value) is higher (a plateau top, such as a sink loop): so the
+//!   source loop and sink loops exactly on a level are extracted as curves, and the source's plateau
+//!   (with the vertices next to it the distance clamps to 0) lies wholly below level 0 ([`marching`]).
 //! - A level within `saddle_clearance * interval` of an interior saddle value is moved off it, with a
 //!   warning: no figure-8 or pinched loop is emitted.
 //! - Closed loops shorter than `min_loop_length` are dropped (warning); open curves, where a level meets
@@ -258,6 +259,25 @@ mod tests {
             assert!((c.length - perimeter).abs() < 1e-9);
             assert!((c.centre - Point3::new(0.0, 0.0, 10.0 * k as f64)).norm() < 1e-9);
         }
+        assert_on_level(&mesh, &field, &layers);
+    }
+
+    #[test]
+    fn a_source_plateau_wider_than_its_loop_gives_a_closed_first_layer() {
+        // The distance clamps a stretch of the second ring to 0 as well: the source loop's
+        // vertices next to it have no higher neighbour, yet they are no plateau top.
+        let mesh = mesh_of(&cylinder(10.0, 100.0, 24, 10));
+        let mut field = z_field(&mesh);
+        for v in 24 + 4..=24 + 10 {
+            field[v] = 0.0;
+        }
+        let layers = slice(&mesh, &field, 10.0, &SliceOptions::default()).unwrap();
+        assert!(
+            layers.curves.iter().all(|c| c.closed),
+            "{:?}",
+            layers.warnings
+        );
+        assert_eq!(layers.curves.iter().filter(|c| c.level_index == 0).count(), 1);
         assert_on_level(&mesh, &field, &layers);
     }
 
