@@ -149,23 +149,70 @@ fn multi_level_prototype_is_printable() {
     assert_eq!(built.lattice.joints.len(), 2, "two levels of joints");
 }
 
+/// Seeds of `prototype::random_skeleton(seed, 3)` not printable yet, with why: at each, a
+/// three-child joint where one child's first ring bridges over the parent's inside past another
+/// crotch, so a bridge node lies 80-106 mm from every parent node of its contiguous arc (its nearest
+/// parent node, 16-40 mm away, belongs to another child's arc); 296: a child's first two layers
+/// 9.6 mm apart at one column. `every_random_tree_up_to_500` fails when this list is not exact.
+const KNOWN_UNPRINTABLE_TREES: [u64; 6] = [90, 239, 252, 296, 323, 419];
+
+/// What the random trees `seeds` show: the seeds failing [`check`] (with their violation counts),
+/// and the joints covered, by number of children.
+fn random_trees(seeds: impl Iterator<Item = u64>) -> (Vec<(u64, usize)>, Vec<usize>) {
+    let mut failing = vec![];
+    let mut joints = vec![0usize; 8];
+    for seed in seeds {
+        let skeleton = prototype::random_skeleton(seed, 3);
+        let mesh = prototype::from_skeleton(&skeleton, &PrototypeOptions::default()).unwrap();
+        let built = pipeline(&mesh);
+        let what = format!("random tree {seed}");
+        if std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| check(&built, &what))).is_err() {
+            failing.push((seed, built.path.report.violations.len()));
+        }
+        for joint in &built.lattice.joints {
+            joints[joint.children.len().min(7)] += 1;
+        }
+    }
+    (failing, joints)
+}
+
 #[test]
 fn random_trees_are_printable() {
-    // The 50 random trees of tests/topology.rs, and the later ones whose deep crotches (a child's
-    // first ring bridging over the inside of its parent's) once mapped child nodes across the crotch.
-    let failing: Vec<String> = (0..50u64)
-        .chain([71, 78, 112, 127, 138])
-        .filter_map(|seed| {
-            let skeleton = prototype::random_skeleton(seed, 3);
-            let mesh = prototype::from_skeleton(&skeleton, &PrototypeOptions::default()).unwrap();
-            let built = pipeline(&mesh);
-            let what = format!("random tree {seed}");
-            std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| check(&built, &what)))
-                .err()
-                .map(|_| format!("{seed}: {} violations", built.path.report.violations.len()))
-        })
-        .collect();
-    assert!(failing.is_empty(), "failing random trees: {failing:?}");
+    // The 50 random trees of tests/topology.rs; the later ones whose deep crotches (a child's
+    // first ring bridging over the inside of its parent's) once mapped child nodes across the
+    // crotch; and those whose crotch repair once traded a long joint strut for a ring strut just
+    // under 10 mm (173, 183, 334, 354, 377, 413, 479) or left one out of reach at a three-child
+    // crotch (382), or whose layers crowd (468). About 45 s in the debug test profile; all 500
+    // trees: `every_random_tree_up_to_500`.
+    let later = [71, 78, 112, 127, 138, 173, 183, 334, 354, 377, 382, 413, 468, 479];
+    let (failing, joints) = random_trees((0..50u64).chain(later));
+    println!("joints covered by number of children: {joints:?}");
+    assert!(
+        failing.is_empty(),
+        "failing random trees (seed, violations): {failing:?}"
+    );
+    assert!(
+        joints[2] > 0 && joints[3] > 0,
+        "two- and three-child joints covered: {joints:?}"
+    );
+}
+
+/// All of seeds 0..500: every tree but [`KNOWN_UNPRINTABLE_TREES`] printable (0 violations, every
+/// node reached, every strut printed once, every joint's parent nodes each basing one child node),
+/// and those exactly. Some 2 minutes in release, too long for the debug suite:
+/// `cargo test --release --test lattice_path -- --ignored --nocapture every_random_tree_up_to_500`
+/// (`cargo run --release --example lattice_printability -- 500` prints each tree's violations).
+#[test]
+#[ignore]
+fn every_random_tree_up_to_500() {
+    let (failing, joints) = random_trees(0..500u64);
+    let seeds: Vec<u64> = failing.iter().map(|f| f.0).collect();
+    println!(
+        "{} of 500 random trees not printable: {failing:?}; joints covered by number of children: {joints:?}",
+        failing.len()
+    );
+    assert_eq!(seeds, KNOWN_UNPRINTABLE_TREES, "(seed, violations): {failing:?}");
+    assert!(joints[2] > 0 && joints[3] > 0, "{joints:?}");
 }
 
 #[test]

@@ -47,8 +47,12 @@ pub struct RingPositions {
 }
 
 /// Articulates `children` (rings whose sizes sum to the parent's) onto the `parent` ring. The
-/// distance of a correspondence counts both the internal and the external pair, as both are struts.
-pub fn articulate(parent_ring: &RingPositions, children_rings: &[RingPositions]) -> Vec<ChildBase> {
+/// distance of a correspondence counts both the internal and the external pair, as both are struts,
+/// and an internal pair farther apart than `reach` (the longest printable strut) much more: the
+/// crotch repair can turn an external node back into range but only slide an internal one a little
+/// along its curve, so a correspondence a few millimetres closer in total but with one internal
+/// pair out of reach is the worse one.
+pub fn articulate(parent_ring: &RingPositions, children_rings: &[RingPositions], reach: f64) -> Vec<ChildBase> {
     let parent = &parent_ring.int;
     let children: Vec<&Vec<Point3<f64>>> = children_rings.iter().map(|c| &c.int).collect();
     let np = parent.len();
@@ -107,7 +111,7 @@ pub fn articulate(parent_ring: &RingPositions, children_rings: &[RingPositions])
         for &c in &ring_order {
             let arc: Vec<usize> = (0..children[c].len()).map(|j| (start + j) % np).collect();
             start += arc.len();
-            let (base, cost) = match_to_arc(&children_rings[c], parent_ring, &arc, same_sense[c]);
+            let (base, cost) = match_to_arc(&children_rings[c], parent_ring, &arc, same_sense[c], reach);
             bases[c] = base;
             total += cost;
         }
@@ -126,15 +130,25 @@ const ROTATION_WINDOW: usize = 6;
 /// Arc nodes whose nearest child node proposes a shift, and the shifts tried either side of each.
 const SHIFT_SAMPLES: usize = 4;
 const SHIFT_SLACK: usize = 2;
+/// Weight of the squared distance by which an internal pair exceeds the reach.
+const BEYOND_REACH_WEIGHT: f64 = 10.0;
 
 /// Order-preserving cyclic match of `child` onto `arc`: the child node at `(s +- j) mod n` gets
-/// `arc[j]`, with the sign following the child's turning sense and `s` of least squared distance;
-/// with that distance.
-fn match_to_arc(child: &RingPositions, parent: &RingPositions, arc: &[usize], same_sense: bool) -> (ChildBase, f64) {
+/// `arc[j]`, with the sign following the child's turning sense and `s` of least squared distance
+/// (internal pairs beyond `reach` weighted up); with that cost.
+fn match_to_arc(
+    child: &RingPositions,
+    parent: &RingPositions,
+    arc: &[usize],
+    same_sense: bool,
+    reach: f64,
+) -> (ChildBase, f64) {
     let n = child.int.len();
     let index = |s: usize, j: usize| if same_sense { (s + j) % n } else { (s + n - j % n) % n };
     let pair = |k: usize, a: usize| {
-        (child.int[k] - parent.int[a]).norm_squared() + (child.ext[k] - parent.ext[a]).norm_squared()
+        let int = (child.int[k] - parent.int[a]).norm();
+        let beyond = (int - reach).max(0.0);
+        int * int + (child.ext[k] - parent.ext[a]).norm_squared() + BEYOND_REACH_WEIGHT * beyond * beyond
     };
     let cost = |s: usize| -> f64 { (0..n).map(|j| pair(index(s, j), arc[j])).sum() };
     // Candidate shifts: those putting the child node nearest to one of a few arc nodes onto it,
@@ -192,7 +206,7 @@ mod tests {
     fn two_children_share_the_parent_ring_one_to_one() {
         let parent = ring(0.0, 40.0, 0.0, 40);
         let children = vec![ring(-20.0, 20.0, 10.0, 20), ring(20.0, 20.0, 10.0, 20)];
-        let bases = articulate(&parent, &children);
+        let bases = articulate(&parent, &children, 80.0);
         let mut used: Vec<u32> = bases.iter().flat_map(|b| b.columns.clone()).collect();
         used.sort();
         assert_eq!(
@@ -214,7 +228,7 @@ mod tests {
         let mut child = ring(0.0, 40.0, 10.0, 20);
         child.int.reverse();
         child.ext.reverse();
-        let bases = articulate(&parent, &[child.clone()]);
+        let bases = articulate(&parent, &[child.clone()], 80.0);
         for (k, &c) in bases[0].columns.iter().enumerate() {
             let d = child.int[k] - parent.int[c as usize];
             assert!(
@@ -264,7 +278,7 @@ mod tests {
         let (a0, a1) = (-1.85f64, 1.45f64);
         let children = [d_ring(60.0, a0, a1, 15.0, 24), d_ring(60.0, a1, a0 + TAU, 15.0, 24)];
         let parent = ring(0.0, 60.0, 0.0, 48);
-        let bases = articulate(&parent, &children);
+        let bases = articulate(&parent, &children, 80.0);
         let mut total = 0.0;
         for (base, child) in bases.iter().zip(&children) {
             for (k, &m) in base.columns.iter().enumerate() {
@@ -277,8 +291,8 @@ mod tests {
         let best = (0..48)
             .map(|start| {
                 let arc = |from: usize, len: usize| -> Vec<usize> { (from..from + len).map(|j| j % 48).collect() };
-                let first = match_to_arc(&children[0], &parent, &arc(start, n_first), true).1;
-                first + match_to_arc(&children[1], &parent, &arc(start + n_first, 48 - n_first), true).1
+                let first = match_to_arc(&children[0], &parent, &arc(start, n_first), true, 80.0).1;
+                first + match_to_arc(&children[1], &parent, &arc(start + n_first, 48 - n_first), true, 80.0).1
             })
             .fold(f64::INFINITY, f64::min);
         assert!(total <= best + 1e-6, "{total} vs best {best}");

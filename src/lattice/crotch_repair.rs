@@ -26,8 +26,37 @@ const MARGIN: f64 = 0.02;
 const MAX_REPAIR_SHARE: f64 = 0.05;
 /// Out-of-range struts repaired whatever their share (a small lattice with one bad crotch).
 const ALWAYS_REPAIRED: usize = 16;
-/// Slides of an internal node along its curve, in shares of its layer's node spacing.
-const SLIDES: [f64; 8] = [0.1, -0.1, 0.2, -0.2, 0.3, -0.3, 0.4, -0.4];
+/// Slides of an internal node along its curve, in shares of its layer's node spacing, smallest
+/// first. Steps of 0.05: a slide trading a long strut for a ring strut often has only a few
+/// millimetres to spare between the two bounds.
+const SLIDES: [f64; 16] = [
+    0.05, -0.05, 0.1, -0.1, 0.15, -0.15, 0.2, -0.2, 0.25, -0.25, 0.3, -0.3, 0.35, -0.35, 0.4, -0.4,
+];
+/// How a search weighs a strut's length: its excess over the margin inside the range, plus
+/// `out_of_range` times its excess over the range itself and, once out of it, `per_violation_mm`
+/// more. The plain margin excess lets a move put one strut a little out of range to bring another
+/// into the margin; weighting the range and counting violations stops that, but also makes the
+/// greedy search stop sooner. No one weighting repairs every crotch, so [`repair`] tries each.
+#[derive(Debug, Clone, Copy)]
+struct Weights {
+    out_of_range: f64,
+    per_violation_mm: f64,
+}
+
+const WEIGHTINGS: [Weights; 3] = [
+    Weights {
+        out_of_range: 0.0,
+        per_violation_mm: 0.0,
+    },
+    Weights {
+        out_of_range: 100.0,
+        per_violation_mm: 0.0,
+    },
+    Weights {
+        out_of_range: 100.0,
+        per_violation_mm: 2.0,
+    },
+];
 
 /// What the repair reads besides the positions it moves.
 pub struct RepairInput<'a> {
@@ -42,8 +71,45 @@ pub struct RepairInput<'a> {
     pub strut_max: f64,
 }
 
-/// Turns the external nodes of out-of-range struts; returns how many nodes moved.
+/// Turns the external nodes of out-of-range struts and slides internal ones; returns how many
+/// nodes moved. Each of [`WEIGHTINGS`] is tried from the same start and the result with the fewest
+/// struts out of range kept (the first of them on a tie).
 pub fn repair(positions: &mut [Point3<f64>], input: &RepairInput) -> usize {
+    let (lo, hi) = (input.strut_min, input.strut_max);
+    let out_of_range = |p: &[Point3<f64>]| {
+        input
+            .struts
+            .iter()
+            .filter(|s| !(lo..=hi).contains(&(p[s.b as usize] - p[s.a as usize]).norm()))
+            .count()
+    };
+    let before = out_of_range(positions);
+    if before == 0 || before as f64 > (MAX_REPAIR_SHARE * input.struts.len() as f64).max(ALWAYS_REPAIRED as f64) {
+        return 0;
+    }
+    let mut best: Option<(usize, usize, Vec<Point3<f64>>)> = None;
+    for weights in WEIGHTINGS {
+        let mut tried = positions.to_vec();
+        let moved = repair_weighted(&mut tried, input, weights);
+        let left = out_of_range(&tried);
+        if best.as_ref().is_none_or(|b| left < b.0) {
+            best = Some((left, moved, tried));
+        }
+        if left == 0 {
+            break;
+        }
+    }
+    match best {
+        Some((_, moved, tried)) => {
+            positions.copy_from_slice(&tried);
+            moved
+        }
+        None => 0,
+    }
+}
+
+/// [`repair`] with one weighting of the strut lengths.
+fn repair_weighted(positions: &mut [Point3<f64>], input: &RepairInput, weights: Weights) -> usize {
     let n = positions.len();
     let mut incident: Vec<Vec<u32>> = vec![vec![]; n];
     for s in input.struts {
@@ -59,16 +125,13 @@ pub fn repair(positions: &mut [Point3<f64>], input: &RepairInput) -> usize {
     }
     let (lo, hi) = (input.strut_min, input.strut_max);
     let (lo_aim, hi_aim) = (lo * (1.0 + MARGIN), hi * (1.0 - MARGIN));
-    let excess = |len: f64| (lo_aim - len).max(0.0) + (len - hi_aim).max(0.0);
+    let excess = |len: f64| {
+        let margin = (lo_aim - len).max(0.0) + (len - hi_aim).max(0.0);
+        let out = (lo - len).max(0.0) + (len - hi).max(0.0);
+        let count = if out > 0.0 { weights.per_violation_mm } else { 0.0 };
+        margin + weights.out_of_range * (out + count)
+    };
     let mut moved = vec![false; n];
-    let out_of_range = input
-        .struts
-        .iter()
-        .filter(|s| !(lo..=hi).contains(&(positions[s.b as usize] - positions[s.a as usize]).norm()))
-        .count();
-    if out_of_range as f64 > (MAX_REPAIR_SHARE * input.struts.len() as f64).max(ALWAYS_REPAIRED as f64) {
-        return 0;
-    }
     for _ in 0..PASSES {
         let mut bad: Vec<u32> = input
             .struts
@@ -141,13 +204,32 @@ fn slide_internal_nodes(
     moved: &mut [bool],
     excess: &dyn Fn(f64) -> f64,
 ) {
-    let (lo, hi) = (input.strut_min, input.strut_max);
     let mut place: Vec<Option<(usize, usize, u32)>> = vec![None; positions.len()];
     for (c, ring) in input.rings.iter().enumerate() {
         for (k, (&i, &e)) in ring.int.iter().zip(&ring.ext).enumerate() {
             place[i as usize] = Some((c, k, e));
         }
     }
+    // Several passes: a slide can push a ring neighbour's strut short, which that neighbour's own
+    // slide in the next pass may bring back.
+    for _ in 0..PASSES {
+        if !slide_pass(positions, input, incident, moved, excess, &place) {
+            break;
+        }
+    }
+}
+
+/// One pass of [`slide_internal_nodes`] over the struts out of range now; whether a node moved.
+fn slide_pass(
+    positions: &mut [Point3<f64>],
+    input: &RepairInput,
+    incident: &[Vec<u32>],
+    moved: &mut [bool],
+    excess: &dyn Fn(f64) -> f64,
+    place: &[Option<(usize, usize, u32)>],
+) -> bool {
+    let (lo, hi) = (input.strut_min, input.strut_max);
+    let mut changed = false;
     let mut bad: Vec<u32> = input
         .struts
         .iter()
@@ -195,8 +277,10 @@ fn slide_internal_nodes(
             positions[e as usize] += best.1;
             moved[i as usize] = true;
             moved[e as usize] = true;
+            changed = true;
         }
     }
+    changed
 }
 
 fn perimeter(curve: &Curve) -> f64 {

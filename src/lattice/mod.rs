@@ -375,7 +375,7 @@ fn build(
             .map(|&ch| graph.branches[ch as usize].curves[0])
             .collect();
         let child_pos: Vec<RingPositions> = firsts.iter().map(|&f| positions_of[f as usize].clone()).collect();
-        let bases = articulation::articulate(&positions_of[top as usize], &child_pos);
+        let bases = articulation::articulate(&positions_of[top as usize], &child_pos, options.strut_max);
         for ((&f, &ch), base) in firsts.iter().zip(&branch.children).zip(&bases) {
             let parent = positions_of[top as usize].clone();
             offset::blend_base_offsets(&mut positions_of[f as usize], &parent, &base.columns, options.offset);
