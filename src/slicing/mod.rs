@@ -268,15 +268,9 @@ mod tests {
         // vertices next to it have no higher neighbour, yet they are no plateau top.
         let mesh = mesh_of(&cylinder(10.0, 100.0, 24, 10));
         let mut field = z_field(&mesh);
-        for v in 24 + 4..=24 + 10 {
-            field[v] = 0.0;
-        }
+        field[24 + 4..=24 + 10].fill(0.0);
         let layers = slice(&mesh, &field, 10.0, &SliceOptions::default()).unwrap();
-        assert!(
-            layers.curves.iter().all(|c| c.closed),
-            "{:?}",
-            layers.warnings
-        );
+        assert!(layers.curves.iter().all(|c| c.closed), "{:?}", layers.warnings);
         assert_eq!(layers.curves.iter().filter(|c| c.level_index == 0).count(), 1);
         assert_on_level(&mesh, &field, &layers);
     }
