@@ -7,7 +7,9 @@
 #[path = "support/process.rs"]
 mod process;
 
-use appg::export::json::{FieldPlacement, ResultDocument, FIELD_FILE};
+use appg::export::json::{
+    layer_point_rows, BulkPlacement, ResultDocument, FIELD_FILE, LAYER_POINTS_FILE, LAYER_POINT_COLUMNS,
+};
 use appg::export::npy;
 use appg::export::settings::ExportSettings;
 use appg::export::{ExportFormat, ExportInput};
@@ -47,10 +49,16 @@ fn main() -> Res<()> {
         w.flush()?;
         Ok(std::fs::metadata(&path)?.len())
     };
-    let doc = ResultDocument::of_run(&r, &mesh, &options, FieldPlacement::Companion);
+    let doc = ResultDocument::of_run(&r, &mesh, &options, BulkPlacement::Companion);
     table.sized("result.json", || file("result.json", &|w| doc.write(w)))?;
     table.sized(FIELD_FILE, || {
         file(FIELD_FILE, &|w| npy::write(&r.field.values, FIELD_FILE, w))
+    })?;
+    table.sized(LAYER_POINTS_FILE, || {
+        let rows = layer_point_rows(&r.layers);
+        file(LAYER_POINTS_FILE, &|w| {
+            npy::write_rows(&rows, LAYER_POINT_COLUMNS.len(), LAYER_POINTS_FILE, w)
+        })
     })?;
     let input = ExportInput {
         path: &r.path,

@@ -1,7 +1,7 @@
 //! The checks after the path, run by the pipeline when its options ask for them: the robot cell
 //! simulation and the structure check of every printed state, and their sections of result.json.
 
-use appg::export::json::{FieldPlacement, ResultDocument};
+use appg::export::json::{BulkPlacement, ResultDocument};
 use appg::export::settings::ExportSettings;
 use appg::export::{ExportFile, ExportFormat, ExportInput};
 use appg::pipeline::{self, PipelineOptions};
@@ -67,7 +67,7 @@ fn the_pipeline_runs_the_checks_it_is_asked_for_and_reports_them() {
     .unwrap();
     assert_eq!(alone.states, st.states);
 
-    let doc = serde_json::to_value(ResultDocument::of_run(&r, &mesh, &options, FieldPlacement::Inline)).unwrap();
+    let doc = serde_json::to_value(ResultDocument::of_run(&r, &mesh, &options, BulkPlacement::Inline)).unwrap();
     assert_eq!(doc["robot"]["summary"]["errors"], errors);
     assert_eq!(doc["robot"]["visit_rotation_deg"].as_array().unwrap().len(), visits);
     assert!(

@@ -544,11 +544,11 @@ fn garbage_bytes_are_never_echoed_raw_to_the_terminal() {
 }
 
 #[test]
-fn the_field_goes_to_a_companion_file_holding_exactly_what_the_json_held() {
+fn the_field_and_layer_points_go_to_companion_files_holding_exactly_what_the_json_held() {
     let dir = tmp("companion");
     let mesh = cylinder_obj(&dir);
     let (apart, inline) = (dir.join("apart"), dir.join("inline"));
-    for (out, extra) in [(&apart, None), (&inline, Some("--inline-field"))] {
+    for (out, extra) in [(&apart, None), (&inline, Some("--inline"))] {
         let mut args = vec!["run", mesh.to_str().unwrap(), "-q", "-o", out.to_str().unwrap()];
         args.extend(extra);
         let run = appg(&args);
@@ -564,5 +564,28 @@ fn the_field_goes_to_a_companion_file_holding_exactly_what_the_json_held() {
     let inline_values: Vec<f64> = serde_json::from_value(i["field"].clone()).unwrap();
     assert_eq!(a["field_file"]["count"].as_u64(), Some(values.len() as u64));
     assert_eq!(values, inline_values, "bit for bit");
-    assert!(!inline.join("field.npy").exists());
+    assert!(!inline.join("field.npy").exists() && !inline.join("layer_points.npy").exists());
+    // The layer curves' points, edges and parameters: in layer_points.npy, row by row.
+    assert_eq!(a["layer_points_file"]["file"], "layer_points.npy");
+    let (rows, columns) =
+        appg::export::npy::read_rows(&std::fs::read(apart.join("layer_points.npy")).unwrap()).unwrap();
+    assert_eq!(columns, 5);
+    let (inline_curves, apart_curves) = (
+        i["layers"]["curves"].as_array().unwrap(),
+        a["layers"]["curves"].as_array().unwrap(),
+    );
+    assert_eq!(inline_curves.len(), apart_curves.len());
+    let mut held = vec![];
+    for (c, ac) in inline_curves.iter().zip(apart_curves) {
+        let points: Vec<[f64; 3]> = serde_json::from_value(c["points"].clone()).unwrap();
+        let edges: Vec<u32> = serde_json::from_value(c["edges"].clone()).unwrap();
+        let params: Vec<f64> = serde_json::from_value(c["params"].clone()).unwrap();
+        assert_eq!(ac["n_points"].as_u64(), Some(points.len() as u64));
+        for ((p, e), t) in points.iter().zip(&edges).zip(&params) {
+            held.extend([p[0], p[1], p[2], *e as f64, *t]);
+        }
+        assert_eq!(c["length"], ac["length"]);
+    }
+    assert_eq!(rows, held, "bit for bit");
+    assert_eq!(a["layer_points_file"]["count"].as_u64(), Some(held.len() as u64 / 5));
 }

@@ -5,7 +5,9 @@
 mod common;
 
 use appg::export::gcode::{self, GcodeOptions};
-use appg::export::json::{ResultDocument, SCHEMA_VERSION};
+use appg::export::json::{
+    layer_point_rows, LayersApart, LayersSection, ResultDocument, LAYER_POINT_COLUMNS, SCHEMA_VERSION,
+};
 use appg::export::krl::{KrlOptions, KrlProgram};
 use appg::export::rapid::{self, RapidOptions};
 use appg::path::Visit;
@@ -310,11 +312,42 @@ fn gcode_reads_back_as_the_path() {
 }
 
 #[test]
+fn layer_points_apart_hold_exactly_what_the_curves_held() {
+    let (layers, _) = common::y_layers();
+    let apart = serde_json::to_value(LayersSection::Apart(LayersApart::of(&layers))).unwrap();
+    let mut npy = Vec::new();
+    appg::export::npy::write_rows(&layer_point_rows(&layers), LAYER_POINT_COLUMNS.len(), "test", &mut npy).unwrap();
+    let (rows, columns) = appg::export::npy::read_rows(&npy).unwrap();
+    assert_eq!(columns, 5);
+    let curves = apart["curves"].as_array().unwrap();
+    assert_eq!(curves.len(), layers.curves.len());
+    let mut next = 0;
+    for (j, c) in curves.iter().zip(&layers.curves) {
+        assert!(j.get("points").is_none() && j.get("edges").is_none());
+        let (first, n) = (
+            j["first_point"].as_u64().unwrap() as usize,
+            j["n_points"].as_u64().unwrap() as usize,
+        );
+        assert_eq!((first, n), (next, c.points.len()), "curves follow each other");
+        next += n;
+        for (k, row) in rows[5 * first..5 * (first + n)].chunks_exact(5).enumerate() {
+            assert_eq!(Point3::new(row[0], row[1], row[2]), c.points[k], "bit for bit");
+            assert_eq!((row[3] as u32, row[4]), (c.edges[k], c.params[k]));
+        }
+        for key in ["closed", "level_index", "level", "length", "centre"] {
+            assert_eq!(j[key], serde_json::to_value(c).unwrap()[key], "{key}");
+        }
+    }
+    assert_eq!(next * 5, rows.len(), "no row left over");
+    assert_eq!(apart["levels"], serde_json::to_value(&layers.levels).unwrap());
+}
+
+#[test]
 fn result_json_round_trips() {
     let (layers, graph) = common::y_layers();
     let visits = common::woven_path(&layers, &graph, 8);
     let doc = ResultDocument {
-        layers: Some(&layers),
+        layers: Some(LayersSection::Inline(&layers)),
         graph: Some(&graph),
         visits: Some(&visits),
         ..ResultDocument::new()

@@ -1,6 +1,8 @@
-//! Every picture stays within its size bound on a large input (issue 14): a 300k-vertex tube with
-//! 320 layer curves, and a 300k-visit path. A test of sizes, not of time.
+//! Every picture, and result.json's layer section, stays within its size bound on a large input
+//! (issue 14): a 300k-vertex tube with 320 layer curves, and a 300k-visit path. A test of sizes,
+//! not of time.
 
+use appg::export::json::{LayersApart, LayersSection};
 use appg::heat_method::analytic::cylinder;
 use appg::lattice::StrutKind;
 use appg::path::Visit;
@@ -50,6 +52,19 @@ fn pictures_of_a_300k_vertex_run_stay_within_their_bounds() {
         })
         .sum();
     assert!(drawn < points / 2, "{drawn} points drawn of {points}");
+
+    // result.json keeps the curves' scalars and names the companion of their points: its layer
+    // section grows with the number of curves, not with the mesh.
+    let json_len = |section| serde_json::to_vec(&section).unwrap().len();
+    let apart = json_len(LayersSection::Apart(LayersApart::of(&layers)));
+    let inline = json_len(LayersSection::Inline(&layers));
+    println!("result.json layers: {apart} B apart, {inline} B inline ({points} points)");
+    assert!(
+        apart <= 300 * layers.curves.len() + 10_000,
+        "{apart} B for {} curves",
+        layers.curves.len()
+    );
+    assert!(inline > 10 * apart, "inline {inline} B, apart {apart} B");
 
     let graph = appg::graph_gen::build(mesh, &tube.exact, &layers).unwrap();
     let skeleton = skeleton_picture(&layers, &graph).unwrap();

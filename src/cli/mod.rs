@@ -12,7 +12,7 @@ mod run;
 mod summary;
 mod topology;
 
-use appg::export::json::FieldPlacement;
+use appg::export::json::BulkPlacement;
 use appg::export::settings::ExportSettings;
 use appg::mesh::SourceSelection;
 use appg::pipeline::PipelineOptions;
@@ -108,10 +108,10 @@ struct RunArgs {
     /// A JSON summary on stdout instead of the table.
     #[arg(long)]
     json: bool,
-    /// The per-vertex layer field inline in result.json (one number per vertex) instead of in
-    /// field.npy next to it.
-    #[arg(long)]
-    inline_field: bool,
+    /// The per-vertex layer field and the layer curves' points inline in result.json instead of
+    /// in field.npy and layer_points.npy next to it.
+    #[arg(long, alias = "inline-field")]
+    inline: bool,
 }
 
 #[derive(Args)]
@@ -244,14 +244,14 @@ pub fn main() -> ExitCode {
                 Some(file) => ExportSettings::load(file)?,
                 None => ExportSettings::default(),
             };
-            let field = if args.inline_field {
-                FieldPlacement::Inline
+            let bulk = if args.inline {
+                BulkPlacement::Inline
             } else {
-                FieldPlacement::Companion
+                BulkPlacement::Companion
             };
             let report = run::Report {
                 out: &args.out,
-                field,
+                bulk,
                 json: args.json,
                 compare: &[],
             };

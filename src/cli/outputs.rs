@@ -1,6 +1,8 @@
 //! Writes every export and picture of a run into one directory.
 
-use appg::export::json::{FieldPlacement, ResultDocument, FIELD_FILE};
+use appg::export::json::{
+    layer_point_rows, BulkPlacement, ResultDocument, FIELD_FILE, LAYER_POINTS_FILE, LAYER_POINT_COLUMNS,
+};
 use appg::export::npy;
 use appg::export::settings::ExportSettings;
 use appg::export::{ExportFormat, ExportInput};
@@ -34,15 +36,15 @@ fn pictures(dir: &Path, name: &str, picture: &Picture) -> Result<[PathBuf; 2]> {
     ])
 }
 
-/// Writes everything into `dir` (created if missing), the field inline in result.json or next to
-/// it; returns what was written, by kind.
+/// Writes everything into `dir` (created if missing), the bulk (field, layer points) inline in
+/// result.json or next to it; returns what was written, by kind.
 pub fn write_all(
     dir: &Path,
     mesh: &Mesh,
     options: &PipelineOptions,
     settings: &ExportSettings,
     r: &PipelineResult,
-    field: FieldPlacement,
+    bulk: BulkPlacement,
 ) -> Result<Vec<(String, Vec<PathBuf>)>> {
     std::fs::create_dir_all(dir).map_err(|e| Error::Io {
         path: dir.display().to_string(),
@@ -50,14 +52,22 @@ pub fn write_all(
     })?;
     let visits = &r.path.visits;
     let mut written = Vec::new();
-    let doc = ResultDocument::of_run(r, mesh, options, field);
+    let doc = ResultDocument::of_run(r, mesh, options, bulk);
     let mut files = vec![write_file(&dir.join("result.json"), |w| doc.write(w))?];
-    if field == FieldPlacement::Companion {
+    if bulk == BulkPlacement::Companion {
         files.push(write_file(&dir.join(FIELD_FILE), |w| {
             npy::write(&r.field.values, FIELD_FILE, w)
         })?);
+        files.push(write_file(&dir.join(LAYER_POINTS_FILE), |w| {
+            npy::write_rows(
+                &layer_point_rows(&r.layers),
+                LAYER_POINT_COLUMNS.len(),
+                LAYER_POINTS_FILE,
+                w,
+            )
+        })?);
     }
-    written.push(("result (JSON; the field as .npy)".to_string(), files));
+    written.push(("result (JSON; the field and layer points as .npy)".to_string(), files));
     let input = ExportInput {
         path: &r.path,
         layers: Some(&r.layers),

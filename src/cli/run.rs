@@ -2,7 +2,7 @@
 
 use super::progress::Progress;
 use super::{outputs, summary};
-use appg::export::json::FieldPlacement;
+use appg::export::json::BulkPlacement;
 use appg::export::settings::ExportSettings;
 use appg::lattice::WeaveDensity;
 use appg::options::Vocabulary;
@@ -15,7 +15,7 @@ use std::path::Path;
 /// Where and how a run reports: its output directory, where the field goes, the summary's form.
 pub struct Report<'a> {
     pub out: &'a Path,
-    pub field: FieldPlacement,
+    pub bulk: BulkPlacement,
     /// A JSON summary on stdout instead of the table.
     pub json: bool,
     /// The demo's table: appg's figures next to these (the same run at other weave densities)
@@ -32,7 +32,7 @@ fn run_mesh(
 ) -> Result<Verdict> {
     let result = run_monitored(mesh, options, &mut |p| progress.report(&p), None)?;
     progress.note(&format!("writing exports into {}", report.out.display()));
-    let written = outputs::write_all(report.out, mesh, options, settings, &result, report.field)?;
+    let written = outputs::write_all(report.out, mesh, options, settings, &result, report.bulk)?;
     if report.json {
         println!("{}", summary::json(&result, &written));
     } else {
@@ -116,7 +116,7 @@ pub fn demo(out: &Path, progress: &Progress) -> Result<Verdict> {
         &ExportSettings::default(),
         &Report {
             out,
-            field: FieldPlacement::Companion,
+            bulk: BulkPlacement::Companion,
             json: false,
             compare: &compare,
         },

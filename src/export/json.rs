@@ -25,26 +25,110 @@ pub const SCHEMA: &str = "appg.result";
 /// The value of the document's `schema_version` key.
 /// 2: every enum value snake_case (`"horizontal_zigzag"`, `{"loop": 2}`), the options nested
 /// by stage. 3: a run's per-vertex field is in the companion file `field_file` names, unless
-/// asked for inline.
-pub const SCHEMA_VERSION: u32 = 3;
+/// asked for inline. 4: so are the layer curves' points (`layer_points_file`); each curve then
+/// says where its points are (`first_point`, `n_points`) instead of holding them.
+pub const SCHEMA_VERSION: u32 = 4;
 
 /// The companion file of a run's per-vertex field, next to `result.json`.
 pub const FIELD_FILE: &str = "field.npy";
+/// The companion file of the layer curves' points, next to `result.json`: one row per point,
+/// curve after curve, of [`LAYER_POINT_COLUMNS`].
+pub const LAYER_POINTS_FILE: &str = "layer_points.npy";
+/// A row of [`LAYER_POINTS_FILE`]: the point (mm), the mesh edge it lies on and its parameter on
+/// that edge (a curve's `points`, `edges` and `params` inline).
+pub const LAYER_POINT_COLUMNS: [&str; 5] = ["x", "y", "z", "edge", "t"];
 
-/// Where a run's document puts the per-vertex layer field: inline (one JSON number per vertex:
-/// 20 bytes each, 47 MB at a million vertices) or in [`FIELD_FILE`] (8 bytes each).
+/// Where a run's document puts the data that grows with the mesh: inline, or in companion
+/// files next to it. Inline, the per-vertex field takes one JSON number per vertex (20 bytes
+/// each, 47 MB at a million vertices) and the layer curves some 90 bytes a point (7 MB for
+/// the 80k points of the 1.17M-vertex tube's 51 curves); apart, 8 bytes a value.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum FieldPlacement {
+pub enum BulkPlacement {
     Inline,
     Companion,
 }
 
-/// A companion file the document names: its name (next to the document), format and values.
+/// A companion file the document names: its name (next to the document), format, number of
+/// values (rows of a table) and, for a table, its columns.
 #[derive(Debug, Clone, Serialize)]
 pub struct Companion {
     pub file: &'static str,
     pub format: &'static str,
     pub count: usize,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub columns: Option<&'static [&'static str]>,
+}
+
+/// The document's `layers`: the stage's result as it is, or with the curve points apart.
+#[derive(Debug, Clone, Serialize)]
+#[serde(untagged)]
+pub enum LayersSection<'a> {
+    Inline(&'a Layers),
+    Apart(LayersApart<'a>),
+}
+
+/// [`Layers`] with each curve's points in [`LAYER_POINTS_FILE`].
+#[derive(Debug, Clone, Serialize)]
+pub struct LayersApart<'a> {
+    pub levels: &'a [f64],
+    pub curves: Vec<CurveApart>,
+    pub warnings: &'a [String],
+}
+
+/// A [`Curve`](crate::slicing::Curve) without its points: the rows `first_point .. first_point + n_points` of
+/// [`LAYER_POINTS_FILE`] hold them.
+#[derive(Debug, Clone, Serialize)]
+pub struct CurveApart {
+    pub first_point: usize,
+    pub n_points: usize,
+    pub closed: bool,
+    pub level_index: u32,
+    pub level: f64,
+    pub length: f64,
+    pub centre: Point3<f64>,
+}
+
+impl<'a> LayersApart<'a> {
+    pub fn of(layers: &'a Layers) -> Self {
+        let mut first_point = 0;
+        let curves = layers
+            .curves
+            .iter()
+            .map(|c| {
+                let apart = CurveApart {
+                    first_point,
+                    n_points: c.points.len(),
+                    closed: c.closed,
+                    level_index: c.level_index,
+                    level: c.level,
+                    length: c.length,
+                    centre: c.centre,
+                };
+                first_point += c.points.len();
+                apart
+            })
+            .collect();
+        LayersApart {
+            levels: &layers.levels,
+            curves,
+            warnings: &layers.warnings,
+        }
+    }
+}
+
+/// The rows of [`LAYER_POINTS_FILE`], flat: per point of every curve, [`LAYER_POINT_COLUMNS`].
+pub fn layer_point_rows(layers: &Layers) -> Vec<f64> {
+    layers
+        .curves
+        .iter()
+        .flat_map(|c| {
+            c.points
+                .iter()
+                .zip(&c.edges)
+                .zip(&c.params)
+                .flat_map(|((p, &e), &t)| [p.x, p.y, p.z, e as f64, t])
+        })
+        .collect()
 }
 
 /// What the document says about the robot cell simulation: the placement, the figures, every
@@ -127,7 +211,9 @@ pub struct ResultDocument<'a> {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub field_file: Option<Companion>,
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub layers: Option<&'a Layers>,
+    pub layers: Option<LayersSection<'a>>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub layer_points_file: Option<Companion>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub graph: Option<&'a CurveGraph>,
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -168,6 +254,7 @@ impl<'a> ResultDocument<'a> {
             field: None,
             field_file: None,
             layers: None,
+            layer_points_file: None,
             graph: None,
             topology: None,
             order: None,
@@ -182,18 +269,29 @@ impl<'a> ResultDocument<'a> {
         }
     }
 
-    /// The document of a whole pipeline run on `mesh` with `options`; with the field as a
-    /// companion, the caller writes it with [`npy::write`](super::npy::write) into [`FIELD_FILE`].
-    pub fn of_run(result: &'a PipelineResult, mesh: &Mesh, options: &PipelineOptions, field: FieldPlacement) -> Self {
+    /// The document of a whole pipeline run on `mesh` with `options`; with the bulk apart, the
+    /// caller writes the companions: the field with [`npy::write`](super::npy::write) into
+    /// [`FIELD_FILE`], [`layer_point_rows`] with [`npy::write_rows`](super::npy::write_rows) into
+    /// [`LAYER_POINTS_FILE`].
+    pub fn of_run(result: &'a PipelineResult, mesh: &Mesh, options: &PipelineOptions, bulk: BulkPlacement) -> Self {
         let values = &result.field.values;
-        let (field, field_file) = match field {
-            FieldPlacement::Inline => (Some(&values[..]), None),
-            FieldPlacement::Companion => (
+        let layers = &result.layers;
+        let (field, field_file, layers, layer_points_file) = match bulk {
+            BulkPlacement::Inline => (Some(&values[..]), None, LayersSection::Inline(layers), None),
+            BulkPlacement::Companion => (
                 None,
                 Some(Companion {
                     file: FIELD_FILE,
                     format: "npy <f8",
                     count: values.len(),
+                    columns: None,
+                }),
+                LayersSection::Apart(LayersApart::of(layers)),
+                Some(Companion {
+                    file: LAYER_POINTS_FILE,
+                    format: "npy <f8",
+                    count: layers.curves.iter().map(|c| c.points.len()).sum(),
+                    columns: Some(&LAYER_POINT_COLUMNS),
                 }),
             ),
         };
@@ -203,7 +301,8 @@ impl<'a> ResultDocument<'a> {
             source_sinks: Some(&result.source_sinks),
             field,
             field_file,
-            layers: Some(&result.layers),
+            layers: Some(layers),
+            layer_points_file,
             graph: Some(&result.graph),
             topology: Some(&result.topology),
             order: Some(&result.order),
