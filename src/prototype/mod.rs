@@ -4,11 +4,11 @@
 //! Method: the tube is the zero set of a smooth union of round cones, one per skeleton segment
 //! (smooth joints by construction, no self-intersection since the skeleton is checked for
 //! clearance), extended by a straight cylinder past each opening. Marching tetrahedra gives a
-//! closed, watertight, manifold surface of genus 0 for any valid skeleton; collapses, flips and
-//! tangential relaxation with projection onto the implicit surface make the triangles
-//! near-equilateral; each extension is then cut off by its end plane, leaving a planar boundary
-//! loop whose vertices are relaxed within that plane. Everything is sequential and ordered, so the
-//! same input gives bit-identical output.
+//! closed, watertight, manifold surface for any valid skeleton, of genus its number of links (0
+//! for a tree); collapses, flips and tangential relaxation with projection onto the implicit
+//! surface make the triangles near-equilateral; each extension is then cut off by its end plane,
+//! leaving a planar boundary loop whose vertices are relaxed within that plane. Everything is
+//! sequential and ordered, so the same input gives bit-identical output.
 
 mod clip;
 mod contour;

@@ -1,4 +1,5 @@
-//! The skeleton tree a branching tube is built around: points with radii, edges parent -> child.
+//! The skeleton a branching tube is built around: a tree of points with radii, edges parent ->
+//! child, plus optional links that close cycles (branches rejoining, handles) for cyclic tubes.
 
 use crate::error::{Error, Result};
 use nalgebra::{Point3, Vector3};
@@ -19,11 +20,14 @@ pub struct SkeletonNode {
 
 /// A tree of nodes. Node 0 is the root at z = 0; the tube's source opening is there, and every
 /// leaf is a sink opening, planar and perpendicular to its last segment. Segment `i` joins node
-/// `parent(i)` to node `i`. Built with [`Skeleton::new`] and [`Skeleton::add_node`]; checked by
-/// [`Skeleton::validate`] (and by every mesh builder).
+/// `parent(i)` to node `i`; each link adds one more segment, and one more hole to the tube (its
+/// genus is the number of links). Built with [`Skeleton::new`], [`Skeleton::add_node`] and
+/// [`Skeleton::add_link`]; checked by [`Skeleton::validate`] (and by every mesh builder).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Skeleton {
     nodes: Vec<SkeletonNode>,
+    /// Extra segments `(from, to)` beyond the tree's.
+    links: Vec<(usize, usize)>,
 }
 
 /// An open end of the tube: a boundary loop of the mesh lies in the plane through `center` normal
@@ -45,6 +49,7 @@ impl Skeleton {
                 radius,
                 parent: None,
             }],
+            links: Vec::new(),
         }
     }
 
@@ -64,8 +69,36 @@ impl Skeleton {
         Ok(self.nodes.len() - 1)
     }
 
+    /// Adds a segment from node `from` to node `to` besides the tree's, closing a cycle: two
+    /// branches rejoining (`from` the top of one, `to` a node above the other) or a handle. `from`
+    /// stops being a leaf.
+    pub fn add_link(&mut self, from: usize, to: usize) -> Result<()> {
+        let n = self.nodes.len();
+        if from >= n || to >= n {
+            return Err(Error::InvalidArgument(format!(
+                "link {from} -> {to} names a node that does not exist: the skeleton has {n} nodes"
+            )));
+        }
+        if self
+            .segments()
+            .any(|(p, c)| (p, c) == (from, to) || (p, c) == (to, from))
+            || from == to
+        {
+            return Err(Error::InvalidArgument(format!(
+                "link {from} -> {to} would double a segment or join a node to itself"
+            )));
+        }
+        self.links.push((from, to));
+        Ok(())
+    }
+
     pub fn nodes(&self) -> &[SkeletonNode] {
         &self.nodes
+    }
+
+    /// The extra segments of [`Skeleton::add_link`], as `(from, to)`.
+    pub fn links(&self) -> &[(usize, usize)] {
+        &self.links
     }
 
     /// Indices of the children of node `i`, in increasing order.
@@ -75,17 +108,21 @@ impl Skeleton {
             .collect()
     }
 
-    /// Leaf nodes (the sink ends), in increasing order.
+    /// Leaf nodes (the sink ends): no segment, tree or link, leaves them; in increasing order.
     pub fn leaves(&self) -> Vec<usize> {
-        (1..self.nodes.len()).filter(|&i| self.children(i).is_empty()).collect()
+        (1..self.nodes.len())
+            .filter(|&i| self.segments().all(|(p, _)| p != i))
+            .collect()
     }
 
-    /// Segments as (parent, child) node pairs; segment of node `i` for i >= 1.
+    /// Segments as (from, to) node pairs: the tree's (parent, child), segment of node `i` for
+    /// i >= 1, then the links.
     pub fn segments(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
         self.nodes
             .iter()
             .enumerate()
             .filter_map(|(i, n)| n.parent.map(|p| (p, i)))
+            .chain(self.links.iter().copied())
     }
 
     /// The root end (source) first, then one end per leaf (sinks) in leaf order.
@@ -194,7 +231,7 @@ impl Skeleton {
                      must be longer than its radius"
                 ));
             }
-            let is_end = p == 0 || self.children(c).is_empty();
+            let is_end = p == 0 || self.segments().all(|(q, _)| q != c);
             let joint = if p == 0 { b.radius } else { a.radius };
             if is_end && len <= joint + clearance {
                 return bad(format!(
@@ -479,6 +516,31 @@ mod tests {
             m.contains("segment 2 (node 1 -> node 2) ends a tube but is only"),
             "{m}"
         );
+    }
+
+    #[test]
+    fn links_close_cycles_and_bad_links_are_named() {
+        let mut k = column(Point3::new(0.0, 0.0, 300.0), 60.0);
+        let a = k.add_node(1, Point3::new(150.0, 0.0, 450.0), 40.0).unwrap();
+        let b = k.add_node(1, Point3::new(-150.0, 0.0, 450.0), 40.0).unwrap();
+        let top = k.add_node(a, Point3::new(0.0, 0.0, 600.0), 50.0).unwrap();
+        assert_eq!(k.leaves(), vec![b, top]);
+        k.add_link(b, top).unwrap();
+        assert_eq!(k.leaves(), vec![top], "a linked node is no leaf");
+        assert_eq!(k.segments().last(), Some((b, top)));
+        assert!(k.validate(&PrototypeOptions::default()).is_ok());
+        for (from, to, says) in [
+            (top, a, "would double a segment"),
+            (b, top, "would double a segment"),
+            (a, a, "join a node to itself"),
+            (9, 1, "does not exist"),
+        ] {
+            match k.add_link(from, to) {
+                Err(Error::InvalidArgument(m)) => assert!(m.contains(says), "{m}"),
+                other => panic!("link {from} -> {to}: {other:?}"),
+            }
+        }
+        assert_eq!(k.links(), &[(b, top)]);
     }
 
     #[test]
