@@ -176,6 +176,15 @@ pub struct Joint {
     pub children: Vec<(u32, ChildBase)>,
 }
 
+/// One merge, a joint in reverse: the tops merging and the merged layer they carry.
+#[derive(Debug, Clone, Serialize)]
+pub struct Merge {
+    /// The merged layer: the first curve of the branch the tops merge into.
+    pub child_curve: u32,
+    /// `(top curve, base)`: base column k is the merged layer's column over the top's column k.
+    pub parents: Vec<(u32, ChildBase)>,
+}
+
 /// The woven lattice.
 #[derive(Debug, Clone, Serialize)]
 pub struct Lattice {
@@ -190,6 +199,7 @@ pub struct Lattice {
     /// (see [`node_division::transition_allowed`]), each curve's count is its ring's length.
     pub branch_nodes: Vec<u32>,
     pub joints: Vec<Joint>,
+    pub merges: Vec<Merge>,
     pub options: LatticeOptions,
 }
 
@@ -396,30 +406,32 @@ fn build(
                 columns: None,
             };
         }
-        if branch.children.is_empty() {
+        let children: Vec<u32> = branch
+            .children
+            .iter()
+            .copied()
+            .filter(|&ch| merged_from(graph, ch as usize).is_empty())
+            .collect();
+        if children.is_empty() {
             continue;
         }
         let top = *branch.curves.last().unwrap_or(&0);
-        let firsts: Vec<u32> = branch
-            .children
+        let firsts: Vec<u32> = children
             .iter()
             .map(|&ch| graph.branches[ch as usize].curves[0])
             .collect();
         let child_pos: Vec<RingPositions> = firsts.iter().map(|&f| positions_of[f as usize].clone()).collect();
         let bases = articulation::articulate(&positions_of[top as usize], &child_pos);
-        for ((&f, &ch), base) in firsts.iter().zip(&branch.children).zip(&bases) {
-            let parent = positions_of[top as usize].clone();
-            offset::blend_base_offsets(&mut positions_of[f as usize], &parent, &base.columns, options.offset);
-            // The child's second layer follows its blended base halfway, or the external struts
-            // down to the base converge where the base turned sideways. Only over an equal-count
-            // step: over a count transition the rungs already lean.
+        for ((&f, &ch), base) in firsts.iter().zip(&children).zip(&bases) {
             let second = graph.branches[ch as usize].curves.get(1).map(|&c| c as usize);
-            let n_base = positions_of[f as usize].int.len();
-            if let Some(second) = second.filter(|&c| positions_of[c].int.len() == n_base) {
-                let base_ring = positions_of[f as usize].clone();
-                let under: Vec<u32> = (0..n_base as u32).collect();
-                offset::blend_base_offsets(&mut positions_of[second], &base_ring, &under, options.offset);
-            }
+            blend_onto(
+                &mut positions_of,
+                f as usize,
+                top as usize,
+                &base.columns,
+                second,
+                options.offset,
+            );
             beneath[f as usize] = Beneath::Curve {
                 curve: top,
                 columns: Some(base.columns.clone()),
@@ -437,7 +449,7 @@ fn build(
             children: firsts.into_iter().zip(bases).collect(),
         });
     }
-
+    let merges = articulate_merges(graph, &place, &mut positions_of, &mut beneath, options.offset)?;
     let mut nodes = Vec::new();
     let mut rings = vec![
         CurveRing {
@@ -513,8 +525,99 @@ fn build(
             .map(|b| counts[b.curves[0] as usize] as u32)
             .collect(),
         joints,
+        merges,
         options: options.clone(),
     })
+}
+
+/// The tops merging into branch `b`'s first layer (the curves below it), or none when it does not
+/// start at a merge.
+pub(crate) fn merged_from(graph: &CurveGraph, b: usize) -> &[u32] {
+    let first = graph.branches.get(b).and_then(|br| br.curves.first());
+    match first.and_then(|&f| graph.lower.get(f as usize)) {
+        Some(lower) if lower.len() > 1 => lower,
+        _ => &[],
+    }
+}
+
+/// Blends the external nodes of layer `ring` towards those of layer `onto` under its `columns`
+/// (see [`offset::blend_base_offsets`]); the layer `next` beyond it follows halfway, or the
+/// external struts from it converge where `ring` turned sideways. Only over an equal-count step:
+/// over a count transition the rungs already lean.
+fn blend_onto(
+    positions_of: &mut [RingPositions],
+    ring: usize,
+    onto: usize,
+    columns: &[u32],
+    next: Option<usize>,
+    offset: f64,
+) {
+    let base = positions_of[onto].clone();
+    offset::blend_base_offsets(&mut positions_of[ring], &base, columns, offset);
+    let n = positions_of[ring].int.len();
+    if let Some(next) = next.filter(|&c| positions_of[c].int.len() == n) {
+        let blended = positions_of[ring].clone();
+        let under: Vec<u32> = (0..n as u32).collect();
+        offset::blend_base_offsets(&mut positions_of[next], &blended, &under, offset);
+    }
+}
+
+/// Each merge woven like a joint in reverse: the tops merging are articulated onto the merged
+/// layer as children onto a parent (each top node gets its own node of the merged layer), their
+/// external nodes blended towards it, and the merged layer's step is woven onto the tops through
+/// that matching.
+fn articulate_merges(
+    graph: &CurveGraph,
+    place: &[(usize, usize)],
+    positions_of: &mut [RingPositions],
+    beneath: &mut [Beneath],
+    offset: f64,
+) -> Result<Vec<Merge>> {
+    let mut merges = Vec::new();
+    for b in 0..graph.branches.len() {
+        let tops = merged_from(graph, b);
+        let Some(&merged) = graph.branches[b].curves.first().filter(|_| !tops.is_empty()) else {
+            continue;
+        };
+        for &t in tops {
+            let (tb, j) = place[t as usize];
+            let top_branch = &graph.branches[tb];
+            let splits = top_branch
+                .children
+                .iter()
+                .any(|&ch| merged_from(graph, ch as usize).is_empty());
+            if j + 1 != top_branch.curves.len() || splits {
+                return Err(Error::Topology(format!(
+                    "curve {t} merges into curve {merged} but also continues or splits: a layer that \
+                     merges and splits at once cannot be articulated"
+                )));
+            }
+        }
+        let top_pos: Vec<RingPositions> = tops.iter().map(|&t| positions_of[t as usize].clone()).collect();
+        let bases = articulation::articulate(&positions_of[merged as usize], &top_pos);
+        let mut under = vec![[u32::MAX; 2]; positions_of[merged as usize].int.len()];
+        for (&t, base) in tops.iter().zip(&bases) {
+            let (tb, j) = place[t as usize];
+            let below = j.checked_sub(1).map(|i| graph.branches[tb].curves[i] as usize);
+            blend_onto(positions_of, t as usize, merged as usize, &base.columns, below, offset);
+            for (k, &m) in base.columns.iter().enumerate() {
+                if let Some(slot) = under.get_mut(m as usize) {
+                    *slot = [t, k as u32];
+                }
+            }
+        }
+        if under.iter().any(|u| u[0] == u32::MAX) {
+            return Err(Error::Topology(format!(
+                "the tops merging into curve {merged} do not carry one node under each of its nodes"
+            )));
+        }
+        beneath[merged as usize] = Beneath::Merge { under };
+        merges.push(Merge {
+            child_curve: merged,
+            parents: tops.iter().copied().zip(bases).collect(),
+        });
+    }
+    Ok(merges)
 }
 
 /// An offset larger than ten times a branch's mean radius puts the external nodes far outside
@@ -697,6 +800,55 @@ mod tests {
                 s.curve == *first && s.kind == StrutKind::VerticalZigzag && l.nodes[s.b as usize].curve == top
             });
             assert!(down.count() > 0, "child {first} is woven onto the parent's top layer");
+        }
+    }
+
+    #[test]
+    fn a_merge_is_articulated_one_to_one_and_woven_onto_both_tops() {
+        let (layers, graph, order) = synthetic::diamond(4, 40.0, 20.0);
+        let l = Lattice::build(&layers, &graph, &order, &LatticeOptions::default()).unwrap();
+        assert_eq!((l.joints.len(), l.merges.len()), (1, 1));
+        let merge = &l.merges[0];
+        let tops: Vec<u32> = merge.parents.iter().map(|p| p.0).collect();
+        assert_eq!(tops, graph.lower[merge.child_curve as usize]);
+        let n = l.rings[merge.child_curve as usize].int.len();
+        let carried: usize = tops.iter().map(|&t| l.rings[t as usize].int.len()).sum();
+        assert_eq!(n, carried, "the tops' counts add up to the merged layer's");
+        let mut over: Vec<u32> = merge.parents.iter().flat_map(|(_, b)| b.columns.clone()).collect();
+        over.sort();
+        assert_eq!(
+            over,
+            (0..n as u32).collect::<Vec<_>>(),
+            "every merged node over one top node"
+        );
+        // Each top's columns are a contiguous arc of the merged ring, on its own side.
+        for (top, base) in &merge.parents {
+            let side = layers.curves[*top as usize].centre.x.signum();
+            let x = |m: u32| {
+                l.nodes[l.rings[merge.child_curve as usize].int[m as usize] as usize]
+                    .position
+                    .x
+            };
+            assert!(base.columns.iter().all(|&m| x(m) * side > -1e-9), "top {top}");
+        }
+        assert_eq!(undirected(&l).len(), l.struts.len(), "no strut twice");
+        assert_eq!(breaks(&l), order.jumps.len(), "travels only at order jumps");
+        let touched: HashSet<u32> = l.struts.iter().flat_map(|s| [s.a, s.b]).collect();
+        assert_eq!(touched.len(), l.nodes.len(), "every node reached");
+        for top in tops {
+            let down = l.struts.iter().filter(|s| {
+                s.curve == merge.child_curve && [s.a, s.b].iter().any(|&x| l.nodes[x as usize].curve == top)
+            });
+            assert!(down.count() >= 4, "the merged layer is woven onto top {top}");
+        }
+        for s in &l.struts {
+            let len = l.strut_length(s);
+            assert!(
+                (10.0..=80.0).contains(&len),
+                "{:?} of {len} mm on curve {}",
+                s.kind,
+                s.curve
+            );
         }
     }
 

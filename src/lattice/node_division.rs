@@ -7,6 +7,8 @@ use crate::error::{Error, Result};
 use crate::graph_gen::CurveGraph;
 use crate::slicing::Curve;
 use nalgebra::Point3;
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
 
 /// Smallest node count of a layer: a ring needs three nodes to enclose anything.
 pub const MIN_NODES: usize = 3;
@@ -173,9 +175,10 @@ fn reach_down(n: usize) -> usize {
 }
 
 /// Node count of every curve (index as in `curves`). At a joint the children's first layers share
-/// the parent's top layer (by perimeter, Fig. 9); within a branch the count stays put while its
-/// spacing is acceptable and otherwise changes by at most [`transition_allowed`] per layer, so a
-/// narrow trunk can widen into a joint that must carry all its subtree's nodes.
+/// the parent's top layer (by perimeter, Fig. 9); at a merge, in reverse, the tops merging share
+/// the merged layer's count. Within a branch the count stays put while its spacing is acceptable
+/// and otherwise changes by at most [`transition_allowed`] per layer, so a narrow trunk can widen
+/// into a joint that must carry all its subtree's nodes.
 pub fn layer_counts(graph: &CurveGraph, curves: &[Curve], spacing: Spacing) -> Result<Vec<usize>> {
     let order = top_down_order(graph)?;
     let ranges: Vec<(usize, usize)> = curves.iter().map(|c| spacing.range(c)).collect();
@@ -184,15 +187,29 @@ pub fn layer_counts(graph: &CurveGraph, curves: &[Curve], spacing: Spacing) -> R
         .zip(&ranges)
         .map(|(c, &r)| spacing.ideal(c.length, r))
         .collect();
+    let joint_children: Vec<Vec<u32>> = graph
+        .branches
+        .iter()
+        .map(|b| {
+            let children = b.children.iter().copied();
+            children
+                .filter(|&ch| super::merged_from(graph, ch as usize).is_empty())
+                .collect()
+        })
+        .collect();
+    let pinned = merge_shares(graph, curves, &ranges, &ideal);
     // Bottom-up, per curve: the counts from which its branch can still reach a top layer count
     // its children's first layers can share.
     let mut feasible = ranges.clone();
     for &b in order.iter().rev() {
         let branch = &graph.branches[b];
-        let mut span = if branch.children.is_empty() {
+        let top = branch.curves.last().map(|&t| t as usize);
+        let mut span = if let Some(n) = top.and_then(|t| pinned[t]) {
+            (n, n)
+        } else if joint_children[b].is_empty() {
             (MIN_NODES, usize::MAX)
         } else {
-            branch.children.iter().fold((0usize, 0usize), |(lo, hi), &ch| {
+            joint_children[b].iter().fold((0usize, 0usize), |(lo, hi), &ch| {
                 let f = feasible[graph.branches[ch as usize].curves[0] as usize];
                 (lo + f.0, hi.saturating_add(f.1))
             })
@@ -208,6 +225,11 @@ pub fn layer_counts(graph: &CurveGraph, curves: &[Curve], spacing: Spacing) -> R
     let mut first_count: Vec<Option<usize>> = vec![None; graph.branches.len()];
     for &b in &order {
         let branch = &graph.branches[b];
+        let merging = super::merged_from(graph, b);
+        if !merging.is_empty() {
+            // Every top merging is counted already (the order puts them first).
+            first_count[b] = Some(merging.iter().map(|&t| counts[t as usize]).sum());
+        }
         // A joint's top aims at what its children's first layers want; the layers below aim at
         // counts from which that stays reachable.
         // Counts reachable layer by layer from the first layer's (known for a child, free for a root).
@@ -223,12 +245,19 @@ pub fn layer_counts(graph: &CurveGraph, curves: &[Curve], spacing: Spacing) -> R
                 }
             });
         }
-        if let Some(&top) = branch.curves.last().filter(|_| !branch.children.is_empty()) {
-            let wanted: usize = branch
-                .children
+        let children = &joint_children[b];
+        let wanted = |top: u32| {
+            let shared = children
                 .iter()
-                .map(|&ch| ideal[graph.branches[ch as usize].curves[0] as usize])
-                .sum();
+                .map(|&ch| ideal[graph.branches[ch as usize].curves[0] as usize]);
+            pinned[top as usize].unwrap_or_else(|| shared.sum())
+        };
+        if let Some(&top) = branch
+            .curves
+            .last()
+            .filter(|&&t| !children.is_empty() || pinned[t as usize].is_some())
+        {
+            let wanted = wanted(top);
             let (lo, hi) = meet(goal[goal.len() - 1], feasible[top as usize]);
             let t = wanted.clamp(lo, hi);
             let mut span = (t, t);
@@ -253,11 +282,10 @@ pub fn layer_counts(graph: &CurveGraph, curves: &[Curve], spacing: Spacing) -> R
             counts[c] = n;
             previous = Some(n);
         }
-        let (Some(total), false) = (previous, branch.children.is_empty()) else {
+        let (Some(total), false) = (previous, children.is_empty()) else {
             continue;
         };
-        let firsts: Vec<usize> = branch
-            .children
+        let firsts: Vec<usize> = children
             .iter()
             .map(|&ch| graph.branches[ch as usize].curves[0] as usize)
             .collect();
@@ -267,11 +295,38 @@ pub fn layer_counts(graph: &CurveGraph, curves: &[Curve], spacing: Spacing) -> R
         let mins = vec![MIN_NODES; firsts.len()];
         let lows_fit = lows.iter().sum::<usize>() <= total;
         let shares = apportion(total, &weights, if lows_fit { &lows } else { &mins }, &highs);
-        for (&ch, n) in branch.children.iter().zip(shares) {
+        for (&ch, n) in children.iter().zip(shares) {
             first_count[ch as usize] = Some(n);
         }
     }
     Ok(counts)
+}
+
+/// Fig. 9 in reverse: per curve, the count a top merging into a merged layer aims at. The merged
+/// layer's count, the tops' ideal counts together within its range where their ranges allow,
+/// shared among them by perimeter.
+fn merge_shares(
+    graph: &CurveGraph,
+    curves: &[Curve],
+    ranges: &[(usize, usize)],
+    ideal: &[usize],
+) -> Vec<Option<usize>> {
+    let mut pinned = vec![None; curves.len()];
+    for b in 0..graph.branches.len() {
+        let tops: Vec<usize> = super::merged_from(graph, b).iter().map(|&t| t as usize).collect();
+        let Some(&first) = graph.branches[b].curves.first().filter(|_| !tops.is_empty()) else {
+            continue;
+        };
+        let lows: Vec<usize> = tops.iter().map(|&t| ranges[t].0).collect();
+        let highs: Vec<usize> = tops.iter().map(|&t| ranges[t].1).collect();
+        let (lo, hi) = meet((lows.iter().sum(), highs.iter().sum()), ranges[first as usize]);
+        let total = tops.iter().map(|&t| ideal[t]).sum::<usize>().clamp(lo, hi);
+        let weights: Vec<f64> = tops.iter().map(|&t| curves[t].length).collect();
+        for (&t, n) in tops.iter().zip(apportion(total, &weights, &lows, &highs)) {
+            pinned[t] = Some(n);
+        }
+    }
+    pinned
 }
 
 /// The overlap of two count intervals, or, when they are disjoint, the point of `a` nearest `b`.
@@ -286,32 +341,65 @@ fn meet(a: (usize, usize), b: (usize, usize)) -> (usize, usize) {
     }
 }
 
-/// Branch indices parents-first; fails on a parent/child cycle or an index out of range.
+/// Branch indices, each after its parent and, at a merge, after every branch merging into it;
+/// fails on a parent/child cycle or an index out of range.
 pub fn top_down_order(graph: &CurveGraph) -> Result<Vec<usize>> {
     let nb = graph.branches.len();
-    let mut order = Vec::with_capacity(nb);
-    let mut seen = vec![false; nb];
-    for root in (0..nb).filter(|&b| graph.branches[b].parent.is_none()) {
-        let mut stack = vec![root];
-        while let Some(b) = stack.pop() {
-            if std::mem::replace(&mut seen[b], true) {
+    let mut listed = vec![false; nb];
+    for (b, branch) in graph.branches.iter().enumerate() {
+        for &c in &branch.children {
+            let c = c as usize;
+            if c >= nb || graph.branches[c].parent != Some(b as u32) {
                 return Err(Error::Topology(format!(
-                    "branch {b} is reached twice through its parents"
+                    "branch {b} lists child {c}, which does not name it as parent"
                 )));
             }
-            order.push(b);
-            for &c in &graph.branches[b].children {
-                let c = c as usize;
-                if c >= nb || graph.branches[c].parent != Some(b as u32) {
-                    return Err(Error::Topology(format!(
-                        "branch {b} lists child {c}, which does not name it as parent"
-                    )));
-                }
-                stack.push(c);
+            if std::mem::replace(&mut listed[c], true) {
+                return Err(Error::Topology(format!(
+                    "branch {c} is reached twice through its parents"
+                )));
             }
         }
     }
-    if let Some(b) = seen.iter().position(|s| !s) {
+    let mut branch_of = vec![usize::MAX; graph.n_curves];
+    for (b, branch) in graph.branches.iter().enumerate() {
+        for &c in &branch.curves {
+            if let Some(slot) = branch_of.get_mut(c as usize) {
+                *slot = b;
+            }
+        }
+    }
+    // Kahn's algorithm, lowest index first among the ready branches (parents-first, and the
+    // depth-first numbering of graph_gen on a tree).
+    let mut pending = vec![0usize; nb];
+    let mut above: Vec<Vec<usize>> = vec![vec![]; nb];
+    for (b, waiting) in pending.iter_mut().enumerate() {
+        let merging = super::merged_from(graph, b).iter();
+        let tops = merging.map(|&t| branch_of.get(t as usize).copied().unwrap_or(usize::MAX));
+        for d in graph.branches[b].parent.map(|p| p as usize).into_iter().chain(tops) {
+            match above.get_mut(d) {
+                Some(list) => list.push(b),
+                None => {
+                    return Err(Error::Topology(format!(
+                        "branch {b} sits on a branch or curve that does not exist"
+                    )))
+                }
+            }
+            *waiting += 1;
+        }
+    }
+    let mut ready: BinaryHeap<Reverse<usize>> = (0..nb).filter(|&b| pending[b] == 0).map(Reverse).collect();
+    let mut order = Vec::with_capacity(nb);
+    while let Some(Reverse(b)) = ready.pop() {
+        order.push(b);
+        for &a in &above[b] {
+            pending[a] -= 1;
+            if pending[a] == 0 {
+                ready.push(Reverse(a));
+            }
+        }
+    }
+    if let Some(b) = (0..nb).find(|&b| pending[b] > 0) {
         return Err(Error::Topology(format!(
             "branch {b} does not descend from a root branch (a cycle?)"
         )));
@@ -384,6 +472,28 @@ mod tests {
                 assert!(transition_allowed(more[w[0] as usize], more[w[1] as usize]));
             }
         }
+    }
+
+    #[test]
+    fn a_merged_layer_carries_its_tops_and_is_counted_after_them() {
+        let (layers, graph, _) = synthetic::diamond(4, 40.0, 20.0);
+        let order = top_down_order(&graph).unwrap();
+        assert_eq!(order, vec![0, 1, 2, 3], "the merged branch after both tops");
+        let spacing = Spacing {
+            target: 15.0,
+            min: 10.0,
+            max_ext: 64.0,
+            offset: 30.0,
+        };
+        let counts = layer_counts(&graph, &layers.curves, spacing).unwrap();
+        let top = |b: usize| *graph.branches[b].curves.last().unwrap() as usize;
+        let merged = graph.branches[3].curves[0] as usize;
+        assert_eq!(counts[merged], counts[top(1)] + counts[top(2)]);
+        assert_eq!(counts[top(1)], counts[top(2)], "equal tops share equally");
+        // A merge naming a branch that is not there is refused, not followed.
+        let mut broken = graph.clone();
+        broken.lower[merged].push(999);
+        assert!(matches!(top_down_order(&broken), Err(Error::Topology(_))));
     }
 
     #[test]

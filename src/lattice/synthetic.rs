@@ -1,4 +1,4 @@
-//! Hand-built adjusted layers, graphs and orders for unit tests: a tube and a Y.
+//! Hand-built adjusted layers, graphs and orders for unit tests: a tube, a Y and a diamond.
 
 use crate::dfs::Order;
 use crate::graph_gen::{Branch, CurveGraph};
@@ -141,5 +141,42 @@ pub fn y_tree(root: usize, child: usize, radius: f64, spacing: f64) -> (Layers, 
     };
     let g = graph(n, branches);
     let o = order(&g, &layers, (0..n as u32).collect());
+    (layers, g, o)
+}
+
+/// A diamond: the Y of [`y_tree`] (`n` layers per branch), its children going straight up and
+/// merging into `n` circles of the root's radius above them. DFS order: root, left child, (jump)
+/// right child, merged branch (a child of the left one, as graph_gen numbers a merge).
+pub fn diamond(n: usize, radius: f64, spacing: f64) -> (Layers, CurveGraph, Order) {
+    let (mut layers, graph_y, _) = y_tree(n, n, radius, spacing);
+    let mut branches: Vec<(Vec<u32>, Option<u32>)> =
+        graph_y.branches.iter().map(|b| (b.curves.clone(), b.parent)).collect();
+    for b in &branches[1..] {
+        let x = layers.curves[b.0[0] as usize].centre.x;
+        for &c in &b.0 {
+            let curve = &mut layers.curves[c as usize];
+            let shift = nalgebra::Vector3::new(x - curve.centre.x, 0.0, 0.0);
+            curve.points.iter_mut().for_each(|p| *p += shift);
+            curve.centre += shift;
+        }
+    }
+    let mut merged = vec![];
+    for j in 0..n {
+        let level = 2 * n + j;
+        let z = level as f64 * spacing;
+        merged.push(layers.curves.len() as u32);
+        layers
+            .curves
+            .push(circle(Point3::new(0.0, 0.0, z), radius, 96, level as u32, z));
+        layers.levels.push(z);
+    }
+    branches.push((merged.clone(), Some(1)));
+    let mut g = graph(layers.curves.len(), branches);
+    let right_top = *g.branches[2].curves.last().unwrap_or(&0);
+    g.edges.push([right_top, merged[0]]);
+    g.lower[merged[0] as usize].push(right_top);
+    g.upper[right_top as usize].push(merged[0]);
+    g.joints.push(merged[0]);
+    let o = order(&g, &layers, (0..layers.curves.len() as u32).collect());
     (layers, g, o)
 }

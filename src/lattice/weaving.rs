@@ -66,6 +66,9 @@ pub enum Beneath {
     /// The layer of curve `curve`; `columns[k]` (when articulated) is the node column of that curve
     /// under column k of this one, else column k itself.
     Curve { curve: u32, columns: Option<Vec<u32>> },
+    /// First layer of a branch the tops of several merge into: `under[k]` is the `[curve, column]`
+    /// of the top node under column k.
+    Merge { under: Vec<[u32; 2]> },
 }
 
 /// Everything the weave reads.
@@ -88,9 +91,35 @@ pub fn weave(input: &WeaveInput) -> Vec<Strut> {
         current: None,
     };
     for &c in input.order {
+        let rings = input.rings;
         match &input.beneath[c as usize] {
             Beneath::Plate => walk.plate(c, input.density),
-            Beneath::Curve { curve, columns } => walk.step(c, *curve, columns.as_deref(), input.density),
+            Beneath::Curve { curve, columns } => {
+                let below = &rings[*curve as usize];
+                let col = |k: usize| columns.as_ref().map_or(k, |m| m[k] as usize);
+                let n_lower = columns.as_ref().map_or(below.int.len(), Vec::len);
+                let lower = Lower {
+                    li: (0..n_lower).map(|k| below.int[col(k)]).collect(),
+                    le: (0..n_lower).map(|k| below.ext[col(k)]).collect(),
+                    rings: vec![below],
+                    arc: columns.as_deref().map(|m| (m, below.int.len())),
+                };
+                walk.step(c, &lower, input.density);
+            }
+            Beneath::Merge { under } => {
+                let lower = Lower {
+                    li: under.iter().map(|&[t, k]| rings[t as usize].int[k as usize]).collect(),
+                    le: under.iter().map(|&[t, k]| rings[t as usize].ext[k as usize]).collect(),
+                    rings: {
+                        let mut tops: Vec<u32> = under.iter().map(|u| u[0]).collect();
+                        tops.sort_unstable();
+                        tops.dedup();
+                        tops.iter().map(|&t| &rings[t as usize]).collect()
+                    },
+                    arc: None,
+                };
+                walk.step(c, &lower, input.density);
+            }
         }
     }
     walk.out
@@ -149,22 +178,20 @@ impl Walk<'_> {
         self.current = Some(start_side[c0]);
     }
 
-    /// The layer step of curve `c` over curve `below` (through `columns` when articulated).
-    fn step(&mut self, c: u32, below: u32, columns: Option<&[u32]>, density: WeaveDensity) {
+    /// The layer step of curve `c` over the `lower` nodes.
+    fn step(&mut self, c: u32, lower: &Lower, density: WeaveDensity) {
         let input = self.input;
-        let (ring, below) = (&input.rings[c as usize], &input.rings[below as usize]);
+        let ring = &input.rings[c as usize];
         let n = ring.int.len();
-        let col = |k: usize| columns.map_or(k, |m| m[k] as usize);
-        let n_lower = columns.map_or(below.int.len(), <[u32]>::len);
-        let li: Vec<u32> = (0..n_lower).map(|k| below.int[col(k)]).collect();
-        let le: Vec<u32> = (0..n_lower).map(|k| below.ext[col(k)]).collect();
-        let rungs = rung_pairs(n, n_lower);
+        let (li, le) = (&lower.li, &lower.le);
+        let rungs = rung_pairs(n, li.len());
         let r = rungs.len();
         let step = |j: usize, c0: usize| column(j, c0, r, input.reverse);
         // An articulated base is an arc of the parent ring: the column whose successor jumps from
-        // one arc end to the other (across the crotch) is walked last.
-        let wrap = columns.and_then(|m| {
-            let np = below.int.len();
+        // one arc end to the other (across the crotch) is walked last. A merge has no such column:
+        // its columns stand on whole rings, and where one top gives way to the next the two stand
+        // side by side under neighbouring columns.
+        let wrap = lower.arc.and_then(|(m, np)| {
             (0..n).find(|&k| {
                 let (a, b) = (m[k] as usize, m[step(1, k)] as usize);
                 (a + 1) % np != b && (b + 1) % np != a
@@ -174,9 +201,14 @@ impl Walk<'_> {
         // the nozzle stands on (it alternates). The walk from the previous step goes along it.
         let external = match density {
             WeaveDensity::Full => true,
-            WeaveDensity::Sparse => self.current.is_some_and(|p| below.ext.contains(&p)),
+            WeaveDensity::Sparse => self
+                .current
+                .is_some_and(|p| lower.rings.iter().any(|r| r.ext.contains(&p))),
         };
-        let (feet, lower_ring) = if external { (&le, &below.ext) } else { (&li, &below.int) };
+        let feet = if external { le } else { li };
+        // The walk to the first foot goes along the lower ring the nozzle stands on.
+        let on = |r: &&&CurveRing| self.current.is_some_and(|p| side(r, external).contains(&p));
+        let lower_ring = side(lower.rings.iter().find(on).unwrap_or(&lower.rings[0]), external);
         let at = self.current.and_then(|p| rungs.iter().position(|&(_, l)| feet[l] == p));
         let c0 = match (wrap, at) {
             (None, Some(k)) => k,
@@ -211,8 +243,8 @@ impl Walk<'_> {
         };
         let steps = Columns {
             ring,
-            li: &li,
-            le: &le,
+            li,
+            le,
             rungs: &rungs,
             c0,
             wrap: wrap.is_some(),
@@ -321,6 +353,16 @@ fn side(ring: &CurveRing, external: bool) -> &[u32] {
     } else {
         &ring.int
     }
+}
+
+/// The nodes a layer step stands on, by column of the lower side: `li` internal, `le` external;
+/// the rings they lie on (for the walk to the first foot); and, for an articulated base, the
+/// parent columns under the child's and the parent ring's size.
+struct Lower<'a> {
+    li: Vec<u32>,
+    le: Vec<u32>,
+    rings: Vec<&'a CurveRing>,
+    arc: Option<(&'a [u32], usize)>,
 }
 
 /// What every rung of one layer step reads: the new ring, the lower nodes under its columns,

@@ -3,7 +3,7 @@
 
 use super::tool_orientation::blend;
 use super::{PathOptions, Visit};
-use crate::lattice::{Beneath, Lattice, StrutKind};
+use crate::lattice::{Lattice, StrutKind};
 use nalgebra::Vector3;
 
 /// The visits and, for each, the strut its move prints (`None` for travels).
@@ -13,16 +13,14 @@ pub fn sequence(lattice: &Lattice, axes: &[Vector3<f64>], options: &PathOptions)
     let mut visit_strut = Vec::with_capacity(struts.len() + 16);
     let (mut run_start, mut run_end) = (0, 0);
     for (i, s) in struts.iter().enumerate() {
-        // The walk of one layer blends from the axis of the layer beneath to its own.
+        // The walk of one layer blends from the axis of the layer it starts on (the one beneath; at
+        // a merge, the top it starts from) to its own.
         if i == run_end {
             run_start = i;
             run_end = i + struts[i..].iter().take_while(|t| t.curve == s.curve).count();
         }
         let own = axes[s.curve as usize];
-        let from = match &lattice.beneath[s.curve as usize] {
-            Beneath::Curve { curve, .. } => axes[*curve as usize],
-            Beneath::Plate => own,
-        };
+        let from = axes[lattice.nodes[struts[run_start].a as usize].curve as usize];
         let t = |k: usize| (k - run_start) as f64 / (run_end - run_start) as f64;
         if i == 0 || struts[i - 1].b != s.a {
             visits.push(visit(
