@@ -1,15 +1,16 @@
 //! Lattice and Path on the prototypes and random trees: printable with default parameters.
 
 use appg::dfs::Order;
-use appg::graph_gen::CurveGraph;
+use appg::graph_gen::{CurveGraph, TopologyClass, TopologyReport};
 use appg::heat_method::{FieldOptions, HeatOptions, HeatSolver};
 use appg::lattice::StrutKind;
 use appg::lattice::{node_division, Lattice, LatticeOptions, WeaveDensity};
 use appg::mesh::{EndsOptions, SourceSinks};
 use appg::path::{Figures, Path, PathOptions};
-use appg::prototype::{self, PrototypeOptions};
+use appg::prototype::{self, PrototypeOptions, Skeleton};
 use appg::slicing::{self, Layers, SliceOptions};
 use appg::{curve_adjust, dfs, graph_gen, Mesh};
+use nalgebra::Point3;
 use std::collections::HashSet;
 
 struct Built {
@@ -245,4 +246,139 @@ fn absurdly_many_nodes_are_refused_before_they_are_built() {
     let e = appg::pipeline::run(&mesh, &options).unwrap_err();
     assert!(matches!(e, appg::Error::InvalidArgument(_)), "{e}");
     assert!(e.to_string().contains("more than the maximum of 1000000"), "{e}");
+}
+
+/// Cyclic skeletons (genus = links), one of each kind: branches rejoining, a ring, handles.
+fn cyclic_skeletons() -> Vec<(&'static str, Skeleton)> {
+    let p = Point3::new;
+    let mut out = Vec::new();
+    // Two branches rejoining into one (a diamond), going on to one sink.
+    let mut k = Skeleton::new(Point3::origin(), 70.0);
+    let split = k.add_node(0, p(0.0, 0.0, 250.0), 65.0).unwrap();
+    let a = k.add_node(split, p(150.0, 0.0, 450.0), 45.0).unwrap();
+    let b = k.add_node(split, p(-150.0, 0.0, 450.0), 45.0).unwrap();
+    let merge = k.add_node(a, p(0.0, 0.0, 650.0), 60.0).unwrap();
+    k.add_link(b, merge).unwrap();
+    k.add_node(merge, p(0.0, 0.0, 900.0), 55.0).unwrap();
+    out.push(("two branches rejoining", k));
+    // A trunk with a handle: a side tube leaving it and rejoining it higher up.
+    let mut k = Skeleton::new(Point3::origin(), 70.0);
+    let low = k.add_node(0, p(0.0, 0.0, 200.0), 65.0).unwrap();
+    let high = k.add_node(low, p(0.0, 0.0, 700.0), 60.0).unwrap();
+    let side = k.add_node(low, p(230.0, 0.0, 430.0), 40.0).unwrap();
+    k.add_link(side, high).unwrap();
+    k.add_node(high, p(0.0, 0.0, 900.0), 55.0).unwrap();
+    out.push(("a trunk with a handle", k));
+    // A round ring on a trunk: two arcs of three segments each, closing on top into an exit tube.
+    let mut k = Skeleton::new(Point3::origin(), 65.0);
+    let bottom = k.add_node(0, p(0.0, 0.0, 220.0), 60.0).unwrap();
+    let (centre, radius) = (470.0, 250.0);
+    let arc = |k: &mut Skeleton, side: f64| {
+        let mut at = bottom;
+        for step in 1..3 {
+            let t = std::f64::consts::PI * (step as f64 / 3.0 - 0.5);
+            at = k
+                .add_node(at, p(side * radius * t.cos(), 0.0, centre + radius * t.sin()), 42.0)
+                .unwrap();
+        }
+        at
+    };
+    let right = arc(&mut k, 1.0);
+    let left = arc(&mut k, -1.0);
+    let top = k.add_node(right, p(0.0, 0.0, centre + radius), 55.0).unwrap();
+    k.add_link(left, top).unwrap();
+    k.add_node(top, p(0.0, 0.0, centre + radius + 230.0), 50.0).unwrap();
+    out.push(("a ring", k));
+    // Three branches rejoining into one (genus 2, a three-way merge).
+    let mut k = Skeleton::new(Point3::origin(), 75.0);
+    let split = k.add_node(0, p(0.0, 0.0, 250.0), 70.0).unwrap();
+    let arms: Vec<usize> = (0..3)
+        .map(|i| {
+            let phi = std::f64::consts::TAU * i as f64 / 3.0;
+            k.add_node(split, p(170.0 * phi.cos(), 170.0 * phi.sin(), 470.0), 42.0)
+                .unwrap()
+        })
+        .collect();
+    let merge = k.add_node(arms[0], p(0.0, 0.0, 690.0), 70.0).unwrap();
+    for &arm in &arms[1..] {
+        k.add_link(arm, merge).unwrap();
+    }
+    k.add_node(merge, p(0.0, 0.0, 930.0), 60.0).unwrap();
+    out.push(("three branches rejoining", k));
+    // Two diamonds stacked (genus 2: split, merge, split, merge).
+    let mut k = Skeleton::new(Point3::origin(), 70.0);
+    let mut at = k.add_node(0, p(0.0, 0.0, 200.0), 65.0).unwrap();
+    for level in 0..2 {
+        let z = 200.0 + 380.0 * level as f64;
+        let a = k.add_node(at, p(140.0, 0.0, z + 190.0), 42.0).unwrap();
+        let b = k.add_node(at, p(-140.0, 0.0, z + 190.0), 42.0).unwrap();
+        at = k.add_node(a, p(0.0, 0.0, z + 380.0), 62.0).unwrap();
+        k.add_link(b, at).unwrap();
+    }
+    k.add_node(at, p(0.0, 0.0, 1200.0), 55.0).unwrap();
+    out.push(("two diamonds stacked", k));
+    // Three branches, two of them rejoining and the third open (a tree with one cycle).
+    let mut k = Skeleton::new(Point3::origin(), 75.0);
+    let split = k.add_node(0, p(0.0, 0.0, 250.0), 70.0).unwrap();
+    let a = k.add_node(split, p(160.0, 90.0, 450.0), 42.0).unwrap();
+    let b = k.add_node(split, p(160.0, -90.0, 450.0), 42.0).unwrap();
+    k.add_node(split, p(-200.0, 0.0, 650.0), 45.0).unwrap();
+    let merge = k.add_node(a, p(250.0, 0.0, 650.0), 55.0).unwrap();
+    k.add_link(b, merge).unwrap();
+    k.add_node(merge, p(300.0, 0.0, 850.0), 50.0).unwrap();
+    out.push(("two of three branches rejoining", k));
+    out
+}
+
+#[test]
+fn cyclic_meshes_are_printable_with_every_merge_woven() {
+    let (mut n_merges, mut n_joints) = (0, 0);
+    for (what, skeleton) in cyclic_skeletons() {
+        let mesh = prototype::from_skeleton(&skeleton, &PrototypeOptions::default()).unwrap();
+        assert_eq!(mesh.topology().genus(), skeleton.links().len() as i64, "{what}");
+        for density in [WeaveDensity::Full, WeaveDensity::Sparse] {
+            let built = pipeline_at(&mesh, density);
+            let what = format!("{what}, {density:?}");
+            let (g, l) = (&built.graph, &built.lattice);
+            assert_eq!(TopologyReport::new(g).class, TopologyClass::Cyclic, "{what}");
+            check(&built, &what);
+            // Every merge of the graph is articulated: each node of the merged layer stands on its
+            // own top node, and the merged layer's step is woven down onto every top.
+            let merged: Vec<u32> = (0..g.n_curves as u32)
+                .filter(|&c| g.lower[c as usize].len() > 1)
+                .collect();
+            let mut woven: Vec<u32> = l.merges.iter().map(|m| m.child_curve).collect();
+            woven.sort();
+            assert_eq!(woven, merged, "{what}: merges articulated");
+            for merge in &l.merges {
+                let n = l.rings[merge.child_curve as usize].int.len();
+                let mut over: Vec<u32> = merge.parents.iter().flat_map(|(_, b)| b.columns.clone()).collect();
+                over.sort();
+                assert_eq!(
+                    over,
+                    (0..n as u32).collect::<Vec<_>>(),
+                    "{what}: merge at curve {}",
+                    merge.child_curve
+                );
+                for (top, _) in &merge.parents {
+                    let down = l.struts.iter().filter(|s| {
+                        s.curve == merge.child_curve
+                            && s.kind == StrutKind::VerticalZigzag
+                            && [s.a, s.b].iter().any(|&x| l.nodes[x as usize].curve == *top)
+                    });
+                    assert!(
+                        down.count() > 0,
+                        "{what}: merged curve {} woven onto top {top}",
+                        merge.child_curve
+                    );
+                }
+            }
+            if density == WeaveDensity::Full {
+                n_merges += l.merges.len();
+                n_joints += l.joints.len();
+            }
+        }
+    }
+    // Six meshes of five kinds; the count guards against a mesh losing its cycles unnoticed.
+    assert_eq!((n_merges, n_joints), (7, 8), "merges and joints covered");
 }
