@@ -197,13 +197,33 @@ pub fn layer_counts(graph: &CurveGraph, curves: &[Curve], spacing: Spacing) -> R
                 .collect()
         })
         .collect();
-    let pinned = merge_shares(graph, curves, &ranges, &ideal);
+    // Per top merging into a merged layer, that merged branch.
+    let mut merges_into = vec![None; curves.len()];
+    for b in 0..graph.branches.len() {
+        for &t in super::merged_from(graph, b) {
+            if let Some(slot) = merges_into.get_mut(t as usize) {
+                *slot = Some(b);
+            }
+        }
+    }
+    let mut pinned: Vec<Option<usize>> = vec![None; curves.len()];
     // Bottom-up, per curve: the counts from which its branch can still reach a top layer count
     // its children's first layers can share.
     let mut feasible = ranges.clone();
     for &b in order.iter().rev() {
         let branch = &graph.branches[b];
         let top = branch.curves.last().map(|&t| t as usize);
+        // The merged branch comes later top-down, so its feasible counts are known here.
+        if let Some(m) = top.filter(|&t| pinned[t].is_none()).and_then(|t| merges_into[t]) {
+            let first = graph.branches[m].curves[0] as usize;
+            let tops = super::merged_from(graph, m);
+            for (&t, n) in tops
+                .iter()
+                .zip(merge_shares(tops, curves, &ranges, &ideal, feasible[first]))
+            {
+                pinned[t as usize] = Some(n);
+            }
+        }
         let mut span = if let Some(n) = top.and_then(|t| pinned[t]) {
             (n, n)
         } else if joint_children[b].is_empty() {
@@ -302,31 +322,23 @@ pub fn layer_counts(graph: &CurveGraph, curves: &[Curve], spacing: Spacing) -> R
     Ok(counts)
 }
 
-/// Fig. 9 in reverse: per curve, the count a top merging into a merged layer aims at. The merged
-/// layer's count, the tops' ideal counts together within its range where their ranges allow,
-/// shared among them by perimeter.
+/// Fig. 9 in reverse: the counts the `tops` merging into a layer of `merged` feasible counts aim
+/// at. Their ideal counts together, within `merged` where their ranges allow, shared among them
+/// by perimeter.
 fn merge_shares(
-    graph: &CurveGraph,
+    tops: &[u32],
     curves: &[Curve],
     ranges: &[(usize, usize)],
     ideal: &[usize],
-) -> Vec<Option<usize>> {
-    let mut pinned = vec![None; curves.len()];
-    for b in 0..graph.branches.len() {
-        let tops: Vec<usize> = super::merged_from(graph, b).iter().map(|&t| t as usize).collect();
-        let Some(&first) = graph.branches[b].curves.first().filter(|_| !tops.is_empty()) else {
-            continue;
-        };
-        let lows: Vec<usize> = tops.iter().map(|&t| ranges[t].0).collect();
-        let highs: Vec<usize> = tops.iter().map(|&t| ranges[t].1).collect();
-        let (lo, hi) = meet((lows.iter().sum(), highs.iter().sum()), ranges[first as usize]);
-        let total = tops.iter().map(|&t| ideal[t]).sum::<usize>().clamp(lo, hi);
-        let weights: Vec<f64> = tops.iter().map(|&t| curves[t].length).collect();
-        for (&t, n) in tops.iter().zip(apportion(total, &weights, &lows, &highs)) {
-            pinned[t] = Some(n);
-        }
-    }
-    pinned
+    merged: (usize, usize),
+) -> Vec<usize> {
+    let tops: Vec<usize> = tops.iter().map(|&t| t as usize).collect();
+    let lows: Vec<usize> = tops.iter().map(|&t| ranges[t].0).collect();
+    let highs: Vec<usize> = tops.iter().map(|&t| ranges[t].1).collect();
+    let (lo, hi) = meet((lows.iter().sum(), highs.iter().sum()), merged);
+    let total = tops.iter().map(|&t| ideal[t]).sum::<usize>().clamp(lo, hi);
+    let weights: Vec<f64> = tops.iter().map(|&t| curves[t].length).collect();
+    apportion(total, &weights, &lows, &highs)
 }
 
 /// The overlap of two count intervals, or, when they are disjoint, the point of `a` nearest `b`.
