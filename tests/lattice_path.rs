@@ -13,6 +13,10 @@ use appg::{curve_adjust, dfs, graph_gen, Mesh};
 use nalgebra::Point3;
 use std::collections::HashSet;
 
+#[path = "../src/slicing/test_meshes.rs"]
+#[allow(dead_code)]
+mod test_meshes;
+
 struct Built {
     layers: Layers,
     graph: CurveGraph,
@@ -330,6 +334,41 @@ fn cyclic_skeletons() -> Vec<(&'static str, Skeleton)> {
     out
 }
 
+/// Every merge of the graph is articulated: each node of the merged layer stands on its own top
+/// node, and the merged layer's step is woven down onto every top.
+fn check_merges(built: &Built, what: &str) {
+    let (g, l) = (&built.graph, &built.lattice);
+    let merged: Vec<u32> = (0..g.n_curves as u32)
+        .filter(|&c| g.lower[c as usize].len() > 1)
+        .collect();
+    let mut woven: Vec<u32> = l.merges.iter().map(|m| m.child_curve).collect();
+    woven.sort();
+    assert_eq!(woven, merged, "{what}: merges articulated");
+    for merge in &l.merges {
+        let n = l.rings[merge.child_curve as usize].int.len();
+        let mut over: Vec<u32> = merge.parents.iter().flat_map(|(_, b)| b.columns.clone()).collect();
+        over.sort();
+        assert_eq!(
+            over,
+            (0..n as u32).collect::<Vec<_>>(),
+            "{what}: merge at curve {}",
+            merge.child_curve
+        );
+        for (top, _) in &merge.parents {
+            let down = l.struts.iter().filter(|s| {
+                s.curve == merge.child_curve
+                    && s.kind == StrutKind::VerticalZigzag
+                    && [s.a, s.b].iter().any(|&x| l.nodes[x as usize].curve == *top)
+            });
+            assert!(
+                down.count() > 0,
+                "{what}: merged curve {} woven onto top {top}",
+                merge.child_curve
+            );
+        }
+    }
+}
+
 #[test]
 fn cyclic_meshes_are_printable_with_every_merge_woven() {
     let (mut n_merges, mut n_joints) = (0, 0);
@@ -339,40 +378,10 @@ fn cyclic_meshes_are_printable_with_every_merge_woven() {
         for density in [WeaveDensity::Full, WeaveDensity::Sparse] {
             let built = pipeline_at(&mesh, density);
             let what = format!("{what}, {density:?}");
-            let (g, l) = (&built.graph, &built.lattice);
-            assert_eq!(TopologyReport::new(g).class, TopologyClass::Cyclic, "{what}");
+            let l = &built.lattice;
+            assert_eq!(TopologyReport::new(&built.graph).class, TopologyClass::Cyclic, "{what}");
             check(&built, &what);
-            // Every merge of the graph is articulated: each node of the merged layer stands on its
-            // own top node, and the merged layer's step is woven down onto every top.
-            let merged: Vec<u32> = (0..g.n_curves as u32)
-                .filter(|&c| g.lower[c as usize].len() > 1)
-                .collect();
-            let mut woven: Vec<u32> = l.merges.iter().map(|m| m.child_curve).collect();
-            woven.sort();
-            assert_eq!(woven, merged, "{what}: merges articulated");
-            for merge in &l.merges {
-                let n = l.rings[merge.child_curve as usize].int.len();
-                let mut over: Vec<u32> = merge.parents.iter().flat_map(|(_, b)| b.columns.clone()).collect();
-                over.sort();
-                assert_eq!(
-                    over,
-                    (0..n as u32).collect::<Vec<_>>(),
-                    "{what}: merge at curve {}",
-                    merge.child_curve
-                );
-                for (top, _) in &merge.parents {
-                    let down = l.struts.iter().filter(|s| {
-                        s.curve == merge.child_curve
-                            && s.kind == StrutKind::VerticalZigzag
-                            && [s.a, s.b].iter().any(|&x| l.nodes[x as usize].curve == *top)
-                    });
-                    assert!(
-                        down.count() > 0,
-                        "{what}: merged curve {} woven onto top {top}",
-                        merge.child_curve
-                    );
-                }
-            }
+            check_merges(&built, &what);
             if density == WeaveDensity::Full {
                 n_merges += l.merges.len();
                 n_joints += l.joints.len();
@@ -381,4 +390,37 @@ fn cyclic_meshes_are_printable_with_every_merge_woven() {
     }
     // Six meshes of five kinds; the count guards against a mesh losing its cycles unnoticed.
     assert_eq!((n_merges, n_joints), (7, 8), "merges and joints covered");
+}
+
+#[test]
+fn the_genus_one_ring_is_printable_at_its_merge() {
+    // The torus of tests/topology.rs, opened by one quad at its lowest and its highest point. Known
+    // limit, not of merges: those two openings are 4-edge loops too small for the 10 nodes their
+    // external spacing needs to stand 10 mm apart, so at the full density the Horizontal struts of
+    // the plate layer and of the layer below the sink stay short (16 struts).
+    let q = test_meshes::ring_tube(250.0, 45.0, 64, 24, true);
+    let mesh = Mesh::from_faces(q.positions.clone(), &q.quads, &q.face_sizes()).unwrap();
+    for density in [WeaveDensity::Full, WeaveDensity::Sparse] {
+        let built = pipeline_at(&mesh, density);
+        let what = format!("genus-one ring, {density:?}");
+        check_merges(&built, &what);
+        assert_eq!(built.lattice.merges.len(), 1, "{what}");
+        let (g, l) = (&built.graph, &built.lattice);
+        let at_an_opening = |c: u32| g.lower[c as usize].is_empty() || g.upper[c as usize].is_empty();
+        let away: Vec<_> = built
+            .path
+            .report
+            .violations
+            .iter()
+            .filter(|v| {
+                let strut = v.strut.map(|s| l.struts[s as usize]);
+                !strut.is_some_and(|s| s.kind == StrutKind::Horizontal && at_an_opening(s.curve))
+            })
+            .collect();
+        assert!(away.is_empty(), "{what}: {away:?}");
+        assert!(built.path.report.violations.len() <= 16, "{what}");
+        if density == WeaveDensity::Sparse {
+            check(&built, &what);
+        }
+    }
 }
