@@ -579,19 +579,12 @@ fn articulate_merges(
         let Some(&merged) = graph.branches[b].curves.first().filter(|_| !tops.is_empty()) else {
             continue;
         };
-        for &t in tops {
-            let (tb, j) = place[t as usize];
-            let top_branch = &graph.branches[tb];
-            let splits = top_branch
-                .children
-                .iter()
-                .any(|&ch| merged_from(graph, ch as usize).is_empty());
-            if j + 1 != top_branch.curves.len() || splits {
-                return Err(Error::Topology(format!(
-                    "curve {t} merges into curve {merged} but also continues or splits: a layer that \
-                     merges and splits at once cannot be articulated"
-                )));
-            }
+        if let Some(&t) = tops.iter().find(|&&t| graph.upper[t as usize] != [merged]) {
+            return Err(Error::Topology(format!(
+                "curve {t} merges into curve {merged} but also continues, splits or merges elsewhere \
+                 (curves above: {:?}): a layer that merges and splits at once cannot be articulated",
+                graph.upper[t as usize]
+            )));
         }
         let top_pos: Vec<RingPositions> = tops.iter().map(|&t| positions_of[t as usize].clone()).collect();
         let bases = articulation::articulate(&positions_of[merged as usize], &top_pos);
@@ -849,6 +842,14 @@ mod tests {
                 s.kind,
                 s.curve
             );
+        }
+        // A top that also goes on elsewhere (merging and splitting in one band) is refused.
+        let mut both = graph.clone();
+        let (top, above) = (merge.parents[1].0 as usize, graph.branches[3].curves[1]);
+        both.upper[top].push(above);
+        match Lattice::build(&layers, &both, &order, &LatticeOptions::default()) {
+            Err(Error::Topology(m)) => assert!(m.contains("merges and splits at once"), "{m}"),
+            other => panic!("{:?}", other.map(|l| l.merges.len())),
         }
     }
 
