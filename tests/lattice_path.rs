@@ -7,11 +7,12 @@ use appg::lattice::StrutKind;
 use appg::lattice::{node_division, Lattice, LatticeOptions, WeaveDensity};
 use appg::mesh::{EndsOptions, SourceSinks};
 use appg::path::{Figures, Path, PathOptions};
-use appg::prototype::{self, PrototypeOptions, Skeleton};
+use appg::prototype::{self, PrototypeOptions, Skeleton, SplitMix64};
 use appg::slicing::{self, Layers, SliceOptions};
 use appg::{curve_adjust, dfs, graph_gen, Mesh};
 use nalgebra::Point3;
 use std::collections::HashSet;
+use std::f64::consts::TAU;
 
 #[path = "../src/slicing/test_meshes.rs"]
 #[allow(dead_code)]
@@ -423,4 +424,54 @@ fn the_genus_one_ring_is_printable_at_its_merge() {
             check(&built, &what);
         }
     }
+}
+
+/// A random tube whose 2 or 3 arms rejoin: a split at 200-300 mm, arms 140-200 mm out and
+/// 170-260 mm up, the merge off the axis by up to 30 mm, an exit tube above it.
+fn random_rejoining_skeleton(seed: u64) -> Skeleton {
+    let mut r = SplitMix64::new(seed);
+    let p = Point3::new;
+    let root = r.range(60.0, 80.0);
+    let mut k = Skeleton::new(Point3::origin(), root);
+    let z_split = r.range(200.0, 300.0);
+    let split = k.add_node(0, p(0.0, 0.0, z_split), 0.95 * root).unwrap();
+    let arms = if r.next_f64() < 0.7 { 2 } else { 3 };
+    let (phase, rise, spread) = (r.range(0.0, TAU), r.range(170.0, 260.0), r.range(140.0, 200.0));
+    let ids: Vec<usize> = (0..arms)
+        .map(|i| {
+            let phi = phase + TAU * i as f64 / arms as f64 + r.range(-0.2, 0.2);
+            let at = p(spread * phi.cos(), spread * phi.sin(), z_split + rise);
+            k.add_node(split, at, r.range(38.0, 50.0)).unwrap()
+        })
+        .collect();
+    let z_merge = z_split + 2.0 * rise + r.range(-30.0, 30.0);
+    let at = p(r.range(-30.0, 30.0), r.range(-30.0, 30.0), z_merge);
+    let merge = k.add_node(ids[0], at, root * r.range(0.8, 0.95)).unwrap();
+    for &arm in &ids[1..] {
+        k.add_link(arm, merge).unwrap();
+    }
+    k.add_node(merge, p(0.0, 0.0, z_merge + r.range(220.0, 300.0)), 0.8 * root)
+        .unwrap();
+    k
+}
+
+#[test]
+fn random_rejoining_tubes_are_printable() {
+    let mut printed = 0;
+    for seed in 0..24u64 {
+        let skeleton = random_rejoining_skeleton(seed);
+        // A few draws bend an arm back more than the mesher allows; they are skipped.
+        let Ok(mesh) = prototype::from_skeleton(&skeleton, &PrototypeOptions::default()) else {
+            continue;
+        };
+        for density in [WeaveDensity::Full, WeaveDensity::Sparse] {
+            let built = pipeline_at(&mesh, density);
+            let what = format!("rejoining tube {seed}, {density:?}");
+            check(&built, &what);
+            check_merges(&built, &what);
+            assert_eq!(built.lattice.merges.len(), 1, "{what}");
+        }
+        printed += 1;
+    }
+    assert!(printed >= 20, "only {printed} of 24 draws were valid");
 }
