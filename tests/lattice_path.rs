@@ -449,6 +449,24 @@ fn cyclic_meshes_are_printable_with_every_merge_woven() {
 }
 
 #[test]
+fn a_cup_between_five_branches_is_refused_naming_it() {
+    // Five branches splitting at one point leave a cup between them at the default blend: a curve
+    // above the plate with nothing beneath it, which merges into one branch and splits into all.
+    let o = PrototypeOptions {
+        branch_count: 5,
+        ..PrototypeOptions::default()
+    };
+    let mesh = prototype::multi_branch(&o).unwrap();
+    let e = appg::pipeline::run(&mesh, &appg::pipeline::PipelineOptions::default()).unwrap_err();
+    assert!(matches!(e, appg::Error::Topology(_)), "{e}");
+    let message = e.to_string();
+    assert!(
+        message.contains("has nothing beneath it") && message.contains("a cup in the surface near ("),
+        "{message}"
+    );
+}
+
+#[test]
 fn the_genus_one_ring_is_printable_at_its_merge() {
     // The torus of tests/topology.rs, opened by one quad at its lowest and its highest point. Known
     // limit, not of merges: those two openings are 4-edge loops too small for the 10 nodes their

@@ -65,7 +65,10 @@ pub struct PrototypeOptions {
     /// uniformly with it; `from_skeleton` ignores it (the skeleton gives the size).
     pub height: f64,
     pub resolution: Resolution,
-    /// Branch count of `multi_branch` (2..=6; the paper's Fig. 1b has 3).
+    /// Branch count of `multi_branch` (2..=6; the paper's Fig. 1b has 3). Five or six branches
+    /// splitting at one point leave a cup between them (a local minimum of the field) that a
+    /// print from the plate up cannot reach: the lattice refuses it, naming it; a blend of 1
+    /// fills it for five (measured: 3 prints at blends 0.5-1, 4 at 0.5-0.75, 5 at 1, 6 at none).
     pub branch_count: usize,
     /// Blend width of the joints, as a fraction of the thinnest radius (0 = sharp crease).
     pub blend: f64,
