@@ -26,7 +26,7 @@ use crate::mesh::Mesh;
 use crate::monitor::Monitor;
 use crate::options::Vocabulary;
 use crate::slicing::Layers;
-use nalgebra::{Point3, Vector3};
+use nalgebra::Point3;
 use serde::{Deserialize, Serialize};
 
 /// The order in which the weave takes one node from each of two node lists (paper Fig. 8).
@@ -358,6 +358,7 @@ fn build(
 ) -> Result<Lattice> {
     options.validate()?;
     let place = validate_inputs(layers, graph, order)?;
+    check_merges_articulable(layers, graph)?;
     let curves = &layers.curves;
     node_division::top_down_order(graph)?;
     check_offset_scale(layers, graph, options.offset)?;
@@ -568,29 +569,44 @@ fn blend_onto(
     }
 }
 
-/// Why a curve with no layer beneath it above the plate is there, for an error about it: the
-/// field has a local minimum inside it, a cup in the surface (five or more branches splitting at
-/// one point leave one between them), which a print from the plate up cannot reach. Empty for a
-/// curve with a layer beneath.
-fn nothing_beneath(graph: &CurveGraph, c: u32, ring: &RingPositions) -> String {
-    if !graph.lower[c as usize].is_empty() || ring.int.is_empty() {
-        return String::new();
+/// Refuses, before any node is placed, a layer that merges into another and also continues,
+/// splits or merges elsewhere: it cannot be articulated onto both. When that layer has nothing
+/// beneath it, the field has a local minimum inside it, a cup in the surface (five or more
+/// branches splitting at one point leave one between them), and the error says so.
+fn check_merges_articulable(layers: &Layers, graph: &CurveGraph) -> Result<()> {
+    for b in 0..graph.branches.len() {
+        let tops = merged_from(graph, b);
+        let Some(&merged) = graph.branches[b].curves.first().filter(|_| !tops.is_empty()) else {
+            continue;
+        };
+        let Some(&t) = tops.iter().find(|&&t| graph.upper[t as usize] != [merged]) else {
+            continue;
+        };
+        let cup = if graph.lower[t as usize].is_empty() {
+            // Whole millimetres, without a "-0".
+            let c = layers.curves[t as usize].centre.map(|x| x.round() + 0.0);
+            format!(
+                "; curve {t} has nothing beneath it: the field has a local minimum inside it, a cup in the \
+                 surface near ({}, {}, {}) mm that a print from the plate up cannot reach; fill or smooth \
+                 the crotch (for a prototype, a larger blend), or choose another source",
+                c.x, c.y, c.z
+            )
+        } else {
+            String::new()
+        };
+        return Err(Error::Topology(format!(
+            "curve {t} merges into curve {merged} but also continues, splits or merges elsewhere (curves \
+             above: {:?}): a layer that merges and splits at once cannot be articulated{cup}",
+            graph.upper[t as usize]
+        )));
     }
-    let centre = ring.int.iter().fold(Vector3::zeros(), |s, p| s + p.coords) / ring.int.len() as f64;
-    // Whole millimetres, without a "-0".
-    let centre = centre.map(|x| x.round() + 0.0);
-    format!(
-        "; curve {c} has nothing beneath it: the field has a local minimum inside it, a cup in the \
-         surface near ({}, {}, {}) mm that a print from the plate up cannot reach; fill or \
-         smooth the crotch (for a prototype, a larger blend), or choose another source",
-        centre.x, centre.y, centre.z
-    )
+    Ok(())
 }
 
 /// Each merge woven like a joint in reverse: the tops merging are articulated onto the merged
 /// layer as children onto a parent (each top node gets its own node of the merged layer), their
 /// external nodes blended towards it, and the merged layer's step is woven onto the tops through
-/// that matching.
+/// that matching. Each top merges into nothing else: [`check_merges_articulable`] refused that.
 fn articulate_merges(
     graph: &CurveGraph,
     place: &[(usize, usize)],
@@ -604,14 +620,6 @@ fn articulate_merges(
         let Some(&merged) = graph.branches[b].curves.first().filter(|_| !tops.is_empty()) else {
             continue;
         };
-        if let Some(&t) = tops.iter().find(|&&t| graph.upper[t as usize] != [merged]) {
-            return Err(Error::Topology(format!(
-                "curve {t} merges into curve {merged} but also continues, splits or merges elsewhere \
-                 (curves above: {:?}): a layer that merges and splits at once cannot be articulated{}",
-                graph.upper[t as usize],
-                nothing_beneath(graph, t, &positions_of[t as usize])
-            )));
-        }
         let top_pos: Vec<RingPositions> = tops.iter().map(|&t| positions_of[t as usize].clone()).collect();
         let bases = articulation::articulate(&positions_of[merged as usize], &top_pos, options.strut_max);
         let mut under = vec![[u32::MAX; 2]; positions_of[merged as usize].int.len()];
