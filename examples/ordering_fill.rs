@@ -1,10 +1,12 @@
 //! Fill and cost of faer's AMD against appg's geometric nested dissection on the heat-matrix
-//! pattern of a mesh (CPU seconds of this thread). METIS as well: bench/ordering_probe.
+//! pattern of a mesh (CPU seconds of this thread; the nested dissection's order in wall seconds, as
+//! it runs on two threads), with the solver's supernode relaxation. METIS as well:
+//! bench/ordering_probe (with faer's default relaxation).
 //!
 //! `cargo run --release --example ordering_fill -- MESH.obj`
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::perm::PermRef;
-use faer::sparse::linalg::cholesky::{factorize_symbolic_cholesky, SymmetricOrdering};
+use faer::sparse::linalg::cholesky::{factorize_symbolic_cholesky, CholeskySymbolicParams, SymmetricOrdering};
 use faer::sparse::{SparseColMat, Triplet};
 use faer::{Par, Side};
 struct Instant(f64);
@@ -42,7 +44,7 @@ fn main() {
     }
     entries.extend(diag.iter().enumerate().map(|(v, &d)| Triplet::new(v, v, d)));
     let a = SparseColMat::<usize, f64>::try_new_from_triplets(n, n, &entries).unwrap();
-    let t = Instant::now();
+    let t = std::time::Instant::now();
     let nd = appg::heat_method::nested_dissection(mesh.positions(), edges);
     let nd_s = t.elapsed().as_secs_f64();
     let mut nd_inv = vec![0; n];
@@ -54,7 +56,9 @@ fn main() {
         ("nd", SymmetricOrdering::Custom(PermRef::new_checked(&nd, &nd_inv, n))),
     ] {
         let t = Instant::now();
-        let sym = factorize_symbolic_cholesky(a.symbolic(), Side::Lower, ord, Default::default()).unwrap();
+        let mut params = CholeskySymbolicParams::default();
+        params.supernodal_params.relax = Some(appg::heat_method::SUPERNODE_RELAX);
+        let sym = factorize_symbolic_cholesky(a.symbolic(), Side::Lower, ord, params).unwrap();
         let sym_s = t.elapsed().as_secs_f64();
         let mut values = vec![0.0; sym.len_val()];
         let t = Instant::now();

@@ -328,7 +328,15 @@ fn run_json_summary_and_files() {
     ]);
     assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
     let json: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
-    for key in ["n_layer", "n_node", "l_path_mm", "time_unit_s", "mean_strut_mm", "ct_s"] {
+    for key in [
+        "n_layer",
+        "n_node",
+        "l_path_mm",
+        "time_unit_s",
+        "mean_strut_mm",
+        "ct_s",
+        "export_s",
+    ] {
         assert!(json[key].as_f64().is_some_and(|v| v > 0.0), "{key}: {}", json[key]);
     }
     assert!(json["violations"].is_array());

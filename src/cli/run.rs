@@ -32,12 +32,15 @@ fn run_mesh(
 ) -> Result<Verdict> {
     let result = run_monitored(mesh, options, &mut |p| progress.report(&p), None)?;
     progress.note(&format!("writing exports into {}", report.out.display()));
+    // CT counts the stages only; the exports and pictures are timed apart.
+    let started = std::time::Instant::now();
     let written = outputs::write_all(report.out, mesh, options, settings, &result, report.bulk)?;
+    let export_s = started.elapsed().as_secs_f64();
     if report.json {
-        println!("{}", summary::json(&result, &written));
+        println!("{}", summary::json(&result, &written, export_s));
     } else {
         summary::print_table(&result, report.compare);
-        summary::print_files(&written);
+        summary::print_files(&written, export_s);
     }
     Ok(Verdict::of(&result))
 }

@@ -149,8 +149,9 @@ fn checks(r: &PipelineResult) -> Vec<String> {
     lines
 }
 
-pub fn print_files(written: &[(String, Vec<PathBuf>)]) {
-    println!("Files:");
+/// The files written, and the time that took (exports and pictures, outside CT).
+pub fn print_files(written: &[(String, Vec<PathBuf>)], export_s: f64) {
+    println!("Files (written in {export_s:.3} s, not part of CT):");
     for (what, paths) in written {
         let names: Vec<String> = paths.iter().map(|p| p.display().to_string()).collect();
         let shown = if names.len() > 4 {
@@ -163,7 +164,7 @@ pub fn print_files(written: &[(String, Vec<PathBuf>)]) {
 }
 
 /// The `--json` summary of a run.
-pub fn json(r: &PipelineResult, written: &[(String, Vec<PathBuf>)]) -> serde_json::Value {
+pub fn json(r: &PipelineResult, written: &[(String, Vec<PathBuf>)], export_s: f64) -> serde_json::Value {
     let f = &r.figures;
     let files: Vec<String> = written
         .iter()
@@ -177,6 +178,7 @@ pub fn json(r: &PipelineResult, written: &[(String, Vec<PathBuf>)]) -> serde_jso
         "time_unit_s": f.time_unit_s,
         "mean_strut_mm": f.mean_strut_mm,
         "ct_s": f.ct_s,
+        "export_s": export_s,
         "violations": r.path.report.violations,
         "printable": r.path.report.violations.is_empty(),
         "robot": r.robot.as_ref().map(|s| serde_json::json!({

@@ -12,7 +12,8 @@ use faer::linalg::triangular_solve::{solve_lower_triangular_in_place, solve_uppe
 use faer::perm::PermRef;
 use faer::sparse::linalg::cholesky::supernodal::{SupernodalLltRef, SymbolicSupernodalCholesky};
 use faer::sparse::linalg::cholesky::{
-    factorize_symbolic_cholesky, LltRef, SymbolicCholesky, SymbolicCholeskyRaw, SymmetricOrdering,
+    factorize_symbolic_cholesky, CholeskySymbolicParams, LltRef, SymbolicCholesky, SymbolicCholeskyRaw,
+    SymmetricOrdering,
 };
 use faer::sparse::linalg::LltError;
 use faer::sparse::{FaerError, SparseColMatRef, SymbolicSparseColMatRef};
@@ -23,6 +24,12 @@ use std::sync::Arc;
 const PARALLEL_MIN_VALUES: usize = 400_000;
 /// The split stops refining once the larger half holds at most this share of the subtree work.
 const BALANCE: f64 = 0.55;
+/// Supernode amalgamation (faer's `relax`: two adjacent supernodes of at most `n` columns merge
+/// while the explicit zeros the merge stores stay below the share): tighter than faer's default
+/// `(4, 1), (16, 0.8), (48, 0.1), (any, 0.05)`, which stored 9% zeros on the 1.17M-vertex tube
+/// (`examples/ordering_fill.rs`: 100.9M factor values against 92.5M, numeric factorisation
+/// 2.60 s against 2.64 s; 22.2M against 20.0M at 300k, 0.475 s against 0.467 s).
+pub const SUPERNODE_RELAX: &[(usize, f64)] = &[(4, 1.0), (16, 0.2), (usize::MAX, 0.02)];
 /// Bound on how deep the split descends into the tree.
 const MAX_EXPANSIONS: usize = 64;
 
@@ -49,7 +56,9 @@ impl Symbolic {
             (Some(fwd), Some(inv)) => SymmetricOrdering::Custom(PermRef::new_checked(fwd, inv, fwd.len())),
             _ => SymmetricOrdering::Amd,
         };
-        let inner = factorize_symbolic_cholesky(pattern, Side::Lower, ordering, Default::default())?;
+        let mut params = CholeskySymbolicParams::default();
+        params.supernodal_params.relax = Some(SUPERNODE_RELAX);
+        let inner = factorize_symbolic_cholesky(pattern, Side::Lower, ordering, params)?;
         let split = match inner.raw() {
             SymbolicCholeskyRaw::Supernodal(s) if s.len_val() >= PARALLEL_MIN_VALUES => Split::new(s).map(Arc::new),
             _ => None,

@@ -15,6 +15,7 @@ mod ordering;
 mod solver;
 mod time_step;
 
+pub use cholesky::SUPERNODE_RELAX;
 pub use gradient::scaled_unit;
 pub use layer_field::{FieldKind, FieldOptions, LayerField, LayerSpacing};
 pub use ordering::nested_dissection;

@@ -18,8 +18,9 @@ use crate::monitor::{CancelToken, Monitor};
 use nalgebra::Point3;
 
 /// From this many vertices on the systems are ordered by geometric nested dissection instead of
-/// AMD (see `ordering.rs`: faster from 50k vertices on, 0.14 s against 0.18 s there); below it
-/// AMD's order costs little and its factor is smaller. The crossover itself was not measured.
+/// AMD (see `ordering.rs`: order, symbolic analysis and factorisation 0.093 s against 0.101 s at
+/// 50k vertices, 0.72 s against 0.91 s at 300k); below it AMD's order costs little and its factor
+/// is smaller. The crossover itself was not measured.
 const NESTED_DISSECTION_MIN: usize = 20_000;
 /// Heat below this on a vertex that is not held at 0 means the step underflowed there.
 const UNDERFLOW: f64 = 1e-280;
@@ -58,6 +59,40 @@ struct HeatSystem {
     llt: Factor,
 }
 
+/// The operators of the solve and the symbolic analysis of their pattern.
+struct Analysis {
+    intrinsic: Option<IntrinsicTriangulation>,
+    ops: Operators,
+    pattern: Pattern,
+    symbolic: Symbolic,
+}
+
+impl Analysis {
+    fn new(mesh: &Mesh, options: &HeatOptions, monitor: &Monitor) -> Result<Analysis> {
+        let n = mesh.n_vertices();
+        let intrinsic = match options.intrinsic_delaunay {
+            true => Some(IntrinsicTriangulation::delaunay(mesh)?),
+            false => None,
+        };
+        let ops = match &intrinsic {
+            Some(tri) => tri.operators(n)?,
+            None => Operators::new(mesh)?,
+        };
+        monitor.checkpoint(1, 3)?;
+        let pattern = Pattern::new(n, &ops.edges);
+        let order = (n >= NESTED_DISSECTION_MIN).then(|| nested_dissection(mesh.positions(), &ops.edges));
+        let symbolic = Symbolic::new(pattern.symbolic.as_ref(), order.as_deref())
+            .map_err(|e| Error::SolverFailed(format!("symbolic Cholesky analysis failed: {e:?}")))?;
+        monitor.checkpoint(2, 3)?;
+        Ok(Analysis {
+            intrinsic,
+            ops,
+            pattern,
+            symbolic,
+        })
+    }
+}
+
 impl HeatSolver {
     /// Builds the operators, chooses the time step and factorises the heat and Poisson systems.
     pub fn new(mesh: &Mesh, options: &HeatOptions) -> Result<HeatSolver> {
@@ -70,16 +105,20 @@ impl HeatSolver {
         options.validate()?;
         let n = mesh.n_vertices();
         let edges = mesh.topology().edges().to_vec();
-        let lengths = edge_lengths(mesh);
-        let intrinsic = match options.intrinsic_delaunay {
-            true => Some(IntrinsicTriangulation::delaunay(mesh)?),
-            false => None,
-        };
-        let ops = match &intrinsic {
-            Some(tri) => tri.operators(n)?,
-            None => Operators::new(mesh)?,
-        };
-        monitor.checkpoint(1, 3)?;
+        // The time step (two shortest-path sweeps over the edges) needs neither the operators nor
+        // the ordering: a second thread computes it meanwhile.
+        let (t, analysis) = std::thread::scope(|s| {
+            let t = s.spawn(|| time_step(mesh, options.time_step_factor, &edge_lengths(mesh)));
+            let analysis = Analysis::new(mesh, options, monitor);
+            (t.join(), analysis)
+        });
+        let t = t.map_err(|_| Error::SolverFailed("the time-step thread panicked".into()))?;
+        let Analysis {
+            intrinsic,
+            ops,
+            pattern,
+            symbolic,
+        } = analysis?;
         let mut referenced = vec![false; n];
         for &v in mesh.triangles().iter().flatten() {
             referenced[v as usize] = true;
@@ -90,12 +129,6 @@ impl HeatSolver {
                 on_boundary[v as usize] = true;
             }
         }
-        let t = time_step(mesh, options.time_step_factor, &lengths);
-        let pattern = Pattern::new(n, &ops.edges);
-        let order = (n >= NESTED_DISSECTION_MIN).then(|| nested_dissection(mesh.positions(), &ops.edges));
-        let symbolic = Symbolic::new(pattern.symbolic.as_ref(), order.as_deref())
-            .map_err(|e| Error::SolverFailed(format!("symbolic Cholesky analysis failed: {e:?}")))?;
-        monitor.checkpoint(2, 3)?;
         let unreferenced: Vec<bool> = referenced.iter().map(|r| !r).collect();
 
         let heat_values = |dirichlet: bool| {
@@ -143,6 +176,8 @@ impl HeatSolver {
         });
         Ok(HeatSolver {
             positions: mesh.positions().to_vec(),
+            // After the factorisations, whose scratch is freed by now: the frames are as large
+            // (216 MB at 1.17M vertices) and would add to the peak.
             frames: FaceFrames::new(mesh.positions(), mesh.triangles()),
             intrinsic_frames: intrinsic
                 .as_ref()

@@ -48,15 +48,7 @@ impl Topology {
     /// Builds and checks the topology. `face_of` maps a triangle to its input face for messages.
     pub(crate) fn build(positions: &[Point3<f64>], triangles: &[[u32; 3]], face_of: &[u32]) -> Result<Self> {
         let n = positions.len();
-        // Half-edges keyed by their undirected edge; sorting groups the two sides of each edge.
-        let mut half: Vec<(u32, u32, u32, u8)> = Vec::with_capacity(triangles.len() * 3);
-        for (t, tri) in triangles.iter().enumerate() {
-            for i in 0..3 {
-                let (a, b) = (tri[i], tri[(i + 1) % 3]);
-                half.push((a.min(b), a.max(b), t as u32, i as u8));
-            }
-        }
-        half.sort_unstable();
+        let half = half_edges_by_edge(n, triangles);
         let mut edges = Vec::with_capacity(half.len() / 2 + 1);
         let mut edge_triangles = Vec::with_capacity(half.len() / 2 + 1);
         let mut triangle_edges = vec![[0u32; 3]; triangles.len()];
@@ -112,6 +104,39 @@ impl Topology {
             n_referenced_vertices,
         })
     }
+}
+
+/// Every half-edge as `(a, b, triangle, corner)` with `a < b` its undirected edge, in increasing
+/// order: the two sides of each edge next to each other. A counting sort on `a`, then each vertex's
+/// few half-edges sorted in place (a comparison sort of all of them took 0.5 s at 1.2M vertices).
+fn half_edges_by_edge(n: usize, triangles: &[[u32; 3]]) -> Vec<(u32, u32, u32, u8)> {
+    let sides = |t: usize, tri: [u32; 3]| {
+        (0..3u8).map(move |i| {
+            let (a, b) = (tri[i as usize], tri[(i as usize + 1) % 3]);
+            (a.min(b), a.max(b), t as u32, i)
+        })
+    };
+    let mut start = vec![0usize; n + 1];
+    for (t, tri) in triangles.iter().enumerate() {
+        for (a, ..) in sides(t, *tri) {
+            start[a as usize + 1] += 1;
+        }
+    }
+    for v in 0..n {
+        start[v + 1] += start[v];
+    }
+    let mut next = start.clone();
+    let mut half = vec![(0u32, 0u32, 0u32, 0u8); 3 * triangles.len()];
+    for (t, tri) in triangles.iter().enumerate() {
+        for h in sides(t, *tri) {
+            half[next[h.0 as usize]] = h;
+            next[h.0 as usize] += 1;
+        }
+    }
+    for v in 0..n {
+        half[start[v]..start[v + 1]].sort_unstable();
+    }
+    half
 }
 
 pub(crate) fn referenced_vertices(n: usize, triangles: &[[u32; 3]]) -> Vec<bool> {

@@ -61,19 +61,26 @@ pub fn read_obj(path: impl AsRef<Path>) -> Result<PolygonSoup> {
 /// line, and any line the fast path cannot read, goes through the full statement parser, which
 /// gives the error messages.
 pub fn parse_obj(data: &[u8], path: &str) -> Result<PolygonSoup> {
-    // About 40 bytes per vertex line and 2 faces per vertex in a triangle mesh.
-    let vertices = data.len() / 120;
-    let mut soup = Soup {
-        positions: Vec::with_capacity(vertices),
-        indices: Vec::with_capacity(6 * vertices),
-        sizes: Vec::with_capacity(2 * vertices),
-        face_at: Vec::with_capacity(2 * vertices),
-    };
-    for (k, line) in data.split(|&b| b == b'\n').enumerate() {
-        if !soup.fast_line(line, k + 1) {
-            soup.statement(line, Location::Line(k + 1), path)?;
+    let soup = match halves(data) {
+        Some((head, tail)) => {
+            // The second half on a second thread, fast lines only: what it cannot read alone (a
+            // relative index, an error to number) is read again after the first half.
+            let (first, second) = std::thread::scope(|s| {
+                let second = s.spawn(|| Soup::fast_only(tail));
+                (Soup::read(head, 0, path), second.join())
+            });
+            let (mut soup, lines) = first?;
+            let head_lines = lines - 1;
+            match second {
+                Ok(Some(second)) => {
+                    soup.append(second, head_lines);
+                    soup
+                }
+                _ => soup.read_more(tail, head_lines, path)?,
+            }
         }
-    }
+        None => Soup::read(data, 0, path)?.0,
+    };
     check_face_indices(
         path,
         soup.positions.len(),
@@ -85,6 +92,20 @@ pub fn parse_obj(data: &[u8], path: &str) -> Result<PolygonSoup> {
     Ok((soup.positions, soup.indices, soup.sizes))
 }
 
+/// Below this size one thread parses the whole file (a second one would not pay for itself).
+const PARALLEL_MIN_BYTES: usize = 4 << 20;
+
+/// The text split after the line break nearest its middle, each half whole lines; None for small
+/// files and files without a break there.
+fn halves(data: &[u8]) -> Option<(&[u8], &[u8])> {
+    if data.len() < PARALLEL_MIN_BYTES {
+        return None;
+    }
+    let middle = data.len() / 2;
+    let cut = middle + data[middle..].iter().position(|&b| b == b'\n')? + 1;
+    Some(data.split_at(cut))
+}
+
 /// What the OBJ statements read so far.
 struct Soup {
     positions: Vec<Point3<f64>>,
@@ -94,6 +115,66 @@ struct Soup {
 }
 
 impl Soup {
+    fn with_capacity(bytes: usize) -> Soup {
+        // About 40 bytes per vertex line and 2 faces per vertex in a triangle mesh.
+        let vertices = bytes / 120;
+        Soup {
+            positions: Vec::with_capacity(vertices),
+            indices: Vec::with_capacity(6 * vertices),
+            sizes: Vec::with_capacity(2 * vertices),
+            face_at: Vec::with_capacity(2 * vertices),
+        }
+    }
+
+    /// The statements of `data`, its first line numbered `first_line + 1`, and the number of
+    /// pieces between line breaks (the lines, plus one when it ends with a break).
+    fn read(data: &[u8], first_line: usize, path: &str) -> Result<(Soup, usize)> {
+        let mut soup = Soup::with_capacity(data.len());
+        let pieces = soup.read_lines(data, first_line, path)?;
+        Ok((soup, pieces))
+    }
+
+    /// [`Soup::read`] continued: `data` follows what was read, from line `first_line + 1` on.
+    fn read_more(mut self, data: &[u8], first_line: usize, path: &str) -> Result<Soup> {
+        self.read_lines(data, first_line, path)?;
+        Ok(self)
+    }
+
+    fn read_lines(&mut self, data: &[u8], first_line: usize, path: &str) -> Result<usize> {
+        let mut pieces = 0;
+        for (k, line) in data.split(|&b| b == b'\n').enumerate() {
+            let line_no = first_line + k + 1;
+            if !self.fast_line(line, line_no) {
+                self.statement(line, Location::Line(line_no), path)?;
+            }
+            pieces = k + 1;
+        }
+        Ok(pieces)
+    }
+
+    /// The statements of `data` when every line is a fast one or carries nothing (faces numbered
+    /// by their line in `data`); None at the first line that needs what came before it.
+    fn fast_only(data: &[u8]) -> Option<Soup> {
+        let mut soup = Soup::with_capacity(data.len());
+        for (k, line) in data.split(|&b| b == b'\n').enumerate() {
+            if !soup.fast_line(line, k + 1) && !carries_nothing(line) {
+                return None;
+            }
+        }
+        Some(soup)
+    }
+
+    /// Appends `later`, read from the text after this one's `lines` lines.
+    fn append(&mut self, later: Soup, lines: usize) {
+        self.positions.extend(later.positions);
+        self.indices.extend(later.indices);
+        self.sizes.extend(later.sizes);
+        self.face_at.extend(later.face_at.into_iter().map(|at| match at {
+            Location::Line(l) => Location::Line(l + lines),
+            other => other,
+        }));
+    }
+
     /// Reads a plain `v x y z ...` or `f i j k ...` line; false (with nothing read) for any other
     /// line or anything unusual in it, which [`Soup::statement`] then reads or reports.
     fn fast_line(&mut self, line: &[u8], line_no: usize) -> bool {
@@ -175,11 +256,18 @@ impl Soup {
                 self.sizes.push(size as u32);
                 self.face_at.push(at);
             }
-            _ if key.starts_with(b"#") || IGNORED.contains(&key) => {}
+            _ if carries_nothing(line) => {}
             _ => return Err(parse_error(path, at, format!("unknown statement '{}'", shown(key)))),
         }
         Ok(())
     }
+}
+
+/// Whether a line is blank, a comment or a statement appg ignores.
+fn carries_nothing(line: &[u8]) -> bool {
+    words(line)
+        .next()
+        .is_none_or(|key| key.starts_with(b"#") || IGNORED.contains(&key))
 }
 
 /// The 0-based vertex of a face token `v` or `v/...` with a positive index of at most 9 digits and
@@ -295,5 +383,54 @@ mod tests {
     fn faces_may_come_before_their_vertices() {
         let (_, i, _) = parse("f 1 2 3\nv 0 0 0\nv 1 0 0\nv 0 1 0\n").unwrap();
         assert_eq!(i, vec![0, 1, 2]);
+    }
+
+    /// A strip of `columns` x 2 vertices and its triangles as OBJ text past the two-thread
+    /// threshold, with the lines the second half is to hold from `tail` on (after the
+    /// vertices, so the faces there may use relative indices).
+    fn large_strip(columns: usize, tail: &str) -> (String, usize) {
+        let mut text = String::new();
+        for i in 0..columns {
+            text += &format!("v {i}.25 0.5 1.125\nv {i}.25 1.5 1.125\n");
+        }
+        let faces_from = columns - 1;
+        for i in 0..faces_from {
+            let (a, b) = (2 * i + 1, 2 * i + 3);
+            text += &format!("f {a} {b} {}\nf {a} {} {}\n", b + 1, b + 1, a + 1);
+        }
+        assert!(text.len() > PARALLEL_MIN_BYTES, "{} bytes", text.len());
+        text += tail;
+        (text, faces_from)
+    }
+
+    #[test]
+    fn a_large_file_reads_in_two_halves_as_in_one() {
+        let (text, faces) = large_strip(150_000, "# end\n");
+        let (p, i, s) = parse(&text).unwrap();
+        assert_eq!(p.len(), 300_000);
+        assert_eq!(p[299_999], Point3::new(149_999.25, 1.5, 1.125));
+        assert_eq!(s, vec![3; 2 * faces]);
+        let expected: Vec<u32> = (0..faces as u32)
+            .flat_map(|k| [2 * k, 2 * k + 2, 2 * k + 3, 2 * k, 2 * k + 3, 2 * k + 1])
+            .collect();
+        assert_eq!(i, expected);
+    }
+
+    #[test]
+    fn the_second_half_reads_relative_indices_and_numbers_its_errors_by_file_line() {
+        // Relative indices need the vertex count of the first half: read again after it.
+        let (text, _) = large_strip(150_000, "f -1 -2 -3\n");
+        let (p, i, _) = parse(&text).unwrap();
+        let n = p.len() as u32;
+        assert_eq!(i[i.len() - 3..], [n - 1, n - 2, n - 3]);
+        let (text, faces) = large_strip(150_000, "f 1 2 x\n");
+        let line = 300_000 + 2 * faces + 1;
+        let (at, message) = location(parse(&text).unwrap_err());
+        assert_eq!(at, format!("line {line}"), "{message}");
+        // A face past the last vertex, found by the check after both halves, by its own line.
+        let (text, faces) = large_strip(150_000, "f 1 2 300001\n");
+        let (at, message) = location(parse(&text).unwrap_err());
+        assert_eq!(at, format!("line {}", 300_000 + 2 * faces + 1));
+        assert!(message.contains("vertex index 300001"), "{message}");
     }
 }
