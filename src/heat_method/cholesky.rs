@@ -15,7 +15,7 @@ use faer::sparse::linalg::cholesky::{
     factorize_symbolic_cholesky, CholeskySymbolicParams, LltRef, SymbolicCholesky, SymbolicCholeskyRaw,
     SymmetricOrdering,
 };
-use faer::sparse::linalg::LltError;
+use faer::sparse::linalg::{LltError, SupernodalThreshold};
 use faer::sparse::{FaerError, SparseColMatRef, SymbolicSparseColMatRef};
 use faer::{Accum, Conj, MatMut, Par, Side};
 use std::sync::Arc;
@@ -58,6 +58,13 @@ impl Symbolic {
         };
         let mut params = CholeskySymbolicParams::default();
         params.supernodal_params.relax = Some(SUPERNODE_RELAX);
+        // The nested-dissection order's dense separator blocks suit the supernodal kernels even on
+        // small meshes, where faer would pick its scalar simplicial factorisation: 4.4 ms against
+        // 6.8 ms per factor on the 5.4k-vertex two-branch prototype (`examples/ordering_fill.rs`;
+        // a solve 0.4 ms against 0.3 ms).
+        if order.is_some() {
+            params.supernodal_flop_ratio_threshold = SupernodalThreshold::FORCE_SUPERNODAL;
+        }
         let inner = factorize_symbolic_cholesky(pattern, Side::Lower, ordering, params)?;
         let split = match inner.raw() {
             SymbolicCholeskyRaw::Supernodal(s) if s.len_val() >= PARALLEL_MIN_VALUES => Split::new(s).map(Arc::new),

@@ -18,10 +18,11 @@ use crate::monitor::{CancelToken, Monitor};
 use nalgebra::Point3;
 
 /// From this many vertices on the systems are ordered by geometric nested dissection instead of
-/// AMD (see `ordering.rs`: order, symbolic analysis and factorisation 0.093 s against 0.101 s at
-/// 50k vertices, 0.72 s against 0.91 s at 300k); below it AMD's order costs little and its factor
-/// is smaller. The crossover itself was not measured.
-const NESTED_DISSECTION_MIN: usize = 20_000;
+/// AMD, and factorised supernodally (see `cholesky.rs`). `examples/ordering_fill.rs`: order and
+/// symbolic analysis 3.5 ms against 6.0 ms, a factorisation 4.4 ms against 6.8 ms on the 5.4k-vertex
+/// two-branch prototype; 0.093 s against 0.101 s at 50k vertices, 0.72 s against 0.91 s at 300k
+/// (order, analysis and one factorisation). Below it (not measured) AMD's order costs little.
+const NESTED_DISSECTION_MIN: usize = 2_000;
 /// Heat below this on a vertex that is not held at 0 means the step underflowed there.
 const UNDERFLOW: f64 = 1e-280;
 
