@@ -15,8 +15,8 @@ use nalgebra::{Point3, Vector3};
 /// struts a node interval (15 mm) apart, so its cap is smaller than the arm's.
 pub const NOZZLE_CAP: f64 = 10.0;
 pub const ARM_CAP: f64 = 25.0;
-/// Precision of the cone distance search along a strut (mm): far below the capsule model's.
-const TOLERANCE_MM: f64 = 0.02;
+/// Precision of the nozzle's clearance to a strut (mm): far below the capsule model's.
+const TOLERANCE_MM: f64 = 1e-4;
 
 /// A capsule: segment and radius.
 pub type Capsule = (Point3<f64>, Point3<f64>, f64);
@@ -83,26 +83,79 @@ impl Tracked {
     }
 }
 
+/// A lower bound of one convex part's clearance to a strut, valid wherever the nozzle goes: it
+/// was `base` at the candidate's pose; a shift of the tip lowers it by at most `normal . shift`
+/// (the part's supporting plane, see [`super::distance::Closest::plane`]) or, without a plane, by `|shift|`
+/// (clearance is 1-Lipschitz). A turn of the axis lowers it by at most the turn's largest
+/// displacement of a nozzle point.
+#[derive(Debug, Clone, Copy)]
+struct Bound {
+    base: f64,
+    plane: Option<(f64, Vector3<f64>)>,
+    /// Where along the strut the last search found the part nearest (the next one's guess).
+    guess: Option<f64>,
+}
+
+impl Bound {
+    const NONE: Bound = Bound {
+        base: f64::INFINITY,
+        plane: None,
+        guess: None,
+    };
+
+    fn lipschitz(base: f64) -> Bound {
+        Bound {
+            base,
+            plane: None,
+            guess: None,
+        }
+    }
+
+    fn at(&self, shift: &Vector3<f64>) -> f64 {
+        let lip = self.base - shift.norm();
+        match self.plane {
+            Some((base, n)) => lip.max(base - n.dot(shift)),
+            None => lip,
+        }
+    }
+}
+
+/// A strut near the nozzle and the pose its bounds were taken at.
+#[derive(Debug, Clone, Copy)]
+struct Candidate {
+    strut: u32,
+    /// It touches a node of the motion: checked above the free tip.
+    at_node: bool,
+    tip: Point3<f64>,
+    up: Vector3<f64>,
+}
+
 /// The nozzle's clearance kept from sample to sample: the printed struts within reach of the
-/// nozzle, each with a lower bound of its clearance (its last exact value less how far the nozzle
-/// moved since, clearance being 1-Lipschitz in the motion). A sample computes exact clearances in
-/// the order of these bounds and stops when the next bound is no lower than the best found, so
-/// it usually searches one or two struts. The set is gathered [`NozzleTracker::SLACK`] further
-/// than the cap and gathered again when the nozzle has moved that far, or when the motion (and so
-/// which struts are at its nodes) changes.
+/// nozzle, each with a lower bound per convex part of the nozzle ([`Bound`]). A sample computes
+/// exact clearances in the order of these bounds and stops when the next bound is no lower than
+/// the best found, so it usually searches one or two struts: a supporting plane hardly moves when
+/// the nozzle slides past a strut. The set is gathered [`NozzleTracker::SLACK`] further than the
+/// cap and gathered again when the nozzle has moved that far, or when the motion (and so which
+/// struts are at its nodes) changes.
 #[derive(Debug, Default)]
 pub struct NozzleTracker {
-    /// (strut, at the motion's nodes, lower bound of its clearance)
-    candidates: Vec<(u32, bool, f64)>,
-    /// The candidates below the cap in the order a sample searches them (kept for its buffer).
-    order: Vec<u32>,
+    candidates: Vec<Candidate>,
+    /// `stride` bounds per candidate (unused parts: [`Bound::NONE`]).
+    bounds: Vec<Bound>,
+    stride: usize,
+    /// Each candidate's bound at this sample (infinite once searched).
+    now: Vec<f64>,
     moved: f64,
     motion: Option<u32>,
+    /// The struts printed when the set was last brought up to date.
+    done: u32,
+    /// The strut being laid and where along it the nozzle was nearest at the last sample.
+    laying: Option<(u32, f64)>,
 }
 
 impl NozzleTracker {
     /// How much further than the cap the set reaches (mm).
-    pub const SLACK: f64 = 5.0;
+    pub const SLACK: f64 = 10.0;
 
     /// The nozzle's capped clearance at this sample and the strut it is to; `moved` is how far
     /// any point of the nozzle moved since the previous sample.
@@ -118,39 +171,53 @@ impl NozzleTracker {
         motion: u32,
     ) -> (f64, Option<u32>) {
         self.moved += moved;
-        if self.motion != Some(motion) || self.moved > Self::SLACK {
+        if self.motion.is_none() || self.moved > Self::SLACK || done < self.done {
             self.gather(c, n, done, nodes, motion);
-        } else {
-            self.candidates.iter_mut().for_each(|x| x.2 -= moved);
+        } else if self.motion != Some(motion) {
+            self.retarget(c, n, done, nodes, motion);
         }
-        // A searched strut's bound becomes its clearance, never below the best after it, so no
-        // strut is searched twice: the search goes once through the bounds in rising order
-        // (ties in set order) and ends at the first that is no lower than the best.
+        let turn = c.length + c.widest;
+        let Self {
+            candidates,
+            bounds,
+            stride,
+            now,
+            ..
+        } = self;
+        now.clear();
+        now.extend(candidates.iter().zip(bounds.chunks_exact(*stride)).map(|(k, b)| {
+            let shift = n.tip - k.tip;
+            let low = b.iter().map(|b| b.at(&shift)).fold(f64::INFINITY, f64::min);
+            low - turn * (n.up - k.up).norm()
+        }));
+        // Search the struts in the order of their bounds (ties: set order) until the next bound
+        // is no lower than the best found; each is searched at most once.
         let (mut best, mut hit) = (NOZZLE_CAP, None);
-        let Self { candidates, order, .. } = self;
-        order.clear();
-        order.extend((0..candidates.len() as u32).filter(|&k| candidates[k as usize].2 < best));
-        order.sort_unstable_by(|&a, &b| {
-            candidates[a as usize]
-                .2
-                .total_cmp(&candidates[b as usize].2)
-                .then(a.cmp(&b))
-        });
-        for &k in order.iter() {
-            let (i, at_node, bound) = candidates[k as usize];
-            if bound >= best {
-                break;
+        loop {
+            let mut next = None;
+            let mut low = best;
+            for (k, &b) in now.iter().enumerate() {
+                if b < low {
+                    (next, low) = (Some(k), b);
+                }
             }
-            let [a, b] = &c.segments[i as usize];
-            // Exact below `best`, else a lower bound: either way the strut's new bound.
-            let d = c.to_segment(n, a, b, at_node, best);
-            candidates[k as usize].2 = d;
+            let Some(k) = next else {
+                break;
+            };
+            now[k] = f64::INFINITY;
+            let cand = &mut candidates[k];
+            let [a, b] = &c.segments[cand.strut as usize];
+            let kept = &mut bounds[k * *stride..(k + 1) * *stride];
+            let d = c.to_segment(n, a, b, cand.at_node, best, Some(kept));
+            (cand.tip, cand.up) = (n.tip, n.up);
             if d < best {
-                (best, hit) = (d, Some(i));
+                (best, hit) = (d, Some(cand.strut));
             }
         }
         if let Some(l) = laying {
-            let d = c.to_segment(n, &l.from, &n.tip, true, best);
+            let guess = self.laying.filter(|g| g.0 == l.strut).map(|g| g.1);
+            let (d, s) = c.to_laying(n, &l.from, best, guess);
+            self.laying = Some((l.strut, s));
             if d < best {
                 (best, hit) = (d, Some(l.strut));
             }
@@ -160,19 +227,61 @@ impl NozzleTracker {
 
     fn gather(&mut self, c: &Collider, n: &Nozzle, done: u32, nodes: [u32; 2], motion: u32) {
         self.candidates.clear();
+        self.bounds.clear();
+        self.stride = c.whole.len();
         self.moved = 0.0;
-        self.motion = Some(motion);
+        (self.motion, self.done) = (Some(motion), done);
         let (p, q) = (n.tip, n.tip + n.up * c.length);
         let reach = NOZZLE_CAP + Self::SLACK;
-        let candidates = &mut self.candidates;
         c.bvh.within(&Query::capsule(&p, &q, c.widest), done, reach, |i| {
-            let [a, b] = &c.segments[i as usize];
-            let bound = segment_segment(a, b, &p, &q).0 - c.widest - c.radius;
-            if bound < reach {
-                let at_node = c.nodes[i as usize].iter().any(|x| *x != NO_NODE && nodes.contains(x));
-                candidates.push((i, at_node, bound));
-            }
+            self.consider(c, n, i, nodes, reach);
         });
+    }
+
+    /// A new motion in the same place: the set stays (no strut outside it came nearer than the
+    /// slack allows), the struts printed since join it, and those whose being at the motion's
+    /// nodes changed start afresh (another part of the nozzle is checked against them).
+    fn retarget(&mut self, c: &Collider, n: &Nozzle, done: u32, nodes: [u32; 2], motion: u32) {
+        self.motion = Some(motion);
+        let at = |i: u32| c.nodes[i as usize].iter().any(|x| *x != NO_NODE && nodes.contains(x));
+        let (p, q) = (n.tip, n.tip + n.up * c.length);
+        for (k, cand) in self.candidates.iter_mut().enumerate() {
+            let at_node = at(cand.strut);
+            if at_node != cand.at_node {
+                let [a, b] = &c.segments[cand.strut as usize];
+                let bound = segment_segment(a, b, &p, &q).0 - c.widest - c.radius;
+                *cand = Candidate {
+                    at_node,
+                    tip: n.tip,
+                    up: n.up,
+                    ..*cand
+                };
+                let kept = &mut self.bounds[k * self.stride..(k + 1) * self.stride];
+                kept.fill(Bound::NONE);
+                kept[0] = Bound::lipschitz(bound);
+            }
+        }
+        let reach = NOZZLE_CAP + Self::SLACK - self.moved;
+        for i in self.done..done {
+            self.consider(c, n, i, nodes, reach);
+        }
+        self.done = done;
+    }
+
+    /// Adds strut `i` to the set when its clearance may be below `reach`.
+    fn consider(&mut self, c: &Collider, n: &Nozzle, i: u32, nodes: [u32; 2], reach: f64) {
+        let [a, b] = &c.segments[i as usize];
+        let bound = segment_segment(a, b, &n.tip, &(n.tip + n.up * c.length)).0 - c.widest - c.radius;
+        if bound < reach {
+            self.candidates.push(Candidate {
+                strut: i,
+                at_node: c.nodes[i as usize].iter().any(|x| *x != NO_NODE && nodes.contains(x)),
+                tip: n.tip,
+                up: n.up,
+            });
+            self.bounds.push(Bound::lipschitz(bound));
+            self.bounds.extend(std::iter::repeat_n(Bound::NONE, self.stride - 1));
+        }
     }
 }
 
@@ -241,11 +350,19 @@ impl Collider {
     /// Clearance of the nozzle to segment `a b` (the shape above the free tip when `at_node`)
     /// where it is below `best`; otherwise a lower bound of it that is >= `best` (what the
     /// tracker keeps, so a ruled-out strut stays ruled out while the nozzle moves less than
-    /// their difference).
-    fn to_segment(&self, n: &Nozzle, a: &Point3<f64>, b: &Point3<f64>, at_node: bool, best: f64) -> f64 {
+    /// their difference). With `keep`, each convex part's [`Bound`] at this pose goes there.
+    fn to_segment(
+        &self,
+        n: &Nozzle,
+        a: &Point3<f64>,
+        b: &Point3<f64>,
+        at_node: bool,
+        best: f64,
+        mut keep: Option<&mut [Bound]>,
+    ) -> f64 {
         let parts = if at_node { &self.above_tip } else { &self.whole };
         let (mut below, mut low) = (best, f64::INFINITY);
-        for solid in parts {
+        for (i, solid) in parts.iter().enumerate() {
             let placed = Placed {
                 tip: n.tip,
                 up: n.up,
@@ -253,15 +370,48 @@ impl Collider {
             };
             let (p, q) = placed.axis();
             let bound = segment_segment(a, b, &p, &q).0 - solid.max_radius() - self.radius;
-            let d = if bound < below {
-                segment_solid(a, b, &placed, TOLERANCE_MM, below + self.radius) - self.radius
+            let (d, kept) = if bound < below {
+                let guess = keep.as_deref().and_then(|k| k[i].guess);
+                let found = segment_solid(a, b, &placed, TOLERANCE_MM, below + self.radius, guess);
+                let d = found.value - self.radius;
+                let kept = Bound {
+                    base: d,
+                    plane: keep.is_some().then(|| {
+                        let (base, normal) = found.plane();
+                        (base - self.radius, normal)
+                    }),
+                    guess: Some(found.s),
+                };
+                (d, kept)
             } else {
-                bound
+                (bound, Bound::lipschitz(bound))
             };
+            if let Some(keep) = keep.as_deref_mut() {
+                keep[i] = kept;
+            }
             low = low.min(d);
             below = below.min(d);
         }
         low
+    }
+
+    /// Clearance of the nozzle above its free tip to the strut being laid (from `from` to the
+    /// tip) where it is below `best` (else a lower bound >= `best`), and where along the strut
+    /// the search ended (the next sample's guess). Single-part nozzles only; others search part
+    /// by part.
+    fn to_laying(&self, n: &Nozzle, from: &Point3<f64>, best: f64, guess: Option<f64>) -> (f64, f64) {
+        match self.above_tip.as_slice() {
+            [solid] => {
+                let placed = Placed {
+                    tip: n.tip,
+                    up: n.up,
+                    solid,
+                };
+                let found = segment_solid(from, &n.tip, &placed, TOLERANCE_MM, best + self.radius, guess);
+                (found.value - self.radius, found.s)
+            }
+            _ => (self.to_segment(n, from, &n.tip, true, best, None), 0.0),
+        }
     }
 
     /// The nozzle against what touches its node(s): the printed struts at `nodes` (the node it
@@ -269,7 +419,7 @@ impl Collider {
     pub fn nozzle_near(&self, n: &Nozzle, done: u32, laying: Option<Laying>, nodes: [u32; 2]) -> (f64, Option<u32>) {
         let (mut best, mut hit) = (NOZZLE_CAP, None);
         let mut consider = |i: u32, a: &Point3<f64>, b: &Point3<f64>| {
-            let d = self.to_segment(n, a, b, true, best);
+            let d = self.to_segment(n, a, b, true, best, None);
             if d < best {
                 (best, hit) = (d, Some(i));
             }
@@ -297,7 +447,7 @@ impl Collider {
                 return best;
             }
             let [a, b] = &self.segments[i as usize];
-            self.to_segment(n, a, b, false, best)
+            self.to_segment(n, a, b, false, best, None)
         })
     }
 

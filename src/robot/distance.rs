@@ -67,8 +67,8 @@ struct Edge {
     r: f64,
     sx: f64,
     sy: f64,
-    len2: f64,
-    len: f64,
+    inv_len2: f64,
+    inv_len: f64,
 }
 
 impl Solid {
@@ -84,8 +84,8 @@ impl Solid {
                     r: w[0][1],
                     sx,
                     sy,
-                    len2,
-                    len: len2.sqrt(),
+                    inv_len2: 1.0 / len2,
+                    inv_len: 1.0 / len2.sqrt(),
                 }
             })
             .collect();
@@ -157,113 +157,237 @@ impl Placed<'_> {
     pub fn signed_distance(&self, x: &Point3<f64>) -> f64 {
         let d = x - self.tip;
         let t = d.dot(&self.up);
-        let rho = (d - self.up * t).norm();
-        let p = &self.solid.profile;
+        self.solid.distance_2d(t, (d - self.up * t).norm()).0
+    }
+}
+
+impl Solid {
+    /// Signed distance from the point at height `t` on the axis and `rho` from it, and its
+    /// gradient in (t, rho): a unit vector (a subgradient where the distance has a kink).
+    #[inline]
+    fn distance_2d(&self, t: f64, rho: f64) -> (f64, [f64; 2]) {
+        let p = &self.profile;
         let (lo, hi) = (p[0][0], p[p.len() - 1][0]);
         // In the (t, rho) half-plane the solid is the convex polygon under the profile: inside,
-        // the largest of the edges' signed distances; outside, the nearest edge.
+        // the largest of the lines' signed distances (caps and edges); outside, the distance to
+        // the nearest point of the boundary.
         let mut inside = t >= lo && t <= hi;
-        let mut deepest = (lo - t).max(t - hi);
-        let mut nearest2 = f64::INFINITY;
-        for e in &self.solid.edges {
-            let (px, py) = (t - e.h, rho - e.r);
-            let side = (py * e.sx - px * e.sy) / e.len;
+        let mut deepest = if lo - t > t - hi {
+            (lo - t, [-1.0, 0.0])
+        } else {
+            (t - hi, [1.0, 0.0])
+        };
+        let mut nearest = (f64::INFINITY, [0.0, 0.0]);
+        for e in &self.edges {
+            let (side, ex, ey) = e.local(t, rho);
             inside &= side <= 0.0;
-            deepest = deepest.max(side);
-            let along = ((px * e.sx + py * e.sy) / e.len2).clamp(0.0, 1.0);
-            let (ex, ey) = (px - along * e.sx, py - along * e.sy);
-            nearest2 = nearest2.min(ex * ex + ey * ey);
+            if side > deepest.0 {
+                deepest = (side, [-e.sy * e.inv_len, e.sx * e.inv_len]);
+            }
+            let d2 = ex * ex + ey * ey;
+            if d2 < nearest.0 {
+                nearest = (d2, [ex, ey]);
+            }
         }
         if inside {
             return deepest;
         }
         for [h, r] in [p[0], p[p.len() - 1]] {
             let (dx, dy) = (t - h, (rho - r).max(0.0));
-            nearest2 = nearest2.min(dx * dx + dy * dy);
+            let d2 = dx * dx + dy * dy;
+            if d2 < nearest.0 {
+                nearest = (d2, [dx, dy]);
+            }
         }
-        nearest2.sqrt()
+        let d = nearest.0.sqrt();
+        let inv = 1.0 / d.max(1e-300);
+        (d, [nearest.1[0] * inv, nearest.1[1] * inv])
     }
 }
 
-/// Smallest signed distance from the segment `a b` to the solid (mm). The signed distance of a
-/// convex solid is convex along a line, so Brent's minimisation (parabolic steps, golden-section
-/// steps where they fail) finds it, to `tolerance` mm along the segment. It gives up once the
-/// distance (1-Lipschitz in space) cannot fall below `above` inside the bracket, which holds the
-/// minimum, and returns that bracket's lower bound: a value >= `above` and <= the distance.
-pub fn segment_solid(a: &Point3<f64>, b: &Point3<f64>, solid: &Placed, tolerance: f64, above: f64) -> f64 {
-    const GOLD: f64 = 0.381_966_011_250_105;
-    let d = b - a;
-    let length = d.norm().max(1e-12);
-    let f = |s: f64| solid.signed_distance(&(a + d * s));
-    let ends = f(0.0).min(f(1.0));
-    let tol = tolerance / length;
-    let (mut lo, mut hi) = (0.0f64, 1.0f64);
-    // x: best so far, w: second best, v: the one before; e: the step before last.
-    let mut x = 0.5;
-    let mut fx = f(x);
-    let (mut w, mut v, mut fw, mut fv) = (x, x, fx, fx);
-    let (mut step, mut e) = (0.0f64, 0.0f64);
-    loop {
-        let mid = 0.5 * (lo + hi);
-        // Converged: x within tol of the bracket's ends (Brent's test).
-        if (x - mid).abs() <= 2.0 * tol - 0.5 * (hi - lo) {
-            return fx.min(ends);
+impl Edge {
+    /// Of the point (t, rho): its signed distance to the edge's line (positive outside) and its
+    /// offset from the nearest point of the edge.
+    #[inline]
+    fn local(&self, t: f64, rho: f64) -> (f64, f64, f64) {
+        let (px, py) = (t - self.h, rho - self.r);
+        let side = (py * self.sx - px * self.sy) * self.inv_len;
+        let along = ((px * self.sx + py * self.sy) * self.inv_len2).clamp(0.0, 1.0);
+        (side, px - along * self.sx, py - along * self.sy)
+    }
+}
+
+/// What a search along a segment found: the smallest signed distance (within the tolerance when
+/// `exact`) or, when the search could rule the segment out, a lower bound of it; and the point of
+/// the segment nearest the solid that it met, with the signed distance and its gradient there.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Closest {
+    pub value: f64,
+    pub exact: bool,
+    /// Position of the point along the segment (0 at `a`, 1 at `b`), its signed distance, and
+    /// the distance's unit (sub)gradient there.
+    pub s: f64,
+    pub at: f64,
+    pub normal: Vector3<f64>,
+    /// `normal . (b - a)`: the derivative along the segment.
+    slope: f64,
+}
+
+impl Closest {
+    /// A lower bound of the segment's smallest signed distance to the solid that holds for
+    /// every translation of the solid: `base - normal . shift`. The signed distance of a convex
+    /// solid lies above its tangent plane at the point found, and over the segment that plane
+    /// is lowest at an end; near the minimum that end term vanishes, so the bound is tight.
+    pub fn plane(&self) -> (f64, Vector3<f64>) {
+        let end = (-self.s * self.slope).min((1.0 - self.s) * self.slope).min(0.0);
+        (self.at + end, self.normal)
+    }
+}
+
+/// A segment `a + s (b - a)` seen from a placed solid: height on the axis (linear in s) and the
+/// offset from the axis (linear in s; its length is the radius).
+struct Along {
+    t0: f64,
+    t1: f64,
+    p0: Vector3<f64>,
+    p1: Vector3<f64>,
+}
+
+impl Along {
+    fn new(a: &Point3<f64>, b: &Point3<f64>, solid: &Placed) -> Along {
+        let (da, d, up) = (a - solid.tip, b - a, &solid.up);
+        let (t0, t1) = (da.dot(up), d.dot(up));
+        Along {
+            t0,
+            t1,
+            p0: da - up * t0,
+            p1: d - up * t1,
         }
-        // Every point of the bracket is within its length of x.
-        let low = fx - (hi - lo) * length;
-        if low >= above.min(ends) {
-            return low.min(ends);
-        }
-        let mut golden = true;
-        if e.abs() > tol {
-            // Parabola through x, w, v.
-            let r = (x - w) * (fx - fv);
-            let q = (x - v) * (fx - fw);
-            let mut p = (x - v) * q - (x - w) * r;
-            let mut q = 2.0 * (q - r);
-            if q > 0.0 {
-                p = -p;
-            }
-            q = q.abs();
-            if p.abs() < (0.5 * q * e).abs() && p > q * (lo - x) && p < q * (hi - x) {
-                e = step;
-                step = p / q;
-                let u = x + step;
-                if u - lo < 2.0 * tol || hi - u < 2.0 * tol {
-                    step = if x < mid { tol } else { -tol };
-                }
-                golden = false;
-            }
-        }
-        if golden {
-            e = if x < mid { hi - x } else { lo - x };
-            step = GOLD * e;
-        }
-        let u = if step.abs() >= tol {
-            x + step
+    }
+
+    /// Signed distance at s, its derivative along s, and the radial unit vector there.
+    #[inline]
+    fn eval(&self, solid: &Solid, s: f64) -> (f64, f64, [f64; 2], Vector3<f64>) {
+        let perp = self.p0 + self.p1 * s;
+        let rho = perp.norm();
+        let (f, g) = solid.distance_2d(self.t0 + s * self.t1, rho);
+        // On the axis the radial term may be dropped: zero lies in its subgradient there.
+        let (radial, drho) = if rho > 1e-12 {
+            let u = perp / rho;
+            (u, u.dot(&self.p1))
         } else {
-            x + tol.copysign(step)
+            (Vector3::zeros(), 0.0)
         };
-        let fu = f(u);
-        if fu <= fx {
-            if u < x {
-                hi = x;
-            } else {
-                lo = x;
-            }
-            (v, fv, w, fw, x, fx) = (w, fw, x, fx, u, fu);
-        } else {
-            if u < x {
-                lo = u;
-            } else {
-                hi = u;
-            }
-            if fu <= fw || w == x {
-                (v, fv, w, fw) = (w, fw, u, fu);
-            } else if fu <= fv || v == x || v == w {
-                (v, fv) = (u, fu);
-            }
+        (f, g[0] * self.t1 + g[1] * drho, g, radial)
+    }
+}
+
+/// How far past a guess the search first looks for the other side of the minimum (mm).
+const WARM_MM: f64 = 0.5;
+
+/// A support line of the distance along the segment: at s, value f, slope df.
+#[derive(Clone, Copy)]
+struct Tangent {
+    s: f64,
+    f: f64,
+    df: f64,
+}
+
+impl Tangent {
+    fn at(&self, s: f64) -> f64 {
+        self.f + self.df * (s - self.s)
+    }
+}
+
+/// Smallest signed distance from the segment `a b` to the solid (mm), within `tolerance` mm.
+/// The signed distance of a convex solid is convex along the segment, so every evaluation's
+/// tangent line lies below it: the tangents nearest the minimum on either side bound it from
+/// below where they cross, and the next evaluation goes there (exact in two steps where the
+/// distance has a kink, as it has inside the solid). The search stops when the best value found
+/// is within `tolerance` of that bound, or, once the bound reaches `above`, returns the bound
+/// (not exact). A `guess` of where the minimum is (the last sample's, for a strut the nozzle
+/// moves past) is looked at first.
+pub fn segment_solid(
+    a: &Point3<f64>,
+    b: &Point3<f64>,
+    solid: &Placed,
+    tolerance: f64,
+    above: f64,
+    guess: Option<f64>,
+) -> Closest {
+    const MAX_STEPS: usize = 64;
+    let along = Along::new(a, b, solid);
+    let up = solid.up;
+    // The best point: (tangent, gradient in (t, rho), radial unit vector).
+    let mut best: Option<(Tangent, [f64; 2], Vector3<f64>)> = None;
+    // Tangents falling (left of the minimum) and rising (right of it), nearest the minimum.
+    let (mut left, mut right): (Option<Tangent>, Option<Tangent>) = (None, None);
+    // From a guess, steps of WARM_MM (doubling) find the other side of the minimum; from the
+    // middle, the far end does.
+    let mut s = guess.unwrap_or(0.5).clamp(0.0, 1.0);
+    let mut reach = match guess {
+        Some(_) => WARM_MM / (b - a).norm().max(1e-12),
+        None => 0.5,
+    };
+    for _ in 0..MAX_STEPS {
+        let (f, df, g, radial) = along.eval(solid.solid, s);
+        // A NaN slope (from NaN input) ends the search below: it counts as both sides.
+        let df = if df.is_nan() { 0.0 } else { df };
+        let t = Tangent { s, f, df };
+        if best.is_none_or(|b| f < b.0.f) {
+            best = Some((t, g, radial));
         }
+        if df <= 0.0 && left.is_none_or(|l| s >= l.s) {
+            left = Some(t);
+        }
+        if df >= 0.0 && right.is_none_or(|r| s <= r.s) {
+            right = Some(t);
+        }
+        // The lowest the distance can be on [0, 1], and where the next evaluation goes.
+        let (low, next) = match (left, right) {
+            (Some(l), Some(r)) => {
+                let slopes = l.df - r.df;
+                // Rounding may leave the two out of order: then the crossing is either one.
+                let x = if slopes < 0.0 {
+                    ((r.f - l.f + l.df * l.s - r.df * r.s) / slopes).max(l.s).min(r.s)
+                } else {
+                    l.s
+                };
+                (l.at(x).max(r.at(x)), x)
+            }
+            (Some(l), None) => (l.at(1.0), (l.s + reach).min(1.0)),
+            (None, Some(r)) => (r.at(0.0), (r.s - reach).max(0.0)),
+            (None, None) => (f, s),
+        };
+        let (bt, bg, bradial) = best.expect("evaluated");
+        let closest = |value: f64, exact: bool| {
+            let normal = up * bg[0] + bradial * bg[1];
+            Closest {
+                value,
+                exact,
+                s: bt.s,
+                at: bt.f,
+                normal,
+                slope: bt.df,
+            }
+        };
+        if bt.f - low <= tolerance || next == s {
+            return closest(bt.f, true);
+        }
+        if low >= above {
+            return closest(low, false);
+        }
+        reach *= 2.0;
+        s = next;
+    }
+    let (bt, bg, bradial) = best.expect("evaluated");
+    Closest {
+        value: bt.f,
+        exact: true,
+        s: bt.s,
+        at: bt.f,
+        normal: up * bg[0] + bradial * bg[1],
+        slope: bt.df,
     }
 }
 
@@ -367,11 +491,27 @@ mod tests {
         assert!((cone.signed_distance(&p(0.0, 0.0, 3.0)) + 3.0 / 2f64.sqrt()).abs() < 1e-12);
         // A horizontal segment at height 5 passing the axis at distance 8 clears the cone's
         // radius 5 there by (8 - 5) / sqrt(2); one through the axis is 5/sqrt(2) deep.
-        let d = segment_solid(&p(-20.0, 8.0, 5.0), &p(20.0, 8.0, 5.0), &cone, 1e-6, f64::INFINITY);
+        let d = segment_solid(
+            &p(-20.0, 8.0, 5.0),
+            &p(20.0, 8.0, 5.0),
+            &cone,
+            1e-6,
+            f64::INFINITY,
+            None,
+        )
+        .value;
         assert!((d - 3.0 / 2f64.sqrt()).abs() < 1e-6, "{d}");
-        let d = segment_solid(&p(-20.0, 0.0, 5.0), &p(20.0, 0.0, 5.0), &cone, 1e-6, f64::INFINITY);
+        let d = segment_solid(
+            &p(-20.0, 0.0, 5.0),
+            &p(20.0, 0.0, 5.0),
+            &cone,
+            1e-6,
+            f64::INFINITY,
+            None,
+        )
+        .value;
         assert!((d + 5.0 / 2f64.sqrt()).abs() < 1e-6, "{d}");
-        assert!(segment_solid(&p(-20.0, 30.0, 5.0), &p(20.0, 30.0, 5.0), &cone, 1e-6, 1.0) >= 1.0);
+        assert!(segment_solid(&p(-20.0, 30.0, 5.0), &p(20.0, 30.0, 5.0), &cone, 1e-6, 1.0, None).value >= 1.0);
         let g = box_gap(
             &[p(0.0, 0.0, 0.0), p(1.0, 1.0, 1.0)],
             &[p(4.0, 5.0, 0.5), p(6.0, 6.0, 2.0)],
@@ -392,17 +532,43 @@ mod tests {
         for _ in 0..300 {
             let mut q = || p(rng.range(-40.0, 40.0), rng.range(-40.0, 40.0), rng.range(-20.0, 110.0));
             let (a, b) = (q(), q());
-            let got = segment_solid(&a, &b, &placed, 1e-3, f64::INFINITY);
+            let got = segment_solid(&a, &b, &placed, 1e-3, f64::INFINITY, None).value;
             let brute = (0..=20_000)
                 .map(|i| placed.signed_distance(&(a + (b - a) * (i as f64 / 20_000.0))))
                 .fold(f64::INFINITY, f64::min);
             assert!(got >= brute - 1e-3 && got - brute < 1e-2, "{got} vs {brute}");
+            // From any guess the same minimum.
+            let guess = rng.range(0.0, 1.0);
+            let warm = segment_solid(&a, &b, &placed, 1e-3, f64::INFINITY, Some(guess));
+            assert!(
+                warm.exact && (warm.value - got).abs() < 2e-3,
+                "from {guess}: {warm:?} vs {got}"
+            );
             // A bar above the minimum still gets the exact value; below it, a bound between the
             // bar and the minimum.
-            let beaten = segment_solid(&a, &b, &placed, 1e-3, brute + 0.5);
+            let beaten = segment_solid(&a, &b, &placed, 1e-3, brute + 0.5, None).value;
             assert!((beaten - brute).abs() < 1e-2, "{beaten} vs {brute}");
-            let bound = segment_solid(&a, &b, &placed, 1e-3, brute - 5.0);
-            assert!(bound >= brute - 5.0 && bound <= brute + 1e-2, "{bound} vs {brute}");
+            let bound = segment_solid(&a, &b, &placed, 1e-3, brute - 5.0, None);
+            assert!(
+                bound.value >= brute - 5.0 && bound.value <= brute + 1e-2,
+                "{bound:?} vs {brute}"
+            );
+            // The supporting plane of either result bounds the distance wherever the solid moves.
+            for found in [warm, bound] {
+                let (base, normal) = found.plane();
+                for _ in 0..5 {
+                    let shift = Vector3::new(rng.range(-8.0, 8.0), rng.range(-8.0, 8.0), rng.range(-8.0, 8.0));
+                    let moved = Placed {
+                        tip: placed.tip + shift,
+                        ..placed
+                    };
+                    let exact = segment_solid(&a, &b, &moved, 1e-6, f64::INFINITY, None).value;
+                    assert!(
+                        exact >= base - normal.dot(&shift) - 1e-9,
+                        "{exact} vs plane {base}, {normal}"
+                    );
+                }
+            }
         }
     }
 

@@ -30,17 +30,12 @@ impl Limits {
         (0..6).all(|j| self.margin(j, q[j]) >= 0.0)
     }
 
-    /// The turn of angle `a` with the most limit margin for joint j (the value itself when no
-    /// turn is inside the limits).
+    /// The turn of angle `a` (within two turns) with the most limit margin for joint j, inside
+    /// the limits or not: the margin is the half range less the distance from the range's
+    /// centre, so it is the turn nearest that centre.
     pub fn best_turn(&self, j: usize, a: f64) -> f64 {
-        let mut best = a;
-        for k in -2..=2 {
-            let v = a + f64::from(k) * TAU;
-            if self.margin(j, v) > self.margin(j, best) {
-                best = v;
-            }
-        }
-        best
+        let centre = 0.5 * (self.lo[j] + self.hi[j]);
+        a + ((centre - a) / TAU).round().clamp(-2.0, 2.0) * TAU
     }
 
     /// `q` with every joint on its best turn: where a motion starts without a previous pose.
@@ -81,6 +76,21 @@ mod tests {
 
     fn deg(q: [f64; 6]) -> Joints {
         q.map(f64::to_radians)
+    }
+
+    #[test]
+    fn the_best_turn_has_the_most_margin_of_the_five_nearest() {
+        let limits = Limits::from_deg(&Arm::kr6_r900_sixx().limits_deg);
+        let mut rng = crate::prototype::SplitMix64::new(7);
+        for _ in 0..2000 {
+            let (j, a) = ((rng.range(0.0, 6.0) as usize).min(5), rng.range(-7.0, 7.0));
+            let brute = (-2..=2)
+                .map(|k| limits.margin(j, a + f64::from(k) * TAU))
+                .fold(f64::NEG_INFINITY, f64::max);
+            let got = limits.best_turn(j, a);
+            assert!((limits.margin(j, got) - brute).abs() < 1e-12, "A{} at {a}", j + 1);
+            assert!((wrap(got) - wrap(a)).abs() < 1e-9, "a turn of {a}");
+        }
     }
 
     #[test]
