@@ -7,7 +7,7 @@
 
 use super::joints::continued;
 use super::model::{Model, PoseMargins};
-use super::opw::{Configuration, Joints};
+use super::opw::{wrap, Configuration, Joints};
 use super::Margins;
 use crate::error::Result;
 use crate::monitor::Monitor;
@@ -75,6 +75,20 @@ struct Layer {
     prev: Option<usize>,
 }
 
+impl Layer {
+    /// `n` states, none usable yet.
+    fn new(n: usize) -> Layer {
+        Layer {
+            usable: vec![false; n],
+            acc: vec![f64::INFINITY; n],
+            abs: vec![[0.0; 6]; n],
+            pred: vec![u32::MAX; n],
+            score: vec![f64::NEG_INFINITY; n],
+            prev: None,
+        }
+    }
+}
+
 /// Per state of the visit at hand: IK joints (each in (-pi, pi]) and wrist centre. Only the
 /// current visit needs them, so one buffer serves every visit (the layers of a long path would
 /// otherwise hold hundreds of MB).
@@ -84,22 +98,139 @@ struct Poses {
     wrist: Vec<Point3<f64>>,
 }
 
-/// Chooses every visit's state. `candidates[v]` lists the axes visit v may use (index 0 its
-/// own); `run_start[v]` marks visits reached by a travel (and the first).
-pub fn choose(
-    model: &Model,
-    visits: &[Visit],
-    candidates: &[Vec<Candidate>],
-    run_start: &[bool],
-    programme: &Programme,
-    margins: &Margins,
+/// What the programme works on: the path, each visit's candidate axes (index 0 its own) and
+/// which visits a travel reaches (`run_start`, the first too).
+pub struct Problem<'a> {
+    pub model: &'a Model,
+    pub visits: &'a [Visit],
+    pub candidates: &'a [Vec<Candidate>],
+    pub run_start: &'a [bool],
+    pub programme: &'a Programme,
+    pub margins: &'a Margins,
+}
+
+/// Chooses every visit's state.
+pub fn choose(problem: &Problem, monitor: &Monitor) -> Result<Vec<Choice>> {
+    let k = problem.programme.bins.max(1);
+    let n = problem.visits.len();
+    let (layers, last) = forward(problem, 0..n, None, monitor)?;
+    let end = last.map(|v| best_state(&layers[v]));
+    Ok(backtrack(&layers, 0, last.zip(end), k))
+}
+
+/// Chooses again inside `windows` (inclusive visit ranges) only, keeping `first`'s states
+/// elsewhere: each window runs from `first`'s state just before it to one that continues into
+/// `first`'s state just after it. The candidates outside the windows must be those `first` was
+/// chosen from; where a window's end cannot be joined, the whole path is chosen afresh.
+pub fn rechoose(
+    problem: &Problem,
+    first: &[Choice],
+    windows: &[(usize, usize)],
     monitor: &Monitor,
 ) -> Result<Vec<Choice>> {
+    let k = problem.programme.bins.max(1);
+    let n = problem.visits.len();
+    let mut out = first.to_vec();
+    for &(lo, hi) in windows {
+        let before = lo
+            .checked_sub(1)
+            .and_then(|p| pinned(&first[p], k).map(|s| (p, s, first[p].joints)));
+        let offset = before.map_or(lo, |b| b.0);
+        let (layers, last) = forward(problem, lo..hi + 1, before, monitor)?;
+        let Some(last) = last else {
+            continue;
+        };
+        let end = match (hi + 1 < n).then(|| &first[hi + 1]) {
+            Some(next) if next.config.is_some() => join(problem, &layers[last - offset], last, hi + 1, next, k),
+            _ => Some(best_state(&layers[last - offset])),
+        };
+        let Some(end) = end else {
+            return choose(problem, monitor);
+        };
+        let chosen = backtrack(&layers, offset, Some((last, end)), k);
+        out[lo..=hi].copy_from_slice(&chosen[lo - offset..=hi - offset]);
+    }
+    Ok(out)
+}
+
+/// The state index of a choice (None where it has no configuration).
+fn pinned(choice: &Choice, k: usize) -> Option<usize> {
+    let c = choice.config?.index();
+    let r = ((choice.phi / TAU * k as f64).round() as usize) % k;
+    Some((choice.candidate * k + r) * 8 + c)
+}
+
+fn best_state(layer: &Layer) -> usize {
+    (0..layer.acc.len())
+        .filter(|&s| layer.usable[s])
+        .min_by(|&a, &b| layer.acc[a].total_cmp(&layer.acc[b]))
+        .unwrap_or(0)
+}
+
+/// The state of `layer` (visit p) with the least cost into `next` (visit q, on its own axis)
+/// whose motion reaches `next`'s joints on their turns; None when no state does.
+fn join(problem: &Problem, layer: &Layer, p: usize, q: usize, next: &Choice, k: usize) -> Option<usize> {
+    let (model, programme) = (problem.model, problem.programme);
+    let c_next = next.config?.index();
+    let r_next = pinned(next, k)? / 8 % k;
+    let base = next.joints.map(wrap);
+    let fresh = problem.run_start[p + 1..=q].iter().any(|&s| s);
+    let dt = step_time(&problem.visits[p], &problem.visits[q]);
+    let w = programme.window.min(k / 2);
+    let mut best: Option<(f64, usize)> = None;
+    for s in (0..layer.usable.len()).filter(|&s| layer.usable[s] && layer.acc[s].is_finite()) {
+        let (j, r, c) = split_state(s, k);
+        let tilt = problem.candidates[p][j].tilt_deg;
+        let cost = if fresh {
+            let change = if c == c_next { 0.0 } else { CONFIG_CHANGE };
+            change + 1e-3 * motion_cost(model, &layer.abs[s], &next.joints, dt, 1.0)
+        } else {
+            let turn = (r as isize - r_next as isize).rem_euclid(k as isize) as usize;
+            let near = turn.min(k - turn) <= w && c == c_next && tilt.abs() <= programme.max_tilt_step_deg + 1e-9;
+            let abs = continued(&base, &layer.abs[s]);
+            if !near || (0..6).any(|i| (abs[i] - next.joints[i]).abs() > 1e-9) {
+                continue;
+            }
+            motion_cost(model, &layer.abs[s], &abs, dt, problem.margins.speed_fraction)
+        };
+        let total = layer.acc[s] + cost + TILT_STEP * tilt * tilt;
+        if best.is_none_or(|b| total < b.0) {
+            best = Some((total, s));
+        }
+    }
+    best.map(|b| b.1)
+}
+
+/// The forward pass over `range`: a layer per visit from `offset` (the range's start, or the
+/// visit of `before`, a state fixed with its joints), and the last visit with a usable state.
+fn forward(
+    problem: &Problem,
+    range: std::ops::Range<usize>,
+    before: Option<(usize, usize, Joints)>,
+    monitor: &Monitor,
+) -> Result<(Vec<Layer>, Option<usize>)> {
+    let Problem {
+        model,
+        visits,
+        candidates,
+        run_start,
+        programme,
+        margins,
+    } = *problem;
     let k = programme.bins.max(1);
-    let mut layers: Vec<Layer> = Vec::with_capacity(visits.len());
+    let offset = before.map_or(range.start, |b| b.0);
+    let mut layers: Vec<Layer> = Vec::with_capacity(range.end - offset);
     let mut poses = Poses::default();
     let mut last: Option<usize> = None;
-    for (v, visit) in visits.iter().enumerate() {
+    if let Some((p, s, joints)) = before {
+        let n = candidates[p].len() * k * 8;
+        let mut layer = Layer::new(n);
+        (layer.usable[s], layer.acc[s], layer.abs[s]) = (true, 0.0, joints);
+        layers.push(layer);
+        last = Some(p);
+    }
+    for v in range {
+        let visit = &visits[v];
         if v % 256 == 0 {
             monitor.checkpoint(v, visits.len())?;
         }
@@ -120,7 +251,7 @@ pub fn choose(
         layer.prev = Some(p);
         let dt = step_time(&visits[p], visit);
         let fresh = run_start[p + 1..=v].iter().any(|&s| s);
-        let prev = &layers[p];
+        let prev = &layers[p - offset];
         for s in 0..layer.usable.len() {
             if !layer.usable[s] {
                 continue;
@@ -174,7 +305,7 @@ pub fn choose(
             for s in 0..layer.usable.len() {
                 if layer.usable[s] {
                     layer.abs[s] = model.limits.best_turns(&poses.base[s]);
-                    layer.acc[s] = prev_best(&layers[p])
+                    layer.acc[s] = prev_best(&layers[p - offset])
                         + CONFIG_CHANGE
                         + node_cost(model, &layer, &poses, s, &candidates[v], k, margins);
                     layer.pred[s] = u32::MAX;
@@ -186,7 +317,7 @@ pub fn choose(
         }
         layers.push(layer);
     }
-    Ok(backtrack(&layers, last, k))
+    Ok((layers, last))
 }
 
 fn prev_best(layer: &Layer) -> f64 {
@@ -246,14 +377,7 @@ fn states(
     poses.base.resize(n, [0.0; 6]);
     poses.wrist.clear();
     poses.wrist.resize(n, Point3::origin());
-    let mut layer = Layer {
-        usable: vec![false; n],
-        acc: vec![f64::INFINITY; n],
-        abs: vec![[0.0; 6]; n],
-        pred: vec![u32::MAX; n],
-        score: vec![f64::NEG_INFINITY; n],
-        prev: None,
-    };
+    let mut layer = Layer::new(n);
     let mut hopeful = vec![false; n];
     for (j, cand) in candidates.iter().enumerate() {
         // Per configuration, the last rotation's joints, wrist centre and margins: a nozzle on
@@ -285,7 +409,8 @@ fn states(
     layer
 }
 
-fn backtrack(layers: &[Layer], last: Option<usize>, k: usize) -> Vec<Choice> {
+/// The states on the best path into state `end.1` of visit `end.0`, per visit from `offset`.
+fn backtrack(layers: &[Layer], offset: usize, end: Option<(usize, usize)>, k: usize) -> Vec<Choice> {
     let none = Choice {
         candidate: 0,
         phi: 0.0,
@@ -294,17 +419,13 @@ fn backtrack(layers: &[Layer], last: Option<usize>, k: usize) -> Vec<Choice> {
         joints: [0.0; 6],
     };
     let mut out = vec![none; layers.len()];
-    let Some(mut v) = last else {
+    let Some((mut v, mut s)) = end else {
         return out;
     };
-    let mut s = (0..layers[v].acc.len())
-        .filter(|&s| layers[v].usable[s])
-        .min_by(|&a, &b| layers[v].acc[a].total_cmp(&layers[v].acc[b]))
-        .unwrap_or(0);
     loop {
-        let layer = &layers[v];
+        let layer = &layers[v - offset];
         let (j, r, c) = split_state(s, k);
-        out[v] = Choice {
+        out[v - offset] = Choice {
             candidate: j,
             phi: TAU * r as f64 / k as f64,
             config: Some(Configuration(c as u8)),
@@ -316,10 +437,7 @@ fn backtrack(layers: &[Layer], last: Option<usize>, k: usize) -> Vec<Choice> {
         };
         if pred == u32::MAX {
             // A fresh start after an unreachable stretch: the previous part ends at its best.
-            s = (0..layers[p].acc.len())
-                .filter(|&q| layers[p].usable[q])
-                .min_by(|&a, &b| layers[p].acc[a].total_cmp(&layers[p].acc[b]))
-                .unwrap_or(0);
+            s = best_state(&layers[p - offset]);
         } else {
             s = pred as usize;
         }

@@ -3,7 +3,8 @@
 //! start the turn with the most limit margin; limits are then checked on the absolute values, so
 //! an A6 that winds past +-350 deg is a limit violation, never wrapped away.
 
-use super::opw::{wrap, Configuration, Joints, Solutions};
+use super::opw::{wrap, Configuration, Joints, Opw, Solutions};
+use nalgebra::Isometry3;
 use std::f64::consts::TAU;
 
 /// Absolute joint limits in radians.
@@ -68,6 +69,31 @@ pub fn nearest(solutions: &Solutions, previous: &Joints, inv_speed: &[f64; 6]) -
         .min_by(|a, b| distance2(&a.1, previous, inv_speed).total_cmp(&distance2(&b.1, previous, inv_speed)))
 }
 
+/// The solution of flange pose `flange` nearest `previous`, as [`nearest`] finds it, from the IK
+/// of configuration `config` alone where that is proof enough: a solution in another
+/// configuration is a gap away from this one in A1, A3 or A4 and A6 (see
+/// [`Gaps`](super::opw::Gaps)), so at least
+/// that gap less this solution's own step in the joint away from `previous`.
+pub fn nearest_pose(
+    opw: &Opw,
+    flange: &Isometry3<f64>,
+    config: Configuration,
+    previous: &Joints,
+    inv_speed: &[f64; 6],
+) -> Option<(Configuration, Joints)> {
+    if let Some((q, gaps)) = opw.inverse_in(flange, config) {
+        let q = continued(&q, previous);
+        let apart = |gap: f64, j: usize| ((gap - (q[j] - previous[j]).abs()).max(0.0) * inv_speed[j]).powi(2);
+        let others = apart(gaps.shoulder, 0)
+            .min(apart(gaps.elbow, 2))
+            .min(apart(gaps.wrist, 3) + apart(gaps.wrist, 5));
+        if distance2(&q, previous, inv_speed) < others {
+            return Some((config, q));
+        }
+    }
+    nearest(&opw.inverse(flange), previous, inv_speed)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -124,5 +150,28 @@ mod tests {
         assert_eq!(c, opw.configuration(&next));
         assert!(q.iter().zip(&next).all(|(a, b)| (a - b).abs() < 1e-9), "{q:?}");
         assert!(Limits::from_deg(&arm.limits_deg).contains(&q));
+    }
+
+    #[test]
+    fn the_ik_of_one_configuration_finds_the_nearest_solution_or_asks_for_all() {
+        let arm = Arm::kr6_r900_sixx();
+        let opw = Opw::new(&arm);
+        let inv: [f64; 6] = arm.max_speed_deg_s.map(|v| 1.0 / v.to_radians());
+        let mut rng = crate::prototype::SplitMix64::new(17);
+        for i in 0..3000 {
+            let q: Joints =
+                std::array::from_fn(|j| rng.range(-170.0, 170.0).to_radians() * [1.0, 0.6, 0.8, 1.0, 0.9, 1.0][j]);
+            // Small steps (a sampled motion) and jumps, after which another branch may be nearer.
+            let size = [0.5, 20.0, 120.0][i % 3];
+            let prev: Joints = std::array::from_fn(|j| q[j] + rng.range(-size, size).to_radians());
+            let flange = opw.forward(&q);
+            let all = nearest(&opw.inverse(&flange), &prev, &inv);
+            let config = opw.configuration(&prev);
+            let got = nearest_pose(&opw, &flange, config, &prev, &inv);
+            assert_eq!(got.map(|g| g.0), all.map(|a| a.0), "pose {i}");
+            if let (Some(g), Some(a)) = (got, all) {
+                assert!(g.1.iter().zip(&a.1).all(|(x, y)| (x - y).abs() < 1e-12), "pose {i}");
+            }
+        }
     }
 }

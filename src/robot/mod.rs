@@ -35,7 +35,7 @@ use crate::lattice::Lattice;
 use crate::monitor::Monitor;
 use crate::path::Path;
 use collision::Collider;
-use free_rotation::{Candidate, Choice, Programme};
+use free_rotation::{Candidate, Choice, Problem, Programme};
 use model::{tcp_pose, Model};
 use nalgebra::{Isometry3, Rotation3, Unit, Vector3};
 use opw::Joints;
@@ -503,34 +503,31 @@ fn simulate_at(
         window: ROTATION_WINDOW,
         max_tilt_step_deg: tilt::STEP_DEG,
     };
-    let mut candidates = own;
-    let mut choices = free_rotation::choose(
+    let first = Problem {
         model,
         visits,
-        &candidates,
-        &run_start,
-        &programme,
-        &options.margins,
-        monitor,
-    )?;
-    if options.free_tilt {
-        if let Some(tilted) = tilt::candidates(model, path, &choices) {
-            candidates = tilted;
-            choices = free_rotation::choose(
-                model,
-                visits,
-                &candidates,
-                &run_start,
-                &programme,
-                &options.margins,
-                monitor,
-            )?;
-        }
+        candidates: &own,
+        run_start: &run_start,
+        programme: &programme,
+        margins: &options.margins,
+    };
+    let mut choices = free_rotation::choose(&first, monitor)?;
+    let tilted = options
+        .free_tilt
+        .then(|| tilt::candidates(model, path, &choices))
+        .flatten();
+    if let Some(t) = &tilted {
+        let second = Problem {
+            candidates: &t.candidates,
+            ..first
+        };
+        choices = free_rotation::rechoose(&second, &choices, &t.windows, monitor)?;
     }
+    let candidates = tilted.as_ref().map_or(&own, |t| &t.candidates);
     let poses: Vec<Isometry3<f64>> = visits
         .iter()
         .zip(&choices)
-        .zip(&candidates)
+        .zip(candidates)
         .map(|((v, c), cands)| tcp_pose(&v.position, &cands[c.candidate].axis, c.phi))
         .collect();
     let motions = travel::plan(lattice, path, &poses, options.travel_clearance);
@@ -559,7 +556,7 @@ fn simulate_at(
         visit_rotation_deg: choices.iter().map(|c| c.phi.to_degrees()).collect(),
         visit_axis: choices
             .iter()
-            .zip(&candidates)
+            .zip(candidates)
             .flat_map(|(c, cands)| {
                 let a = cands[c.candidate].axis;
                 [a.x, a.y, a.z]
@@ -567,7 +564,7 @@ fn simulate_at(
             .collect(),
         visit_tilt_deg: choices
             .iter()
-            .zip(&candidates)
+            .zip(candidates)
             .map(|(c, cands)| cands[c.candidate].tilt_deg)
             .collect(),
         visit_config: visit_sample.iter().map(|&s| samples.config[s as usize]).collect(),
@@ -726,6 +723,49 @@ mod tests {
         assert_eq!(transfers.len(), 1);
         let top = path.visits.iter().map(|v| v.position.z).fold(0.0, f64::max);
         assert!(transfers[0].from.translation.z >= top);
+    }
+
+    #[test]
+    fn choosing_again_inside_windows_keeps_the_best_path_between_its_own_states() {
+        // On the same candidates the best path's stretch between two of its states is the best
+        // path between them, so choosing again inside windows must give the first choice back.
+        let (lattice, path) = y_part();
+        let sim = run(&lattice, &path, &RobotOptions::default());
+        let model = Model::new(
+            &RobotOptions::default().arm,
+            &Tool::default().flange_to_tcp(),
+            sim.placement.base.isometry(),
+        );
+        let visits = &path.visits;
+        let n = visits.len();
+        let run_start: Vec<bool> = visits.iter().enumerate().map(|(i, v)| i == 0 || !v.extrude).collect();
+        let candidates: Vec<Vec<Candidate>> = visits
+            .iter()
+            .map(|v| {
+                vec![Candidate {
+                    axis: nalgebra::Unit::new_normalize(v.tool_axis),
+                    tilt_deg: 0.0,
+                }]
+            })
+            .collect();
+        let programme = Programme {
+            bins: ROTATION_BINS,
+            window: ROTATION_WINDOW,
+            max_tilt_step_deg: tilt::STEP_DEG,
+        };
+        let problem = Problem {
+            model: &model,
+            visits,
+            candidates: &candidates,
+            run_start: &run_start,
+            programme: &programme,
+            margins: &RobotOptions::default().margins,
+        };
+        let first = free_rotation::choose(&problem, &Monitor::none()).unwrap();
+        assert!(first.iter().all(|c| c.config.is_some()));
+        let windows = [(0, 9), (n / 3, n / 3 + 40), (n / 2, n / 2 + 3), (n - 12, n - 1)];
+        let again = free_rotation::rechoose(&problem, &first, &windows, &Monitor::none()).unwrap();
+        assert_eq!(again, first);
     }
 
     #[test]

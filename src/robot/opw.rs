@@ -70,6 +70,16 @@ impl Solutions {
     }
 }
 
+/// How far a pose's solutions in other configurations are from one of its solutions, per joint
+/// (rad, on the circle): the other shoulder side's A1, the other elbow's A3 (on the same side),
+/// and the other wrist's A4 and A6 (same side and elbow; pi, the wrist flip).
+#[derive(Debug, Clone, Copy)]
+pub struct Gaps {
+    pub shoulder: f64,
+    pub elbow: f64,
+    pub wrist: f64,
+}
+
 /// Joint points of a pose (mm, robot base frame): the segments between them carry the link
 /// capsules.
 #[derive(Debug, Clone, Copy)]
@@ -245,15 +255,36 @@ impl Opw {
 
     /// Every IK solution of the flange pose (mm).
     pub fn inverse(&self, flange: &Isometry3<f64>) -> Solutions {
+        self.solve(flange, u8::MAX).0
+    }
+
+    /// The IK solution of the flange pose in configuration `c`, if any, and how far the other
+    /// configurations' solutions are from it.
+    pub fn inverse_in(&self, flange: &Isometry3<f64>, c: Configuration) -> Option<(Joints, Gaps)> {
+        let (sol, gaps) = self.solve(flange, 1 << c.0);
+        sol.is_valid(c).then_some((sol.joints[c.index()], gaps))
+    }
+
+    /// The solutions whose configuration bits are in `wanted`, and the gaps of the last shoulder
+    /// side solved.
+    fn solve(&self, flange: &Isometry3<f64>, wanted: u8) -> (Solutions, Gaps) {
+        // The configuration indices of each back / elbow bit value (see `Configuration`).
+        const BACK: [u8; 2] = [0x55, 0xAA];
+        const ELBOW: [u8; 2] = [0x33, 0xCC];
         let mut out = Solutions {
             joints: [[0.0; 6]; 8],
             valid: 0,
+        };
+        let mut gaps = Gaps {
+            shoulder: 0.0,
+            elbow: 0.0,
+            wrist: PI,
         };
         let r = *flange.rotation.to_rotation_matrix().matrix();
         let c = self.wrist_centre(flange);
         let rr = c.x * c.x + c.y * c.y - self.b * self.b;
         if rr < 0.0 {
-            return out;
+            return (out, gaps);
         }
         let nx1 = rr.sqrt() - self.a1;
         let dz = c.z - self.c1;
@@ -266,7 +297,11 @@ impl Opw {
             (base - side, nx1, nx1.atan2(dz)),
             (base + side - PI, nx1 + 2.0 * self.a1, -(nx1 + 2.0 * self.a1).atan2(dz)),
         ];
+        gaps.shoulder = wrap(2.0 * side - PI).abs();
         for (back, &(t1, x, beta)) in sides.iter().enumerate() {
+            if wanted & BACK[back] == 0 {
+                continue;
+            }
             let s2 = x * x + dz * dz;
             let s = s2.sqrt();
             let (Some(g2), Some(g3)) = (
@@ -275,7 +310,11 @@ impl Opw {
             ) else {
                 continue;
             };
-            for elbow_down in 0..2 {
+            gaps.elbow = wrap(2.0 * g3).abs();
+            for (elbow_down, elbow_bits) in ELBOW.iter().enumerate() {
+                if wanted & BACK[back] & elbow_bits == 0 {
+                    continue;
+                }
                 let e = if elbow_down == 0 { 1.0 } else { -1.0 };
                 let t2 = beta - e * g2;
                 let t3 = e * g3 - self.psi3;
@@ -298,12 +337,14 @@ impl Opw {
                         [t1, t2, t3, t4 + PI, -t5, t6 + PI]
                     };
                     let i = back | (elbow_down << 1) | (flip << 2);
-                    out.joints[i] = std::array::from_fn(|j| wrap((t[j] + self.offsets[j]) * self.signs[j]));
-                    out.valid |= 1 << i;
+                    if wanted & (1 << i) != 0 {
+                        out.joints[i] = std::array::from_fn(|j| wrap((t[j] + self.offsets[j]) * self.signs[j]));
+                        out.valid |= 1 << i;
+                    }
                 }
             }
         }
-        out
+        (out, gaps)
     }
 
     /// The configuration joint values `q` are on.

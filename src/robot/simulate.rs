@@ -6,7 +6,7 @@
 
 use super::collision::{Capsule, Collider, Laying, Nozzle, NozzleTracker, Tracked, ARM_CAP};
 use super::issues::{At, Collector, IssueKind, Level};
-use super::joints::nearest;
+use super::joints::nearest_pose;
 use super::model::Model;
 use super::opw::{Configuration, Joints};
 use super::travel::{Motion, MotionKind};
@@ -182,8 +182,7 @@ impl<'a> Simulator<'a> {
                 rot,
             );
             let flange = self.model.flange(&tcp);
-            let sol = self.model.opw.inverse(&flange);
-            let found = match nearest(&sol, &self.q, &self.model.inv_speed) {
+            let found = match nearest_pose(&self.model.opw, &flange, self.config, &self.q, &self.model.inv_speed) {
                 Some((config, q)) => Found {
                     q,
                     config,

@@ -15,10 +15,23 @@ pub const STEP_DEG: f64 = 3.0;
 const STEPS: usize = 5;
 /// Visits on each side of a short one that may tilt, so the tilt can ramp in and out.
 const REACH: usize = STEPS + 2;
+/// Visits on each side of a tilting stretch that the second choice may change as well, so the
+/// rotations can settle back onto the first choice's (the programme's paths merge within a few
+/// visits; beyond this they are taken as merged).
+const SETTLE: usize = 24;
+
+/// The tilt candidates and where the choice must be made again.
+pub struct Tilted {
+    /// Candidate axes per visit (index 0: the path's own).
+    pub candidates: Vec<Vec<Candidate>>,
+    /// Inclusive visit ranges, apart, holding every visit with tilts and [`SETTLE`] visits on
+    /// either side.
+    pub windows: Vec<(usize, usize)>,
+}
 
 /// Candidate axes per visit with tilts around the visits whose chosen state misses a margin, or
 /// None when none does.
-pub fn candidates(model: &Model, path: &Path, choices: &[Choice]) -> Option<Vec<Vec<Candidate>>> {
+pub fn candidates(model: &Model, path: &Path, choices: &[Choice]) -> Option<Tilted> {
     let n = choices.len();
     let short: Vec<usize> = (0..n).filter(|&v| choices[v].score < 0.0).collect();
     if short.is_empty() {
@@ -50,10 +63,16 @@ pub fn candidates(model: &Model, path: &Path, choices: &[Choice]) -> Option<Vec<
             }]
         })
         .collect();
+    let mut windows: Vec<(usize, usize)> = Vec::new();
     for (lo, hi, worst) in stretches {
         let Some(about) = away_from_forearm(model, &path.visits[worst].tool_axis, &choices[worst]) else {
             continue;
         };
+        let (a, b) = (lo.saturating_sub(SETTLE), (hi + SETTLE).min(n - 1));
+        match windows.last_mut() {
+            Some(w) if a <= w.1 + 1 => w.1 = b,
+            _ => windows.push((a, b)),
+        }
         for list in &mut out[lo..=hi] {
             let own = list[0].axis;
             for k in 1..=STEPS {
@@ -67,7 +86,10 @@ pub fn candidates(model: &Model, path: &Path, choices: &[Choice]) -> Option<Vec<
             }
         }
     }
-    Some(out)
+    Some(Tilted {
+        candidates: out,
+        windows,
+    })
 }
 
 /// The rotation axis (part frame) that tilts `axis` away from the forearm at the chosen state.
