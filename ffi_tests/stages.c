@@ -335,6 +335,21 @@ int main(void) {
     for (size_t i = 0; i < n_paths; i += 4) CHECK(npaths[i] < 3 && npaths[i + 3] <= 1); /* {branch<3; layer; k}, external flag */
     for (size_t i = 0; i < n_struts2; i++) CHECK(struts[i] < n_xyz / 3);
     for (size_t i = 0; i < n_kinds; i++) CHECK(kinds[i] <= APPG_STRUT_INCLINED_ZIGZAG);
+    /* The Y's one joint: the graph's joint curve carries the first curves of the two children; no merge. */
+    uint32_t jc[8], jo[8];
+    size_t n_jc = 0, n_jo = 0;
+    OK(appg_lattice_joints(lattice, jc, 8, &n_jc, jo, 8, &n_jo, &err));
+    CHECK(n_jc == 3 && n_jo == 2 && jo[0] == 0 && jo[1] == 3 && jc[0] == joints[0]);
+    for (int i = 1; i < 3; i++) { /* a child branch's first curve */
+        int first_of_child = 0;
+        for (int b = 0; b < 3; b++) first_of_child += parents[b] != APPG_NO_PARENT && jc[i] == bc[bo[b]];
+        CHECK(first_of_child == 1);
+    }
+    CHECK(jc[1] != jc[2]);
+    EXPECT(APPG_STATUS_BUFFER_TOO_SMALL, NULL, appg_lattice_joints(lattice, jc, 2, &n_jc, jo, 8, &n_jo, &err));
+    CHECK(n_jc == 3 && n_jo == 2);
+    OK(appg_lattice_merges(lattice, jc, 8, &n_jc, jo, 8, &n_jo, &err));
+    CHECK(n_jc == 0 && n_jo == 1 && jo[0] == 0);
     appg_lattice_options sparse_lo = lo;
     sparse_lo.density = APPG_DENSITY_SPARSE;
     appg_lattice *sparse = NULL;

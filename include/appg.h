@@ -1320,6 +1320,36 @@ appg_status appg_lattice_struts(const struct appg_lattice *lattice,
                                 struct appg_error **err);
 
 /**
+ * The joints woven into the lattice, where one layer carries the first layers of several
+ * branches, as flat curve indices plus offsets: joint `i` is `curves[offsets[i] ..
+ * offsets[i + 1]]`, the parent curve and then the first curve of each child branch. Both buffers
+ * are written, or neither. Thread-safe.
+ */
+appg_status appg_lattice_joints(const struct appg_lattice *lattice,
+                                uint32_t *curves,
+                                size_t curves_capacity,
+                                size_t *curves_len,
+                                uint32_t *offsets,
+                                size_t offsets_capacity,
+                                size_t *offsets_len,
+                                struct appg_error **err);
+
+/**
+ * The merges woven into the lattice (cyclic inputs: a joint in reverse, where the top layers of
+ * several branches carry one merged layer), as flat curve indices plus offsets: merge `i` is
+ * `curves[offsets[i] .. offsets[i + 1]]`, the merged curve and then each top curve merging into
+ * it. Both buffers are written, or neither. Thread-safe.
+ */
+appg_status appg_lattice_merges(const struct appg_lattice *lattice,
+                                uint32_t *curves,
+                                size_t curves_capacity,
+                                size_t *curves_len,
+                                uint32_t *offsets,
+                                size_t offsets_capacity,
+                                size_t *offsets_len,
+                                struct appg_error **err);
+
+/**
  * Each strut's kind (`APPG_STRUT_*`); `*len` receives `n_struts`. Thread-safe.
  */
 appg_status appg_lattice_strut_kinds(const struct appg_lattice *lattice,

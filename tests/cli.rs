@@ -387,6 +387,11 @@ fn demo_writes_everything_and_the_table() {
     assert!((sparse / paper - 1.0).abs() < 0.15 && full > 2.5 * paper, "{row:?}");
     assert!(sparse < braced && braced < full, "{row:?}");
     assert!(stdout.contains("sparse: 3") && stdout.contains("printable"), "{stdout}");
+    // The two-branch prototype splits once and never rejoins.
+    assert!(
+        stdout.contains("branch joints 1 (") && stdout.contains("merges 0 ("),
+        "{stdout}"
+    );
     for f in [
         "two_branch.obj",
         "result.json",

@@ -158,6 +158,15 @@ fn chain_reference(r: &mut Reference) {
     r.put("chain.n_nodes", [result.lattice.nodes.len()]);
     r.put("chain.n_struts", [result.lattice.struts.len()]);
     r.put("chain.n_visits", [result.path.visits.len()]);
+    // Each joint's parent curve, then its children's first curves, all joints one after another.
+    let joint_curves = result
+        .lattice
+        .joints
+        .iter()
+        .flat_map(|j| std::iter::once(j.parent_curve).chain(j.children.iter().map(|c| c.0)));
+    r.put("chain.lattice_joints", joint_curves);
+    r.put("chain.n_lattice_joints", [result.lattice.joints.len()]);
+    r.put("chain.n_merges", [result.lattice.merges.len()]);
     r.put_bits("chain.sink_values", &result.field.sink_values);
     r.put("chain.sink_layers", &result.field.sink_layers);
     r.put_bits("chain.levels", &result.raw_layers.levels);

@@ -463,6 +463,8 @@ _SIGNATURES = {
     "appg_lattice_node_paths": (c_int32, [_LATTICE, _U, c_size_t, _SZ, _ERR]),
     "appg_lattice_struts": (c_int32, [_LATTICE, _U, c_size_t, _SZ, _ERR]),
     "appg_lattice_strut_kinds": (c_int32, [_LATTICE, _U, c_size_t, _SZ, _ERR]),
+    "appg_lattice_joints": (c_int32, [_LATTICE, _U, c_size_t, _SZ, _U, c_size_t, _SZ, _ERR]),
+    "appg_lattice_merges": (c_int32, [_LATTICE, _U, c_size_t, _SZ, _U, c_size_t, _SZ, _ERR]),
     "appg_path_options_default": (PathOptions, []),
     "appg_path_build": (c_int32, [_LATTICE, _GRAPH, _LAYERS, POINTER(PathOptions), POINTER(_Monitor), POINTER(_PATH), _ERR]),
     "appg_path_free": (None, [_PATH]),
@@ -1085,6 +1087,14 @@ class Lattice(_Handle):
 
     def strut_kinds(self):
         return [StrutKind(k) for k in _read("appg_lattice_strut_kinds", self, _UINT32, c_uint32)]
+
+    def joints(self):
+        """Per joint: the parent curve, then the first curve of each child branch."""
+        return _read_groups("appg_lattice_joints", self, _UINT32, c_uint32)
+
+    def merges(self):
+        """Per merge (cyclic inputs): the merged curve, then each top curve merging into it."""
+        return _read_groups("appg_lattice_merges", self, _UINT32, c_uint32)
 
 
 class Path(_Handle):

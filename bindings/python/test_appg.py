@@ -237,6 +237,10 @@ class ChainTest(BindingTest):
                 self.assertEqual(len(lattice.node_paths()), one("chain.n_nodes"))
                 self.assertEqual(len(lattice.struts()), one("chain.n_struts"))
                 self.assertEqual(len(lattice.strut_kinds()), one("chain.n_struts"))
+                joints = lattice.joints()
+                self.assertEqual(len(joints), one("chain.n_lattice_joints"))
+                self.assertEqual([c for j in joints for c in j], ints("chain.lattice_joints"))
+                self.assertEqual(len(lattice.merges()), one("chain.n_merges"))
                 with Path(lattice, self.graph, adjusted) as path:
                     nodes, kinds = path.visits()
                     self.assertEqual(len(nodes), one("chain.n_visits"))

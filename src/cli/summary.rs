@@ -81,6 +81,11 @@ pub fn print_table(r: &PipelineResult, compare: &[(WeaveDensity, Figures)]) {
         "  struts {} ({} mm extruded), travels {} ({:.0} mm), max tilt {:.1} deg",
         f.n_strut, f.extruded_mm as u64, f.n_travel, f.travel_mm, f.max_tilt_deg
     );
+    println!(
+        "  branch joints {} (a layer carrying several branches), merges {} (several branches carried into one)",
+        r.lattice.joints.len(),
+        r.lattice.merges.len()
+    );
     let violations = &r.path.report.violations;
     if violations.is_empty() {
         println!("  printable: every strut in range, supported, tilt within the clamp");

@@ -1,6 +1,6 @@
 //! Lattice through the ABI: nodes `{branch; layer; k}` and woven struts over adjusted layers.
 
-use super::args::{fill, input, output, put_handle, Buffer};
+use super::args::{fill, fill2, flatten, input, output, put_handle, Buffer};
 use super::error::{appg_error, free_handle, guard, guard_options};
 use super::graph::appg_graph;
 use super::layers::appg_layers;
@@ -218,6 +218,91 @@ pub unsafe extern "C" fn appg_lattice_struts(
         let lattice = input(lattice, "lattice")?;
         fill(pairs_out, &lattice.lattice.strut_pairs())
     })
+}
+
+/// The joints woven into the lattice, where one layer carries the first layers of several
+/// branches, as flat curve indices plus offsets: joint `i` is `curves[offsets[i] ..
+/// offsets[i + 1]]`, the parent curve and then the first curve of each child branch. Both buffers
+/// are written, or neither. Thread-safe.
+#[no_mangle]
+pub unsafe extern "C" fn appg_lattice_joints(
+    lattice: *const appg_lattice,
+    curves: *mut u32,
+    curves_capacity: usize,
+    curves_len: *mut usize,
+    offsets: *mut u32,
+    offsets_capacity: usize,
+    offsets_len: *mut usize,
+    err: *mut *mut appg_error,
+) -> appg_status {
+    let out = (
+        curves,
+        curves_capacity,
+        curves_len,
+        offsets,
+        offsets_capacity,
+        offsets_len,
+    );
+    articulations(lattice, out, err, |l| {
+        l.joints
+            .iter()
+            .map(|j| articulation(j.parent_curve, &j.children))
+            .collect()
+    })
+}
+
+/// The merges woven into the lattice (cyclic inputs: a joint in reverse, where the top layers of
+/// several branches carry one merged layer), as flat curve indices plus offsets: merge `i` is
+/// `curves[offsets[i] .. offsets[i + 1]]`, the merged curve and then each top curve merging into
+/// it. Both buffers are written, or neither. Thread-safe.
+#[no_mangle]
+pub unsafe extern "C" fn appg_lattice_merges(
+    lattice: *const appg_lattice,
+    curves: *mut u32,
+    curves_capacity: usize,
+    curves_len: *mut usize,
+    offsets: *mut u32,
+    offsets_capacity: usize,
+    offsets_len: *mut usize,
+    err: *mut *mut appg_error,
+) -> appg_status {
+    let out = (
+        curves,
+        curves_capacity,
+        curves_len,
+        offsets,
+        offsets_capacity,
+        offsets_len,
+    );
+    articulations(lattice, out, err, |l| {
+        l.merges
+            .iter()
+            .map(|m| articulation(m.child_curve, &m.parents))
+            .collect()
+    })
+}
+
+/// The two output buffers of a values + offsets export: pointer, capacity, length each.
+type GroupsOut = (*mut u32, usize, *mut usize, *mut u32, usize, *mut usize);
+
+/// Writes the lattice's articulations that `groups` lists, as values + offsets.
+unsafe fn articulations(
+    lattice: *const appg_lattice,
+    (curves, curves_capacity, curves_len, offsets, offsets_capacity, offsets_len): GroupsOut,
+    err: *mut *mut appg_error,
+    groups: fn(&Lattice) -> Vec<Vec<u32>>,
+) -> appg_status {
+    guard(err, || {
+        let curves = Buffer::new(curves, curves_capacity, curves_len, "curves")?;
+        let offsets = Buffer::new(offsets, offsets_capacity, offsets_len, "offsets")?;
+        let (flat, starts) = flatten(groups(&input(lattice, "lattice")?.lattice))?;
+        fill2(curves, &flat, offsets, &starts)
+    })
+}
+
+/// One articulation's curves: the curve the others meet, then theirs.
+fn articulation<B>(curve: u32, others: &[(u32, B)]) -> Vec<u32> {
+    std::iter::once(curve).chain(others.iter().map(|o| o.0)).collect()
 }
 
 /// Each strut's kind (`APPG_STRUT_*`); `*len` receives `n_struts`. Thread-safe.

@@ -64,8 +64,21 @@ namespace Appg
         public string PathText => "{" + string.Join(";", Path) + "}";
     }
 
+    /// <summary>An export writing flat values and their offsets (see appg_graph_branches).</summary>
+    internal delegate int GroupsFn<H>(H handle, uint[] values, UIntPtr vc, out UIntPtr vl, uint[] offsets, UIntPtr oc, out UIntPtr ol,
+        out IntPtr err);
+
     internal static class Groups
     {
+        /// <summary>Reads a values + offsets export and splits it into its groups.</summary>
+        internal static uint[][] Read<H>(H handle, GroupsFn<H> fn)
+        {
+            uint[] v, o;
+            Buffers.Read((uint[] a, UIntPtr ac, out UIntPtr al, uint[] b, UIntPtr bc, out UIntPtr bl, out IntPtr e) =>
+                fn(handle, a, ac, out al, b, bc, out bl, out e), out v, out o);
+            return Split(v, o);
+        }
+
         /// <summary>Splits flat values by offsets (group i is values[offsets[i] .. offsets[i + 1]]).</summary>
         internal static T[][] Split<T>(T[] values, uint[] offsets)
         {

@@ -38,7 +38,7 @@ namespace Appg
             Buffers.Read((uint[] b, UIntPtr c, out UIntPtr l, out IntPtr e) => Native.appg_graph_joints(Handle, b, c, out l, out e));
 
         /// <summary>Per branch its curves, bottom-up.</summary>
-        public uint[][] Branches() => Grouped(Native.appg_graph_branches);
+        public uint[][] Branches() => Groups.Read(Handle, Native.appg_graph_branches);
 
         /// <summary>Each branch's parent branch, <see cref="NoParent"/> for a root.</summary>
         public uint[] BranchParents() =>
@@ -49,7 +49,7 @@ namespace Appg
             Buffers.Read((uint[] b, UIntPtr c, out UIntPtr l, out IntPtr e) => Native.appg_graph_curve_paths(Handle, b, c, out l, out e));
 
         /// <summary>The independent cycles, each as its curves (empty for a tree).</summary>
-        public uint[][] Cycles() => Grouped(Native.appg_graph_cycles);
+        public uint[][] Cycles() => Groups.Read(Handle, Native.appg_graph_cycles);
 
         /// <summary>The topology report (counts, depth, class) as JSON text.</summary>
         public string ReportJson() =>
@@ -74,16 +74,6 @@ namespace Appg
         public void Dispose() => Handle.Dispose();
 
         internal Layers Layers => layers;
-
-        private delegate int GroupsFn(GraphHandle graph, uint[] v, UIntPtr vc, out UIntPtr vl, uint[] o, UIntPtr oc, out UIntPtr ol, out IntPtr err);
-
-        private uint[][] Grouped(GroupsFn fn)
-        {
-            uint[] v, o;
-            Buffers.Read((uint[] a, UIntPtr ac, out UIntPtr al, uint[] b, UIntPtr bc, out UIntPtr bl, out IntPtr e) =>
-                fn(Handle, a, ac, out al, b, bc, out bl, out e), out v, out o);
-            return Groups.Split(v, o);
-        }
     }
 
     /// <summary>A printing order of the curves (appg_order).</summary>

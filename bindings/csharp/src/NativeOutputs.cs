@@ -81,6 +81,12 @@ namespace Appg
         internal static extern int appg_lattice_node_paths(LatticeHandle lattice, uint[] paths, UIntPtr capacity, out UIntPtr len, out IntPtr err);
         [DllImport(Lib, CallingConvention = Cdecl)]
         internal static extern int appg_lattice_strut_kinds(LatticeHandle lattice, uint[] kinds, UIntPtr capacity, out UIntPtr len, out IntPtr err);
+        [DllImport(Lib, CallingConvention = Cdecl)]
+        internal static extern int appg_lattice_joints(LatticeHandle lattice, uint[] curves, UIntPtr cc, out UIntPtr cl, uint[] offsets, UIntPtr oc,
+            out UIntPtr ol, out IntPtr err);
+        [DllImport(Lib, CallingConvention = Cdecl)]
+        internal static extern int appg_lattice_merges(LatticeHandle lattice, uint[] curves, UIntPtr cc, out UIntPtr cl, uint[] offsets, UIntPtr oc,
+            out UIntPtr ol, out IntPtr err);
 
         [DllImport(Lib, CallingConvention = Cdecl)]
         internal static extern int appg_path_visit_axes(PathHandle path, double[] xyz, UIntPtr capacity, out UIntPtr len, out IntPtr err);

@@ -113,6 +113,12 @@ namespace Appg
             Buffers.Read((uint[] b, UIntPtr c, out UIntPtr l, out IntPtr e) => Native.appg_lattice_strut_kinds(Handle, b, c, out l, out e))
                 .Select(k => (StrutKind)k).ToArray();
 
+        /// <summary>The joints: per joint the parent curve, then the first curve of each child branch.</summary>
+        public uint[][] Joints() => Groups.Read(Handle, Native.appg_lattice_joints);
+
+        /// <summary>The merges (cyclic inputs): per merge the merged curve, then each top curve merging into it.</summary>
+        public uint[][] Merges() => Groups.Read(Handle, Native.appg_lattice_merges);
+
         public void Dispose() => Handle.Dispose();
 
         internal Layers Layers => layers;

@@ -110,6 +110,9 @@ namespace Appg.Tests
                     Check.Equal(r.Int("chain.n_nodes"), lattice.NodeTree().Sum(b => b.Items.Length), "every node in the node tree");
                     Check.Equal(r.Int("chain.n_struts") * 2, lattice.Struts().Length, "lattice struts");
                     Check.Sequence(r.UInts("chain.strut_kinds"), lattice.StrutKinds().Select(k => (uint)k), "strut kinds");
+                    Check.Equal(r.Int("chain.n_lattice_joints"), lattice.Joints().Length, "lattice joints");
+                    Check.Sequence(r.UInts("chain.lattice_joints"), lattice.Joints().SelectMany(j => j), "joint curves");
+                    Check.Equal(r.Int("chain.n_merges"), lattice.Merges().Length, "merges");
                     Check.Equal(r.Int("chain.n_visits"), path.Visits().Length, "path visits");
                     Check.Sequence(r.Exact("chain.visit_xyz"), Point3.ToXyz(path.Visits()), "visit positions, bit for bit");
                     Check.Sequence(r.Exact("chain.visit_axes"), Point3.ToXyz(path.VisitAxes()), "tool axes, bit for bit");
