@@ -15,7 +15,9 @@ use nalgebra::{Point3, Vector3};
 /// struts a node interval (15 mm) apart, so its cap is smaller than the arm's.
 pub const NOZZLE_CAP: f64 = 10.0;
 pub const ARM_CAP: f64 = 25.0;
-/// Precision of the nozzle's clearance to a strut (mm): far below the capsule model's.
+/// Precision of the nozzle's clearance to a strut (mm): far below the capsule model's, and fine
+/// enough that samples touching at 0 mm keep their sign (at 1e-2, up to 3% more collision
+/// stretches on the two-branch prototype, flickering).
 const TOLERANCE_MM: f64 = 1e-4;
 
 /// A capsule: segment and radius.
@@ -133,8 +135,9 @@ struct Candidate {
 /// The nozzle's clearance kept from sample to sample: the printed struts within reach of the
 /// nozzle, each with a lower bound per convex part of the nozzle ([`Bound`]). A sample computes
 /// exact clearances in the order of these bounds and stops when the next bound is no lower than
-/// the best found, so it usually searches one or two struts: a supporting plane hardly moves when
-/// the nozzle slides past a strut. The set is gathered [`NozzleTracker::SLACK`] further than the
+/// the best found: 3.4 struts a sample on the two-branch prototype (4.9 with the Lipschitz bound
+/// alone), mostly struts at the node within a millimetre of the best; a supporting plane hardly
+/// moves when the nozzle slides past a strut. The set is gathered [`NozzleTracker::SLACK`] further than the
 /// cap and gathered again when the nozzle has moved that far, or when the motion (and so which
 /// struts are at its nodes) changes.
 #[derive(Debug, Default)]

@@ -265,7 +265,8 @@ impl Along {
         }
     }
 
-    /// Signed distance at s, its derivative along s, and the radial unit vector there.
+    /// Signed distance at s, its derivative along s, its gradient in (t, rho) and the radial
+    /// unit vector there.
     #[inline]
     fn eval(&self, solid: &Solid, s: f64) -> (f64, f64, [f64; 2], Vector3<f64>) {
         let perp = self.p0 + self.p1 * s;
