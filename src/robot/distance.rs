@@ -492,25 +492,10 @@ mod tests {
         assert!((cone.signed_distance(&p(0.0, 0.0, 3.0)) + 3.0 / 2f64.sqrt()).abs() < 1e-12);
         // A horizontal segment at height 5 passing the axis at distance 8 clears the cone's
         // radius 5 there by (8 - 5) / sqrt(2); one through the axis is 5/sqrt(2) deep.
-        let d = segment_solid(
-            &p(-20.0, 8.0, 5.0),
-            &p(20.0, 8.0, 5.0),
-            &cone,
-            1e-6,
-            f64::INFINITY,
-            None,
-        )
-        .value;
+        let along = |a: Point3<f64>, b: Point3<f64>| segment_solid(&a, &b, &cone, 1e-6, f64::INFINITY, None).value;
+        let d = along(p(-20.0, 8.0, 5.0), p(20.0, 8.0, 5.0));
         assert!((d - 3.0 / 2f64.sqrt()).abs() < 1e-6, "{d}");
-        let d = segment_solid(
-            &p(-20.0, 0.0, 5.0),
-            &p(20.0, 0.0, 5.0),
-            &cone,
-            1e-6,
-            f64::INFINITY,
-            None,
-        )
-        .value;
+        let d = along(p(-20.0, 0.0, 5.0), p(20.0, 0.0, 5.0));
         assert!((d + 5.0 / 2f64.sqrt()).abs() < 1e-6, "{d}");
         assert!(segment_solid(&p(-20.0, 30.0, 5.0), &p(20.0, 30.0, 5.0), &cone, 1e-6, 1.0, None).value >= 1.0);
         let g = box_gap(

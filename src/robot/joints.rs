@@ -5,7 +5,7 @@
 
 use super::opw::{wrap, Configuration, Joints, Opw, Solutions};
 use nalgebra::Isometry3;
-use std::f64::consts::TAU;
+use std::f64::consts::{PI, TAU};
 
 /// Absolute joint limits in radians.
 #[derive(Debug, Clone, Copy)]
@@ -86,7 +86,7 @@ pub fn nearest_pose(
         let apart = |gap: f64, j: usize| ((gap - (q[j] - previous[j]).abs()).max(0.0) * inv_speed[j]).powi(2);
         let others = apart(gaps.shoulder, 0)
             .min(apart(gaps.elbow, 2))
-            .min(apart(gaps.wrist, 3) + apart(gaps.wrist, 5));
+            .min(apart(PI, 3) + apart(PI, 5));
         if distance2(&q, previous, inv_speed) < others {
             return Some((config, q));
         }

@@ -71,13 +71,12 @@ impl Solutions {
 }
 
 /// How far a pose's solutions in other configurations are from one of its solutions, per joint
-/// (rad, on the circle): the other shoulder side's A1, the other elbow's A3 (on the same side),
-/// and the other wrist's A4 and A6 (same side and elbow; pi, the wrist flip).
+/// (rad, on the circle): the other shoulder side's A1 and the other elbow's A3 (on the same
+/// side). The other wrist (same side and elbow) is pi away in A4 and in A6: the wrist flip.
 #[derive(Debug, Clone, Copy)]
 pub struct Gaps {
     pub shoulder: f64,
     pub elbow: f64,
-    pub wrist: f64,
 }
 
 /// Joint points of a pose (mm, robot base frame): the segments between them carry the link
@@ -278,7 +277,6 @@ impl Opw {
         let mut gaps = Gaps {
             shoulder: 0.0,
             elbow: 0.0,
-            wrist: PI,
         };
         let r = *flange.rotation.to_rotation_matrix().matrix();
         let c = self.wrist_centre(flange);
