@@ -80,4 +80,62 @@ static inline void cylinder(size_t nu, size_t nv, double **xyz, size_t *n_vertic
     }
 }
 
+/* Every stage's handle on one mesh, with default options, from the ends to the path. */
+typedef struct {
+    appg_mesh *mesh;
+    appg_ends *ends;
+    appg_heat_solver *solver;
+    appg_layer_field *field;
+    double *values;
+    size_t nv, n_curves, n_visits;
+    appg_layers *layers, *adjusted;
+    appg_graph *graph;
+    appg_order *order;
+    appg_lattice *lattice;
+    appg_path *path;
+} chain;
+
+/* Runs every stage on `mesh`, which the chain then owns (`chain_free` frees it). */
+static inline chain chain_build(appg_mesh *mesh) {
+    chain c = {0};
+    c.mesh = mesh;
+    OK(appg_mesh_n_vertices(c.mesh, &c.nv, &err));
+    OK(appg_ends_select(c.mesh, -1, NULL, 0, NULL, 0, &c.ends, &err));
+    appg_heat_options ho = appg_heat_options_default();
+    OK(appg_heat_solver_new(c.mesh, &ho, NULL, &c.solver, &err));
+    appg_field_options fo = appg_field_options_default();
+    OK(appg_heat_solver_layer_field(c.solver, c.ends, &fo, NULL, &c.field, &err));
+    c.values = malloc(c.nv * sizeof(double));
+    CHECK(c.values);
+    size_t len = 0;
+    OK(appg_layer_field_values(c.field, c.values, c.nv, &len, &err));
+    appg_slice_options so = appg_slice_options_default();
+    OK(appg_layers_slice(c.mesh, c.field, &so, NULL, &c.layers, &err));
+    OK(appg_layers_n_curves(c.layers, &c.n_curves, &err));
+    OK(appg_graph_build(c.mesh, c.values, c.nv, c.layers, &c.graph, &err));
+    OK(appg_order_dfs(c.graph, c.layers, &c.order, &err));
+    OK(appg_layers_adjust(c.layers, c.graph, c.order, &c.adjusted, &err));
+    appg_lattice_options lo = appg_lattice_options_default();
+    OK(appg_lattice_build(NULL, c.adjusted, c.graph, c.order, &lo, NULL, &c.lattice, &err));
+    appg_path_options pao = appg_path_options_default();
+    OK(appg_path_build(c.lattice, c.graph, c.adjusted, &pao, NULL, &c.path, &err));
+    EXPECT(APPG_STATUS_BUFFER_TOO_SMALL, NULL, appg_path_visits_xyz(c.path, NULL, 0, &len, &err));
+    c.n_visits = len / 3;
+    return c;
+}
+
+static inline void chain_free(chain *c) {
+    appg_path_free(c->path);
+    appg_lattice_free(c->lattice);
+    appg_layers_free(c->adjusted);
+    appg_order_free(c->order);
+    appg_graph_free(c->graph);
+    appg_layers_free(c->layers);
+    free(c->values);
+    appg_layer_field_free(c->field);
+    appg_heat_solver_free(c->solver);
+    appg_ends_free(c->ends);
+    appg_mesh_free(c->mesh);
+}
+
 #endif

@@ -5,63 +5,14 @@
    the one-call pipeline returns both reports. */
 #include "check.h"
 
-typedef struct {
-    appg_mesh *mesh;
-    appg_layers *layers, *adjusted;
-    appg_graph *graph;
-    appg_order *order;
-    appg_lattice *lattice;
-    appg_path *path;
-    size_t n_curves, n_visits;
-} chain;
-
 static chain build(void) {
-    chain c = {0};
     appg_prototype_options po = appg_prototype_options_default();
     po.height = 250;
     po.resolution.value = 16;
     po.smoothing_rounds = 2;
-    OK(appg_prototype_build(APPG_PROTOTYPE_TWO_BRANCH, &po, NULL, &c.mesh, &err));
-    size_t nv = 0, len = 0;
-    OK(appg_mesh_n_vertices(c.mesh, &nv, &err));
-    appg_ends *ends = NULL;
-    OK(appg_ends_select(c.mesh, -1, NULL, 0, NULL, 0, &ends, &err));
-    appg_heat_options ho = appg_heat_options_default();
-    appg_heat_solver *solver = NULL;
-    OK(appg_heat_solver_new(c.mesh, &ho, NULL, &solver, &err));
-    appg_field_options fo = appg_field_options_default();
-    appg_layer_field *field = NULL;
-    OK(appg_heat_solver_layer_field(solver, ends, &fo, NULL, &field, &err));
-    double *values = malloc(nv * sizeof(double));
-    CHECK(values != NULL);
-    OK(appg_layer_field_values(field, values, nv, &len, &err));
-    appg_slice_options so = appg_slice_options_default();
-    OK(appg_layers_slice(c.mesh, field, &so, NULL, &c.layers, &err));
-    OK(appg_graph_build(c.mesh, values, nv, c.layers, &c.graph, &err));
-    OK(appg_order_dfs(c.graph, c.layers, &c.order, &err));
-    OK(appg_layers_adjust(c.layers, c.graph, c.order, &c.adjusted, &err));
-    appg_lattice_options lo = appg_lattice_options_default();
-    OK(appg_lattice_build(NULL, c.adjusted, c.graph, c.order, &lo, NULL, &c.lattice, &err));
-    appg_path_options pao = appg_path_options_default();
-    OK(appg_path_build(c.lattice, c.graph, c.adjusted, &pao, NULL, &c.path, &err));
-    OK(appg_layers_n_curves(c.layers, &c.n_curves, &err));
-    EXPECT(APPG_STATUS_BUFFER_TOO_SMALL, NULL, appg_path_visits_xyz(c.path, NULL, 0, &len, &err));
-    c.n_visits = len / 3;
-    free(values);
-    appg_layer_field_free(field);
-    appg_heat_solver_free(solver);
-    appg_ends_free(ends);
-    return c;
-}
-
-static void release(chain *c) {
-    appg_path_free(c->path);
-    appg_lattice_free(c->lattice);
-    appg_layers_free(c->adjusted);
-    appg_order_free(c->order);
-    appg_graph_free(c->graph);
-    appg_layers_free(c->layers);
-    appg_mesh_free(c->mesh);
+    appg_mesh *mesh = NULL;
+    OK(appg_prototype_build(APPG_PROTOTYPE_TWO_BRANCH, &po, NULL, &mesh, &err));
+    return chain_build(mesh);
 }
 
 /* A monitor that cancels its token at the first report past the stage's start. */
@@ -246,7 +197,7 @@ int main(void) {
     robot_cell(&c);
     structure(&c);
     pipeline(&c);
-    release(&c);
+    chain_free(&c);
     printf("checks: ok\n");
     return 0;
 }

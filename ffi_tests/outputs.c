@@ -39,6 +39,7 @@ int main(void) {
     appg_prototype_options po = appg_prototype_options_default();
     HANDLE(appg_mesh, mesh, appg_prototype_build(99, &po, NULL, &mesh, &err));
     HANDLE(appg_mesh, mesh, appg_prototype_from_skeleton(xyz, xyz, tri, 1, &po, NULL, &mesh, &err));
+    HANDLE(appg_mesh, mesh, appg_prototype_from_cyclic_skeleton(xyz, xyz, tri, 1, tri, 1, &po, NULL, &mesh, &err));
     SIZE(n, appg_mesh_n_vertices(NULL, &n, &err));
     SIZE(n, appg_mesh_n_triangles(NULL, &n, &err));
     SIZE(n, appg_mesh_n_faces(NULL, &n, &err));

@@ -5,56 +5,13 @@
    as quads A, B, C, C, unwelded seams, documents in metres. */
 #include "check.h"
 
-typedef struct {
-    appg_mesh *mesh;
-    appg_ends *ends;
-    appg_heat_solver *solver;
-    appg_layer_field *field;
-    double *values;
-    size_t nv;
-    appg_layers *layers, *adjusted;
-    appg_graph *graph;
-    appg_order *order;
-    appg_lattice *lattice;
-} chain;
-
 static chain build(void) {
-    chain c = {0};
     appg_prototype_options po = appg_prototype_options_default();
     po.resolution.value = 16;
     po.smoothing_rounds = 2;
-    OK(appg_prototype_build(APPG_PROTOTYPE_TWO_BRANCH, &po, NULL, &c.mesh, &err));
-    OK(appg_mesh_n_vertices(c.mesh, &c.nv, &err));
-    OK(appg_ends_select(c.mesh, -1, NULL, 0, NULL, 0, &c.ends, &err));
-    appg_heat_options ho = appg_heat_options_default();
-    OK(appg_heat_solver_new(c.mesh, &ho, NULL, &c.solver, &err));
-    appg_field_options fo = appg_field_options_default();
-    OK(appg_heat_solver_layer_field(c.solver, c.ends, &fo, NULL, &c.field, &err));
-    c.values = malloc(c.nv * sizeof(double));
-    CHECK(c.values != NULL);
-    size_t len = 0;
-    OK(appg_layer_field_values(c.field, c.values, c.nv, &len, &err));
-    appg_slice_options so = appg_slice_options_default();
-    OK(appg_layers_slice(c.mesh, c.field, &so, NULL, &c.layers, &err));
-    OK(appg_graph_build(c.mesh, c.values, c.nv, c.layers, &c.graph, &err));
-    OK(appg_order_dfs(c.graph, c.layers, &c.order, &err));
-    OK(appg_layers_adjust(c.layers, c.graph, c.order, &c.adjusted, &err));
-    appg_lattice_options lo = appg_lattice_options_default();
-    OK(appg_lattice_build(NULL, c.adjusted, c.graph, c.order, &lo, NULL, &c.lattice, &err));
-    return c;
-}
-
-static void release(chain *c) {
-    appg_lattice_free(c->lattice);
-    appg_layers_free(c->adjusted);
-    appg_order_free(c->order);
-    appg_graph_free(c->graph);
-    appg_layers_free(c->layers);
-    free(c->values);
-    appg_layer_field_free(c->field);
-    appg_heat_solver_free(c->solver);
-    appg_ends_free(c->ends);
-    appg_mesh_free(c->mesh);
+    appg_mesh *mesh = NULL;
+    OK(appg_prototype_build(APPG_PROTOTYPE_TWO_BRANCH, &po, NULL, &mesh, &err));
+    return chain_build(mesh);
 }
 
 static void mismatched(const chain *a, const chain *b) {
@@ -211,8 +168,8 @@ int main(void) {
     chain a = build(), b = build();
     mismatched(&a, &b);
     one_meaning_of_valid(&a);
-    release(&a);
-    release(&b);
+    chain_free(&a);
+    chain_free(&b);
     rhino_meshes();
     puts("wiring: ok");
     return 0;

@@ -1876,7 +1876,7 @@ appg_status appg_prototype_build(uint32_t preset,
  * A tube mesh around a skeleton tree of `n_nodes` nodes: node `i` sits at `xyz[3i..3i+3]` with
  * tube radius `radii[i]`; `parents[i]` is its parent node, which must come before it
  * (`parents[i] < i`); node 0 is the root (its `parents[0]` is ignored). `options->height` is ignored;
- * `monitor` as for `appg_prototype_build`.
+ * `monitor` as for `appg_prototype_build`. With cycles: `appg_prototype_from_cyclic_skeleton`.
  *
  * Nullability: arrays must hold `n_nodes` entries (`n_nodes >= 2`); `options`, `out` not NULL.
  * Ownership: on success `*out` is a new mesh the caller frees with `appg_mesh_free`. Thread-safe.
@@ -1889,6 +1889,28 @@ appg_status appg_prototype_from_skeleton(const double *xyz,
                                          const struct appg_monitor *monitor,
                                          struct appg_mesh **out,
                                          struct appg_error **err);
+
+/**
+ * A tube mesh around a skeleton with cycles (a genus `n_links` surface): the tree of
+ * `appg_prototype_from_skeleton` plus `n_links` extra segments, link `j` from node
+ * `links[2j]` to node `links[2j + 1]`. A link from a leaf to a node above another branch makes two
+ * branches rejoin (the lattice weaves a merge there); one between two nodes of a trunk's side
+ * makes a handle.
+ *
+ * Nullability: `links` holds `2 * n_links` entries and may be NULL when `n_links` is 0; the rest
+ * as for `appg_prototype_from_skeleton`. Ownership: on success `*out` is a new mesh the caller
+ * frees with `appg_mesh_free`; on failure `*out` is NULL. Thread-safe. Deterministic.
+ */
+appg_status appg_prototype_from_cyclic_skeleton(const double *xyz,
+                                                const double *radii,
+                                                const uint32_t *parents,
+                                                size_t n_nodes,
+                                                const uint32_t *links,
+                                                size_t n_links,
+                                                const struct appg_prototype_options *options,
+                                                const struct appg_monitor *monitor,
+                                                struct appg_mesh **out,
+                                                struct appg_error **err);
 
 /**
  * Simulates `path` (sequenced from `lattice`) on a robot cell: places the part (the given base

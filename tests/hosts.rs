@@ -125,6 +125,7 @@ fn reference() -> &'static Path {
         );
         r.put("mesh.loop_perimeters", loops.iter().map(|l| l.perimeter));
         chain_reference(&mut r);
+        cyclic_reference(&mut r);
         let path = scratch().join("reference.txt");
         std::fs::write(&path, r.0).expect("write reference");
         path
@@ -203,6 +204,52 @@ fn chain_reference(r: &mut Reference) {
     let sparse = pipeline::run(&mesh, &sparse).expect("pipeline at the sparse density");
     r.put("sparse.n_struts", [sparse.lattice.struts.len()]);
     r.put("sparse.violations", [sparse.path.report.violations.len()]);
+}
+
+/// Two branches rejoining into one (a diamond, genus 1), as the skeleton arrays of
+/// `appg_prototype_from_cyclic_skeleton`: per node its position, tube radius and parent (the
+/// root's `u32::MAX`), and one link from arm 3's top to node 4 above the split.
+const DIAMOND_XYZ: [f64; 18] = [
+    0.0, 0.0, 0.0, 0.0, 0.0, 250.0, 150.0, 0.0, 450.0, -150.0, 0.0, 450.0, 0.0, 0.0, 650.0, 0.0, 0.0, 900.0,
+];
+const DIAMOND_RADII: [f64; 6] = [70.0, 65.0, 45.0, 45.0, 60.0, 55.0];
+const DIAMOND_PARENTS: [u32; 6] = [u32::MAX, 0, 1, 1, 2, 4];
+const DIAMOND_LINKS: [u32; 2] = [3, 4];
+
+/// What the pipeline computes on the diamond: its merge, for the hosts to see one through the ABI.
+fn cyclic_reference(r: &mut Reference) {
+    let point = |i: usize| nalgebra::Point3::new(DIAMOND_XYZ[3 * i], DIAMOND_XYZ[3 * i + 1], DIAMOND_XYZ[3 * i + 2]);
+    let mut skeleton = prototype::Skeleton::new(point(0), DIAMOND_RADII[0]);
+    for i in 1..DIAMOND_RADII.len() {
+        skeleton
+            .add_node(DIAMOND_PARENTS[i] as usize, point(i), DIAMOND_RADII[i])
+            .expect("diamond node");
+    }
+    skeleton
+        .add_link(DIAMOND_LINKS[0] as usize, DIAMOND_LINKS[1] as usize)
+        .expect("diamond link");
+    let options = PrototypeOptions {
+        resolution: Resolution::SegmentsAroundRoot(CHAIN_SEGMENTS),
+        ..PrototypeOptions::default()
+    };
+    let mesh = prototype::from_skeleton(&skeleton, &options).expect("diamond mesh");
+    let result = pipeline::run(&mesh, &PipelineOptions::default()).expect("pipeline on the diamond");
+    r.put("cyclic.xyz", DIAMOND_XYZ);
+    r.put("cyclic.radii", DIAMOND_RADII);
+    r.put("cyclic.parents", DIAMOND_PARENTS);
+    r.put("cyclic.links", DIAMOND_LINKS);
+    r.put("cyclic.n_vertices", [mesh.n_vertices()]);
+    r.put("cyclic.genus", [mesh.topology().genus()]);
+    r.put("cyclic.n_cycles", [result.topology.cycles.len()]);
+    // Each merge's merged curve, then the top curves merging into it.
+    let merges = result
+        .lattice
+        .merges
+        .iter()
+        .flat_map(|m| std::iter::once(m.child_curve).chain(m.parents.iter().map(|p| p.0)));
+    r.put("cyclic.merges", merges);
+    r.put("cyclic.n_merges", [result.lattice.merges.len()]);
+    r.put("cyclic.violations", [result.path.report.violations.len()]);
 }
 
 /// The layer count and strut minimum of issue 11's regressions.

@@ -401,6 +401,7 @@ _SIGNATURES = {
     "appg_mesh_save": (c_int32, [_MESH, c_char_p, _ERR]),
     "appg_prototype_options_default": (PrototypeOptions, []),
     "appg_prototype_build": (c_int32, [c_uint32, POINTER(PrototypeOptions), POINTER(_Monitor), POINTER(_MESH), _ERR]),
+    "appg_prototype_from_cyclic_skeleton": (c_int32, [_D, _D, _U, c_size_t, _U, c_size_t, POINTER(PrototypeOptions), POINTER(_Monitor), POINTER(_MESH), _ERR]),
     "appg_ends_select": (c_int32, [_MESH, c_int64, _U, c_size_t, _U, c_size_t, POINTER(_ENDS), _ERR]),
     "appg_ends_free": (None, [_ENDS]),
     "appg_ends_source": (c_int32, [_ENDS, _U, c_size_t, _SZ, _ERR]),
@@ -776,6 +777,20 @@ class Mesh(_Handle):
     @classmethod
     def multi_level(cls, options=None, monitor=None):
         return cls.prototype(Prototype.MULTI_LEVEL, options, monitor)
+
+    @classmethod
+    def from_skeleton(cls, xyz, radii, parents, links=(), options=None, monitor=None):
+        """A tube around a skeleton: node i at xyz[3i:3i+3] with tube radius radii[i] and parent
+        node parents[i] (before it; the root's is ignored); `links` pairs (from, to) flattened,
+        each an extra segment closing a cycle (branches rejoining, a handle)."""
+        x, nx = _doubles(xyz)
+        r, nr = _doubles(radii)
+        p, n_nodes = _uints(parents)
+        k, nk = _uints(links)
+        if nx != 3 * n_nodes or nr != n_nodes or nk % 2:
+            raise ValueError(f"{n_nodes} parents need {3 * n_nodes} coordinates and {n_nodes} radii (got {nx}, {nr}); links come in pairs (got {nk} values)")
+        options = options or PrototypeOptions.default()
+        return _make(cls, _MESH, "appg_prototype_from_cyclic_skeleton", x, r, p, n_nodes, k, nk // 2, byref(options), _monitor(monitor))
 
     @classmethod
     def load(cls, path, options=None):

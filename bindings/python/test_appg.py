@@ -373,6 +373,37 @@ class ChainTest(BindingTest):
         self.assertRaisesAppg(Status.NULL_ARGUMENT, "is NULL", Graph, self.mesh, self.field, closed)
 
 
+class CyclicTest(BindingTest):
+    """Two branches rejoining, built from a skeleton with a link: the lattice's merge through the ABI
+    is the library's."""
+
+    def diamond(self, links):
+        options = appg.PrototypeOptions.default()
+        options.resolution.kind = appg.ResolutionKind.SEGMENTS_AROUND_ROOT
+        options.resolution.value = one("chain.segments")
+        return Mesh.from_skeleton(REF["cyclic.xyz"], REF["cyclic.radii"], ints("cyclic.parents"), links, options)
+
+    def test_the_merge_of_two_branches_rejoining(self):
+        mesh = self.diamond(ints("cyclic.links"))
+        self.assertEqual((mesh.n_vertices, mesh.genus), (one("cyclic.n_vertices"), one("cyclic.genus")))
+        with Ends(mesh) as ends, HeatSolver(mesh) as solver, solver.layer_field(ends) as field, Layers.slice(mesh, field) as layers:
+            graph = Graph(mesh, field.values(), layers)
+            self.assertEqual(len(graph.cycles()), one("cyclic.n_cycles"))
+            order = Order.dfs(graph, layers)
+            with layers.adjust(graph, order) as adjusted, Lattice(adjusted, graph, order) as lattice, Path(lattice, graph, adjusted) as path:
+                merges = lattice.merges()
+                self.assertGreater(len(merges), 0)
+                self.assertEqual(len(merges), one("cyclic.n_merges"))
+                self.assertEqual([c for m in merges for c in m], ints("cyclic.merges"))
+                self.assertEqual(path.report()["figures"]["n_violations"], one("cyclic.violations"))
+
+    def test_bad_skeletons_raise(self):
+        self.assertEqual(self.diamond([]).genus, 0)
+        self.assertRaisesAppg(Status.INVALID_ARGUMENT, "link 3 -> 9 names a node that does not exist", self.diamond, [3, 9])
+        with self.assertRaises(ValueError):  # an odd link list never reaches the library
+            self.diamond([3])
+
+
 class GrasshopperTest(BindingTest):
     """What a Grasshopper component set needs: a monitor on every long stage, wires that must
     belong together, one meaning of a valid order, and Rhino's meshes and units."""

@@ -2,7 +2,7 @@
 //! user skeleton, generated in code.
 
 use super::args::{input, output, put_handle, slice};
-use super::error::{appg_error, guard, guard_options, Failure};
+use super::error::{appg_error, guard, guard_options, Failure, FfiResult};
 use super::mesh::appg_mesh;
 use super::mirror::{codes, tagged, Mirror, Tagged};
 use super::monitor::{appg_monitor, stage};
@@ -11,6 +11,7 @@ use crate::options::Vocabulary;
 use crate::prototype::{self, Preset, PrototypeOptions, Skeleton};
 use nalgebra::Point3;
 use serde::{Deserialize, Serialize};
+use std::mem::MaybeUninit;
 
 /// `appg_resolution.kind`: `value` is the number of edges around the root tube (whole, >= 8).
 pub const APPG_RESOLUTION_SEGMENTS_AROUND_ROOT: u32 = 0;
@@ -115,7 +116,7 @@ pub unsafe extern "C" fn appg_prototype_build(
 /// A tube mesh around a skeleton tree of `n_nodes` nodes: node `i` sits at `xyz[3i..3i+3]` with
 /// tube radius `radii[i]`; `parents[i]` is its parent node, which must come before it
 /// (`parents[i] < i`); node 0 is the root (its `parents[0]` is ignored). `options->height` is ignored;
-/// `monitor` as for `appg_prototype_build`.
+/// `monitor` as for `appg_prototype_build`. With cycles: `appg_prototype_from_cyclic_skeleton`.
 ///
 /// Nullability: arrays must hold `n_nodes` entries (`n_nodes >= 2`); `options`, `out` not NULL.
 /// Ownership: on success `*out` is a new mesh the caller frees with `appg_mesh_free`. Thread-safe.
@@ -132,32 +133,87 @@ pub unsafe extern "C" fn appg_prototype_from_skeleton(
 ) -> appg_status {
     guard(err, || {
         let out = output(out, "out")?;
-        let xyz = slice(xyz, n_nodes.saturating_mul(3), "xyz")?;
-        let radii = slice(radii, n_nodes, "radii")?;
-        let parents = slice(parents, n_nodes, "parents")?;
-        let options = input(options, "options")?.checked()?;
-        if n_nodes < 2 {
+        let skeleton = skeleton(xyz, radii, parents, n_nodes, &[])?;
+        tube(&skeleton, options, monitor, out)
+    })
+}
+
+/// A tube mesh around a skeleton with cycles (a genus `n_links` surface): the tree of
+/// `appg_prototype_from_skeleton` plus `n_links` extra segments, link `j` from node
+/// `links[2j]` to node `links[2j + 1]`. A link from a leaf to a node above another branch makes two
+/// branches rejoin (the lattice weaves a merge there); one between two nodes of a trunk's side
+/// makes a handle.
+///
+/// Nullability: `links` holds `2 * n_links` entries and may be NULL when `n_links` is 0; the rest
+/// as for `appg_prototype_from_skeleton`. Ownership: on success `*out` is a new mesh the caller
+/// frees with `appg_mesh_free`; on failure `*out` is NULL. Thread-safe. Deterministic.
+#[no_mangle]
+pub unsafe extern "C" fn appg_prototype_from_cyclic_skeleton(
+    xyz: *const f64,
+    radii: *const f64,
+    parents: *const u32,
+    n_nodes: usize,
+    links: *const u32,
+    n_links: usize,
+    options: *const appg_prototype_options,
+    monitor: *const appg_monitor,
+    out: *mut *mut appg_mesh,
+    err: *mut *mut appg_error,
+) -> appg_status {
+    guard(err, || {
+        let out = output(out, "out")?;
+        let links = slice(links, n_links.saturating_mul(2), "links")?;
+        let skeleton = skeleton(xyz, radii, parents, n_nodes, links)?;
+        tube(&skeleton, options, monitor, out)
+    })
+}
+
+/// The skeleton the flat arrays describe (see `appg_prototype_from_cyclic_skeleton`).
+unsafe fn skeleton(
+    xyz: *const f64,
+    radii: *const f64,
+    parents: *const u32,
+    n_nodes: usize,
+    links: &[u32],
+) -> FfiResult<Skeleton> {
+    let xyz = slice(xyz, n_nodes.saturating_mul(3), "xyz")?;
+    let radii = slice(radii, n_nodes, "radii")?;
+    let parents = slice(parents, n_nodes, "parents")?;
+    if n_nodes < 2 {
+        return Err(Failure::new(
+            appg_status::InvalidArgument,
+            format!("a skeleton needs at least 2 nodes, got {n_nodes}"),
+        ));
+    }
+    let point = |i: usize| Point3::new(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
+    let mut skeleton = Skeleton::new(point(0), radii[0]);
+    for i in 1..n_nodes {
+        let parent = parents[i] as usize;
+        if parent >= i {
             return Err(Failure::new(
                 appg_status::InvalidArgument,
-                format!("a skeleton needs at least 2 nodes, got {n_nodes}"),
+                format!("node {i} has parent {parent}; a parent must come before its child"),
             ));
         }
-        let point = |i: usize| Point3::new(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
-        let mut skeleton = Skeleton::new(point(0), radii[0]);
-        for i in 1..n_nodes {
-            let parent = parents[i] as usize;
-            if parent >= i {
-                return Err(Failure::new(
-                    appg_status::InvalidArgument,
-                    format!("node {i} has parent {parent}; a parent must come before its child"),
-                ));
-            }
-            skeleton.add_node(parent, point(i), radii[i])?;
-        }
-        let mesh = stage(monitor, "prototype", |m| {
-            prototype::from_skeleton_monitored(&skeleton, &options, m)
-        })?;
-        put_handle(out, appg_mesh::new(mesh));
-        Ok(())
-    })
+        skeleton.add_node(parent, point(i), radii[i])?;
+    }
+    for link in links.chunks_exact(2) {
+        skeleton.add_link(link[0] as usize, link[1] as usize)?;
+    }
+    Ok(skeleton)
+}
+
+/// Meshes `skeleton` into `out`.
+unsafe fn tube(
+    skeleton: &Skeleton,
+    options: *const appg_prototype_options,
+    monitor: *const appg_monitor,
+    out: &mut MaybeUninit<*mut appg_mesh>,
+) -> FfiResult<()> {
+    let options = input(options, "options")?.checked()?;
+    let mesh = stage(monitor, "prototype", |m| {
+        prototype::from_skeleton_monitored(skeleton, &options, m)
+    })?;
+    put_handle(out, appg_mesh::new(mesh));
+    Ok(())
 }

@@ -47,6 +47,28 @@ namespace Appg
             return new Mesh(h);
         }
 
+        /// <summary>A tube around a skeleton: node i at xyz[3i..3i+3] with tube radius radii[i] and parent node parents[i]
+        /// (before it; the root's is ignored); `links` (may be null) holds (from, to) pairs, each an extra segment closing a
+        /// cycle (branches rejoining, a handle).</summary>
+        public static Mesh FromSkeleton(double[] xyz, double[] radii, uint[] parents, uint[] links, PrototypeOptions options,
+            Monitor monitor = null)
+        {
+            if (xyz == null) throw new ArgumentNullException(nameof(xyz));
+            if (radii == null) throw new ArgumentNullException(nameof(radii));
+            if (parents == null) throw new ArgumentNullException(nameof(parents));
+            links = links ?? new uint[0];
+            if (xyz.Length != 3 * parents.Length || radii.Length != parents.Length || links.Length % 2 != 0)
+                throw new ArgumentException(parents.Length + " parents need " + 3 * parents.Length + " coordinates and " + parents.Length
+                    + " radii (got " + xyz.Length + ", " + radii.Length + "); links come in pairs (got " + links.Length + " values)");
+            MeshHandle h;
+            IntPtr err;
+            MonitorStruct m = Monitor.Of(monitor);
+            int status = Native.appg_prototype_from_cyclic_skeleton(xyz, radii, parents, (UIntPtr)parents.Length, links,
+                (UIntPtr)(links.Length / 2), ref options, ref m, out h, out err);
+            Monitor.Check(monitor, status, err);
+            return new Mesh(h);
+        }
+
         /// <summary>A mesh read from an .obj, .ply or .stl file.</summary>
         public static Mesh Load(string path) => Load(path, MeshOptions.Default);
 

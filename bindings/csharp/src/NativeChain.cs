@@ -194,6 +194,9 @@ namespace Appg
         [DllImport(Lib, CallingConvention = Cdecl)]
         internal static extern int appg_prototype_build(uint preset, ref PrototypeOptions options, ref MonitorStruct monitor,
             out MeshHandle mesh, out IntPtr err);
+        [DllImport(Lib, CallingConvention = Cdecl)]
+        internal static extern int appg_prototype_from_cyclic_skeleton(double[] xyz, double[] radii, uint[] parents, UIntPtr nNodes,
+            uint[] links, UIntPtr nLinks, ref PrototypeOptions options, ref MonitorStruct monitor, out MeshHandle mesh, out IntPtr err);
         [DllImport(Lib, CallingConvention = Cdecl)] internal static extern MeshOptions appg_mesh_options_default();
 
         [DllImport(Lib, CallingConvention = Cdecl)]

@@ -7,6 +7,30 @@ namespace Appg.Tests
     // Every stage called one by one from C# agrees with the Rust pipeline on the same prototype.
     internal static class ChainTests
     {
+        // Two branches rejoining, built from a skeleton with a link: the lattice's merge is the library's.
+        internal static void Cyclic(Reference r)
+        {
+            PrototypeOptions proto = PrototypeOptions.Default;
+            proto.Resolution = new Resolution { Kind = ResolutionKind.SegmentsAroundRoot, Value = r.Double("chain.segments") };
+            Func<uint[], Mesh> diamond = links => Mesh.FromSkeleton(r.Doubles("cyclic.xyz"), r.Doubles("cyclic.radii"),
+                r.UInts("cyclic.parents"), links, proto);
+            Check.Throws(Status.InvalidArgument, "link 3 -> 9 names a node that does not exist",
+                () => diamond(new uint[] { 3, 9 }).Dispose(), "a link to a node that does not exist");
+            using (Mesh tree = diamond(null))
+                Check.Equal(0L, tree.Genus, "no link: a tree");
+            using (var c = new Stages(diamond(r.UInts("cyclic.links"))))
+            {
+                Check.Equal(r.Int("cyclic.n_vertices"), c.Mesh.VertexCount, "diamond vertex count");
+                Check.Equal((long)r.Int("cyclic.genus"), c.Mesh.Genus, "diamond genus");
+                Check.Equal(r.Int("cyclic.n_cycles"), c.Graph.Cycles().Length, "diamond cycles");
+                uint[][] merges = c.Lattice.Merges();
+                Check.That(merges.Length > 0, "the diamond has a merge");
+                Check.Equal(r.Int("cyclic.n_merges"), merges.Length, "diamond merges");
+                Check.Sequence(r.UInts("cyclic.merges"), merges.SelectMany(m => m), "merged and top curves");
+                Check.That(c.Path.ReportJson().Contains("\"n_violations\":" + r.Int("cyclic.violations")), "the diamond's path report");
+            }
+        }
+
         internal static void Run(Reference r)
         {
             PrototypeOptions proto = PrototypeOptions.Default;

@@ -15,21 +15,12 @@ namespace Appg.Tests
             PrototypeOptions proto = PrototypeOptions.Default;
             proto.Height = 250;
             proto.Resolution = new Resolution { Kind = ResolutionKind.SegmentsAroundRoot, Value = 16 };
-            using (Mesh mesh = Mesh.TwoBranch(proto))
-            using (var ends = new Ends(mesh))
-            using (var solver = new HeatSolver(mesh, HeatOptions.Default))
-            using (LayerField field = solver.Field(ends, FieldOptions.Default))
-            using (Layers layers = Layers.Slice(mesh, field, SliceOptions.Default))
-            using (var graph = new Graph(mesh, field.Values(), layers))
-            using (Order order = Order.Dfs(graph, layers))
-            using (Layers adjusted = layers.Adjust(graph, order))
-            using (var lattice = new Lattice(adjusted, graph, order, LatticeOptions.Default))
-            using (var path = new PrintPath(lattice, graph, adjusted, PathOptions.Default))
+            using (var c = new Stages(Mesh.TwoBranch(proto)))
             {
-                RobotCell(lattice, path);
-                StructureCheck(lattice, order);
-                Check.Equal("{\"robot\":null,\"structure\":null}", path.ChecksJson(), "a path built by stage has no checks");
-                using (PrintPath run = PrintPath.Run(mesh, "{\"structure\": {}}", null))
+                RobotCell(c.Lattice, c.Path);
+                StructureCheck(c.Lattice, c.Order);
+                Check.Equal("{\"robot\":null,\"structure\":null}", c.Path.ChecksJson(), "a path built by stage has no checks");
+                using (PrintPath run = PrintPath.Run(c.Mesh, "{\"structure\": {}}", null))
                     Check.That(run.ChecksJson().Contains("\"structure\":{"), "the pipeline returns the structure check");
             }
         }

@@ -83,4 +83,48 @@ namespace Appg.Tests
 
         internal double Double(string key) => Doubles(key).Single();
     }
+
+    // Every stage's handle on one mesh, with default options, from the ends to the path; disposes
+    // them all, the mesh too.
+    internal sealed class Stages : IDisposable
+    {
+        internal readonly Mesh Mesh;
+        internal readonly Ends Ends;
+        internal readonly HeatSolver Solver;
+        internal readonly LayerField Field;
+        internal readonly Layers Layers;
+        internal readonly Graph Graph;
+        internal readonly Order Order;
+        internal readonly Layers Adjusted;
+        internal readonly Lattice Lattice;
+        internal readonly PrintPath Path;
+
+        internal Stages(Mesh mesh)
+        {
+            Mesh = mesh;
+            Ends = new Ends(mesh);
+            Solver = new HeatSolver(mesh, HeatOptions.Default);
+            Field = Solver.Field(Ends, FieldOptions.Default);
+            Layers = Layers.Slice(mesh, Field, SliceOptions.Default);
+            Graph = new Graph(mesh, Field.Values(), Layers);
+            Order = Order.Dfs(Graph, Layers);
+            Adjusted = Layers.Adjust(Graph, Order);
+            Lattice = new Lattice(Adjusted, Graph, Order, LatticeOptions.Default);
+            Path = new PrintPath(Lattice, Graph, Adjusted, PathOptions.Default);
+        }
+
+        public void Dispose()
+        {
+            Path.Dispose();
+            Lattice.Dispose();
+            Adjusted.Dispose();
+            Order.Dispose();
+            Graph.Dispose();
+            Layers.Dispose();
+            Field.Dispose();
+            Solver.Dispose();
+            Ends.Dispose();
+            Mesh.Dispose();
+        }
+    }
 }

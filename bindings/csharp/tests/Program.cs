@@ -43,6 +43,7 @@ namespace Appg.Tests
             Check.Throws(Status.Panic, "panic", Library.TestPanic, "a panic behind the ABI");
             MeshTests.Run(r);
             ChainTests.Run(r);
+            ChainTests.Cyclic(r);
             GrasshopperTests.Run(r);
             ChecksTests.Run();
         }
