@@ -11,7 +11,6 @@ use crate::options::Vocabulary;
 use crate::prototype::{self, Preset, PrototypeOptions, Skeleton};
 use nalgebra::Point3;
 use serde::{Deserialize, Serialize};
-use std::mem::MaybeUninit;
 
 /// `appg_resolution.kind`: `value` is the number of edges around the root tube (whole, >= 8).
 pub const APPG_RESOLUTION_SEGMENTS_AROUND_ROOT: u32 = 0;
@@ -131,11 +130,18 @@ pub unsafe extern "C" fn appg_prototype_from_skeleton(
     out: *mut *mut appg_mesh,
     err: *mut *mut appg_error,
 ) -> appg_status {
-    guard(err, || {
-        let out = output(out, "out")?;
-        let skeleton = skeleton(xyz, radii, parents, n_nodes, &[])?;
-        tube(&skeleton, options, monitor, out)
-    })
+    appg_prototype_from_cyclic_skeleton(
+        xyz,
+        radii,
+        parents,
+        n_nodes,
+        std::ptr::null(),
+        0,
+        options,
+        monitor,
+        out,
+        err,
+    )
 }
 
 /// A tube mesh around a skeleton with cycles (a genus `n_links` surface): the tree of
@@ -164,7 +170,12 @@ pub unsafe extern "C" fn appg_prototype_from_cyclic_skeleton(
         let out = output(out, "out")?;
         let links = slice(links, n_links.saturating_mul(2), "links")?;
         let skeleton = skeleton(xyz, radii, parents, n_nodes, links)?;
-        tube(&skeleton, options, monitor, out)
+        let options = input(options, "options")?.checked()?;
+        let mesh = stage(monitor, "prototype", |m| {
+            prototype::from_skeleton_monitored(&skeleton, &options, m)
+        })?;
+        put_handle(out, appg_mesh::new(mesh));
+        Ok(())
     })
 }
 
@@ -201,19 +212,4 @@ unsafe fn skeleton(
         skeleton.add_link(link[0] as usize, link[1] as usize)?;
     }
     Ok(skeleton)
-}
-
-/// Meshes `skeleton` into `out`.
-unsafe fn tube(
-    skeleton: &Skeleton,
-    options: *const appg_prototype_options,
-    monitor: *const appg_monitor,
-    out: &mut MaybeUninit<*mut appg_mesh>,
-) -> FfiResult<()> {
-    let options = input(options, "options")?.checked()?;
-    let mesh = stage(monitor, "prototype", |m| {
-        prototype::from_skeleton_monitored(skeleton, &options, m)
-    })?;
-    put_handle(out, appg_mesh::new(mesh));
-    Ok(())
 }
