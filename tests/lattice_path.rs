@@ -176,6 +176,24 @@ fn multi_branch_prototype_is_printable() {
 }
 
 #[test]
+fn a_four_child_joint_is_printable_at_every_density() {
+    // The random trees' joints have two or three children (a four-way split of their skeletons
+    // slices as two nearer splits); the four-branch prototype splits four ways in one layer.
+    let o = PrototypeOptions {
+        branch_count: 4,
+        ..PrototypeOptions::default()
+    };
+    let mesh = prototype::multi_branch(&o).unwrap();
+    for density in [WeaveDensity::Full, WeaveDensity::Braced, WeaveDensity::Sparse] {
+        let built = pipeline_at(&mesh, density);
+        let what = format!("four-branch prototype, {density:?}");
+        check(&built, &what);
+        let children: Vec<usize> = built.lattice.joints.iter().map(|j| j.children.len()).collect();
+        assert_eq!(children, [4], "{what}");
+    }
+}
+
+#[test]
 fn multi_level_prototype_is_printable() {
     let mesh = prototype::multi_level(&PrototypeOptions::default()).unwrap();
     let built = pipeline(&mesh);
