@@ -118,7 +118,7 @@ fn check(b: &Built, what: &str) {
         );
     }
     // Node counts change gradually within a branch; at each joint, children add up and every child
-    // base node has its own parent node.
+    // node has a parent node of its own, but for bridges over a deep crotch (see `check_joint`).
     for (i, branch) in b.graph.branches.iter().enumerate() {
         let counts: Vec<usize> = branch
             .curves
@@ -132,16 +132,7 @@ fn check(b: &Built, what: &str) {
         );
     }
     for joint in &b.lattice.joints {
-        let n_parent = b.lattice.rings[joint.parent_curve as usize].int.len();
-        let mut used: Vec<u32> = joint
-            .children
-            .iter()
-            .flat_map(|(_, base)| base.columns.clone())
-            .collect();
-        assert_eq!(used.len(), n_parent, "{what}: joint at curve {}", joint.parent_curve);
-        used.sort();
-        used.dedup();
-        assert_eq!(used.len(), n_parent, "{what}: each parent node bases one child node");
+        check_joint(b, joint, what);
     }
     // Smooth tool axis: the largest change between consecutive printed visits stays small.
     assert!(
@@ -158,6 +149,40 @@ fn check(b: &Built, what: &str) {
         f.min_strut_mm,
         f.max_strut_mm
     );
+}
+
+/// How many child nodes stand on each node of a joint's parent ring.
+fn carried(l: &Lattice, joint: &appg::lattice::Joint) -> Vec<usize> {
+    let mut used = vec![0usize; l.rings[joint.parent_curve as usize].int.len()];
+    for &m in joint.children.iter().flat_map(|(_, base)| &base.columns) {
+        used[m as usize] += 1;
+    }
+    used
+}
+
+/// A joint's children add up to its parent ring and each stands on distinct parent nodes, one
+/// per child node; the few parent nodes carrying nodes of two children are bridges (a child node
+/// out of reach of the node its contiguous arc would give it).
+fn check_joint(b: &Built, joint: &appg::lattice::Joint, what: &str) {
+    let what = format!("{what}: joint at curve {}", joint.parent_curve);
+    for (_, base) in &joint.children {
+        let mut own = base.columns.clone();
+        own.sort();
+        own.dedup();
+        assert_eq!(
+            own.len(),
+            base.columns.len(),
+            "{what}: a child's nodes on distinct parent nodes"
+        );
+    }
+    let used = carried(&b.lattice, joint);
+    assert_eq!(
+        used.iter().sum::<usize>(),
+        used.len(),
+        "{what}: the children add up to the parent"
+    );
+    let shared = used.iter().filter(|&&u| u > 1).count();
+    assert!(shared <= used.len() / 10, "{what}: {shared} shared parent nodes");
 }
 
 #[test]
@@ -201,18 +226,17 @@ fn multi_level_prototype_is_printable() {
     assert_eq!(built.lattice.joints.len(), 2, "two levels of joints");
 }
 
-/// Seeds of `prototype::random_skeleton(seed, 3)` not printable yet, with why: at each, a
-/// three-child joint where one child's first ring bridges over the parent's inside past another
-/// crotch, so a bridge node lies 80-106 mm from every parent node of its contiguous arc (its nearest
-/// parent node, 16-40 mm away, belongs to another child's arc); 296: a child's first two layers
-/// 9.6 mm apart at one column. `every_random_tree_up_to_500` fails when this list is not exact.
-const KNOWN_UNPRINTABLE_TREES: [u64; 6] = [90, 239, 252, 296, 323, 419];
+/// Seeds of `prototype::random_skeleton(seed, 3)` not printable yet, with why: 296, a child's
+/// first two layers 9.6 mm apart at one column. `every_random_tree_up_to_500` fails when this list
+/// is not exact.
+const KNOWN_UNPRINTABLE_TREES: [u64; 1] = [296];
 
 /// What the random trees `seeds` show: the seeds failing [`check`] (with their violation counts),
-/// and the joints covered, by number of children.
-fn random_trees(seeds: impl Iterator<Item = u64>) -> (Vec<(u64, usize)>, Vec<usize>) {
+/// the joints covered, by number of children, and the bridges (parent nodes carrying two children).
+fn random_trees(seeds: impl Iterator<Item = u64>) -> (Vec<(u64, usize)>, Vec<usize>, usize) {
     let mut failing = vec![];
     let mut joints = vec![0usize; 8];
+    let mut bridges = 0;
     for seed in seeds {
         let skeleton = prototype::random_skeleton(seed, 3);
         let mesh = prototype::from_skeleton(&skeleton, &PrototypeOptions::default()).unwrap();
@@ -223,9 +247,10 @@ fn random_trees(seeds: impl Iterator<Item = u64>) -> (Vec<(u64, usize)>, Vec<usi
         }
         for joint in &built.lattice.joints {
             joints[joint.children.len().min(7)] += 1;
+            bridges += carried(&built.lattice, joint).iter().filter(|&&u| u > 1).count();
         }
     }
-    (failing, joints)
+    (failing, joints, bridges)
 }
 
 #[test]
@@ -234,18 +259,22 @@ fn random_trees_are_printable() {
     // first ring bridging over the inside of its parent's) once mapped child nodes across the
     // crotch; and those whose crotch repair once traded a long joint strut for a ring strut just
     // under 10 mm (173, 183, 334, 354, 377, 413, 479) or left one out of reach at a three-child
-    // crotch (382), or whose layers crowd (468). About 45 s in the debug test profile; all 500
-    // trees: `every_random_tree_up_to_500`.
-    let later = [71, 78, 112, 127, 138, 173, 183, 334, 354, 377, 382, 413, 468, 479];
-    let (failing, joints) = random_trees((0..50u64).chain(later));
-    println!("joints covered by number of children: {joints:?}");
+    // crotch (382), or whose layers crowd (468); and those whose bridge nodes were out of reach of
+    // their whole arc at a three-child crotch (90, 239, 252, 323, 419: they stand on a neighbouring
+    // arc's node now). About 50 s in the debug test profile; all 500 trees:
+    // `every_random_tree_up_to_500`.
+    let later = [
+        71, 78, 90, 112, 127, 138, 173, 183, 239, 252, 323, 334, 354, 377, 382, 413, 419, 468, 479,
+    ];
+    let (failing, joints, bridges) = random_trees((0..50u64).chain(later));
+    println!("joints covered by number of children: {joints:?}; bridges {bridges}");
     assert!(
         failing.is_empty(),
         "failing random trees (seed, violations): {failing:?}"
     );
     assert!(
-        joints[2] > 0 && joints[3] > 0,
-        "two- and three-child joints covered: {joints:?}"
+        joints[2] > 0 && joints[3] > 0 && bridges > 0,
+        "two- and three-child joints and bridges covered: {joints:?}, {bridges}"
     );
 }
 
@@ -257,10 +286,10 @@ fn random_trees_are_printable() {
 #[test]
 #[ignore]
 fn every_random_tree_up_to_500() {
-    let (failing, joints) = random_trees(0..500u64);
+    let (failing, joints, bridges) = random_trees(0..500u64);
     let seeds: Vec<u64> = failing.iter().map(|f| f.0).collect();
     println!(
-        "{} of 500 random trees not printable: {failing:?}; joints covered by number of children: {joints:?}",
+        "{} of 500 random trees not printable: {failing:?}; joints covered by number of children: {joints:?}; bridges {bridges}",
         failing.len()
     );
     assert_eq!(seeds, KNOWN_UNPRINTABLE_TREES, "(seed, violations): {failing:?}");

@@ -10,6 +10,10 @@
 //! arc node on its nearest child node, so in linear time): the closest correspondence that stays
 //! a bijection. Where the arcs start is the rotation of least total distance over all children,
 //! searched a few nodes either side of the one centring each arc on its child's angle.
+//!
+//! One exception, at deep crotches of three or more children ([`stand_bridges_on_nearest`]): a
+//! child node out of reach of its arc stands on its nearest parent node instead, which then
+//! carries a node of each of two children. The paper's closest-node rule, where nothing else reaches.
 
 use nalgebra::{Point3, Vector3};
 
@@ -125,6 +129,56 @@ pub fn articulate(parent_ring: &RingPositions, children_rings: &[RingPositions],
         .unwrap_or_default()
 }
 
+/// Stands each child node whose base is beyond `reach` (internal pair) on its nearest parent node
+/// instead, when that one is within reach; returns how many moved. At a deep crotch of three or
+/// more children, one child's first ring can bridge over the parent's inside past another crotch:
+/// its bridge nodes are 80-106 mm from every node of their own arc while 16-40 mm from nodes of a
+/// neighbouring arc (measured on the random trees 90, 239, 252, 323 and 419), and no contiguous
+/// arc brings them within reach. Such a parent node then carries two child nodes, one of each
+/// child, and the node the bridge left carries none.
+pub fn stand_bridges_on_nearest(
+    parent: &RingPositions,
+    children: &[RingPositions],
+    bases: &mut [ChildBase],
+    reach: f64,
+) -> usize {
+    let mut moved = 0;
+    for (child, base) in children.iter().zip(bases.iter_mut()) {
+        let mut own = vec![false; parent.int.len()];
+        for &m in &base.columns {
+            own[m as usize] = true;
+        }
+        for (k, column) in base.columns.iter_mut().enumerate() {
+            let p = child.int[k];
+            let d = |m: usize| (parent.int[m] - p).norm();
+            if d(*column as usize) <= reach {
+                continue;
+            }
+            // Not a node of this child's own base: two struts of its step would join the same pair.
+            let nearest = (0..parent.int.len())
+                .filter(|&m| !own[m])
+                .min_by(|&a, &b| d(a).total_cmp(&d(b)));
+            if let Some(m) = nearest.filter(|&m| d(m) <= reach) {
+                own[m] = true;
+                *column = m as u32;
+                moved += 1;
+            }
+        }
+        base.max_distance = base
+            .columns
+            .iter()
+            .enumerate()
+            .map(|(k, &m)| {
+                let m = m as usize;
+                (child.int[k] - parent.int[m])
+                    .norm()
+                    .max((child.ext[k] - parent.ext[m]).norm())
+            })
+            .fold(0.0, f64::max);
+    }
+    moved
+}
+
 /// Arc rotations tried either side of the angular estimate (parent nodes).
 const ROTATION_WINDOW: usize = 6;
 /// Arc nodes whose nearest child node proposes a shift, and the shifts tried either side of each.
@@ -220,6 +274,31 @@ mod tests {
         // The outermost child node maps onto the outermost parent node.
         assert_eq!(bases[0].columns[10], 20);
         assert!(bases[0].max_distance < 80.0, "max distance {}", bases[0].max_distance);
+    }
+
+    #[test]
+    fn a_bridge_out_of_reach_stands_on_its_nearest_parent_node_but_not_on_its_own_childs() {
+        let parent = ring(0.0, 40.0, 0.0, 40);
+        // Child node k 10 mm above parent node k, but node 5 above parent node 30 and node 7 above
+        // parent node 0, which already carries child node 0.
+        let lifted = |m: usize| Point3::new(parent.int[m].x, parent.int[m].y, 10.0);
+        let mut child = RingPositions {
+            int: (0..20).map(lifted).collect(),
+            ext: (0..20).map(|k| parent.ext[k] + Vector3::z() * 10.0).collect(),
+        };
+        child.int[5] = lifted(30);
+        child.int[7] = lifted(0);
+        let mut bases = vec![ChildBase {
+            columns: (0..20).collect(),
+            max_distance: 0.0,
+        }];
+        let moved = stand_bridges_on_nearest(&parent, &[child.clone()], &mut bases, 30.0);
+        let mut expected: Vec<u32> = (0..20).collect();
+        (expected[5], expected[7]) = (30, 39);
+        assert_eq!((moved, &bases[0].columns), (2, &expected));
+        for (k, &m) in bases[0].columns.iter().enumerate() {
+            assert!((child.int[k] - parent.int[m as usize]).norm() <= 30.0, "node {k}");
+        }
     }
 
     #[test]

@@ -428,7 +428,8 @@ fn build(
             .map(|&ch| graph.branches[ch as usize].curves[0])
             .collect();
         let child_pos: Vec<RingPositions> = firsts.iter().map(|&f| positions_of[f as usize].clone()).collect();
-        let bases = articulation::articulate(&positions_of[top as usize], &child_pos, options.strut_max);
+        let mut bases = articulation::articulate(&positions_of[top as usize], &child_pos, options.strut_max);
+        articulation::stand_bridges_on_nearest(&positions_of[top as usize], &child_pos, &mut bases, options.strut_max);
         for ((&f, &ch), base) in firsts.iter().zip(&children).zip(&bases) {
             let second = graph.branches[ch as usize].curves.get(1).map(|&c| c as usize);
             blend_onto(

@@ -17,8 +17,9 @@
 //! the layer ends on the new layer (E_U), where the next layer's walk starts: the start column turns
 //! by one per layer (a spiral seam) and every strut is printed once. The build-plate layer has no
 //! lower layer: E[k] -> I[k] -> I[k'] -> E[k] -> E[k'] (a, b, a, b). At a joint, a child's lower
-//! layer is its articulated base, an arc of the parent ring: the column at the arc's ends is walked
-//! last and without the struts that would cross the crotch (I_U[k] -> E_U[k], I_U[k] -> I_L[k'],
+//! layer is its articulated base, an arc of the parent ring: the column at the arc's ends (where a
+//! bridge stands on a neighbouring arc's node, the jump reaching farthest) is walked last and
+//! without the struts that would cross the crotch (I_U[k] -> E_U[k], I_U[k] -> I_L[k'],
 //! I_L[k'] -> E_U[k], E_U[k] -> E_L[k']): E_L -> E_U -> I_L -> I_U -> I_U[k'] -> E_U. The walk from
 //! the parent's last node to the child's first goes along the parent's external ring (b), which no
 //! layer step uses.
@@ -194,11 +195,17 @@ impl Walk<'_> {
         // one arc end to the other (across the crotch) is walked last. A merge has no such column:
         // its columns stand on whole rings, and where one top gives way to the next the two stand
         // side by side under neighbouring columns.
+        // Where a bridge stands on a neighbouring arc's node, its column jumps too: the wrap is the
+        // jump whose successor's base lies farthest from the column's upper node.
         let wrap = lower.arc.and_then(|(m, np)| {
-            (0..n).find(|&k| {
-                let (a, b) = (m[k] as usize, m[step(1, k)] as usize);
-                (a + 1) % np != b && (b + 1) % np != a
-            })
+            let across =
+                |k: usize| (input.positions[ring.int[k] as usize] - input.positions[li[step(1, k)] as usize]).norm();
+            (0..n)
+                .filter(|&k| {
+                    let (a, b) = (m[k] as usize, m[step(1, k)] as usize);
+                    (a + 1) % np != b && (b + 1) % np != a
+                })
+                .max_by(|&a, &b| across(a).total_cmp(&across(b)).then(b.cmp(&a)))
         });
         // The full weave starts its columns on the external lower ring; the sparse one on the ring
         // the nozzle stands on (it alternates). The walk from the previous step goes along it.
