@@ -32,7 +32,10 @@ fn pipeline(mesh: &Mesh) -> Built {
 }
 
 fn pipeline_at(mesh: &Mesh, density: WeaveDensity) -> Built {
-    let interval = LatticeOptions::PAPER_LAYER_INTERVAL;
+    pipeline_with(mesh, density, LatticeOptions::PAPER_LAYER_INTERVAL)
+}
+
+fn pipeline_with(mesh: &Mesh, density: WeaveDensity, interval: f64) -> Built {
     let ends = SourceSinks::select(mesh, &EndsOptions::default()).unwrap();
     let solver = HeatSolver::new(mesh, &HeatOptions::default()).unwrap();
     let field = solver.layer_field(&ends, &FieldOptions::equalised(interval)).unwrap();
@@ -226,22 +229,24 @@ fn multi_level_prototype_is_printable() {
     assert_eq!(built.lattice.joints.len(), 2, "two levels of joints");
 }
 
-/// Seeds of `prototype::random_skeleton(seed, 3)` not printable yet, with why: 296, a child's
-/// first two layers 9.6 mm apart at one column. `every_random_tree_up_to_500` fails when this list
-/// is not exact.
-const KNOWN_UNPRINTABLE_TREES: [u64; 1] = [296];
+/// Seeds of `prototype::random_skeleton(seed, 3)` not printable at the library's default 20 mm
+/// layers (at the paper's 22 mm every tree of 0..500 is), with why: 239, a four-child joint whose
+/// smallest child's first curve is a 4-node ring of 20 mm; 394, five verticals of 80.4-82.5 mm
+/// under a three-child joint, where the field stretches two layers 62 mm apart.
+/// `every_random_tree_up_to_500` fails when this list is not exact.
+const UNPRINTABLE_AT_20_MM: [u64; 2] = [239, 394];
 
 /// What the random trees `seeds` show: the seeds failing [`check`] (with their violation counts),
 /// the joints covered, by number of children, and the bridges (parent nodes carrying two children).
-fn random_trees(seeds: impl Iterator<Item = u64>) -> (Vec<(u64, usize)>, Vec<usize>, usize) {
+fn random_trees(seeds: impl Iterator<Item = u64>, interval: f64) -> (Vec<(u64, usize)>, Vec<usize>, usize) {
     let mut failing = vec![];
     let mut joints = vec![0usize; 8];
     let mut bridges = 0;
     for seed in seeds {
         let skeleton = prototype::random_skeleton(seed, 3);
         let mesh = prototype::from_skeleton(&skeleton, &PrototypeOptions::default()).unwrap();
-        let built = pipeline(&mesh);
-        let what = format!("random tree {seed}");
+        let built = pipeline_with(&mesh, WeaveDensity::Full, interval);
+        let what = format!("random tree {seed} at {interval} mm");
         if std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| check(&built, &what))).is_err() {
             failing.push((seed, built.path.report.violations.len()));
         }
@@ -261,12 +266,14 @@ fn random_trees_are_printable() {
     // under 10 mm (173, 183, 334, 354, 377, 413, 479) or left one out of reach at a three-child
     // crotch (382), or whose layers crowd (468); and those whose bridge nodes were out of reach of
     // their whole arc at a three-child crotch (90, 239, 252, 323, 419: they stand on a neighbouring
-    // arc's node now). About 50 s in the debug test profile; all 500 trees:
+    // arc's node now), or whose first two layers crowd inside and out (296: the slide turns the
+    // external node too). About 50 s in the debug test profile; all 500 trees:
     // `every_random_tree_up_to_500`.
     let later = [
-        71, 78, 90, 112, 127, 138, 173, 183, 239, 252, 323, 334, 354, 377, 382, 413, 419, 468, 479,
+        71, 78, 90, 112, 127, 138, 173, 183, 239, 252, 296, 323, 334, 354, 377, 382, 413, 419, 468, 479,
     ];
-    let (failing, joints, bridges) = random_trees((0..50u64).chain(later));
+    let interval = LatticeOptions::PAPER_LAYER_INTERVAL;
+    let (failing, joints, bridges) = random_trees((0..50u64).chain(later), interval);
     println!("joints covered by number of children: {joints:?}; bridges {bridges}");
     assert!(
         failing.is_empty(),
@@ -278,22 +285,28 @@ fn random_trees_are_printable() {
     );
 }
 
-/// All of seeds 0..500: every tree but [`KNOWN_UNPRINTABLE_TREES`] printable (0 violations, every
-/// node reached, every strut printed once, every joint's parent nodes each basing one child node),
-/// and those exactly. Some 2 minutes in release, too long for the debug suite:
+/// All of seeds 0..500 at the paper's 22 mm layers: every tree printable (0 violations, every
+/// node reached, every strut printed once, every joint's children on their own parent nodes but
+/// for bridges); at the library's 20 mm, all but [`UNPRINTABLE_AT_20_MM`], and those exactly. Some
+/// 5 minutes in release, too long for the debug suite:
 /// `cargo test --release --test lattice_path -- --ignored --nocapture every_random_tree_up_to_500`
 /// (`cargo run --release --example lattice_printability -- 500` prints each tree's violations).
 #[test]
 #[ignore]
 fn every_random_tree_up_to_500() {
-    let (failing, joints, bridges) = random_trees(0..500u64);
-    let seeds: Vec<u64> = failing.iter().map(|f| f.0).collect();
-    println!(
-        "{} of 500 random trees not printable: {failing:?}; joints covered by number of children: {joints:?}; bridges {bridges}",
-        failing.len()
-    );
-    assert_eq!(seeds, KNOWN_UNPRINTABLE_TREES, "(seed, violations): {failing:?}");
-    assert!(joints[2] > 0 && joints[3] > 0, "{joints:?}");
+    for (interval, unprintable) in [
+        (LatticeOptions::PAPER_LAYER_INTERVAL, &[][..]),
+        (20.0, &UNPRINTABLE_AT_20_MM[..]),
+    ] {
+        let (failing, joints, bridges) = random_trees(0..500u64, interval);
+        let seeds: Vec<u64> = failing.iter().map(|f| f.0).collect();
+        println!(
+            "{interval} mm: {} of 500 random trees not printable: {failing:?}; joints covered by number of children: {joints:?}; bridges {bridges}",
+            failing.len()
+        );
+        assert_eq!(seeds, unprintable, "{interval} mm: (seed, violations): {failing:?}");
+        assert!(joints[2] > 0 && joints[3] > 0 && bridges > 0, "{joints:?}, {bridges}");
+    }
 }
 
 #[test]

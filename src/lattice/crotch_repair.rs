@@ -4,7 +4,8 @@
 //! node counts. Each external node of such a strut is turned, keeping its offset distance, to the
 //! nearby direction (within the ring plane and tilted out of it) that brings its struts back.
 //! Where two internal nodes crowd (the layers themselves closer than the shortest strut), the
-//! node is slid a little along its curve instead, its external node with it.
+//! node is slid a little along its curve instead, its external node with it or, where the
+//! external layers crowd as well, turned at its new place.
 
 use super::weaving::Strut;
 use super::CurveRing;
@@ -150,37 +151,18 @@ fn repair_weighted(positions: &mut [Point3<f64>], input: &RepairInput, weights: 
             let Some((i, c)) = anchor[e as usize] else {
                 continue;
             };
-            let base = positions[i as usize];
             let cost = |p: Point3<f64>| -> f64 {
                 incident[e as usize]
                     .iter()
                     .map(|&o| excess((positions[o as usize] - p).norm()))
                     .sum()
             };
-            let Some(d0) = (positions[e as usize] - base).try_normalize(1e-9) else {
-                continue;
-            };
-            let normal = input.normals.get(c).copied().unwrap_or_else(Vector3::z);
-            let Some(side) = normal.cross(&d0).try_normalize(1e-9).map(Unit::new_unchecked) else {
-                continue;
-            };
-            let plane_axis = Unit::new_normalize(normal);
             let current = cost(positions[e as usize]);
-            let mut best = (current, positions[e as usize]);
-            'search: for tilt in TILTS_DEG {
-                for turn in TURNS_DEG {
-                    let rotation = UnitQuaternion::from_axis_angle(&plane_axis, turn.to_radians())
-                        * UnitQuaternion::from_axis_angle(&side, -tilt.to_radians());
-                    let p = base + rotation * d0 * input.offset;
-                    let c = cost(p);
-                    if c < best.0 - 1e-9 {
-                        best = (c, p);
-                    }
-                    if best.0 <= 0.0 {
-                        break 'search;
-                    }
-                }
-            }
+            let normal = input.normals.get(c).copied().unwrap_or_else(Vector3::z);
+            let turned = best_turn(positions[i as usize], positions[e as usize], normal, input.offset, cost);
+            let Some(best) = turned else {
+                continue;
+            };
             if best.0 < current - 1e-9 {
                 positions[e as usize] = best.1;
                 moved[e as usize] = true;
@@ -195,8 +177,41 @@ fn repair_weighted(positions: &mut [Point3<f64>], input: &RepairInput, weights: 
     moved.iter().filter(|&&m| m).count()
 }
 
-/// Slides each internal node of a strut still out of range along its curve (with its external
-/// node) to the nearby place of least range excess over both nodes' struts.
+/// Where among the turns of [`TURNS_DEG`] (in the ring plane, about the curve's `normal`) and the
+/// tilts of [`TILTS_DEG`] (out of it) the external node at `ext` goes, kept `offset` from its
+/// internal node at `base`, for the least `cost`, and that cost (a tie keeps the smaller turn);
+/// `None` when its direction is degenerate.
+fn best_turn(
+    base: Point3<f64>,
+    ext: Point3<f64>,
+    normal: Vector3<f64>,
+    offset: f64,
+    cost: impl Fn(Point3<f64>) -> f64,
+) -> Option<(f64, Point3<f64>)> {
+    let d0 = (ext - base).try_normalize(1e-9)?;
+    let side = normal.cross(&d0).try_normalize(1e-9).map(Unit::new_unchecked)?;
+    let plane_axis = Unit::new_normalize(normal);
+    let mut best: Option<(f64, Point3<f64>)> = None;
+    for tilt in TILTS_DEG {
+        for turn in TURNS_DEG {
+            let rotation = UnitQuaternion::from_axis_angle(&plane_axis, turn.to_radians())
+                * UnitQuaternion::from_axis_angle(&side, -tilt.to_radians());
+            let p = base + rotation * d0 * offset;
+            let c = cost(p);
+            if best.is_none_or(|b| c < b.0 - 1e-9) {
+                best = Some((c, p));
+            }
+            if c <= 0.0 {
+                return best;
+            }
+        }
+    }
+    best
+}
+
+/// Slides each internal node of a strut still out of range along its curve to the nearby place
+/// of least range excess over both nodes' struts, its external node going with it or turned there
+/// (the layers crowd on the external side too, where the internal pair needs the room).
 fn slide_internal_nodes(
     positions: &mut [Point3<f64>],
     input: &RepairInput,
@@ -248,33 +263,39 @@ fn slide_pass(
         };
         let total = perimeter(curve);
         let spacing = total / ring.int.len() as f64;
-        let cost = |shift: nalgebra::Vector3<f64>| -> f64 {
-            [i, e]
+        let at = |v: u32, p: Point3<f64>| -> f64 {
+            incident[v as usize]
                 .iter()
-                .map(|&v| {
-                    let p = positions[v as usize] + shift;
-                    incident[v as usize]
-                        .iter()
-                        .filter(|&&o| o != i && o != e)
-                        .map(|&o| excess((positions[o as usize] - p).norm()))
-                        .sum::<f64>()
-                })
+                .filter(|&&o| o != i && o != e)
+                .map(|&o| excess((positions[o as usize] - p).norm()))
                 .sum()
         };
+        let normal = input.normals.get(c).copied().unwrap_or_else(Vector3::z);
+        // The cost of a slide by `shift`, with where the external node goes.
+        let cost = |shift: Vector3<f64>| -> (f64, Point3<f64>) {
+            let (int, ext) = (positions[i as usize] + shift, positions[e as usize] + shift);
+            let along = (at(e, ext), ext);
+            let turned = best_turn(int, ext, normal, input.offset, |p| at(e, p));
+            let ext = turned.filter(|t| t.0 < along.0 - 1e-9).unwrap_or(along);
+            (at(i, int) + ext.0, ext.1)
+        };
         let here = positions[i as usize];
-        let current = cost(Vector3::zeros());
+        let current = cost(Vector3::zeros()).0;
         let arc = total * k as f64 / ring.int.len() as f64;
         let best = SLIDES
             .iter()
             .map(|f| point_at(curve, arc + f * spacing) - here)
             .map(|shift| (cost(shift), shift))
-            .fold(
-                (current, Vector3::zeros()),
-                |best, t| if t.0 < best.0 - 1e-9 { t } else { best },
-            );
-        if best.0 < current - 1e-9 {
+            .fold(((current, positions[e as usize]), Vector3::zeros()), |best, t| {
+                if t.0 .0 < best.0 .0 - 1e-9 {
+                    t
+                } else {
+                    best
+                }
+            });
+        if best.0 .0 < current - 1e-9 {
             positions[i as usize] += best.1;
-            positions[e as usize] += best.1;
+            positions[e as usize] = best.0 .1;
             moved[i as usize] = true;
             moved[e as usize] = true;
             changed = true;
