@@ -132,6 +132,18 @@ static void mesh_cases(void) {
     CASE("mesh file: face index beyond the vertices", APPG_STATUS_PARSE, "broken.obj", appg_mesh_load("broken.obj", NULL, &m, &err));
     CASE("mesh file: unknown extension", APPG_STATUS_INVALID_ARGUMENT, ".xyz", appg_mesh_load("mesh.xyz", NULL, &m, &err));
     CASE("mesh file: path not UTF-8", APPG_STATUS_INVALID_ARGUMENT, "not valid UTF-8", appg_mesh_load("\xff.obj", NULL, &m, &err));
+
+    /* skeletons, the test tubes of appg_prototype_from_cyclic_skeleton: a Y */
+    appg_prototype_options po = appg_prototype_options_default();
+    const double knots[] = {0, 0, 0, 0, 0, 200, 120, 0, 400, -120, 0, 400};
+    const double radii[] = {40, 40, 30, 30}, nan_radii[] = {40, 40, NAN, 30};
+    const uint32_t parents[] = {UINT32_MAX, 0, 1, 1}, late[] = {UINT32_MAX, 0, 3, 1}, beyond[] = {2, 9};
+    CASE("skeleton: a parent after its child", APPG_STATUS_INVALID_ARGUMENT, "node 2 has parent 3",
+         appg_prototype_from_cyclic_skeleton(knots, radii, late, 4, NULL, 0, &po, NULL, &m, &err));
+    CASE("skeleton: NaN radius", APPG_STATUS_INVALID_ARGUMENT, "node 2 has radius",
+         appg_prototype_from_cyclic_skeleton(knots, nan_radii, parents, 4, NULL, 0, &po, NULL, &m, &err));
+    CASE("skeleton: a link to a node that does not exist", APPG_STATUS_INVALID_ARGUMENT, "link 2 -> 9 names a node that does not exist",
+         appg_prototype_from_cyclic_skeleton(knots, radii, parents, 4, beyond, 1, &po, NULL, &m, &err));
     CHECK(m == NULL); /* the failed calls cleared the output */
 
     /* a disk: one boundary loop, nothing to print towards */
