@@ -129,6 +129,11 @@ fn bad_input_catalog_is_current() {
         .filter(|l| l.starts_with("| ") && l.contains("`APPG_STATUS_"))
         .count();
     assert!(rows >= 30, "the catalog has {rows} cases, fewer than 30");
+    let readme = std::fs::read_to_string(manifest_dir().join("README.md")).expect("README.md");
+    assert!(
+        readme.contains(&format!("the C harness feeds the ABI ({rows} cases)")),
+        "README.md must give the catalog's {rows} cases"
+    );
     let doc = manifest_dir().join("docs/bad-input-catalog.md");
     if std::env::var_os("APPG_UPDATE_CATALOG").is_some_and(|v| v == "1") {
         std::fs::write(&doc, &fresh).expect("write docs/bad-input-catalog.md");
