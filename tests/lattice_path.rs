@@ -231,10 +231,9 @@ fn multi_level_prototype_is_printable() {
 
 /// Seeds of `prototype::random_skeleton(seed, 3)` not printable at the library's default 20 mm
 /// layers (at the paper's 22 mm every tree of 0..500 is), with why: 239, a four-child joint whose
-/// smallest child's first curve is a 4-node ring of 20 mm; 394, five verticals of 80.4-82.5 mm
-/// under a three-child joint, where the field stretches two layers 62 mm apart.
-/// `every_random_tree_up_to_500` fails when this list is not exact.
-const UNPRINTABLE_AT_20_MM: [u64; 2] = [239, 394];
+/// smallest child's first curve is a 4-node ring of 20 mm (the children's counts add up to the
+/// parent's). `every_random_tree_up_to_500` fails when this list is not exact.
+const UNPRINTABLE_AT_20_MM: [u64; 1] = [239];
 
 /// What the random trees `seeds` show: the seeds failing [`check`] (with their violation counts),
 /// the joints covered, by number of children, and the bridges (parent nodes carrying two children).
@@ -273,7 +272,10 @@ fn random_trees_are_printable() {
         71, 78, 90, 112, 127, 138, 173, 183, 239, 252, 296, 323, 334, 354, 377, 382, 413, 419, 468, 479,
     ];
     let interval = LatticeOptions::PAPER_LAYER_INTERVAL;
-    let (failing, joints, bridges) = random_trees((0..50u64).chain(later), interval);
+    let (mut failing, joints, bridges) = random_trees((0..50u64).chain(later), interval);
+    // At 20 mm, tree 394's field puts two layers 62 mm apart under a three-child joint: five
+    // neighbouring verticals of 80.4-82.5 mm, which slide back into range together.
+    failing.extend(random_trees(std::iter::once(394), 20.0).0);
     println!("joints covered by number of children: {joints:?}; bridges {bridges}");
     assert!(
         failing.is_empty(),

@@ -5,12 +5,15 @@
 //! nearby direction (within the ring plane and tilted out of it) that brings its struts back.
 //! Where two internal nodes crowd (the layers themselves closer than the shortest strut), the
 //! node is slid a little along its curve instead, its external node with it or, where the
-//! external layers crowd as well, turned at its new place.
+//! external layers crowd as well, turned at its new place. Where several neighbouring struts
+//! between two layers are out of range at once (the field stretching the layers apart), their
+//! nodes slide together, tapering off either side.
 
 use super::weaving::Strut;
 use super::CurveRing;
 use crate::slicing::Curve;
 use nalgebra::{Point3, Unit, UnitQuaternion, Vector3};
+use std::collections::HashSet;
 
 /// Turns within the ring plane (degrees), smallest first so ties keep the node closest to its
 /// original direction.
@@ -33,6 +36,14 @@ const ALWAYS_REPAIRED: usize = 16;
 const SLIDES: [f64; 16] = [
     0.05, -0.05, 0.1, -0.1, 0.15, -0.15, 0.2, -0.2, 0.25, -0.25, 0.3, -0.3, 0.35, -0.35, 0.4, -0.4,
 ];
+/// Slides of a run of internal nodes, in shares of the node spacing: further than one node's
+/// ([`SLIDES`]), since the ring struts stretch only at the run's two ends.
+const RUN_SLIDES: [f64; 32] = [
+    0.05, -0.05, 0.1, -0.1, 0.15, -0.15, 0.2, -0.2, 0.25, -0.25, 0.3, -0.3, 0.35, -0.35, 0.4, -0.4, 0.45, -0.45, 0.5,
+    -0.5, 0.55, -0.55, 0.6, -0.6, 0.65, -0.65, 0.7, -0.7, 0.75, -0.75, 0.8, -0.8,
+];
+/// Columns either side of a sliding run that slide with it, less the further out.
+const TAPER: usize = 3;
 /// How a search weighs a strut's length: its excess over the margin inside the range, plus
 /// `out_of_range` times its excess over the range itself and, once out of it, `per_violation_mm`
 /// more. The plain margin excess lets a move put one strut a little out of range to bring another
@@ -225,83 +236,211 @@ fn slide_internal_nodes(
             place[i as usize] = Some((c, k, e));
         }
     }
+    let sliding = Sliding {
+        input,
+        incident,
+        excess,
+        place,
+    };
     // Several passes: a slide can push a ring neighbour's strut short, which that neighbour's own
     // slide in the next pass may bring back.
-    for _ in 0..PASSES {
-        if !slide_pass(positions, input, incident, moved, excess, &place) {
-            break;
+    let passes = |positions: &mut [Point3<f64>], moved: &mut [bool]| {
+        for _ in 0..PASSES {
+            if !sliding.pass(positions, moved) {
+                break;
+            }
         }
+    };
+    passes(positions, moved);
+    // A run's slide leaves single struts to mend at its ends.
+    if sliding.runs(positions, moved) {
+        passes(positions, moved);
     }
 }
 
-/// One pass of [`slide_internal_nodes`] over the struts out of range now; whether a node moved.
-fn slide_pass(
-    positions: &mut [Point3<f64>],
-    input: &RepairInput,
-    incident: &[Vec<u32>],
-    moved: &mut [bool],
-    excess: &dyn Fn(f64) -> f64,
-    place: &[Option<(usize, usize, u32)>],
-) -> bool {
-    let (lo, hi) = (input.strut_min, input.strut_max);
-    let mut changed = false;
-    let mut bad: Vec<u32> = input
-        .struts
-        .iter()
-        .filter(|s| !(lo..=hi).contains(&(positions[s.b as usize] - positions[s.a as usize]).norm()))
-        .flat_map(|s| [s.a, s.b])
-        .filter(|&v| place[v as usize].is_some())
-        .collect();
-    bad.sort_unstable();
-    bad.dedup();
-    for i in bad {
-        let Some((c, k, e)) = place[i as usize] else {
-            continue;
-        };
-        let (Some(curve), Some(ring)) = (input.curves.get(c), input.rings.get(c)) else {
-            continue;
-        };
-        let total = perimeter(curve);
-        let spacing = total / ring.int.len() as f64;
-        let at = |v: u32, p: Point3<f64>| -> f64 {
-            incident[v as usize]
-                .iter()
-                .filter(|&&o| o != i && o != e)
-                .map(|&o| excess((positions[o as usize] - p).norm()))
-                .sum()
-        };
-        let normal = input.normals.get(c).copied().unwrap_or_else(Vector3::z);
-        // The cost of a slide by `shift`, with where the external node goes.
-        let cost = |shift: Vector3<f64>| -> (f64, Point3<f64>) {
-            let (int, ext) = (positions[i as usize] + shift, positions[e as usize] + shift);
-            let along = (at(e, ext), ext);
-            let turned = best_turn(int, ext, normal, input.offset, |p| at(e, p));
-            let ext = turned.filter(|t| t.0 < along.0 - 1e-9).unwrap_or(along);
-            (at(i, int) + ext.0, ext.1)
-        };
-        let here = positions[i as usize];
-        let current = cost(Vector3::zeros()).0;
-        let arc = total * k as f64 / ring.int.len() as f64;
-        let best = SLIDES
-            .iter()
-            .map(|f| point_at(curve, arc + f * spacing) - here)
-            .map(|shift| (cost(shift), shift))
-            .fold(((current, positions[e as usize]), Vector3::zeros()), |best, t| {
-                if t.0 .0 < best.0 .0 - 1e-9 {
-                    t
-                } else {
-                    best
+/// What the slides read: the struts' ends and weights, and per internal node its curve, column and
+/// external node.
+struct Sliding<'a> {
+    input: &'a RepairInput<'a>,
+    incident: &'a [Vec<u32>],
+    excess: &'a dyn Fn(f64) -> f64,
+    place: Vec<Option<(usize, usize, u32)>>,
+}
+
+impl Sliding<'_> {
+    /// Slides each run of internal nodes at consecutive columns of one curve whose struts are still
+    /// out of range together, their external nodes with them: where the field stretches two layers
+    /// apart, several neighbouring struts between them are a little long at once, and a node slid
+    /// alone only trades its strut for a ring strut.
+    fn runs(&self, positions: &mut [Point3<f64>], moved: &mut [bool]) -> bool {
+        let Sliding {
+            input,
+            incident,
+            excess,
+            place,
+        } = self;
+        let mut changed = false;
+        let mut bad: Vec<(usize, usize)> = self
+            .out_of_range_nodes(positions)
+            .into_iter()
+            .filter_map(|v| place[v as usize].map(|(c, k, _)| (c, k)))
+            .collect();
+        bad.sort_unstable();
+        let runs = bad
+            .chunk_by(|a, b| a.0 == b.0 && a.1 + 1 == b.1)
+            .filter(|r| r.len() > 1);
+        for run in runs {
+            let c = run[0].0;
+            let (Some(curve), Some(ring)) = (input.curves.get(c), input.rings.get(c)) else {
+                continue;
+            };
+            // The run and TAPER columns either side, those sliding less the further out they are.
+            let n = ring.int.len();
+            let (first, last) = (run[0].1, run[run.len() - 1].1);
+            let columns: Vec<(usize, f64)> = (0..TAPER)
+                .rev()
+                .map(|t| {
+                    (
+                        (first + n * TAPER - t - 1) % n,
+                        1.0 - (t + 1) as f64 / (TAPER + 1) as f64,
+                    )
+                })
+                .chain(run.iter().map(|&(_, k)| (k, 1.0)))
+                .chain((0..TAPER).map(|t| ((last + t + 1) % n, 1.0 - (t + 1) as f64 / (TAPER + 1) as f64)))
+                .collect();
+            if columns.len() > n {
+                continue;
+            }
+            let nodes: Vec<(u32, u32)> = columns.iter().map(|&(k, _)| (ring.int[k], ring.ext[k])).collect();
+            let members: HashSet<u32> = nodes.iter().flat_map(|&(i, e)| [i, e]).collect();
+            // Every strut of the run's nodes once, with the run at `at`.
+            let cost = |at: &dyn Fn(u32) -> Point3<f64>| -> f64 {
+                let mut sum = 0.0;
+                for &v in &members {
+                    for &o in &incident[v as usize] {
+                        if !members.contains(&o) || v < o {
+                            sum += excess((at(o) - at(v)).norm());
+                        }
+                    }
                 }
-            });
-        if best.0 .0 < current - 1e-9 {
-            positions[i as usize] += best.1;
-            positions[e as usize] = best.0 .1;
-            moved[i as usize] = true;
-            moved[e as usize] = true;
-            changed = true;
+                sum
+            };
+            let current = cost(&|v| positions[v as usize]);
+            let total = perimeter(curve);
+            let spacing = total / ring.int.len() as f64;
+            let shifts_for = |f: f64| -> Vec<Vector3<f64>> {
+                columns
+                    .iter()
+                    .zip(&nodes)
+                    .map(|(&(k, w), &(i, _))| {
+                        let here = positions[i as usize];
+                        here + (point_at(curve, total * k as f64 / n as f64 + f * spacing) - here) * w - here
+                    })
+                    .collect()
+            };
+            let mut best = (current, None);
+            for f in RUN_SLIDES {
+                let shifts = shifts_for(f);
+                let shift_of = |v: u32| {
+                    nodes
+                        .iter()
+                        .position(|&(i, e)| v == i || v == e)
+                        .map_or(Vector3::zeros(), |j| shifts[j])
+                };
+                let c = cost(&|v| positions[v as usize] + shift_of(v));
+                if c < best.0 - 1e-9 {
+                    best = (c, Some(shifts));
+                }
+            }
+            if let (c, Some(shifts)) = best {
+                if c < current - 1e-9 {
+                    for (&(i, e), shift) in nodes.iter().zip(shifts) {
+                        positions[i as usize] += shift;
+                        positions[e as usize] += shift;
+                        moved[i as usize] = true;
+                        moved[e as usize] = true;
+                    }
+                    changed = true;
+                }
+            }
         }
+        changed
     }
-    changed
+
+    /// The internal nodes (those with a `place`) of the struts out of range now, in index order.
+    fn out_of_range_nodes(&self, positions: &[Point3<f64>]) -> Vec<u32> {
+        let (lo, hi) = (self.input.strut_min, self.input.strut_max);
+        let mut bad: Vec<u32> = self
+            .input
+            .struts
+            .iter()
+            .filter(|s| !(lo..=hi).contains(&(positions[s.b as usize] - positions[s.a as usize]).norm()))
+            .flat_map(|s| [s.a, s.b])
+            .filter(|&v| self.place[v as usize].is_some())
+            .collect();
+        bad.sort_unstable();
+        bad.dedup();
+        bad
+    }
+
+    /// One pass of [`slide_internal_nodes`] over the struts out of range now; whether a node moved.
+    fn pass(&self, positions: &mut [Point3<f64>], moved: &mut [bool]) -> bool {
+        let Sliding {
+            input,
+            incident,
+            excess,
+            place,
+        } = self;
+        let mut changed = false;
+        for i in self.out_of_range_nodes(positions) {
+            let Some((c, k, e)) = place[i as usize] else {
+                continue;
+            };
+            let (Some(curve), Some(ring)) = (input.curves.get(c), input.rings.get(c)) else {
+                continue;
+            };
+            let total = perimeter(curve);
+            let spacing = total / ring.int.len() as f64;
+            let at = |v: u32, p: Point3<f64>| -> f64 {
+                incident[v as usize]
+                    .iter()
+                    .filter(|&&o| o != i && o != e)
+                    .map(|&o| excess((positions[o as usize] - p).norm()))
+                    .sum()
+            };
+            let normal = input.normals.get(c).copied().unwrap_or_else(Vector3::z);
+            // The cost of a slide by `shift`, with where the external node goes.
+            let cost = |shift: Vector3<f64>| -> (f64, Point3<f64>) {
+                let (int, ext) = (positions[i as usize] + shift, positions[e as usize] + shift);
+                let along = (at(e, ext), ext);
+                let turned = best_turn(int, ext, normal, input.offset, |p| at(e, p));
+                let ext = turned.filter(|t| t.0 < along.0 - 1e-9).unwrap_or(along);
+                (at(i, int) + ext.0, ext.1)
+            };
+            let here = positions[i as usize];
+            let current = cost(Vector3::zeros()).0;
+            let arc = total * k as f64 / ring.int.len() as f64;
+            let best = SLIDES
+                .iter()
+                .map(|f| point_at(curve, arc + f * spacing) - here)
+                .map(|shift| (cost(shift), shift))
+                .fold(((current, positions[e as usize]), Vector3::zeros()), |best, t| {
+                    if t.0 .0 < best.0 .0 - 1e-9 {
+                        t
+                    } else {
+                        best
+                    }
+                });
+            if best.0 .0 < current - 1e-9 {
+                positions[i as usize] += best.1;
+                positions[e as usize] = best.0 .1;
+                moved[i as usize] = true;
+                moved[e as usize] = true;
+                changed = true;
+            }
+        }
+        changed
+    }
 }
 
 fn perimeter(curve: &Curve) -> f64 {
@@ -433,6 +572,64 @@ mod tests {
             let r = (positions[i] - curves[0].centre).xy().norm();
             assert!((49.0..=50.0 + 1e-9).contains(&r), "node {i} stays on its curve: r {r}");
             assert!(((positions[e] - positions[i]) - (before[e] - before[i])).norm() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn a_run_of_long_struts_slides_together_past_what_one_node_may() {
+        use crate::lattice::node_division::divide;
+        use crate::lattice::synthetic::circle;
+        // Five struts from fixed nodes 60 mm below up to a 20-node ring, each 61 mm off along the
+        // ring (85.6 mm long). One node alone may slide 0.4 of its 15.6 mm spacing, which leaves
+        // 81.2 mm and its ring struts at 9.4 mm; the five sliding together, tapering off either
+        // side, bring every strut into range.
+        let curve = circle(Point3::new(0.0, 0.0, 60.0), 50.0, 720, 0, 60.0);
+        let int: Vec<Point3<f64>> = divide(&curve, 20).into_iter().map(|d| d.0).collect();
+        let mut positions = int.clone();
+        positions.extend(int.iter().map(|p| curve.centre + (p - curve.centre) * 1.6));
+        let rings = vec![CurveRing {
+            int: (0..20).collect(),
+            ext: (20..40).collect(),
+        }];
+        let mut struts: Vec<Strut> = (0..20u32)
+            .map(|k| Strut {
+                a: k,
+                b: (k + 1) % 20,
+                kind: StrutKind::Horizontal,
+                curve: 0,
+            })
+            .collect();
+        for k in 8..13u32 {
+            // Below node k, 61 mm back along the ring's tangent and 60 mm down.
+            let p = positions[k as usize];
+            let tangent = Vector3::new(-p.y, p.x, 0.0).normalize();
+            positions.push(p - tangent * 61.0 - Vector3::z() * 60.0);
+            struts.push(Strut {
+                a: positions.len() as u32 - 1,
+                b: k,
+                kind: StrutKind::VerticalZigzag,
+                curve: 0,
+            });
+        }
+        let length = |p: &[Point3<f64>], s: &Strut| (p[s.b as usize] - p[s.a as usize]).norm();
+        assert!(struts[20..].iter().all(|s| length(&positions, s) > 85.0));
+        let input = RepairInput {
+            struts: &struts,
+            rings: &rings,
+            curves: std::slice::from_ref(&curve),
+            normals: &[Vector3::z()],
+            offset: 30.0,
+            strut_min: 10.0,
+            strut_max: 80.0,
+        };
+        assert!(repair(&mut positions, &input) >= 5);
+        for s in &struts {
+            let l = length(&positions, s);
+            assert!((10.0..=80.0).contains(&l), "{s:?}: {l}");
+        }
+        for (k, p) in positions[..20].iter().enumerate() {
+            let r = (p - curve.centre).xy().norm();
+            assert!((49.0..=50.0 + 1e-9).contains(&r), "node {k} stays on its curve: r {r}");
         }
     }
 }
