@@ -333,8 +333,7 @@ impl Sliding<'_> {
                     .iter()
                     .zip(&nodes)
                     .map(|(&(k, w), &(i, _))| {
-                        let here = positions[i as usize];
-                        here + (point_at(curve, total * k as f64 / n as f64 + f * spacing) - here) * w - here
+                        (point_at(curve, total * k as f64 / n as f64 + f * spacing) - positions[i as usize]) * w
                     })
                     .collect()
             };
@@ -352,16 +351,15 @@ impl Sliding<'_> {
                     best = (c, Some(shifts));
                 }
             }
-            if let (c, Some(shifts)) = best {
-                if c < current - 1e-9 {
-                    for (&(i, e), shift) in nodes.iter().zip(shifts) {
-                        positions[i as usize] += shift;
-                        positions[e as usize] += shift;
-                        moved[i as usize] = true;
-                        moved[e as usize] = true;
-                    }
-                    changed = true;
+            // Only a slide cheaper than staying replaces `None`.
+            if let (_, Some(shifts)) = best {
+                for (&(i, e), shift) in nodes.iter().zip(shifts) {
+                    positions[i as usize] += shift;
+                    positions[e as usize] += shift;
+                    moved[i as usize] = true;
+                    moved[e as usize] = true;
                 }
+                changed = true;
             }
         }
         changed
