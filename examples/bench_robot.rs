@@ -1,15 +1,19 @@
 //! Robot cell benchmark: the paper's three prototypes through the default pipeline, then placed
 //! automatically on the KR6 R900 sixx and simulated (issue 12's figures), plus the IK's speed.
 //!
-//! `cargo run --release --example bench_robot -- [--heights 700,600,500] [--only NAME] [--issues N]`
+//! `cargo run --release --example bench_robot -- [--heights 700,600,500] [--only NAME] [--issues N]
+//!  [--density full|braced|sparse] [--by-move]`
 //!
 //! Per prototype and height: visits, samples, share reachable, configuration changes inside print
 //! runs (and at PTP travels), worst |A5|, worst joint-limit margin, largest joint speed as a share
 //! of its limit at the programmed 0.03 m/s, nozzle / arm / plate clearance (mm, capped at 25),
 //! errors and warnings, the placement found, and the time of the placement search and of one
-//! simulation (one thread).
+//! simulation (one thread). `--by-move` adds, per strut kind and direction of the move (up, down,
+//! level within 3 mm), the share of its samples where the nozzle touches a strut.
 
+use appg::lattice::WeaveDensity;
 use appg::monitor::Monitor;
+use appg::options::Vocabulary;
 use appg::pipeline::{self, PipelineOptions};
 use appg::prototype::{self, PrototypeOptions};
 use appg::robot::model::tcp_pose;
@@ -23,6 +27,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut heights = vec![700.0];
     let mut issues = 0usize;
     let mut only: Option<String> = None;
+    let mut options = PipelineOptions::default();
+    let mut by_move = false;
     let args: Vec<String> = std::env::args().skip(1).collect();
     let mut i = 0;
     while i < args.len() {
@@ -37,6 +43,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             }
             "--issues" => {
                 issues = args[i + 1].parse()?;
+                i += 1;
+            }
+            "--by-move" => by_move = true,
+            "--density" => {
+                options.lattice.density = WeaveDensity::ALL
+                    .iter()
+                    .copied()
+                    .find(|d| d.name() == args[i + 1])
+                    .ok_or_else(|| format!("--density: one of {}", WeaveDensity::listing()))?;
                 i += 1;
             }
             other => return Err(format!("unknown argument {other}").into()),
@@ -64,7 +79,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 ..PrototypeOptions::default()
             })?;
             // A height whose branches are too thin for the lattice is a row, not the end of the run.
-            let result = match pipeline::run(&mesh, &PipelineOptions::default()) {
+            let result = match pipeline::run(&mesh, &options) {
                 Ok(r) => r,
                 Err(e) => {
                     println!("{name:<13} {height:>6.0} the pipeline fails at this height: {e}");
@@ -107,9 +122,40 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             for issue in sim.issues.iter().take(issues) {
                 println!("      {issue:?}");
             }
+            if by_move {
+                print_touches_by_move(&result.path, &sim);
+            }
         }
     }
     Ok(())
+}
+
+/// Per strut kind and direction of the move into a visit, its samples and the share of them
+/// with a negative nozzle clearance.
+fn print_touches_by_move(path: &appg::path::Path, sim: &Simulation) {
+    let mut rows: std::collections::BTreeMap<String, (usize, usize)> = Default::default();
+    let s = &sim.samples;
+    for i in 0..s.len() {
+        let v = s.visit[i] as usize;
+        if v == 0 {
+            continue;
+        }
+        let dz = path.visits[v].position.z - path.visits[v - 1].position.z;
+        let way = if dz > 3.0 {
+            "up"
+        } else if dz < -3.0 {
+            "down"
+        } else {
+            "level"
+        };
+        let row = rows.entry(format!("{} {way}", path.visits[v].kind.name())).or_default();
+        row.0 += 1;
+        row.1 += usize::from(s.nozzle_clearance[i] < 0.0);
+    }
+    for (move_kind, (n, touching)) in rows {
+        let share = 100.0 * touching as f64 / n as f64;
+        println!("      {move_kind:<26} {n:>7} samples, nozzle touching in {share:5.1}%");
+    }
 }
 
 fn value(w: Option<Worst>, digits: usize) -> String {

@@ -691,6 +691,55 @@ mod tests {
         l.struts.windows(2).filter(|w| w[0].b != w[1].a).count()
     }
 
+    /// Moves between layers that pass under a strut of the new layer printed before them (on a
+    /// straight vertical tube, whose nozzle rises straight up from the tip): their projections
+    /// come within 1 mm, and the two share no node.
+    fn moves_under_the_new_layer(l: &Lattice) -> usize {
+        let flat = |p: &nalgebra::Point3<f64>| nalgebra::Vector2::new(p.x, p.y);
+        let to_segment = |p: nalgebra::Vector2<f64>, a: nalgebra::Vector2<f64>, b: nalgebra::Vector2<f64>| {
+            let t = ((p - a).dot(&(b - a)) / (b - a).norm_squared().max(1e-12)).clamp(0.0, 1.0);
+            (a + (b - a) * t - p).norm()
+        };
+        let mut count = 0;
+        for (i, s) in l.struts.iter().enumerate() {
+            let (a, b) = (&l.nodes[s.a as usize], &l.nodes[s.b as usize]);
+            if a.path[1] == b.path[1] {
+                continue;
+            }
+            let under = l.struts[..i].iter().filter(|t| {
+                let in_plane = matches!(t.kind, StrutKind::Horizontal | StrutKind::HorizontalZigzag);
+                let (ta, tb) = (&l.nodes[t.a as usize], &l.nodes[t.b as usize]);
+                in_plane
+                    && t.curve == s.curve
+                    && ![t.a, t.b].iter().any(|n| *n == s.a || *n == s.b)
+                    && (0..=50).any(|k| {
+                        let p = a.position + (b.position - a.position) * (k as f64 / 50.0);
+                        to_segment(flat(&p), flat(&ta.position), flat(&tb.position)) < 1.0
+                    })
+            });
+            count += usize::from(under.count() > 0);
+        }
+        count
+    }
+
+    #[test]
+    fn the_full_weave_moves_between_layers_before_the_struts_above_them() {
+        let (layers, graph, order) = synthetic::tube(5, 50.0, 20.0, 64);
+        let full = Lattice::build(&layers, &graph, &order, &LatticeOptions::default()).unwrap();
+        assert_eq!(moves_under_the_new_layer(&full), 0);
+        // The braced walk reaches its I_U only from the next column's I_L, so the last column's two
+        // diagonals (down to the first column's I_L and up from it) pass under the first span:
+        // two moves in each of the four layer steps.
+        let options = |density| LatticeOptions {
+            density,
+            ..LatticeOptions::default()
+        };
+        let braced = Lattice::build(&layers, &graph, &order, &options(WeaveDensity::Braced)).unwrap();
+        assert_eq!(moves_under_the_new_layer(&braced), 2 * 4);
+        let sparse = Lattice::build(&layers, &graph, &order, &options(WeaveDensity::Sparse)).unwrap();
+        assert_eq!(moves_under_the_new_layer(&sparse), 0);
+    }
+
     #[test]
     fn tube_lattice_is_one_walk_with_all_four_types_and_no_repeat() {
         let (layers, graph, order) = synthetic::tube(5, 50.0, 20.0, 64);

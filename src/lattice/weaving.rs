@@ -4,28 +4,40 @@
 //! (a) internal/external of a layer, (b) along a layer, (c) lower/upper layer, internal and external,
 //! (d) internal lower/external upper. Printed pass by pass those zigzags would need travels or
 //! doubled struts between passes, so here all the zigzags of one layer step are interleaved column by
-//! column into a single walk (an Euler trail of the step's struts): per column k, with L the lower
-//! and U the new layer, I internal, E external, k' the next column:
+//! column into a single walk (an Euler trail of the step's struts). Per column k, with L the lower
+//! and U the new layer, I internal, E external, k- the previous column and k' the next:
 //!
 //! ```text
-//! E_L[k] -> E_U[k]   (c)     I_U[k] -> E_U[k]   (a)     I_U[k] -> I_L[k']  (c)
-//! E_U[k] -> I_L[k]   (d)     E_U[k] -> I_U[k']  (a)     I_L[k'] -> E_U[k]  (d)
-//! I_L[k] -> I_U[k]   (c)     I_U[k'] -> I_U[k]  (b)     E_U[k] -> E_L[k']  (c)
+//! E_L[k] -> E_U[k]   (c)     I_U[k] -> I_U[k-]  (b)     I_U[k] -> I_L[k']  (c)
+//! E_U[k] -> I_L[k]   (d)     I_U[k-] -> E_U[k-] (a)     I_L[k'] -> E_U[k]  (d)
+//! I_L[k] -> I_U[k]   (c)     E_U[k-] -> I_U[k]  (a)     E_U[k] -> E_L[k']  (c)
 //! ```
 //!
-//! The walk ends at E_L[k'], where the next column starts. The last column omits its final strut so
-//! the layer ends on the new layer (E_U), where the next layer's walk starts: the start column turns
-//! by one per layer (a spiral seam) and every strut is printed once. The build-plate layer has no
-//! lower layer: E[k] -> I[k] -> I[k'] -> E[k] -> E[k'] (a, b, a, b). At a joint, a child's lower
-//! layer is its articulated base, an arc of the parent ring: the column at the arc's ends (where a
-//! bridge stands on a neighbouring arc's node, the jump reaching farthest) is walked last and
-//! without the struts that would cross the crotch (I_U[k] -> E_U[k], I_U[k] -> I_L[k'],
-//! I_L[k'] -> E_U[k], E_U[k] -> E_L[k']): E_L -> E_U -> I_L -> I_U -> I_U[k'] -> E_U. The walk from
-//! the parent's last node to the child's first goes along the parent's external ring (b), which no
+//! Up the column, the span behind it on the new layer, then down and up to the next column's lower
+//! nodes, ending at E_L[k'] where the next column starts. The order is the nozzle's: its body rises
+//! from the tip, so a move between the layers passes under the new layer's struts near it, and
+//! every such move is printed before them (the span ahead is printed by the next column). Printing
+//! each span before the moves under it made 51% of the two-branch prototype's samples collide in
+//! the robot cell, this order 28% (the default nozzle; `examples/bench_robot -- --by-move`). The
+//! first span is printed last, as the last column's diagonals come down to the first column: so
+//! the first two columns have no span behind them, and the last, after its diagonals, prints its
+//! own span and the first (E_U[k] -> I_U[k], along I to the second column, zigzagging back to
+//! E_U[k]), so the layer ends on
+//! the new layer, where the next layer's walk starts: the start column turns by one per layer (a
+//! spiral seam) and every strut is printed once. The build-plate layer has no lower layer:
+//! E[k] -> I[k] -> I[k'] -> E[k] -> E[k'] (a, b, a, b). At a joint, a child's lower layer is its
+//! articulated base, an arc of the parent ring: the column at the arc's ends (where a bridge stands
+//! on a neighbouring arc's node, the jump reaching farthest) is walked last and without the struts
+//! that would cross the crotch (E_U[k] -> I_U[k], I_U[k] -> I_L[k'], I_L[k'] -> E_U[k]): after its
+//! span behind, along I to the second column and zigzagging back to E_U[k]. The walk from the
+//! parent's last node to the child's first goes along the parent's external ring (b), which no
 //! layer step uses.
 //!
 //! At the braced density ([`WeaveDensity::Braced`]) each column but a crotch's wrap column leaves
-//! out the loop E_U[k] -> I_L[k] -> I_U[k] -> E_U[k]: six struts where the full walk has nine.
+//! out the loop E_U[k] -> I_L[k] -> I_U[k] -> E_U[k]: six struts where the full walk has nine,
+//! the moves between the layers again first: E_L[k] -> E_U[k] -> I_L[k'] -> I_U[k], then the span
+//! ahead, I_U[k] -> I_U[k'] -> E_U[k], and down to E_L[k']. Only the last column's two diagonals
+//! pass under a span printed before them (the first). Samples touching, as above: 52%, now 24%.
 //!
 //! At the sparse density ([`WeaveDensity::Sparse`]) a column is three struts, from the lower node
 //! on one side (internal or external) to the next rung's lower node on the other: up (c), across
@@ -263,10 +275,20 @@ impl Walk<'_> {
         for j in 0..r {
             let cols = upper_columns(j);
             match density {
-                WeaveDensity::Full | WeaveDensity::Braced => {
-                    let braced = density == WeaveDensity::Braced;
-                    self.full_column(c, &steps, j, &cols, step(j + 1, c0), braced);
+                WeaveDensity::Full => {
+                    // The first span is printed last, with the last one: the last rung's
+                    // diagonals come down under it.
+                    let behind = (j >= 2).then(|| upper_columns(j - 1));
+                    let closing = (j + 1 == r).then(|| {
+                        let mut all = cols.clone();
+                        if r > 1 {
+                            all.extend_from_slice(&upper_columns(0)[1..]);
+                        }
+                        all
+                    });
+                    self.full_rung(c, &steps, j, behind.as_deref(), closing.as_deref(), step(j + 1, c0));
                 }
+                WeaveDensity::Braced => self.braced_column(c, &steps, j, &cols, step(j + 1, c0)),
                 WeaveDensity::Sparse => {
                     foot_external = self.sparse_column(c, &steps, j, &cols, step(j + 1, c0), foot_external);
                 }
@@ -278,50 +300,87 @@ impl Walk<'_> {
         });
     }
 
-    /// Rung j of a full layer step (the walk of the module doc), from E_L to the next rung's E_L;
-    /// the last rung ends on E_U. `braced` leaves out the loop E_U -> I_L -> I_U -> E_U (d, c, a)
-    /// but at a crotch's wrap column: the column's I_U is then reached along the internal ring
-    /// from the next column (b), and the step keeps every other strut of the full walk.
-    fn full_column(&mut self, c: u32, s: &Columns, j: usize, cols: &[usize], next: usize, braced: bool) {
-        let (ring, li, le) = (s.ring, s.li, s.le);
+    /// Rung j of a full layer step (the walk of the module doc), from E_L to the next rung's E_L:
+    /// up its column, the span `behind` it on the new layer, then down and up to the next rung's
+    /// lower nodes, under the span still to come. The last rung then prints the `closing` spans
+    /// (its own and the first rung's) and ends on E_U.
+    fn full_rung(
+        &mut self,
+        c: u32,
+        s: &Columns,
+        j: usize,
+        behind: Option<&[usize]>,
+        closing: Option<&[usize]>,
+        next: usize,
+    ) {
+        let ring = s.ring;
+        let (u, l) = s.rungs[column(j, s.c0, s.rungs.len(), self.input.reverse)];
+        let l1 = s.rungs[next].1;
+        let (ui, ue) = (ring.int[u], ring.ext[u]);
+        self.push(s.le[l], ue, StrutKind::VerticalZigzag, c);
+        self.push(ue, s.li[l], StrutKind::InclinedZigzag, c);
+        self.push(s.li[l], ui, StrutKind::VerticalZigzag, c);
+        if let Some(behind) = behind {
+            for w in behind.windows(2).rev() {
+                self.push(ring.int[w[1]], ring.int[w[0]], StrutKind::Horizontal, c);
+            }
+            for w in behind.windows(2) {
+                self.push(ring.int[w[0]], ring.ext[w[0]], StrutKind::HorizontalZigzag, c);
+                self.push(ring.ext[w[0]], ring.int[w[1]], StrutKind::HorizontalZigzag, c);
+            }
+        }
+        match closing {
+            // Nothing reaches across the crotch.
+            Some(spans) if s.wrap => self.close_span(c, spans, u),
+            Some(spans) => {
+                self.push(ui, s.li[l1], StrutKind::VerticalZigzag, c);
+                self.push(s.li[l1], ue, StrutKind::InclinedZigzag, c);
+                self.push(ue, ui, StrutKind::HorizontalZigzag, c);
+                self.close_span(c, spans, u);
+            }
+            None => {
+                self.push(ui, s.li[l1], StrutKind::VerticalZigzag, c);
+                self.push(s.li[l1], ue, StrutKind::InclinedZigzag, c);
+                self.push(ue, s.le[l1], StrutKind::VerticalZigzag, c);
+            }
+        }
+    }
+
+    /// Rung j of a braced layer step: the full walk's struts without the loop
+    /// E_U -> I_L -> I_U -> E_U (d, c, a), the moves between the layers first, as in the full walk:
+    /// up to E_U, down to the next rung's I_L and up from it to I_U (its I_U is reached no other
+    /// way), then the span ahead (along I, zigzagging back to E_U) and down to the next rung's E_L.
+    /// A crotch's wrap column keeps the loop instead of the diagonals.
+    fn braced_column(&mut self, c: u32, s: &Columns, j: usize, cols: &[usize], next: usize) {
+        let ring = s.ring;
         let r = s.rungs.len();
         let (u, l) = s.rungs[column(j, s.c0, r, self.input.reverse)];
         let l1 = s.rungs[next].1;
         let (ui, ue) = (ring.int[u], ring.ext[u]);
-        self.push(le[l], ue, StrutKind::VerticalZigzag, c);
-        let wrap_column = s.wrap && j + 1 == r;
-        let braced = braced && !wrap_column;
-        if !braced {
-            self.push(ue, li[l], StrutKind::InclinedZigzag, c);
-            self.push(li[l], ui, StrutKind::VerticalZigzag, c);
+        let last = j + 1 == r;
+        self.push(s.le[l], ue, StrutKind::VerticalZigzag, c);
+        let foot = if last && s.wrap { l } else { l1 };
+        self.push(ue, s.li[foot], StrutKind::InclinedZigzag, c);
+        self.push(s.li[foot], ui, StrutKind::VerticalZigzag, c);
+        self.close_span(c, cols, u);
+        if !last {
+            self.push(ue, s.le[l1], StrutKind::VerticalZigzag, c);
         }
-        if wrap_column {
-            // Nothing reaches across the crotch; the ring closes and the walk ends on E_U.
-            for w in cols.windows(2) {
-                self.push(ring.int[w[0]], ring.int[w[1]], StrutKind::Horizontal, c);
-            }
-            for w in cols.windows(2).rev() {
-                self.push(ring.int[w[1]], ring.ext[w[0]], StrutKind::HorizontalZigzag, c);
-                if w[0] != u {
-                    self.push(ring.ext[w[0]], ring.int[w[0]], StrutKind::HorizontalZigzag, c);
-                }
-            }
-            return;
-        }
-        // Zigzag out along the layer, then back along its internal ring.
+    }
+
+    /// From I_U of column `u`, the span over `cols` (u first) along the internal ring, then
+    /// zigzagging back to E_U[u]: the ring closes and the walk ends there.
+    fn close_span(&mut self, c: u32, cols: &[usize], u: usize) {
+        let input = self.input;
+        let ring = &input.rings[c as usize];
         for w in cols.windows(2) {
-            if !(braced && w[0] == u) {
-                self.push(ring.int[w[0]], ring.ext[w[0]], StrutKind::HorizontalZigzag, c);
-            }
-            self.push(ring.ext[w[0]], ring.int[w[1]], StrutKind::HorizontalZigzag, c);
+            self.push(ring.int[w[0]], ring.int[w[1]], StrutKind::Horizontal, c);
         }
         for w in cols.windows(2).rev() {
-            self.push(ring.int[w[1]], ring.int[w[0]], StrutKind::Horizontal, c);
-        }
-        self.push(ui, li[l1], StrutKind::VerticalZigzag, c);
-        self.push(li[l1], ue, StrutKind::InclinedZigzag, c);
-        if j + 1 < r {
-            self.push(ue, le[l1], StrutKind::VerticalZigzag, c);
+            self.push(ring.int[w[1]], ring.ext[w[0]], StrutKind::HorizontalZigzag, c);
+            if w[0] != u {
+                self.push(ring.ext[w[0]], ring.int[w[0]], StrutKind::HorizontalZigzag, c);
+            }
         }
     }
 
