@@ -307,8 +307,10 @@ impl Simulation {
             }
             Placement::Auto => {
                 let centre = [(plate[0] + plate[2]) / 2.0, (plate[1] + plate[3]) / 2.0];
+                let lifts = travel::lift_poses(lattice, path, options.travel_clearance);
                 let part = placement::Part {
                     visits: &path.visits,
+                    lifts: &lifts,
                     plate,
                     centre,
                 };
@@ -766,6 +768,61 @@ mod tests {
         let windows = [(0, 9), (n / 3, n / 3 + 40), (n / 2, n / 2 + 3), (n - 12, n - 1)];
         let again = free_rotation::rechoose(&problem, &first, &windows, &Monitor::none()).unwrap();
         assert_eq!(again, first);
+    }
+
+    #[test]
+    fn the_placement_reaches_the_lifts_the_program_makes() {
+        let (lattice, path) = y_part();
+        let options = RobotOptions::default();
+        let clearance = options.travel_clearance;
+        let lifts = travel::lift_poses(&lattice, &path, clearance);
+        // The lifts are where the program's lifts, transfers and descents go.
+        let poses: Vec<Isometry3<f64>> = path
+            .visits
+            .iter()
+            .map(|v| tcp_pose(&v.position, &Unit::new_normalize(v.tool_axis), 0.0))
+            .collect();
+        let motions = travel::plan(&lattice, &path, &poses, clearance);
+        let lifted = |m: &Motion| match m.kind {
+            MotionKind::Lift => Some(m.to.translation.vector),
+            MotionKind::Descend | MotionKind::Transfer => Some(m.from.translation.vector),
+            MotionKind::Print => None,
+        };
+        let ends: Vec<Vector3<f64>> = motions.iter().filter_map(lifted).collect();
+        assert!(
+            lifts.len() >= 4,
+            "the start, a travel's two ends and the retract: {}",
+            lifts.len()
+        );
+        assert_eq!(
+            ends.len(),
+            lifts.len() + lifts.len() / 2 - 1,
+            "a transfer starts at each travel's lift"
+        );
+        for e in &ends {
+            assert!(lifts.iter().any(|l| (l.position.coords - e).norm() < 1e-9), "{e}");
+        }
+        // The placement scores them: a lift out of reach makes a reachable placement unreachable.
+        let model = Model::new(&options.arm, &options.tool.flange_to_tcp(), Isometry3::identity());
+        let plate = options.cell.plate_rect(lattice.nodes.iter().map(|n| n.position));
+        let centre = [(plate[0] + plate[2]) / 2.0, (plate[1] + plate[3]) / 2.0];
+        let part = |lifts: &[crate::path::Visit]| -> f64 {
+            let part = placement::Part {
+                visits: &path.visits,
+                lifts,
+                plate,
+                centre,
+            };
+            let all: Vec<usize> = (0..path.visits.len()).collect();
+            let best = placement::search(&model, &part, 0.0, 0.0, &options.margins, &Monitor::none()).unwrap()[0];
+            placement::score(&model, &part, &all, 8, &options.margins, best)
+                .unwrap()
+                .score
+        };
+        assert!(placement::reachable(part(&lifts)));
+        let mut far = lifts.clone();
+        far[0].position.z += 3000.0;
+        assert!(!placement::reachable(part(&far)));
     }
 
     #[test]

@@ -1,5 +1,6 @@
 //! Automatic placement: the part's distance from the A1 axis, its yaw and (with a riser) its
-//! height, maximising the worst margin over the visits. The arm is symmetric about A1, so the
+//! height, maximising the worst margin over the visits and the poses the travels lift to (the
+//! highest the program goes, and at a travel's far end). The arm is symmetric about A1, so the
 //! part's centre is put on the robot's X axis: any other bearing is the same placement with A1
 //! turned. A coarse grid is scored on a few extreme visits, the best cells are refined by a
 //! pattern search on more visits; the caller simulates the leaders in full and keeps the best.
@@ -47,9 +48,11 @@ impl Candidate {
     }
 }
 
-/// The part as the placement sees it.
+/// The part as the placement sees it: the visits, and the poses the lifts pass through (each
+/// scored at every placement, as the highest and the travels' far ends are where the reach ends).
 pub struct Part<'a> {
     pub visits: &'a [Visit],
+    pub lifts: &'a [Visit],
     pub plate: [f64; 4],
     pub centre: [f64; 2],
 }
@@ -185,8 +188,9 @@ pub fn score(
     }
     let placed = model.placed(base.isometry());
     let mut worst = [f64::INFINITY; 8];
-    for &v in visits {
-        for (i, s) in visit_scores(&placed, &part.visits[v], bins, margins).iter().enumerate() {
+    let scored = visits.iter().map(|&v| &part.visits[v]).chain(part.lifts);
+    for visit in scored {
+        for (i, s) in visit_scores(&placed, visit, bins, margins).iter().enumerate() {
             worst[i] = worst[i].min(*s);
         }
     }
@@ -259,9 +263,8 @@ pub fn fitting_scale(
     max_riser: f64,
     margins: &Margins,
 ) -> Result<Option<f64>> {
-    let fits = |s: f64| -> Result<bool> {
-        let visits: Vec<Visit> = part
-            .visits
+    let scale = |s: f64, visits: &[Visit]| -> Vec<Visit> {
+        visits
             .iter()
             .map(|v| {
                 let mut w = v.clone();
@@ -273,7 +276,10 @@ pub fn fitting_scale(
                 );
                 w
             })
-            .collect();
+            .collect()
+    };
+    let fits = |s: f64| -> Result<bool> {
+        let (visits, lifts) = (scale(s, part.visits), scale(s, part.lifts));
         let plate = [
             part.centre[0] + s * (part.plate[0] - part.centre[0]),
             part.centre[1] + s * (part.plate[1] - part.centre[1]),
@@ -282,6 +288,7 @@ pub fn fitting_scale(
         ];
         let scaled = Part {
             visits: &visits,
+            lifts: &lifts,
             plate,
             centre: part.centre,
         };

@@ -4,7 +4,7 @@
 //! KRL/RAPID exports should write.
 
 use crate::lattice::Lattice;
-use crate::path::Path;
+use crate::path::{Path, Visit};
 use nalgebra::{Isometry3, Translation3};
 use serde::Serialize;
 
@@ -48,7 +48,7 @@ pub struct Motion {
 pub fn plan(lattice: &Lattice, path: &Path, poses: &[Isometry3<f64>], clearance: f64) -> Vec<Motion> {
     let visits = &path.visits;
     let mut motions = Vec::with_capacity(visits.len() + 8);
-    let mut top = f64::NEG_INFINITY;
+    let heights = travel_heights(lattice, path, clearance);
     let mut done = 0u32;
     let lifted = |pose: &Isometry3<f64>, z: f64| {
         let mut p = *pose;
@@ -70,17 +70,11 @@ pub fn plan(lattice: &Lattice, path: &Path, poses: &[Isometry3<f64>], clearance:
                 nodes: [visits[v - 1].node, visit.node],
             });
             if let Some(i) = strut {
-                let s = lattice.struts[i as usize];
-                top = top
-                    .max(lattice.nodes[s.a as usize].position.z)
-                    .max(lattice.nodes[s.b as usize].position.z);
                 done = done.max(i + 1);
             }
             continue;
         }
-        let here = visit.position.z;
-        let before = if v > 0 { visits[v - 1].position.z } else { here };
-        let safe = top.max(here).max(before) + clearance;
+        let safe = heights[v].unwrap_or(visit.position.z + clearance);
         let above = lifted(&poses[v], safe);
         if v > 0 {
             let up = lifted(&poses[v - 1], safe);
@@ -116,9 +110,8 @@ pub fn plan(lattice: &Lattice, path: &Path, poses: &[Isometry3<f64>], clearance:
             nodes: [NO_NODE, visit.node],
         });
     }
-    // The last retract only has to clear the nozzle off the part's last node, which is on top.
     if let (Some(last), Some(pose)) = (visits.last(), poses.last()) {
-        let safe = last.position.z + clearance;
+        let safe = retract_height(path, clearance);
         motions.push(Motion {
             kind: MotionKind::Lift,
             visit: (visits.len() - 1) as u32,
@@ -131,4 +124,60 @@ pub fn plan(lattice: &Lattice, path: &Path, poses: &[Isometry3<f64>], clearance:
         });
     }
     motions
+}
+
+/// Per visit, the height a travel into it rises to (None for printed moves): `clearance` above
+/// the highest strut printed before it and above both its ends.
+fn travel_heights(lattice: &Lattice, path: &Path, clearance: f64) -> Vec<Option<f64>> {
+    let visits = &path.visits;
+    let mut top = f64::NEG_INFINITY;
+    let mut out = vec![None; visits.len()];
+    for (v, visit) in visits.iter().enumerate() {
+        if v > 0 && visit.extrude {
+            if let Some(i) = path.visit_strut[v] {
+                let s = lattice.struts[i as usize];
+                top = top
+                    .max(lattice.nodes[s.a as usize].position.z)
+                    .max(lattice.nodes[s.b as usize].position.z);
+            }
+            continue;
+        }
+        let before = if v > 0 {
+            visits[v - 1].position.z
+        } else {
+            visit.position.z
+        };
+        out[v] = Some(top.max(visit.position.z).max(before) + clearance);
+    }
+    out
+}
+
+/// The last retract only has to clear the nozzle off the part's last node, which is on top.
+fn retract_height(path: &Path, clearance: f64) -> f64 {
+    path.visits.last().map_or(0.0, |v| v.position.z) + clearance
+}
+
+/// The visits as the lifts reach them: above the first node, at each travel's two ends and
+/// after the last, each with its visit's nozzle axis. The program passes through these poses
+/// too, so a placement must reach them as it reaches the visits.
+pub fn lift_poses(lattice: &Lattice, path: &Path, clearance: f64) -> Vec<Visit> {
+    let visits = &path.visits;
+    let at = |v: usize, z: f64| {
+        let mut lifted = visits[v].clone();
+        lifted.position.z = z;
+        lifted
+    };
+    let mut out = Vec::new();
+    for (v, z) in travel_heights(lattice, path, clearance).into_iter().enumerate() {
+        if let Some(z) = z {
+            if v > 0 {
+                out.push(at(v - 1, z));
+            }
+            out.push(at(v, z));
+        }
+    }
+    if !visits.is_empty() {
+        out.push(at(visits.len() - 1, retract_height(path, clearance)));
+    }
+    out
 }
