@@ -73,6 +73,17 @@ impl IssueKind {
             IssueKind::PlateCollision => "raise the part on a riser or move it away from the arm's base",
         }
     }
+
+    /// What usually fixes it where the worst sample is to `other` while the move lays `strut`:
+    /// the nozzle against the strut it is laying is no strut printed before (a downward strut
+    /// leaving the tip too near the nozzle's side, the hot nozzle on fresh material).
+    fn fix_at(self, strut: Option<u32>, other: Option<u32>) -> &'static str {
+        if self == IssueKind::NozzleCollision && other.is_some() && other == strut {
+            "the nozzle presses on the strut it is laying, which leaves the tip too near the nozzle's side: lean the nozzle away from it, lengthen tool.free_tip to the part of the tip that sits in the node, or use a narrower tip"
+        } else {
+            self.fix()
+        }
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
@@ -174,6 +185,7 @@ impl Collector {
                     issue.visit = at.visit;
                     issue.strut = at.strut;
                     issue.other_strut = other;
+                    issue.fix = kind.fix_at(at.strut, other);
                 }
                 return;
             }
@@ -190,7 +202,7 @@ impl Collector {
             first_sample: at.sample,
             last_sample: at.sample,
             margin,
-            fix: kind.fix(),
+            fix: kind.fix_at(at.strut, other),
         });
     }
 
@@ -283,5 +295,18 @@ mod tests {
         let json = serde_json::to_value(&c.issues[3]).unwrap();
         assert_eq!(json["kind"], "near_joint_limit");
         assert_eq!(json["level"], "warning");
+    }
+
+    #[test]
+    fn a_nozzle_on_the_strut_it_lays_is_told_apart_from_one_on_a_printed_strut() {
+        let mut c = Collector::new();
+        // Move 0 lays strut 0: first against strut 3 printed before, then deeper against itself.
+        c.report(IssueKind::NozzleCollision, Level::Error, None, -0.2, Some(3), at(0, 0));
+        assert!(c.issues[0].fix.contains("printed before"), "{}", c.issues[0].fix);
+        c.report(IssueKind::NozzleCollision, Level::Error, None, -0.6, Some(0), at(1, 0));
+        assert!(c.issues[0].fix.contains("it is laying"), "{}", c.issues[0].fix);
+        // Move 1 lays strut 1 and touches strut 0 only.
+        c.report(IssueKind::NozzleCollision, Level::Error, None, -0.4, Some(0), at(2, 1));
+        assert!(c.issues[1].fix.contains("printed before"), "{}", c.issues[1].fix);
     }
 }
