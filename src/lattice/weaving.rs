@@ -272,13 +272,14 @@ impl Walk<'_> {
             wrap: wrap.is_some(),
         };
         let mut foot_external = external;
+        let mut previous: Option<Vec<usize>> = None;
         for j in 0..r {
             let cols = upper_columns(j);
             match density {
                 WeaveDensity::Full => {
                     // The first span is printed last, with the last one: the last rung's
                     // diagonals come down under it.
-                    let behind = (j >= 2).then(|| upper_columns(j - 1));
+                    let behind = previous.as_deref().filter(|_| j >= 2);
                     let closing = (j + 1 == r).then(|| {
                         let mut all = cols.clone();
                         if r > 1 {
@@ -286,13 +287,14 @@ impl Walk<'_> {
                         }
                         all
                     });
-                    self.full_rung(c, &steps, j, behind.as_deref(), closing.as_deref(), step(j + 1, c0));
+                    self.full_rung(c, &steps, j, behind, closing.as_deref(), step(j + 1, c0));
                 }
                 WeaveDensity::Braced => self.braced_column(c, &steps, j, &cols, step(j + 1, c0)),
                 WeaveDensity::Sparse => {
                     foot_external = self.sparse_column(c, &steps, j, &cols, step(j + 1, c0), foot_external);
                 }
             }
+            previous = Some(cols);
         }
         self.current = Some(match density {
             WeaveDensity::Full | WeaveDensity::Braced => ring.ext[rungs[step(r - 1, c0)].0],
@@ -329,20 +331,20 @@ impl Walk<'_> {
                 self.push(ring.ext[w[0]], ring.int[w[1]], StrutKind::HorizontalZigzag, c);
             }
         }
+        // At a crotch's wrap column nothing reaches across the crotch.
+        let wrap_column = closing.is_some() && s.wrap;
+        if !wrap_column {
+            self.push(ui, s.li[l1], StrutKind::VerticalZigzag, c);
+            self.push(s.li[l1], ue, StrutKind::InclinedZigzag, c);
+        }
         match closing {
-            // Nothing reaches across the crotch.
-            Some(spans) if s.wrap => self.close_span(c, spans, u),
             Some(spans) => {
-                self.push(ui, s.li[l1], StrutKind::VerticalZigzag, c);
-                self.push(s.li[l1], ue, StrutKind::InclinedZigzag, c);
-                self.push(ue, ui, StrutKind::HorizontalZigzag, c);
+                if !wrap_column {
+                    self.push(ue, ui, StrutKind::HorizontalZigzag, c);
+                }
                 self.close_span(c, spans, u);
             }
-            None => {
-                self.push(ui, s.li[l1], StrutKind::VerticalZigzag, c);
-                self.push(s.li[l1], ue, StrutKind::InclinedZigzag, c);
-                self.push(ue, s.le[l1], StrutKind::VerticalZigzag, c);
-            }
+            None => self.push(ue, s.le[l1], StrutKind::VerticalZigzag, c),
         }
     }
 
