@@ -2,14 +2,16 @@
 //! automatically on the KR6 R900 sixx and simulated (issue 12's figures), plus the IK's speed.
 //!
 //! `cargo run --release --example bench_robot -- [--heights 700,600,500] [--only NAME] [--issues N]
-//!  [--density full|braced|sparse] [--by-move]`
+//!  [--density full|braced|sparse] [--by-move] [--no-lean]`
 //!
 //! Per prototype and height: visits, samples, share reachable, configuration changes inside print
 //! runs (and at PTP travels), worst |A5|, worst joint-limit margin, largest joint speed as a share
 //! of its limit at the programmed 0.03 m/s, nozzle / arm / plate clearance (mm, capped at 25),
 //! errors and warnings, the placement found, and the time of the placement search and of one
-//! simulation (one thread). `--by-move` adds, per strut kind and direction of the move (up, down,
-//! level within 3 mm), the share of its samples where the nozzle touches a strut.
+//! simulation (one thread). `--no-lean` keeps the nozzle on the path's axes (the robot option
+//! `free_lean` off). `--by-move` adds, per strut kind and direction of the move (up, down,
+//! level within 3 mm), the share of its samples where the nozzle touches a strut, and how many
+//! samples of the nozzle's collision stretches are worst against the strut being laid.
 
 use appg::lattice::WeaveDensity;
 use appg::monitor::Monitor;
@@ -18,7 +20,7 @@ use appg::pipeline::{self, PipelineOptions};
 use appg::prototype::{self, PrototypeOptions};
 use appg::robot::model::tcp_pose;
 use appg::robot::opw::Opw;
-use appg::robot::{Arm, RobotOptions, Simulation, Worst};
+use appg::robot::{Arm, IssueKind, RobotOptions, Simulation, Worst};
 use nalgebra::{Point3, Unit, Vector3};
 use std::hint::black_box;
 use std::time::Instant;
@@ -29,6 +31,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut only: Option<String> = None;
     let mut options = PipelineOptions::default();
     let mut by_move = false;
+    let mut robot = RobotOptions::default();
     let args: Vec<String> = std::env::args().skip(1).collect();
     let mut i = 0;
     while i < args.len() {
@@ -46,6 +49,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 i += 1;
             }
             "--by-move" => by_move = true,
+            "--no-lean" => robot.free_lean = false,
             "--density" => {
                 options.lattice.density = WeaveDensity::ALL
                     .iter()
@@ -86,12 +90,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     continue;
                 }
             };
-            let sim = Simulation::run(
-                &result.lattice,
-                &result.path,
-                &RobotOptions::default(),
-                &Monitor::none(),
-            )?;
+            let sim = Simulation::run(&result.lattice, &result.path, &robot, &Monitor::none())?;
             let s = &sim.summary;
             let b = &sim.placement.base;
             println!(
@@ -156,6 +155,16 @@ fn print_touches_by_move(path: &appg::path::Path, sim: &Simulation) {
         let share = 100.0 * touching as f64 / n as f64;
         println!("      {move_kind:<26} {n:>7} samples, nozzle touching in {share:5.1}%");
     }
+    // Collision stretches whose worst sample is against the strut being laid.
+    let (mut laid, mut all) = (0, 0);
+    for i in sim.issues.iter().filter(|i| i.kind == IssueKind::NozzleCollision) {
+        let n = i.last_sample - i.first_sample + 1;
+        all += n;
+        if i.other_strut.is_some() && i.other_strut == i.strut {
+            laid += n;
+        }
+    }
+    println!("      nozzle collision stretches: {all} samples, {laid} of them worst against the strut being laid");
 }
 
 fn value(w: Option<Worst>, digits: usize) -> String {

@@ -345,6 +345,35 @@ impl Collider {
         }
     }
 
+    /// The least angle between the nozzle's axis and a strut leaving its tip at which the strut
+    /// clears the nozzle above its free tip (deg): a strut laid closer to the axis touches the
+    /// nozzle as it leaves. The default nozzle (30 deg cone, 2 mm free tip, 2 mm struts): 55.66;
+    /// with a 3 mm free tip, 46.78.
+    pub fn laying_angle_deg(&self) -> f64 {
+        let tip = Nozzle {
+            tip: Point3::origin(),
+            up: Vector3::z(),
+        };
+        let reach = 2.0 * (self.length + self.widest);
+        let clears = |deg: f64| {
+            let a = deg.to_radians();
+            let from = Point3::new(a.sin(), 0.0, a.cos()) * reach;
+            self.to_laying(&tip, &from, NOZZLE_CAP, None).0 >= 0.0
+        };
+        // Clearance grows with the angle: along the axis the strut is inside the nozzle,
+        // straight down it is below the tip.
+        let (mut lo, mut hi) = (0.0, 180.0);
+        for _ in 0..40 {
+            let mid = 0.5 * (lo + hi);
+            if clears(mid) {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        hi
+    }
+
     /// How far any point of the nozzle moves between two poses, at most (mm).
     pub fn nozzle_motion(&self, a: &Nozzle, b: &Nozzle) -> f64 {
         (b.tip - a.tip).norm() + (self.length + self.widest) * (b.up - a.up).norm()
@@ -600,6 +629,33 @@ mod tests {
             let kept = tracker.update(&c, &now, moved, n, None, nodes, motion);
             assert!((direct.0 - kept.0).abs() < 0.05, "sample {k}: {direct:?} vs {kept:?}");
         }
+    }
+
+    #[test]
+    fn the_laying_angle_is_where_a_strut_leaving_the_tip_clears_the_nozzle() {
+        let lattice = tube();
+        let plate = [-100.0, -100.0, 100.0, 100.0];
+        let at = |free_tip: f64| {
+            let tool = Tool {
+                free_tip,
+                ..Tool::default()
+            };
+            Collider::new(&lattice, &tool, 2.0, plate)
+        };
+        let c = at(2.0);
+        let angle = c.laying_angle_deg();
+        assert!((angle - 55.66).abs() < 0.01, "{angle}");
+        // Just either side of it a strut from the tip touches the nozzle or clears it.
+        let tip = Nozzle {
+            tip: Point3::origin(),
+            up: Vector3::z(),
+        };
+        let strut = |deg: f64| Point3::new(deg.to_radians().sin(), 0.0, deg.to_radians().cos()) * 60.0;
+        assert!(c.to_laying(&tip, &strut(angle - 0.5), NOZZLE_CAP, None).0 < 0.0);
+        assert!(c.to_laying(&tip, &strut(angle + 0.5), NOZZLE_CAP, None).0 > 0.0);
+        // A longer free tip lets a strut leave closer to the axis.
+        let longer = at(3.0).laying_angle_deg();
+        assert!((longer - 46.78).abs() < 0.01, "{longer}");
     }
 
     #[test]

@@ -21,6 +21,20 @@ pub struct Candidate {
     pub axis: Unit<Vector3<f64>>,
     /// Signed tilt from the path's axis (deg), for the smoothness cost between visits.
     pub tilt_deg: f64,
+    /// What using this axis at its visit costs besides the joints (the nozzle touching the
+    /// struts it lays, see `lean.rs`).
+    pub cost: f64,
+}
+
+impl Candidate {
+    /// The path's own axis at `visit`, at no cost.
+    pub fn own(visit: &Visit) -> Candidate {
+        Candidate {
+            axis: Unit::new_normalize(visit.tool_axis),
+            tilt_deg: 0.0,
+            cost: 0.0,
+        }
+    }
 }
 
 /// The state chosen at a visit.
@@ -109,6 +123,23 @@ pub struct Problem<'a> {
     pub margins: &'a Margins,
 }
 
+impl<'a> Problem<'a> {
+    /// The same problem on other candidates.
+    pub fn on<'b>(&self, candidates: &'b [Vec<Candidate>]) -> Problem<'b>
+    where
+        'a: 'b,
+    {
+        Problem {
+            candidates,
+            model: self.model,
+            visits: self.visits,
+            run_start: self.run_start,
+            programme: self.programme,
+            margins: self.margins,
+        }
+    }
+}
+
 /// Chooses every visit's state.
 pub fn choose(problem: &Problem, monitor: &Monitor) -> Result<Vec<Choice>> {
     let k = problem.programme.bins.max(1);
@@ -121,7 +152,7 @@ pub fn choose(problem: &Problem, monitor: &Monitor) -> Result<Vec<Choice>> {
 /// Chooses again inside `windows` (inclusive visit ranges) only, keeping `first`'s states
 /// elsewhere: each window runs from `first`'s state just before it to one that continues into
 /// `first`'s state just after it. The candidates outside the windows must be those `first` was
-/// chosen from; where a window's end cannot be joined, the whole path is chosen afresh.
+/// chosen from; where a window's end cannot be joined, it runs on to the end of its run.
 pub fn rechoose(
     problem: &Problem,
     first: &[Choice],
@@ -129,28 +160,52 @@ pub fn rechoose(
     monitor: &Monitor,
 ) -> Result<Vec<Choice>> {
     let k = problem.programme.bins.max(1);
-    let n = problem.visits.len();
     let mut out = first.to_vec();
+    // Visits before this are settled (a window may extend over the next ones).
+    let mut settled = 0;
     for &(lo, hi) in windows {
+        if lo < settled {
+            continue;
+        }
         let before = lo
             .checked_sub(1)
-            .and_then(|p| pinned(&first[p], k).map(|s| (p, s, first[p].joints)));
+            .and_then(|p| pinned(&out[p], k).map(|s| (p, s, out[p].joints)));
         let offset = before.map_or(lo, |b| b.0);
-        let (layers, last) = forward(problem, lo..hi + 1, before, monitor)?;
-        let Some(last) = last else {
+        let mut hi = hi;
+        let (layers, end) = loop {
+            let (layers, last) = forward(problem, lo..hi + 1, before, monitor)?;
+            let Some(last) = last else {
+                break (layers, None);
+            };
+            let next = out.get(hi + 1).filter(|c| c.config.is_some());
+            match next.map(|next| join(problem, &layers[last - offset], last, hi + 1, next, k)) {
+                Some(Some(end)) => break (layers, Some((last, end))),
+                // No end state continues into the path after the window (A4 or A6 ends a turn
+                // away from it): the window runs on to the end of its run, where a travel
+                // starts the joints afresh (any state joins across a travel).
+                Some(None) if run_end(problem, hi) > hi + 1 => hi = run_end(problem, hi) - 1,
+                _ => {
+                    let end = best_state(&layers[last - offset]);
+                    break (layers, Some((last, end)));
+                }
+            }
+        };
+        settled = hi + 1;
+        let Some(end) = end else {
             continue;
         };
-        let end = match (hi + 1 < n).then(|| &first[hi + 1]) {
-            Some(next) if next.config.is_some() => join(problem, &layers[last - offset], last, hi + 1, next, k),
-            _ => Some(best_state(&layers[last - offset])),
-        };
-        let Some(end) = end else {
-            return choose(problem, monitor);
-        };
-        let chosen = backtrack(&layers, offset, Some((last, end)), k);
+        let chosen = backtrack(&layers, offset, Some(end), k);
         out[lo..=hi].copy_from_slice(&chosen[lo - offset..=hi - offset]);
     }
     Ok(out)
+}
+
+/// The first visit after `v` that a travel reaches (or the path's end): where the joints stop
+/// following each other.
+fn run_end(problem: &Problem, v: usize) -> usize {
+    (v + 1..problem.visits.len())
+        .find(|&u| problem.run_start[u])
+        .unwrap_or(problem.visits.len())
 }
 
 /// The state index of a choice (None where it has no configuration).
@@ -167,8 +222,8 @@ fn best_state(layer: &Layer) -> usize {
         .unwrap_or(0)
 }
 
-/// The state of `layer` (visit p) with the least cost into `next` (visit q, on its own axis)
-/// whose motion reaches `next`'s joints on their turns; None when no state does.
+/// The state of `layer` (visit p) with the least cost into `next` (the state chosen at visit
+/// q) whose motion reaches `next`'s joints on their turns; None when no state does.
 fn join(problem: &Problem, layer: &Layer, p: usize, q: usize, next: &Choice, k: usize) -> Option<usize> {
     let (model, programme) = (problem.model, problem.programme);
     let c_next = next.config?.index();
@@ -358,8 +413,9 @@ fn node_cost(
     k: usize,
     margins: &Margins,
 ) -> f64 {
-    let tilt = candidates[s / (8 * k)].tilt_deg;
-    model.margins(&layer.abs[s], &poses.wrist[s]).penalty(margins) + TILT * tilt * tilt
+    let candidate = &candidates[s / (8 * k)];
+    let tilt = candidate.tilt_deg;
+    model.margins(&layer.abs[s], &poses.wrist[s]).penalty(margins) + TILT * tilt * tilt + candidate.cost
 }
 
 /// Every state of a visit: IK per candidate axis and rotation, all eight configurations (the

@@ -14,6 +14,7 @@ pub mod distance;
 pub mod free_rotation;
 pub mod issues;
 pub mod joints;
+pub mod lean;
 pub mod model;
 pub mod opw;
 pub mod placement;
@@ -109,6 +110,9 @@ pub struct RobotOptions {
     pub free_rotation: bool,
     /// Tilt the nozzle inside the path's tilt cone where the rotation alone leaves a margin short.
     pub free_tilt: bool,
+    /// Lean the nozzle away from the strut it lays, inside the path's tilt cone, where that strut
+    /// would touch the nozzle above its free tip (a downward move), as far as the joints allow.
+    pub free_lean: bool,
     /// Height of travels above the highest strut printed so far (mm).
     pub travel_clearance: f64,
     /// Orientation speed for reorienting steps (deg/s): KUKA's `$VEL.ORI1`, the KRL export's
@@ -127,6 +131,7 @@ impl Default for RobotOptions {
             sampling: Sampling::default(),
             free_rotation: true,
             free_tilt: true,
+            free_lean: true,
             travel_clearance: 30.0,
             orientation_speed_deg_s: 200.0,
         }
@@ -490,42 +495,8 @@ fn simulate_at(
     monitor: &Monitor,
 ) -> Result<Simulation> {
     let visits = &path.visits;
-    let run_start: Vec<bool> = visits.iter().enumerate().map(|(i, v)| i == 0 || !v.extrude).collect();
-    let own: Vec<Vec<Candidate>> = visits
-        .iter()
-        .map(|v| {
-            vec![Candidate {
-                axis: Unit::new_normalize(v.tool_axis),
-                tilt_deg: 0.0,
-            }]
-        })
-        .collect();
-    let programme = Programme {
-        bins: if options.free_rotation { ROTATION_BINS } else { 1 },
-        window: ROTATION_WINDOW,
-        max_tilt_step_deg: tilt::STEP_DEG,
-    };
-    let first = Problem {
-        model,
-        visits,
-        candidates: &own,
-        run_start: &run_start,
-        programme: &programme,
-        margins: &options.margins,
-    };
-    let mut choices = free_rotation::choose(&first, monitor)?;
-    let tilted = options
-        .free_tilt
-        .then(|| tilt::candidates(model, path, &choices))
-        .flatten();
-    if let Some(t) = &tilted {
-        let second = Problem {
-            candidates: &t.candidates,
-            ..first
-        };
-        choices = free_rotation::rechoose(&second, &choices, &t.windows, monitor)?;
-    }
-    let candidates = tilted.as_ref().map_or(&own, |t| &t.candidates);
+    let (candidates, choices) = choose_axes(model, collider, path, options, monitor)?;
+    let candidates = &candidates;
     let poses: Vec<Isometry3<f64>> = visits
         .iter()
         .zip(&choices)
@@ -582,6 +553,62 @@ fn simulate_at(
 
 /// Joint values at nozzle pose `tcp` in the configuration chosen for a visit, on the turns
 /// nearest the programme's joints there.
+/// Every visit's candidate axes and chosen state: the programme over the path's axes (and the
+/// leans away from the struts being laid), then tilts where a margin is short, then the leans
+/// taken back where the wrist turns within a move.
+fn choose_axes(
+    model: &Model,
+    collider: &Collider,
+    path: &Path,
+    options: &RobotOptions,
+    monitor: &Monitor,
+) -> Result<(Vec<Vec<Candidate>>, Vec<Choice>)> {
+    let visits = &path.visits;
+    let run_start: Vec<bool> = visits.iter().enumerate().map(|(i, v)| i == 0 || !v.extrude).collect();
+    let laying = options
+        .free_lean
+        .then(|| lean::Laying::new(path, collider.laying_angle_deg()));
+    let touch = |v: usize, axis: &Vector3<f64>| laying.as_ref().map_or(0.0, |l| l.cost(v, axis));
+    let mut candidates: Vec<Vec<Candidate>> = match &laying {
+        Some(l) => l.candidates(),
+        None => visits.iter().map(|v| vec![Candidate::own(v)]).collect(),
+    };
+    let programme = Programme {
+        bins: if options.free_rotation { ROTATION_BINS } else { 1 },
+        window: ROTATION_WINDOW,
+        max_tilt_step_deg: tilt::STEP_DEG,
+    };
+    let base = Problem {
+        model,
+        visits,
+        candidates: &[],
+        run_start: &run_start,
+        programme: &programme,
+        margins: &options.margins,
+    };
+    let mut choices = free_rotation::choose(&base.on(&candidates), monitor)?;
+    let tilted = options
+        .free_tilt
+        .then(|| tilt::candidates(model, path, &choices, &candidates, touch))
+        .flatten();
+    if let Some(t) = tilted {
+        candidates = t.candidates;
+        choices = free_rotation::rechoose(&base.on(&candidates), &choices, &t.windows, monitor)?;
+    }
+    for _ in 0..laying.as_ref().map_or(0, |_| lean::ROUNDS) {
+        let turning = lean::wrist_turns(model, path, &candidates, &choices, &options.margins);
+        if turning.is_empty() {
+            break;
+        }
+        for &v in &turning {
+            lean::take_back(&mut candidates[v]);
+        }
+        let windows = lean::windows(&turning, visits.len());
+        choices = free_rotation::rechoose(&base.on(&candidates), &choices, &windows, monitor)?;
+    }
+    Ok((candidates, choices))
+}
+
 fn joints_at(model: &Model, tcp: &Isometry3<f64>, choice: &Choice) -> Option<Joints> {
     let sol = model.opw.inverse(&model.flange(tcp));
     match choice.config {
@@ -728,6 +755,41 @@ mod tests {
     }
 
     #[test]
+    fn leaning_away_from_the_laid_strut_touches_it_less_and_keeps_the_joint_goals() {
+        let (lattice, path) = y_part();
+        let leaning = run(&lattice, &path, &RobotOptions::default());
+        let upright = RobotOptions {
+            free_lean: false,
+            placement: Placement::Base(leaning.placement.base),
+            ..RobotOptions::default()
+        };
+        let upright = run(&lattice, &path, &upright);
+        // Samples where the nozzle touches the strut it is laying.
+        let on_laid = |sim: &Simulation| -> u32 {
+            sim.issues
+                .iter()
+                .filter(|i| i.kind == IssueKind::NozzleCollision && i.other_strut.is_some() && i.other_strut == i.strut)
+                .map(|i| i.last_sample - i.first_sample + 1)
+                .sum()
+        };
+        let (before, after) = (on_laid(&upright), on_laid(&leaning));
+        assert!(before > 100 && 2 * after < before, "{before} -> {after}");
+        let s = &leaning.summary;
+        assert_eq!((s.reachable_share, s.config_changes_in_runs), (1.0, 0));
+        assert!(s.worst_wrist.unwrap().value >= 5.0, "{:?}", s.worst_wrist);
+        assert!(s.worst_limit_margin.unwrap().value >= 5.0, "{:?}", s.worst_limit_margin);
+        assert!(s.max_speed_ratio.unwrap().value <= 0.5, "{:?}", s.max_speed_ratio);
+        // The leans stay inside the path's tilt cone, and some visits do lean.
+        let tilt = |sim: &Simulation, v: usize| {
+            let a = &sim.visit_axis[3 * v..3 * v + 3];
+            Vector3::new(a[0], a[1], a[2]).angle(&-Vector3::z()).to_degrees()
+        };
+        let n = path.visits.len();
+        assert!((0..n).all(|v| tilt(&leaning, v) <= path.options.max_tilt_deg + 1e-6));
+        assert!((0..n).any(|v| (tilt(&leaning, v) - tilt(&upright, v)).abs() > 1.0));
+    }
+
+    #[test]
     fn choosing_again_inside_windows_keeps_the_best_path_between_its_own_states() {
         // On the same candidates the best path's stretch between two of its states is the best
         // path between them, so choosing again inside windows must give the first choice back.
@@ -741,15 +803,7 @@ mod tests {
         let visits = &path.visits;
         let n = visits.len();
         let run_start: Vec<bool> = visits.iter().enumerate().map(|(i, v)| i == 0 || !v.extrude).collect();
-        let candidates: Vec<Vec<Candidate>> = visits
-            .iter()
-            .map(|v| {
-                vec![Candidate {
-                    axis: nalgebra::Unit::new_normalize(v.tool_axis),
-                    tilt_deg: 0.0,
-                }]
-            })
-            .collect();
+        let candidates: Vec<Vec<Candidate>> = visits.iter().map(|v| vec![Candidate::own(v)]).collect();
         let programme = Programme {
             bins: ROTATION_BINS,
             window: ROTATION_WINDOW,

@@ -18,7 +18,7 @@ const REACH: usize = STEPS + 2;
 /// Visits on each side of a tilting stretch that the second choice may change as well, so the
 /// rotations can settle back onto the first choice's (the programme's paths merge within a few
 /// visits; beyond this they are taken as merged).
-const SETTLE: usize = 24;
+pub const SETTLE: usize = 24;
 
 /// The tilt candidates and where the choice must be made again.
 pub struct Tilted {
@@ -29,9 +29,16 @@ pub struct Tilted {
     pub windows: Vec<(usize, usize)>,
 }
 
-/// Candidate axes per visit with tilts around the visits whose chosen state misses a margin, or
-/// None when none does.
-pub fn candidates(model: &Model, path: &Path, choices: &[Choice]) -> Option<Tilted> {
+/// Candidate axes per visit: `base` (the path's own axis first) with tilts of the own axis
+/// around the visits whose chosen state misses a margin, each costing `cost(visit, axis)`; or
+/// None when no visit misses one.
+pub fn candidates(
+    model: &Model,
+    path: &Path,
+    choices: &[Choice],
+    base: &[Vec<Candidate>],
+    cost: impl Fn(usize, &Vector3<f64>) -> f64,
+) -> Option<Tilted> {
     let n = choices.len();
     let short: Vec<usize> = (0..n).filter(|&v| choices[v].score < 0.0).collect();
     if short.is_empty() {
@@ -53,16 +60,7 @@ pub fn candidates(model: &Model, path: &Path, choices: &[Choice]) -> Option<Tilt
     }
     let max_tilt = path.options.max_tilt_deg;
     let down = -Vector3::z();
-    let mut out: Vec<Vec<Candidate>> = path
-        .visits
-        .iter()
-        .map(|v| {
-            vec![Candidate {
-                axis: Unit::new_normalize(v.tool_axis),
-                tilt_deg: 0.0,
-            }]
-        })
-        .collect();
+    let mut out = base.to_vec();
     let mut windows: Vec<(usize, usize)> = Vec::new();
     for (lo, hi, worst) in stretches {
         let Some(about) = away_from_forearm(model, &path.visits[worst].tool_axis, &choices[worst]) else {
@@ -73,14 +71,18 @@ pub fn candidates(model: &Model, path: &Path, choices: &[Choice]) -> Option<Tilt
             Some(w) if a <= w.1 + 1 => w.1 = b,
             _ => windows.push((a, b)),
         }
-        for list in &mut out[lo..=hi] {
+        for (v, list) in out.iter_mut().enumerate().take(hi + 1).skip(lo) {
             let own = list[0].axis;
             for k in 1..=STEPS {
                 for sign in [-1.0, 1.0] {
                     let tilt = sign * STEP_DEG * k as f64;
                     let axis = Rotation3::from_axis_angle(&about, tilt.to_radians()) * own;
                     if axis.angle(&down).to_degrees() <= max_tilt + 1e-9 {
-                        list.push(Candidate { axis, tilt_deg: tilt });
+                        list.push(Candidate {
+                            axis,
+                            tilt_deg: tilt,
+                            cost: cost(v, &axis),
+                        });
                     }
                 }
             }
