@@ -150,9 +150,9 @@ pub fn choose(problem: &Problem, monitor: &Monitor) -> Result<Vec<Choice>> {
 }
 
 /// Chooses again inside `windows` (inclusive visit ranges) only, keeping `first`'s states
-/// elsewhere: each window runs from `first`'s state just before it to one that continues into
-/// `first`'s state just after it. The candidates outside the windows must be those `first` was
-/// chosen from; where a window's end cannot be joined, it runs on to the end of its run.
+/// elsewhere: each window runs from the state chosen just before it to one that continues into
+/// the state just after it. The candidates outside the windows must be those `first` was chosen
+/// from; where a window's end cannot be joined, it runs on to the end of its run.
 pub fn rechoose(
     problem: &Problem,
     first: &[Choice],
@@ -178,12 +178,14 @@ pub fn rechoose(
                 break (layers, None);
             };
             let next = out.get(hi + 1).filter(|c| c.config.is_some());
-            match next.map(|next| join(problem, &layers[last - offset], last, hi + 1, next, k)) {
+            let joined = next.map(|next| join(problem, &layers[last - offset], last, hi + 1, next, k));
+            // No end state continues into the path after the window (A4 or A6 ends a turn away
+            // from it): the window runs on to the end of its run, where a travel starts the
+            // joints afresh (any state joins across a travel).
+            let run_last = run_end(problem, hi) - 1;
+            match joined {
                 Some(Some(end)) => break (layers, Some((last, end))),
-                // No end state continues into the path after the window (A4 or A6 ends a turn
-                // away from it): the window runs on to the end of its run, where a travel
-                // starts the joints afresh (any state joins across a travel).
-                Some(None) if run_end(problem, hi) > hi + 1 => hi = run_end(problem, hi) - 1,
+                Some(None) if run_last > hi => hi = run_last,
                 _ => {
                     let end = best_state(&layers[last - offset]);
                     break (layers, Some((last, end)));
