@@ -79,7 +79,7 @@ impl IssueKind {
     /// leaving the tip too near the nozzle's side, the hot nozzle on fresh material).
     fn fix_at(self, strut: Option<u32>, other: Option<u32>) -> &'static str {
         if self == IssueKind::NozzleCollision && other.is_some() && other == strut {
-            "the nozzle presses on the strut it is laying, which leaves the tip too near the nozzle's side: lean the nozzle away from it, lengthen tool.free_tip to the part of the tip that sits in the node, or use a narrower tip"
+            "the nozzle presses on the strut it is laying, which leaves the tip too near the nozzle's side, more than the lean the tilt cone and the joints allowed: widen path.max_tilt_deg if the material allows, lengthen tool.free_tip to the part of the tip that sits in the node, or use a narrower tip"
         } else {
             self.fix()
         }
