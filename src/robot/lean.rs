@@ -10,12 +10,12 @@
 
 use super::free_rotation::{step_time, Candidate, Choice};
 use super::joints::nearest_pose;
-use super::model::{tcp_pose, Model};
+use super::model::{lin_pose, tcp_pose, Model};
 use super::opw::Joints;
 use super::tilt::SETTLE;
 use super::Margins;
 use crate::path::Path;
-use nalgebra::{Isometry3, Rotation3, Translation3, Unit, Vector3};
+use nalgebra::{Isometry3, Rotation3, Unit, Vector3};
 
 /// Lean kept past the laying angle (deg): the strut clears the nozzle by a little.
 const SPARE_DEG: f64 = 1.0;
@@ -109,10 +109,10 @@ impl<'a> Laying<'a> {
     fn leaned(&self, own: &Unit<Vector3<f64>>, u: &Vector3<f64>, max_tilt: f64) -> Option<(Unit<Vector3<f64>>, f64)> {
         let body = -own.into_inner();
         let short = self.shortfall(u, &body);
-        let about = Unit::try_new(u.cross(&body), 1e-9)?;
         if short <= 0.0 {
             return None;
         }
+        let about = Unit::try_new(u.cross(&body), 1e-9)?;
         let down = -Vector3::z();
         let turned = |lean: f64| Rotation3::from_axis_angle(&about, lean.to_radians()) * own;
         let inside = |lean: f64| turned(lean).angle(&down).to_degrees() <= max_tilt + 1e-9;
@@ -131,14 +131,6 @@ impl<'a> Laying<'a> {
         }
         (lo > 0.1).then(|| (turned(lo), lo))
     }
-}
-
-/// The pose a fraction `f` of the way along a straight move (what the controller's LIN does).
-fn between(from: &Isometry3<f64>, to: &Isometry3<f64>, f: f64) -> Isometry3<f64> {
-    Isometry3::from_parts(
-        Translation3::from(from.translation.vector.lerp(&to.translation.vector, f)),
-        from.rotation.try_slerp(&to.rotation, f, 1e-12).unwrap_or(to.rotation),
-    )
 }
 
 /// Visits at either end of a move where either end leans and the wrist turns within the move,
@@ -194,7 +186,7 @@ fn turns_within(
     for f in [0.25, 0.5, 0.75, 1.0] {
         let Some((c, q)) = nearest_pose(
             &model.opw,
-            &model.flange(&between(pa, pb, f)),
+            &model.flange(&lin_pose(pa, pb, f)),
             config,
             &last,
             &model.inv_speed,

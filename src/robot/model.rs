@@ -31,6 +31,15 @@ pub fn tcp_pose(tip: &Point3<f64>, axis: &Unit<Vector3<f64>>, phi: f64) -> Isome
     )
 }
 
+/// The pose a fraction `f` of the way along a straight move from `a` to `b`: the position
+/// interpolated linearly, the orientation by slerp (what the controller's LIN does).
+pub fn lin_pose(a: &Isometry3<f64>, b: &Isometry3<f64>, f: f64) -> Isometry3<f64> {
+    Isometry3::from_parts(
+        Translation3::from(a.translation.vector.lerp(&b.translation.vector, f)),
+        a.rotation.try_slerp(&b.rotation, f, 1e-12).unwrap_or(b.rotation),
+    )
+}
+
 /// How far a joint vector is from trouble.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PoseMargins {

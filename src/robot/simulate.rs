@@ -7,14 +7,14 @@
 use super::collision::{Capsule, Collider, Laying, Nozzle, NozzleTracker, Tracked, ARM_CAP};
 use super::issues::{At, Collector, IssueKind, Level};
 use super::joints::nearest_pose;
-use super::model::Model;
+use super::model::{lin_pose, Model};
 use super::opw::{Configuration, Joints};
 use super::travel::{Motion, MotionKind};
 use super::RobotOptions;
 use crate::error::Result;
 use crate::lattice::Lattice;
 use crate::monitor::Monitor;
-use nalgebra::{Isometry3, Point3, Translation3, Vector3};
+use nalgebra::{Isometry3, Point3, Vector3};
 use serde::Serialize;
 
 /// Per-sample results as flat arrays (index = sample; `joints` has 6 values per sample).
@@ -175,12 +175,7 @@ impl<'a> Simulator<'a> {
         let ori = self.options.orientation_speed_deg_s;
         let dt = (dist / n as f64 / motion.speed).max(angle / n as f64 / ori);
         for i in 1..=n {
-            let f = i as f64 / n as f64;
-            let rot = a.rotation.try_slerp(&b.rotation, f, 1e-12).unwrap_or(b.rotation);
-            let tcp = Isometry3::from_parts(
-                Translation3::from(a.translation.vector.lerp(&b.translation.vector, f)),
-                rot,
-            );
+            let tcp = lin_pose(a, b, i as f64 / n as f64);
             let flange = self.model.flange(&tcp);
             let found = match nearest_pose(&self.model.opw, &flange, self.config, &self.q, &self.model.inv_speed) {
                 Some((config, q)) => Found {
