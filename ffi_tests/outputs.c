@@ -119,6 +119,7 @@ int main(void) {
     SIZE(len, appg_lattice_strut_kinds(NULL, NULL, 0, &len, &err));
     SIZE(len, appg_lattice_joints(NULL, NULL, 0, &len, NULL, 0, &len2, &err));
     SIZE(len, appg_lattice_merges(NULL, NULL, 0, &len, NULL, 0, &len2, &err));
+    SIZE(len, appg_lattice_warnings(NULL, NULL, 0, &len, &err));
 
     appg_path_options pao = appg_path_options_default();
     appg_path *path = NULL;

@@ -1320,6 +1320,17 @@ appg_status appg_lattice_struts(const struct appg_lattice *lattice,
                                 struct appg_error **err);
 
 /**
+ * What the build left out and why, one finding per line, NUL-terminated, into `text` (empty when
+ * nothing was left out): a layer too short for any ring of printable struts (the top of a dome
+ * between branches) gets no nodes, so no node path names its layer. Thread-safe.
+ */
+appg_status appg_lattice_warnings(const struct appg_lattice *lattice,
+                                  char *text,
+                                  size_t capacity,
+                                  size_t *len,
+                                  struct appg_error **err);
+
+/**
  * The joints woven into the lattice, where one layer carries the first layers of several
  * branches, as flat curve indices plus offsets: joint `i` is `curves[offsets[i] ..
  * offsets[i + 1]]`, the parent curve and then the first curve of each child branch. Both buffers

@@ -308,6 +308,7 @@ pub fn run_monitored(
     let mut warnings: Vec<String> = mesh.warnings().iter().map(|w| format!("mesh: {w}")).collect();
     warnings.extend(source_sinks.warnings.iter().map(|w| format!("source/sinks: {w}")));
     warnings.extend(raw_layers.warnings.iter().map(|w| format!("slicing: {w}")));
+    warnings.extend(lattice.warnings.iter().map(|w| format!("lattice: {w}")));
     Ok(PipelineResult {
         source_sinks,
         field,

@@ -168,6 +168,7 @@ fn chain_reference(r: &mut Reference) {
     r.put("chain.lattice_joints", joint_curves);
     r.put("chain.n_lattice_joints", [result.lattice.joints.len()]);
     r.put("chain.n_merges", [result.lattice.merges.len()]);
+    r.put("chain.n_lattice_warnings", [result.lattice.warnings.len()]);
     r.put_bits("chain.sink_values", &result.field.sink_values);
     r.put("chain.sink_layers", &result.field.sink_layers);
     r.put_bits("chain.levels", &result.raw_layers.levels);

@@ -88,9 +88,17 @@ fn check(b: &Built, what: &str) {
     );
     let reached: HashSet<u32> = b.path.visits.iter().map(|v| v.node).collect();
     assert_eq!(reached.len(), b.lattice.nodes.len(), "{what}: every node reached");
-    // Travels only where the layer order jumps.
+    // Travels only where the layer order jumps, between the layers that have nodes.
     let travels = b.path.visits.iter().skip(1).filter(|v| !v.extrude).count();
-    assert_eq!(travels, b.order.jumps.len(), "{what}: travels vs order jumps");
+    let woven: Vec<u32> = b
+        .order
+        .curves
+        .iter()
+        .copied()
+        .filter(|&c| !b.lattice.rings[c as usize].int.is_empty())
+        .collect();
+    let jumps = woven.windows(2).filter(|w| !b.graph.is_adjacent(w[0], w[1])).count();
+    assert_eq!(travels, jumps, "{what}: travels vs order jumps");
     // The full weave lays all four types; the sparse one zigzags (Fig. 8a, c) alone, but for the
     // walks along a lower ring between layer steps.
     let (laid, absent): (&[StrutKind], &[StrutKind]) = match b.density {
@@ -229,12 +237,6 @@ fn multi_level_prototype_is_printable() {
     assert_eq!(built.lattice.joints.len(), 2, "two levels of joints");
 }
 
-/// Seeds of `prototype::random_skeleton(seed, 3)` not printable at the library's default 20 mm
-/// layers (at the paper's 22 mm every tree of 0..500 is), with why: 239, a four-child joint whose
-/// smallest child's first curve is a 4-node ring of 20 mm (the children's counts add up to the
-/// parent's). `every_random_tree_up_to_500` fails when this list is not exact.
-const UNPRINTABLE_AT_20_MM: [u64; 1] = [239];
-
 /// What the random trees `seeds` show: the seeds failing [`check`] (with their violation counts),
 /// the joints covered, by number of children, and the bridges (parent nodes carrying two children).
 fn random_trees(seeds: impl Iterator<Item = u64>, interval: f64) -> (Vec<(u64, usize)>, Vec<usize>, usize) {
@@ -274,8 +276,9 @@ fn random_trees_are_printable() {
     let interval = LatticeOptions::PAPER_LAYER_INTERVAL;
     let (mut failing, joints, bridges) = random_trees((0..50u64).chain(later), interval);
     // At 20 mm, tree 394's field puts two layers 62 mm apart under a three-child joint: five
-    // neighbouring verticals of 80.4-82.5 mm, which slide back into range together.
-    failing.extend(random_trees(std::iter::once(394), 20.0).0);
+    // neighbouring verticals of 80.4-82.5 mm, which slide back into range together; tree 239's
+    // field peaks in a crotch between four children (see `the_top_of_a_dome_between_branches..`).
+    failing.extend(random_trees([394, 239].into_iter(), 20.0).0);
     println!("joints covered by number of children: {joints:?}; bridges {bridges}");
     assert!(
         failing.is_empty(),
@@ -287,28 +290,56 @@ fn random_trees_are_printable() {
     );
 }
 
-/// All of seeds 0..500 at the paper's 22 mm layers: every tree printable (0 violations, every
-/// node reached, every strut printed once, every joint's children on their own parent nodes but
-/// for bridges); at the library's 20 mm, all but [`UNPRINTABLE_AT_20_MM`], and those exactly. Some
+/// All of seeds 0..500 at the paper's 22 mm layers and at the library's 20 mm: every tree
+/// printable (0 violations, every node reached, every strut printed once, every joint's children
+/// on their own parent nodes but for bridges). Some
 /// 5 minutes in release, too long for the debug suite:
 /// `cargo test --release --test lattice_path -- --ignored --nocapture every_random_tree_up_to_500`
 /// (`cargo run --release --example lattice_printability -- 500` prints each tree's violations).
 #[test]
 #[ignore]
 fn every_random_tree_up_to_500() {
-    for (interval, unprintable) in [
-        (LatticeOptions::PAPER_LAYER_INTERVAL, &[][..]),
-        (20.0, &UNPRINTABLE_AT_20_MM[..]),
-    ] {
+    for interval in [LatticeOptions::PAPER_LAYER_INTERVAL, 20.0] {
         let (failing, joints, bridges) = random_trees(0..500u64, interval);
-        let seeds: Vec<u64> = failing.iter().map(|f| f.0).collect();
         println!(
             "{interval} mm: {} of 500 random trees not printable: {failing:?}; joints covered by number of children: {joints:?}; bridges {bridges}",
             failing.len()
         );
-        assert_eq!(seeds, unprintable, "{interval} mm: (seed, violations): {failing:?}");
+        assert!(failing.is_empty(), "{interval} mm: (seed, violations): {failing:?}");
         assert!(joints[2] > 0 && joints[3] > 0 && bridges > 0, "{joints:?}, {bridges}");
     }
+}
+
+#[test]
+fn the_top_of_a_dome_between_branches_is_left_without_nodes() {
+    // Random tree 239 at 20 mm: between its four children the surface bulges into a dome whose
+    // top the field slices as one 21.7 mm loop with nothing above it, too short for any ring of
+    // 10 mm struts (its share of 4 nodes stood 3-9 mm apart). It gets no nodes and no share of
+    // the parent ring, which its three other children share, and a warning names it.
+    let mesh = prototype::from_skeleton(&prototype::random_skeleton(239, 3), &PrototypeOptions::default()).unwrap();
+    let built = pipeline_with(&mesh, WeaveDensity::Full, 20.0);
+    check(&built, "random tree 239 at 20 mm");
+    let (g, l) = (&built.graph, &built.lattice);
+    let empty: Vec<usize> = (0..l.rings.len()).filter(|&c| l.rings[c].int.is_empty()).collect();
+    assert_eq!(empty.len(), 1, "{empty:?}");
+    let dome = empty[0];
+    assert!(
+        g.upper[dome].is_empty() && g.lower[dome].len() == 1,
+        "a leaf on one curve"
+    );
+    assert!(built.layers.curves[dome].length < 30.0);
+    assert!(l.struts.iter().all(|s| s.curve as usize != dome));
+    let parent = g.lower[dome][0];
+    let joint = l.joints.iter().find(|j| j.parent_curve == parent).unwrap();
+    assert_eq!(joint.children.len(), 3, "the dome takes no share");
+    assert!(joint.children.iter().all(|(c, _)| *c as usize != dome));
+    assert!(
+        l.warnings
+            .iter()
+            .any(|w| w.starts_with(&format!("curve {dome} ")) && w.contains("left without nodes")),
+        "{:?}",
+        l.warnings
+    );
 }
 
 #[test]

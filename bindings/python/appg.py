@@ -466,6 +466,7 @@ _SIGNATURES = {
     "appg_lattice_strut_kinds": (c_int32, [_LATTICE, _U, c_size_t, _SZ, _ERR]),
     "appg_lattice_joints": (c_int32, [_LATTICE, _U, c_size_t, _SZ, _U, c_size_t, _SZ, _ERR]),
     "appg_lattice_merges": (c_int32, [_LATTICE, _U, c_size_t, _SZ, _U, c_size_t, _SZ, _ERR]),
+    "appg_lattice_warnings": (c_int32, [_LATTICE, _TEXT, c_size_t, _SZ, _ERR]),
     "appg_path_options_default": (PathOptions, []),
     "appg_path_build": (c_int32, [_LATTICE, _GRAPH, _LAYERS, POINTER(PathOptions), POINTER(_Monitor), POINTER(_PATH), _ERR]),
     "appg_path_free": (None, [_PATH]),
@@ -1110,6 +1111,10 @@ class Lattice(_Handle):
     def merges(self):
         """Per merge (cyclic inputs): the merged curve, then each top curve merging into it."""
         return _read_groups("appg_lattice_merges", self, _UINT32, c_uint32)
+
+    def warnings(self):
+        """What the build left out and why, one finding per line (a layer too short for any ring)."""
+        return _text("appg_lattice_warnings", self)
 
 
 class Path(_Handle):

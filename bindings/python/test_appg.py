@@ -241,6 +241,8 @@ class ChainTest(BindingTest):
                 self.assertEqual(len(joints), one("chain.n_lattice_joints"))
                 self.assertEqual([c for j in joints for c in j], ints("chain.lattice_joints"))
                 self.assertEqual(len(lattice.merges()), one("chain.n_merges"))
+                warnings = lattice.warnings()
+                self.assertEqual(len(warnings.splitlines()), one("chain.n_lattice_warnings"))
                 with Path(lattice, self.graph, adjusted) as path:
                     nodes, kinds = path.visits()
                     self.assertEqual(len(nodes), one("chain.n_visits"))

@@ -1,6 +1,6 @@
 //! Lattice through the ABI: nodes `{branch; layer; k}` and woven struts over adjusted layers.
 
-use super::args::{fill, fill2, flatten, input, output, put_handle, Buffer};
+use super::args::{fill, fill2, fill_str, flatten, input, output, put_handle, Buffer};
 use super::error::{appg_error, free_handle, guard, guard_options};
 use super::graph::appg_graph;
 use super::layers::appg_layers;
@@ -12,6 +12,7 @@ use super::origin::{belongs, Origin};
 use super::status::appg_status;
 use crate::lattice::{Lattice, LatticeOptions, OffsetMode, StrutKind, WeaveDensity, WeavePattern};
 use crate::options::Vocabulary;
+use libc::c_char;
 use serde::{Deserialize, Serialize};
 
 /// `appg_lattice_options.offset_mode`: external nodes offset from the curve centre through the node.
@@ -217,6 +218,24 @@ pub unsafe extern "C" fn appg_lattice_struts(
         let pairs_out = Buffer::new(pairs, capacity, len, "pairs")?;
         let lattice = input(lattice, "lattice")?;
         fill(pairs_out, &lattice.lattice.strut_pairs())
+    })
+}
+
+/// What the build left out and why, one finding per line, NUL-terminated, into `text` (empty when
+/// nothing was left out): a layer too short for any ring of printable struts (the top of a dome
+/// between branches) gets no nodes, so no node path names its layer. Thread-safe.
+#[no_mangle]
+pub unsafe extern "C" fn appg_lattice_warnings(
+    lattice: *const appg_lattice,
+    text: *mut c_char,
+    capacity: usize,
+    len: *mut usize,
+    err: *mut *mut appg_error,
+) -> appg_status {
+    guard(err, || {
+        let text_out = Buffer::new(text, capacity, len, "text")?;
+        let lattice = input(lattice, "lattice")?;
+        fill_str(text_out, &lattice.lattice.warnings.join("\n"))
     })
 }
 

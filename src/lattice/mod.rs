@@ -207,6 +207,8 @@ pub struct Lattice {
     pub joints: Vec<Joint>,
     pub merges: Vec<Merge>,
     pub options: LatticeOptions,
+    /// What the build left out, and why (a layer too short for any printable ring).
+    pub warnings: Vec<String>,
 }
 
 impl Lattice {
@@ -385,6 +387,13 @@ fn build(
     let mut positions_of = Vec::with_capacity(curves.len());
     for (c, curve) in curves.iter().enumerate() {
         monitor.checkpoint(c, curves.len())?;
+        if counts[c] == 0 {
+            positions_of.push(RingPositions {
+                int: vec![],
+                ext: vec![],
+            });
+            continue;
+        }
         let divided = node_division::divide(curve, counts[c]);
         let normals = match (options.offset_mode, mesh) {
             (OffsetMode::SurfaceNormal, Some(m)) => Some(offset::curve_normals(m, c, curve)?),
@@ -406,6 +415,7 @@ fn build(
     // What each step weaves onto: the plate, the layer below, or an articulated base at a joint.
     let mut beneath = vec![Beneath::Plate; curves.len()];
     let mut joints = Vec::new();
+    let mut warnings = Vec::new();
     for branch in &graph.branches {
         for w in branch.curves.windows(2) {
             beneath[w[1] as usize] = Beneath::Curve {
@@ -413,16 +423,30 @@ fn build(
                 columns: None,
             };
         }
-        let children: Vec<u32> = branch
+        let top = *branch.curves.last().unwrap_or(&0);
+        let (ringless, children): (Vec<u32>, Vec<u32>) = branch
             .children
             .iter()
             .copied()
             .filter(|&ch| merged_from(graph, ch as usize).is_empty())
-            .collect();
+            .partition(|&ch| counts[graph.branches[ch as usize].curves[0] as usize] == 0);
+        for ch in ringless {
+            let c = graph.branches[ch as usize].curves[0];
+            beneath[c as usize] = Beneath::Curve {
+                curve: top,
+                columns: Some(vec![]),
+            };
+            let curve = &curves[c as usize];
+            let at = curve.centre.map(|x| x.round() + 0.0);
+            warnings.push(format!(
+                "curve {c} ({:.1} mm around, near ({}, {}, {}) mm), a branch of one layer above curve {top}, holds \
+                 no ring of struts of at least {} mm: it is left without nodes (the top of a dome between branches)",
+                curve.length, at.x, at.y, at.z, options.strut_min
+            ));
+        }
         if children.is_empty() {
             continue;
         }
-        let top = *branch.curves.last().unwrap_or(&0);
         let firsts: Vec<u32> = children
             .iter()
             .map(|&ch| graph.branches[ch as usize].curves[0])
@@ -535,6 +559,7 @@ fn build(
         joints,
         merges,
         options: options.clone(),
+        warnings,
     })
 }
 

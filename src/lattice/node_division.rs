@@ -104,8 +104,7 @@ impl Spacing {
     /// `hi` every chord between consecutive internal nodes at least `min` (a curve folded at a
     /// crotch has chords much shorter than its arc spacing). `lo` wins when they cross.
     fn range(&self, curve: &Curve) -> (usize, usize) {
-        let ext = curve.length + std::f64::consts::TAU * self.offset;
-        let lo = ((ext / self.max_ext).ceil() as usize).max(MIN_NODES);
+        let lo = self.fewest(curve);
         let mut hi = ((curve.length / self.min).floor() as usize).max(lo);
         if min_chord(curve, hi) < self.min {
             // Bisect for the most nodes whose chords all pass (fewer nodes, longer chords).
@@ -121,6 +120,18 @@ impl Spacing {
             hi = pass;
         }
         (lo, hi)
+    }
+
+    /// The fewest nodes that keep the external spacing at most `max_ext`, and at least [`MIN_NODES`].
+    fn fewest(&self, curve: &Curve) -> usize {
+        let ext = curve.length + std::f64::consts::TAU * self.offset;
+        ((ext / self.max_ext).ceil() as usize).max(MIN_NODES)
+    }
+
+    /// Whether some ring on `curve` is printable: its fewest nodes keep every chord at least `min`
+    /// (more nodes only shorten them).
+    fn holds_ring(&self, curve: &Curve) -> bool {
+        min_chord(curve, self.fewest(curve)) >= self.min
     }
 
     /// The count nearest the target spacing within the printable range.
@@ -179,8 +190,13 @@ fn reach_down(n: usize) -> usize {
 /// the merged layer's count. Within a branch the count stays put while its spacing is acceptable
 /// and otherwise changes by at most [`transition_allowed`] per layer, so a narrow trunk can widen
 /// into a joint that must carry all its subtree's nodes.
+///
+/// A child branch that is one leaf layer on which no ring is printable gets no nodes (count 0) and
+/// no share of its parent: see [`ringless`].
 pub fn layer_counts(graph: &CurveGraph, curves: &[Curve], spacing: Spacing) -> Result<Vec<usize>> {
     let order = top_down_order(graph)?;
+    let ringless = ringless(graph, curves, spacing);
+    let order: Vec<usize> = order.into_iter().filter(|&b| !ringless[b]).collect();
     let ranges: Vec<(usize, usize)> = curves.iter().map(|c| spacing.range(c)).collect();
     let ideal: Vec<usize> = curves
         .iter()
@@ -193,7 +209,7 @@ pub fn layer_counts(graph: &CurveGraph, curves: &[Curve], spacing: Spacing) -> R
         .map(|b| {
             let children = b.children.iter().copied();
             children
-                .filter(|&ch| super::merged_from(graph, ch as usize).is_empty())
+                .filter(|&ch| super::merged_from(graph, ch as usize).is_empty() && !ringless[ch as usize])
                 .collect()
         })
         .collect();
@@ -320,6 +336,26 @@ pub fn layer_counts(graph: &CurveGraph, curves: &[Curve], spacing: Spacing) -> R
         }
     }
     Ok(counts)
+}
+
+/// Per branch, whether it is left without nodes: a child branch of one layer, with nothing above
+/// it, on which no ring is printable (its fewest nodes already have a chord under the shortest
+/// strut). Such a layer is the top of a dome where the field peaks in a crotch between branches:
+/// random tree 239 at 20 mm layers has a 21.7 mm loop between four children, whose 4 nodes stood
+/// 3-9 mm apart. Nothing stands on it, so leaving it out takes no node's support away; the parent
+/// ring is shared among the other children.
+pub fn ringless(graph: &CurveGraph, curves: &[Curve], spacing: Spacing) -> Vec<bool> {
+    (0..graph.branches.len())
+        .map(|b| {
+            let branch = &graph.branches[b];
+            let leaf = |c: u32| graph.upper.get(c as usize).is_some_and(Vec::is_empty);
+            let one_leaf_layer = matches!(branch.curves[..], [c] if leaf(c));
+            branch.parent.is_some()
+                && one_leaf_layer
+                && super::merged_from(graph, b).is_empty()
+                && !spacing.holds_ring(&curves[branch.curves[0] as usize])
+        })
+        .collect()
 }
 
 /// Fig. 9 in reverse: the counts the `tops` merging into a layer of `merged` feasible counts aim

@@ -108,6 +108,10 @@ pub fn weave(input: &WeaveInput) -> Vec<Strut> {
     };
     for &c in input.order {
         let rings = input.rings;
+        // A layer left without nodes (a dome's top, see `node_division::ringless`) has no step.
+        if rings[c as usize].int.is_empty() {
+            continue;
+        }
         match &input.beneath[c as usize] {
             Beneath::Plate => walk.plate(c, input.density),
             Beneath::Curve { curve, columns } => {

@@ -87,6 +87,8 @@ namespace Appg
         [DllImport(Lib, CallingConvention = Cdecl)]
         internal static extern int appg_lattice_merges(LatticeHandle lattice, uint[] curves, UIntPtr cc, out UIntPtr cl, uint[] offsets, UIntPtr oc,
             out UIntPtr ol, out IntPtr err);
+        [DllImport(Lib, CallingConvention = Cdecl)]
+        internal static extern int appg_lattice_warnings(LatticeHandle lattice, byte[] text, UIntPtr capacity, out UIntPtr len, out IntPtr err);
 
         [DllImport(Lib, CallingConvention = Cdecl)]
         internal static extern int appg_path_visit_axes(PathHandle path, double[] xyz, UIntPtr capacity, out UIntPtr len, out IntPtr err);

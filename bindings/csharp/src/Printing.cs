@@ -119,6 +119,10 @@ namespace Appg
         /// <summary>The merges (cyclic inputs): per merge the merged curve, then each top curve merging into it.</summary>
         public uint[][] Merges() => Groups.Read(Handle, Native.appg_lattice_merges);
 
+        /// <summary>What the build left out and why, one finding per line (a layer too short for any ring).</summary>
+        public string Warnings() =>
+            Utf8.FromBuffer(Buffers.Read((byte[] b, UIntPtr c, out UIntPtr l, out IntPtr e) => Native.appg_lattice_warnings(Handle, b, c, out l, out e)));
+
         public void Dispose() => Handle.Dispose();
 
         internal Layers Layers => layers;

@@ -137,6 +137,8 @@ namespace Appg.Tests
                     Check.Equal(r.Int("chain.n_lattice_joints"), lattice.Joints().Length, "lattice joints");
                     Check.Sequence(r.UInts("chain.lattice_joints"), lattice.Joints().SelectMany(j => j), "joint curves");
                     Check.Equal(r.Int("chain.n_merges"), lattice.Merges().Length, "merges");
+                    string warnings = lattice.Warnings();
+                    Check.Equal(r.Int("chain.n_lattice_warnings"), warnings.Length == 0 ? 0 : warnings.Split('\n').Length, "lattice warnings");
                     Check.Equal(r.Int("chain.n_visits"), path.Visits().Length, "path visits");
                     Check.Sequence(r.Exact("chain.visit_xyz"), Point3.ToXyz(path.Visits()), "visit positions, bit for bit");
                     Check.Sequence(r.Exact("chain.visit_axes"), Point3.ToXyz(path.VisitAxes()), "tool axes, bit for bit");
