@@ -563,8 +563,8 @@ fn a_cup_between_five_branches_is_refused_naming_it() {
 fn the_genus_one_ring_is_printable_at_its_merge() {
     // The torus of tests/topology.rs, opened by one quad at its lowest and its highest point. Known
     // limit, not of merges: those two openings are 4-edge loops too small for the 10 nodes their
-    // external spacing needs to stand 10 mm apart, so at the full density the Horizontal struts of
-    // the plate layer and of the layer below the sink stay short (16 struts).
+    // external spacing needs to stand 10 mm apart, so at the full and braced densities the
+    // Horizontal struts of the plate layer and of the layer below the sink stay short (4 each).
     let q = test_meshes::ring_tube(250.0, 45.0, 64, 24, true);
     let mesh = Mesh::from_faces(q.positions.clone(), &q.quads, &q.face_sizes()).unwrap();
     for density in [WeaveDensity::Full, WeaveDensity::Braced, WeaveDensity::Sparse] {
@@ -585,7 +585,7 @@ fn the_genus_one_ring_is_printable_at_its_merge() {
             })
             .collect();
         assert!(away.is_empty(), "{what}: {away:?}");
-        assert!(built.path.report.violations.len() <= 16, "{what}");
+        assert!(built.path.report.violations.len() <= 8, "{what}");
         if density == WeaveDensity::Sparse {
             check(&built, &what);
         }

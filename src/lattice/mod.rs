@@ -25,7 +25,7 @@ use crate::graph_gen::CurveGraph;
 use crate::mesh::Mesh;
 use crate::monitor::Monitor;
 use crate::options::Vocabulary;
-use crate::slicing::Layers;
+use crate::slicing::{Curve, Layers};
 use nalgebra::Point3;
 use serde::{Deserialize, Serialize};
 
@@ -415,7 +415,7 @@ fn build(
     // What each step weaves onto: the plate, the layer below, or an articulated base at a joint.
     let mut beneath = vec![Beneath::Plate; curves.len()];
     let mut joints = Vec::new();
-    let mut warnings = Vec::new();
+    let warnings = ringless_warnings(curves, &counts, options.strut_min);
     for branch in &graph.branches {
         for w in branch.curves.windows(2) {
             beneath[w[1] as usize] = Beneath::Curve {
@@ -431,18 +431,10 @@ fn build(
             .filter(|&ch| merged_from(graph, ch as usize).is_empty())
             .partition(|&ch| counts[graph.branches[ch as usize].curves[0] as usize] == 0);
         for ch in ringless {
-            let c = graph.branches[ch as usize].curves[0];
-            beneath[c as usize] = Beneath::Curve {
+            beneath[graph.branches[ch as usize].curves[0] as usize] = Beneath::Curve {
                 curve: top,
                 columns: Some(vec![]),
             };
-            let curve = &curves[c as usize];
-            let at = curve.centre.map(|x| x.round() + 0.0);
-            warnings.push(format!(
-                "curve {c} ({:.1} mm around, near ({}, {}, {}) mm), a branch of one layer above curve {top}, holds \
-                 no ring of struts of at least {} mm: it is left without nodes (the top of a dome between branches)",
-                curve.length, at.x, at.y, at.z, options.strut_min
-            ));
         }
         if children.is_empty() {
             continue;
@@ -561,6 +553,23 @@ fn build(
         options: options.clone(),
         warnings,
     })
+}
+
+/// One warning per layer left without nodes (count 0, see [`node_division::ringless`]).
+fn ringless_warnings(curves: &[Curve], counts: &[usize], strut_min: f64) -> Vec<String> {
+    let left_out = (0..curves.len()).filter(|&c| counts[c] == 0);
+    left_out
+        .map(|c| {
+            let curve = &curves[c];
+            // Whole millimetres, without a "-0".
+            let at = curve.centre.map(|x| x.round() + 0.0);
+            format!(
+                "curve {c} ({:.1} mm around, near ({}, {}, {}) mm) has nothing above it and holds no ring of \
+                 struts of at least {strut_min} mm: it is left without nodes (the top of a dome)",
+                curve.length, at.x, at.y, at.z
+            )
+        })
+        .collect()
 }
 
 /// The tops merging into branch `b`'s first layer (the curves below it), or none when it does not

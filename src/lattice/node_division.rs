@@ -191,12 +191,23 @@ fn reach_down(n: usize) -> usize {
 /// and otherwise changes by at most [`transition_allowed`] per layer, so a narrow trunk can widen
 /// into a joint that must carry all its subtree's nodes.
 ///
-/// A child branch that is one leaf layer on which no ring is printable gets no nodes (count 0) and
-/// no share of its parent: see [`ringless`].
+/// A top layer on which no ring is printable gets no nodes (count 0), and a child branch of that
+/// one layer no share of its parent: see [`ringless`].
 pub fn layer_counts(graph: &CurveGraph, curves: &[Curve], spacing: Spacing) -> Result<Vec<usize>> {
-    let order = top_down_order(graph)?;
     let ringless = ringless(graph, curves, spacing);
-    let order: Vec<usize> = order.into_iter().filter(|&b| !ringless[b]).collect();
+    // Each branch's layers that get nodes: all but a ringless top.
+    let layers_of: Vec<&[u32]> = graph
+        .branches
+        .iter()
+        .map(|b| match b.curves.split_last() {
+            Some((&top, below)) if ringless[top as usize] => below,
+            _ => &b.curves[..],
+        })
+        .collect();
+    let order: Vec<usize> = top_down_order(graph)?
+        .into_iter()
+        .filter(|&b| !layers_of[b].is_empty())
+        .collect();
     let ranges: Vec<(usize, usize)> = curves.iter().map(|c| spacing.range(c)).collect();
     let ideal: Vec<usize> = curves
         .iter()
@@ -209,7 +220,7 @@ pub fn layer_counts(graph: &CurveGraph, curves: &[Curve], spacing: Spacing) -> R
         .map(|b| {
             let children = b.children.iter().copied();
             children
-                .filter(|&ch| super::merged_from(graph, ch as usize).is_empty() && !ringless[ch as usize])
+                .filter(|&ch| super::merged_from(graph, ch as usize).is_empty() && !layers_of[ch as usize].is_empty())
                 .collect()
         })
         .collect();
@@ -227,8 +238,8 @@ pub fn layer_counts(graph: &CurveGraph, curves: &[Curve], spacing: Spacing) -> R
     // its children's first layers can share.
     let mut feasible = ranges.clone();
     for &b in order.iter().rev() {
-        let branch = &graph.branches[b];
-        let top = branch.curves.last().map(|&t| t as usize);
+        let layers = layers_of[b];
+        let top = layers.last().map(|&t| t as usize);
         // The merged branch comes later top-down, so its feasible counts are known here.
         if let Some(m) = top.filter(|&t| pinned[t].is_none()).and_then(|t| merges_into[t]) {
             let first = graph.branches[m].curves[0] as usize;
@@ -250,7 +261,7 @@ pub fn layer_counts(graph: &CurveGraph, curves: &[Curve], spacing: Spacing) -> R
                 (lo + f.0, hi.saturating_add(f.1))
             })
         };
-        for &c in branch.curves.iter().rev() {
+        for &c in layers.iter().rev() {
             let c = c as usize;
             span = meet(span, ranges[c]);
             feasible[c] = span;
@@ -260,7 +271,7 @@ pub fn layer_counts(graph: &CurveGraph, curves: &[Curve], spacing: Spacing) -> R
     let mut counts = vec![0usize; curves.len()];
     let mut first_count: Vec<Option<usize>> = vec![None; graph.branches.len()];
     for &b in &order {
-        let branch = &graph.branches[b];
+        let layers = layers_of[b];
         let merging = super::merged_from(graph, b);
         if !merging.is_empty() {
             // Every top merging is counted already (the order puts them first).
@@ -269,8 +280,8 @@ pub fn layer_counts(graph: &CurveGraph, curves: &[Curve], spacing: Spacing) -> R
         // A joint's top aims at what its children's first layers want; the layers below aim at
         // counts from which that stays reachable.
         // Counts reachable layer by layer from the first layer's (known for a child, free for a root).
-        let mut goal: Vec<(usize, usize)> = Vec::with_capacity(branch.curves.len());
-        for (j, &c) in branch.curves.iter().enumerate() {
+        let mut goal: Vec<(usize, usize)> = Vec::with_capacity(layers.len());
+        for (j, &c) in layers.iter().enumerate() {
             let here = feasible[c as usize];
             goal.push(match (j, first_count[b]) {
                 (0, Some(n)) => (n, n),
@@ -288,8 +299,7 @@ pub fn layer_counts(graph: &CurveGraph, curves: &[Curve], spacing: Spacing) -> R
                 .map(|&ch| ideal[graph.branches[ch as usize].curves[0] as usize]);
             pinned[top as usize].unwrap_or_else(|| shared.sum())
         };
-        if let Some(&top) = branch
-            .curves
+        if let Some(&top) = layers
             .last()
             .filter(|&&t| !children.is_empty() || pinned[t as usize].is_some())
         {
@@ -304,7 +314,7 @@ pub fn layer_counts(graph: &CurveGraph, curves: &[Curve], spacing: Spacing) -> R
             }
         }
         let mut previous: Option<usize> = None;
-        for (j, &c) in branch.curves.iter().enumerate() {
+        for (j, &c) in layers.iter().enumerate() {
             let c = c as usize;
             let (lo, hi) = match previous {
                 None => goal[j],
@@ -338,22 +348,17 @@ pub fn layer_counts(graph: &CurveGraph, curves: &[Curve], spacing: Spacing) -> R
     Ok(counts)
 }
 
-/// Per branch, whether it is left without nodes: a child branch of one layer, with nothing above
-/// it, on which no ring is printable (its fewest nodes already have a chord under the shortest
-/// strut). Such a layer is the top of a dome where the field peaks in a crotch between branches:
-/// random tree 239 at 20 mm layers has a 21.7 mm loop between four children, whose 4 nodes stood
-/// 3-9 mm apart. Nothing stands on it, so leaving it out takes no node's support away; the parent
-/// ring is shared among the other children.
+/// Per curve, whether it is left without nodes: a layer with nothing above it (the top of its
+/// branch) and something below it, on which no ring is printable (its fewest nodes already have a
+/// chord under the shortest strut). Such a layer is the top of a dome, where the field peaks: in
+/// a crotch between branches, random tree 239 at 20 mm layers has a 21.7 mm loop between four
+/// children, whose 4 nodes stood 3-9 mm apart. Nothing stands on it, so leaving it out takes no
+/// node's support away; a child branch of that one layer takes no share of its parent ring.
 pub fn ringless(graph: &CurveGraph, curves: &[Curve], spacing: Spacing) -> Vec<bool> {
-    (0..graph.branches.len())
-        .map(|b| {
-            let branch = &graph.branches[b];
-            let leaf = |c: u32| graph.upper.get(c as usize).is_some_and(Vec::is_empty);
-            let one_leaf_layer = matches!(branch.curves[..], [c] if leaf(c));
-            branch.parent.is_some()
-                && one_leaf_layer
-                && super::merged_from(graph, b).is_empty()
-                && !spacing.holds_ring(&curves[branch.curves[0] as usize])
+    (0..curves.len())
+        .map(|c| {
+            let (upper, lower) = (&graph.upper[c], &graph.lower[c]);
+            upper.is_empty() && !lower.is_empty() && !spacing.holds_ring(&curves[c])
         })
         .collect()
 }
@@ -520,6 +525,49 @@ mod tests {
                 assert!(transition_allowed(more[w[0] as usize], more[w[1] as usize]));
             }
         }
+    }
+
+    /// Shrinks a curve about its centre by `factor`.
+    fn shrink(curve: &mut Curve, factor: f64) {
+        for p in &mut curve.points {
+            *p = curve.centre + (*p - curve.centre) * factor;
+        }
+        curve.length *= factor;
+    }
+
+    #[test]
+    fn a_top_layer_too_short_for_any_ring_gets_no_nodes_and_no_share() {
+        let spacing = Spacing {
+            target: 15.0,
+            min: 10.0,
+            max_ext: 64.0,
+            offset: 30.0,
+        };
+        let first = |g: &CurveGraph, b: usize| g.branches[b].curves[0] as usize;
+        let last = |g: &CurveGraph, b: usize| *g.branches[b].curves.last().unwrap() as usize;
+        // The left child's top, 12.6 mm around: 4 nodes (its external spacing's fewest) would
+        // stand 3 mm apart. The layers below it keep their counts and the joint still adds up.
+        let (mut layers, graph, _) = synthetic::y_tree(6, 5, 40.0, 20.0);
+        let before = layer_counts(&graph, &layers.curves, spacing).unwrap();
+        let top = last(&graph, 1);
+        shrink(&mut layers.curves[top], 0.1);
+        assert!(ringless(&graph, &layers.curves, spacing)[top]);
+        let counts = layer_counts(&graph, &layers.curves, spacing).unwrap();
+        assert_eq!(counts[top], 0);
+        for c in (0..counts.len()).filter(|&c| c != top) {
+            assert_eq!(counts[c], before[c], "curve {c}");
+        }
+        // A child of that one layer takes no share: the other child carries the whole parent.
+        let (mut layers, graph, _) = synthetic::y_tree(6, 1, 40.0, 20.0);
+        let dome = first(&graph, 1);
+        shrink(&mut layers.curves[dome], 0.1);
+        let counts = layer_counts(&graph, &layers.curves, spacing).unwrap();
+        assert_eq!(counts[dome], 0);
+        assert_eq!(counts[first(&graph, 2)], counts[last(&graph, 0)]);
+        // The plate layer is never left out (nothing would stand), however short.
+        let (mut layers, graph, _) = synthetic::y_tree(6, 5, 40.0, 20.0);
+        shrink(&mut layers.curves[0], 0.1);
+        assert!(!ringless(&graph, &layers.curves, spacing)[0]);
     }
 
     #[test]
