@@ -30,6 +30,22 @@ fn assert_one_line_error(out: &Output, code: i32, needle: &str) {
     assert!(stderr.contains(needle), "{stderr:?} should mention {needle:?}");
 }
 
+#[test]
+fn a_closed_stdout_ends_quietly() {
+    // `appg run --help | head -3`: the reader closes the pipe before appg writes to it.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_appg"))
+        .args(["run", "--help"])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("the appg binary runs");
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stderr.is_empty(), "{stderr:?}");
+    assert_eq!(out.status.code(), Some(141), "128 + SIGPIPE");
+}
+
 /// An open cylinder (r 50, h 200) as an OBJ of quads.
 fn cylinder_obj(dir: &Path) -> PathBuf {
     let (n, rings) = (24, 21);

@@ -26,7 +26,12 @@ use std::process::ExitCode;
 /// The exit codes, for `--help` and the README.
 const EXIT_CODES: &str = "Exit codes: 0 done and printable; 1 failed (bad input, I/O; one line on stderr); \
 2 usage error; 3 done, every output written, but a check failed: the path has violations, the \
-robot cell found errors or the structure check failed (the summary and stderr say which).";
+robot cell found errors or the structure check failed (the summary and stderr say which); 141 \
+stdout closed by its reader (`| head`), as the shell reports a tool a closed pipe stopped.";
+
+/// The exit code once stdout's reader has gone: 128 + SIGPIPE, what a shell reports for a tool the
+/// closed pipe stopped, so a script with `pipefail` sees the output was cut.
+const STDOUT_CLOSED: i32 = 141;
 
 /// The exit code of a finished run whose checks failed.
 const NOT_PRINTABLE: u8 = 3;
@@ -211,6 +216,10 @@ pub fn main() -> ExitCode {
             .map(|s| s.to_string())
             .or_else(|| info.payload().downcast_ref::<String>().cloned())
             .unwrap_or_else(|| "unknown".into());
+        // stdout closed by its reader (`appg run --help | head`): nothing to say to anyone.
+        if msg.starts_with("failed printing to stdout") && msg.contains("Broken pipe") {
+            std::process::exit(STDOUT_CLOSED);
+        }
         eprintln!("appg: internal error: {msg} (please report this)");
     }));
     let parsed = command()
