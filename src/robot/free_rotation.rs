@@ -77,16 +77,35 @@ const TILT_STEP: f64 = 2.0;
 /// visit has nothing better.
 const HOPELESS: f64 = 5.0e3;
 
-/// What the programme keeps of a visit for the backtrack.
+/// The states of the visit at hand and of the last visit with a usable state.
 struct Layer {
     /// Per state (candidate, rotation, configuration): whether it is usable.
     usable: Vec<bool>,
     acc: Vec<f64>,
     abs: Vec<Joints>,
     pred: Vec<u32>,
-    score: Vec<f64>,
     /// The layer of the previous visit that had a usable state.
     prev: Option<usize>,
+}
+
+/// What the backtrack needs of a visit: the best state before each state and how its joints
+/// were put on their turns. The joints and scores of the states chosen are computed again from
+/// these: 4 bytes a state where whole layers kept 69 (`appg run --robot` on the two-branch
+/// prototype peaked at 509 MB with them, 143 MB with traces).
+struct Trace {
+    pred: Vec<u32>,
+    prev: Option<usize>,
+    /// A travel since `prev`: every state's joints start on their best turns.
+    fresh: bool,
+    /// Nothing continued `prev`'s states: the best of them, where the path before ends.
+    restart_from: Option<usize>,
+}
+
+/// The forward pass's outcome: a trace per visit from its offset, and the last visit with a
+/// usable state with its layer.
+struct Forward {
+    traces: Vec<Trace>,
+    last: Option<(usize, Layer)>,
 }
 
 impl Layer {
@@ -97,7 +116,6 @@ impl Layer {
             acc: vec![f64::INFINITY; n],
             abs: vec![[0.0; 6]; n],
             pred: vec![u32::MAX; n],
-            score: vec![f64::NEG_INFINITY; n],
             prev: None,
         }
     }
@@ -142,11 +160,10 @@ impl<'a> Problem<'a> {
 
 /// Chooses every visit's state.
 pub fn choose(problem: &Problem, monitor: &Monitor) -> Result<Vec<Choice>> {
-    let k = problem.programme.bins.max(1);
     let n = problem.visits.len();
-    let (layers, last) = forward(problem, 0..n, None, monitor)?;
-    let end = last.map(|v| best_state(&layers[v]));
-    Ok(backtrack(&layers, 0, last.zip(end), k))
+    let pass = forward(problem, 0..n, None, monitor)?;
+    let end = pass.last.as_ref().map(|(v, layer)| (*v, best_state(layer)));
+    Ok(backtrack(problem, &pass.traces, 0, end, None))
 }
 
 /// Chooses again inside `windows` (inclusive visit ranges) only, keeping `first`'s states
@@ -172,31 +189,29 @@ pub fn rechoose(
             .and_then(|p| pinned(&out[p], k).map(|s| (p, s, out[p].joints)));
         let offset = before.map_or(lo, |b| b.0);
         let mut hi = hi;
-        let (layers, end) = loop {
-            let (layers, last) = forward(problem, lo..hi + 1, before, monitor)?;
-            let Some(last) = last else {
-                break (layers, None);
+        let (traces, end) = loop {
+            let Forward { traces, last } = forward(problem, lo..hi + 1, before, monitor)?;
+            let Some((last, layer)) = last else {
+                break (traces, None);
             };
             let next = out.get(hi + 1).filter(|c| c.config.is_some());
-            let joined = next.map(|next| join(problem, &layers[last - offset], last, hi + 1, next, k));
+            let joined = next.map(|next| join(problem, &layer, last, hi + 1, next, k));
             // No end state continues into the path after the window (A4 or A6 ends a turn away
             // from it): the window runs on to the end of its run, where a travel starts the
             // joints afresh (any state joins across a travel).
             let run_last = run_end(problem, hi) - 1;
             match joined {
-                Some(Some(end)) => break (layers, Some((last, end))),
+                Some(Some(end)) => break (traces, Some((last, end))),
                 Some(None) if run_last > hi => hi = run_last,
-                _ => {
-                    let end = best_state(&layers[last - offset]);
-                    break (layers, Some((last, end)));
-                }
+                _ => break (traces, Some((last, best_state(&layer)))),
             }
         };
         settled = hi + 1;
         let Some(end) = end else {
             continue;
         };
-        let chosen = backtrack(&layers, offset, Some(end), k);
+        let seed = before.map(|(p, _, joints)| (p, joints));
+        let chosen = backtrack(problem, &traces, offset, Some(end), seed);
         out[lo..=hi].copy_from_slice(&chosen[lo - offset..=hi - offset]);
     }
     Ok(out)
@@ -258,14 +273,14 @@ fn join(problem: &Problem, layer: &Layer, p: usize, q: usize, next: &Choice, k: 
     best.map(|b| b.1)
 }
 
-/// The forward pass over `range`: a layer per visit from `offset` (the range's start, or the
-/// visit of `before`, a state fixed with its joints), and the last visit with a usable state.
+/// The forward pass over `range`, from `offset` (the range's start, or the visit of `before`, a
+/// state fixed with its joints).
 fn forward(
     problem: &Problem,
     range: std::ops::Range<usize>,
     before: Option<(usize, usize, Joints)>,
     monitor: &Monitor,
-) -> Result<(Vec<Layer>, Option<usize>)> {
+) -> Result<Forward> {
     let Problem {
         model,
         visits,
@@ -276,15 +291,15 @@ fn forward(
     } = *problem;
     let k = programme.bins.max(1);
     let offset = before.map_or(range.start, |b| b.0);
-    let mut layers: Vec<Layer> = Vec::with_capacity(range.end - offset);
+    let mut traces: Vec<Trace> = Vec::with_capacity(range.end - offset);
     let mut poses = Poses::default();
-    let mut last: Option<usize> = None;
+    let mut last: Option<(usize, Layer)> = None;
     if let Some((p, s, joints)) = before {
         let n = candidates[p].len() * k * 8;
         let mut layer = Layer::new(n);
         (layer.usable[s], layer.acc[s], layer.abs[s]) = (true, 0.0, joints);
-        layers.push(layer);
-        last = Some(p);
+        traces.push(Trace::of(&layer, false, None));
+        last = Some((p, layer));
     }
     for v in range {
         let visit = &visits[v];
@@ -292,23 +307,23 @@ fn forward(
             monitor.checkpoint(v, visits.len())?;
         }
         let mut layer = states(model, visit, &candidates[v], k, margins, &mut poses);
-        let Some(p) = last else {
+        let Some((p, prev)) = &last else {
             for s in 0..layer.usable.len() {
                 if layer.usable[s] {
                     layer.abs[s] = model.limits.best_turns(&poses.base[s]);
                     layer.acc[s] = node_cost(model, &layer, &poses, s, &candidates[v], k, margins);
                 }
             }
+            traces.push(Trace::of(&layer, false, None));
             if layer.usable.iter().any(|&u| u) {
-                last = Some(v);
+                last = Some((v, layer));
             }
-            layers.push(layer);
             continue;
         };
+        let p = *p;
         layer.prev = Some(p);
         let dt = step_time(&visits[p], visit);
         let fresh = run_start[p + 1..=v].iter().any(|&s| s);
-        let prev = &layers[p - offset];
         for s in 0..layer.usable.len() {
             if !layer.usable[s] {
                 continue;
@@ -355,26 +370,37 @@ fn forward(
                 layer.acc[s] = best.0 + node_cost(model, &layer, &poses, s, &candidates[v], k, margins);
             }
         }
-        if layer.usable.iter().zip(&layer.acc).any(|(&u, a)| u && a.is_finite()) {
-            last = Some(v);
-        } else {
+        let mut restart_from = None;
+        if !layer.usable.iter().zip(&layer.acc).any(|(&u, a)| u && a.is_finite()) {
             // Nothing reachable continues the previous visit's states: start afresh here.
             for s in 0..layer.usable.len() {
                 if layer.usable[s] {
                     layer.abs[s] = model.limits.best_turns(&poses.base[s]);
-                    layer.acc[s] = prev_best(&layers[p - offset])
+                    layer.acc[s] = prev_best(prev)
                         + CONFIG_CHANGE
                         + node_cost(model, &layer, &poses, s, &candidates[v], k, margins);
                     layer.pred[s] = u32::MAX;
                 }
             }
-            if layer.usable.iter().any(|&u| u) {
-                last = Some(v);
-            }
+            restart_from = Some(best_state(prev));
         }
-        layers.push(layer);
+        traces.push(Trace::of(&layer, fresh, restart_from));
+        if layer.usable.iter().any(|&u| u) {
+            last = Some((v, layer));
+        }
     }
-    Ok((layers, last))
+    Ok(Forward { traces, last })
+}
+
+impl Trace {
+    fn of(layer: &Layer, fresh: bool, restart_from: Option<usize>) -> Trace {
+        Trace {
+            pred: layer.pred.clone(),
+            prev: layer.prev,
+            fresh,
+            restart_from,
+        }
+    }
 }
 
 fn prev_best(layer: &Layer) -> f64 {
@@ -455,7 +481,6 @@ fn states(
                     _ => model.margins(&model.limits.best_turns(q), wrist),
                 };
                 known[c.index()] = Some((*q, *wrist, m));
-                layer.score[s] = m.score(margins);
                 hopeful[s] = m.penalty(margins) < HOPELESS;
             }
         });
@@ -467,8 +492,18 @@ fn states(
     layer
 }
 
-/// The states on the best path into state `end.1` of visit `end.0`, per visit from `offset`.
-fn backtrack(layers: &[Layer], offset: usize, end: Option<(usize, usize)>, k: usize) -> Vec<Choice> {
+/// The states on the best path into state `end.1` of visit `end.0`, per visit from `offset`, their
+/// joints and scores computed again as the forward pass did: on their best turns where a run
+/// starts, else continued from the state before; `seed` is the visit and joints `forward` was
+/// given as `before`.
+fn backtrack(
+    problem: &Problem,
+    traces: &[Trace],
+    offset: usize,
+    end: Option<(usize, usize)>,
+    seed: Option<(usize, Joints)>,
+) -> Vec<Choice> {
+    let k = problem.programme.bins.max(1);
     let none = Choice {
         candidate: 0,
         phi: 0.0,
@@ -476,30 +511,56 @@ fn backtrack(layers: &[Layer], offset: usize, end: Option<(usize, usize)>, k: us
         score: f64::NEG_INFINITY,
         joints: [0.0; 6],
     };
-    let mut out = vec![none; layers.len()];
+    let mut out = vec![none; traces.len()];
     let Some((mut v, mut s)) = end else {
         return out;
     };
+    // The chosen states, last first, each with whether it continues the one before it.
+    let mut chain = Vec::new();
     loop {
-        let layer = &layers[v - offset];
+        let trace = &traces[v - offset];
+        let (Some(p), pred) = (trace.prev, trace.pred[s]) else {
+            chain.push((v, s, false));
+            break;
+        };
+        chain.push((v, s, pred != u32::MAX && !trace.fresh));
+        // A fresh start after an unreachable stretch: the previous part ends at its best.
+        s = if pred == u32::MAX {
+            trace.restart_from.unwrap_or(0)
+        } else {
+            pred as usize
+        };
+        v = p;
+    }
+    let mut joints = [0.0; 6];
+    for &(v, s, continues) in chain.iter().rev() {
         let (j, r, c) = split_state(s, k);
-        out[v - offset] = Choice {
+        let mut choice = Choice {
             candidate: j,
             phi: TAU * r as f64 / k as f64,
             config: Some(Configuration(c as u8)),
-            score: layer.score[s],
-            joints: layer.abs[s],
+            score: f64::NEG_INFINITY,
+            joints,
         };
-        let (Some(p), pred) = (layer.prev, layer.pred[s]) else {
-            break;
-        };
-        if pred == u32::MAX {
-            // A fresh start after an unreachable stretch: the previous part ends at its best.
-            s = best_state(&layers[p - offset]);
-        } else {
-            s = pred as usize;
+        match seed {
+            Some((at, fixed)) if at == v => choice.joints = fixed,
+            _ => {
+                let (model, visit) = (problem.model, &problem.visits[v]);
+                let axis = &problem.candidates[v][j].axis;
+                if let Some((sol, wrist)) = model.rotation(&visit.position, axis, k, r) {
+                    let base = &sol.joints[c];
+                    choice.joints = match continues {
+                        true => continued(base, &joints),
+                        false => model.limits.best_turns(base),
+                    };
+                    choice.score = model
+                        .margins(&model.limits.best_turns(base), &wrist)
+                        .score(problem.margins);
+                }
+            }
         }
-        v = p;
+        joints = choice.joints;
+        out[v - offset] = choice;
     }
     // Visits without a usable state keep the rotation of the visit before them.
     for v in 1..out.len() {

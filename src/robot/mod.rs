@@ -789,10 +789,9 @@ mod tests {
         assert!((0..n).any(|v| (tilt(&leaning, v) - tilt(&upright, v)).abs() > 1.0));
     }
 
-    #[test]
-    fn choosing_again_inside_windows_keeps_the_best_path_between_its_own_states() {
-        // On the same candidates the best path's stretch between two of its states is the best
-        // path between them, so choosing again inside windows must give the first choice back.
+    /// The rotation programme's problem on the Y part, its own axes only, at the placement the
+    /// cell finds.
+    fn with_y_problem(check: impl FnOnce(&Problem, &Model)) {
         let (lattice, path) = y_part();
         let sim = run(&lattice, &path, &RobotOptions::default());
         let model = Model::new(
@@ -801,7 +800,6 @@ mod tests {
             sim.placement.base.isometry(),
         );
         let visits = &path.visits;
-        let n = visits.len();
         let run_start: Vec<bool> = visits.iter().enumerate().map(|(i, v)| i == 0 || !v.extrude).collect();
         let candidates: Vec<Vec<Candidate>> = visits.iter().map(|v| vec![Candidate::own(v)]).collect();
         let programme = Programme {
@@ -817,11 +815,46 @@ mod tests {
             programme: &programme,
             margins: &RobotOptions::default().margins,
         };
-        let first = free_rotation::choose(&problem, &Monitor::none()).unwrap();
-        assert!(first.iter().all(|c| c.config.is_some()));
-        let windows = [(0, 9), (n / 3, n / 3 + 40), (n / 2, n / 2 + 3), (n - 12, n - 1)];
-        let again = free_rotation::rechoose(&problem, &first, &windows, &Monitor::none()).unwrap();
-        assert_eq!(again, first);
+        check(&problem, &model);
+    }
+
+    #[test]
+    fn choosing_again_inside_windows_keeps_the_best_path_between_its_own_states() {
+        // On the same candidates the best path's stretch between two of its states is the best
+        // path between them, so choosing again inside windows must give the first choice back.
+        with_y_problem(|problem, _| {
+            let n = problem.visits.len();
+            let first = free_rotation::choose(problem, &Monitor::none()).unwrap();
+            assert!(first.iter().all(|c| c.config.is_some()));
+            let windows = [(0, 9), (n / 3, n / 3 + 40), (n / 2, n / 2 + 3), (n - 12, n - 1)];
+            let again = free_rotation::rechoose(problem, &first, &windows, &Monitor::none()).unwrap();
+            assert_eq!(again, first);
+        });
+    }
+
+    #[test]
+    fn the_chosen_joints_are_each_states_ik_on_the_turns_its_run_carries() {
+        // The backtrack computes the chosen states' joints and scores again: each must be its
+        // state's IK solution, on its best turns where a run starts and continued within one.
+        with_y_problem(|problem, model| {
+            let choices = free_rotation::choose(problem, &Monitor::none()).unwrap();
+            let k = problem.programme.bins;
+            for (v, c) in choices.iter().enumerate() {
+                let r = (c.phi / std::f64::consts::TAU * k as f64).round() as usize;
+                let axis = &problem.candidates[v][c.candidate].axis;
+                let (sol, wrist) = model.rotation(&problem.visits[v].position, axis, k, r).unwrap();
+                let base = sol.joints[c.config.unwrap().index()];
+                let expected = match v > 0 && !problem.run_start[v] {
+                    true => joints::continued(&base, &choices[v - 1].joints),
+                    false => model.limits.best_turns(&base),
+                };
+                assert_eq!(c.joints, expected, "visit {v}");
+                let score = model
+                    .margins(&model.limits.best_turns(&base), &wrist)
+                    .score(problem.margins);
+                assert_eq!(c.score, score, "visit {v}");
+            }
+        });
     }
 
     #[test]

@@ -139,6 +139,30 @@ impl Model {
         tip: &Point3<f64>,
         axis: &Unit<Vector3<f64>>,
         bins: usize,
+        each: impl FnMut(usize, &Solutions, &Point3<f64>),
+    ) {
+        self.rotations_in(tip, axis, bins, 0..bins, each)
+    }
+
+    /// Rotation `r` of [`Model::rotations`] alone, the same to the last bit.
+    pub fn rotation(
+        &self,
+        tip: &Point3<f64>,
+        axis: &Unit<Vector3<f64>>,
+        bins: usize,
+        r: usize,
+    ) -> Option<(Solutions, Point3<f64>)> {
+        let mut out = None;
+        self.rotations_in(tip, axis, bins, r..r + 1, |_, sol, wrist| out = Some((*sol, *wrist)));
+        out
+    }
+
+    fn rotations_in(
+        &self,
+        tip: &Point3<f64>,
+        axis: &Unit<Vector3<f64>>,
+        bins: usize,
+        rs: std::ops::Range<usize>,
         mut each: impl FnMut(usize, &Solutions, &Point3<f64>),
     ) {
         let phi = |r: usize| TAU * r as f64 / bins as f64;
@@ -146,7 +170,7 @@ impl Model {
             let flange = self.flange(&tcp_pose(tip, axis, 0.0));
             let wrist = self.opw.wrist_centre(&flange);
             let first = self.opw.inverse(&flange);
-            for r in 0..bins {
+            for r in rs {
                 let mut sol = first;
                 for q in &mut sol.joints {
                     q[5] = wrap(q[5] + sign6 * phi(r));
@@ -154,7 +178,7 @@ impl Model {
                 each(r, &sol, &wrist);
             }
         } else {
-            for r in 0..bins {
+            for r in rs {
                 let flange = self.flange(&tcp_pose(tip, axis, phi(r)));
                 each(r, &self.opw.inverse(&flange), &self.opw.wrist_centre(&flange));
             }
@@ -201,6 +225,34 @@ impl Model {
 mod tests {
     use super::*;
     use crate::robot::tool::Tool;
+
+    #[test]
+    fn one_rotation_is_the_same_as_among_all_to_the_last_bit() {
+        let arm = Arm::kr6_r900_sixx();
+        let tip = Point3::new(600.0, 80.0, 200.0);
+        let axis = Unit::new_normalize(Vector3::new(0.2, -0.1, -1.0));
+        // On the flange axis (one IK for all rotations) and tilted off it (one IK each).
+        for tool in [
+            Tool::default(),
+            Tool {
+                tilt_deg: 30.0,
+                ..Tool::default()
+            },
+        ] {
+            let m = Model::new(&arm, &tool.flange_to_tcp(), Isometry3::identity());
+            let mut all = Vec::new();
+            m.rotations(&tip, &axis, 24, |_, sol, wrist| all.push((sol.joints, *wrist)));
+            for (r, (joints, wrist)) in all.iter().enumerate() {
+                let (sol, w) = m.rotation(&tip, &axis, 24, r).unwrap();
+                assert_eq!(
+                    (&sol.joints, &w),
+                    (joints, wrist),
+                    "tilt {} rotation {r}",
+                    tool.tilt_deg
+                );
+            }
+        }
+    }
 
     #[test]
     fn the_reference_frame_points_down_with_x_kept_and_margins_read_the_joints() {
