@@ -286,6 +286,44 @@ fn topology_json_has_the_counts() {
     assert_eq!(json["leaves"], 1);
     assert_eq!(json["cycles"], 0);
     assert_eq!(json["class"], "single_tube");
+    assert_eq!(json["cups"], serde_json::json!([]));
+}
+
+#[test]
+fn topology_names_the_cup_between_five_branches_that_run_refuses() {
+    // Five branches from one point leave a cup between them at the default blend: topology names
+    // the curve with nothing beneath it where run refuses it, so the two commands agree.
+    let dir = tmp("topology-cup");
+    let mesh = dir.join("five.obj");
+    let made = appg(&[
+        "prototype",
+        "multi-branch",
+        "--branches",
+        "5",
+        "-o",
+        mesh.to_str().unwrap(),
+        "-q",
+    ]);
+    assert!(made.status.success(), "{}", String::from_utf8_lossy(&made.stderr));
+    let text = appg(&["topology", mesh.to_str().unwrap()]);
+    let stdout = String::from_utf8_lossy(&text.stdout);
+    assert!(
+        stdout.contains("has nothing beneath it: a cup in the surface"),
+        "{stdout}"
+    );
+    let json = appg(&["topology", mesh.to_str().unwrap(), "--json"]);
+    let json: serde_json::Value = serde_json::from_slice(&json.stdout).unwrap();
+    let cups = json["cups"].as_array().unwrap();
+    assert_eq!(cups.len(), 1, "{json}");
+    let cup = cups[0].as_u64().unwrap();
+    let run = appg(&[
+        "run",
+        mesh.to_str().unwrap(),
+        "-o",
+        dir.join("out").to_str().unwrap(),
+        "-q",
+    ]);
+    assert_one_line_error(&run, 1, &format!("curve {cup} has nothing beneath it"));
 }
 
 #[test]

@@ -8,6 +8,10 @@ pub fn run(mesh: &Path, options: &PipelineOptions, json: bool) -> Result<()> {
     let mesh = Mesh::load(mesh)?;
     let (layers, _, report) = pipeline::topology(&mesh, options)?;
     let class = serde_json::to_value(report.class).unwrap_or_default();
+    // A root above the plate's level has nothing beneath it: the field has a local minimum there.
+    let cups: Vec<u32> = (report.roots.iter().copied())
+        .filter(|&r| layers.curves.get(r as usize).is_some_and(|c| c.level_index > 0))
+        .collect();
     if json {
         let mut value = serde_json::json!({
             "branches": report.n_branches,
@@ -16,6 +20,7 @@ pub fn run(mesh: &Path, options: &PipelineOptions, json: bool) -> Result<()> {
             "cycles": report.cycles.len(),
             "class": class,
             "layers": layers.curves.len(),
+            "cups": cups,
         });
         if let (Some(obj), Ok(serde_json::Value::Object(full))) = (value.as_object_mut(), serde_json::to_value(&report))
         {
@@ -28,6 +33,16 @@ pub fn run(mesh: &Path, options: &PipelineOptions, json: bool) -> Result<()> {
         println!("joints:   {} (curves {:?})", report.n_joints, report.joints);
         println!("leaves:   {}", report.n_leaves);
         println!("roots:    {}", report.n_roots);
+        for &c in &cups {
+            let curve = &layers.curves[c as usize];
+            // Whole millimetres, without a "-0".
+            let at = curve.centre.map(|x| x.round() + 0.0);
+            println!(
+                "  curve {c} (level {}, near ({}, {}, {}) mm) has nothing beneath it: a cup in the surface that a \
+                 print from the plate up cannot reach (appg run refuses it; fill or smooth the crotch)",
+                curve.level_index, at.x, at.y, at.z
+            );
+        }
         println!("depth:    {}", report.depth);
         println!("cycles:   {}", report.cycles.len());
         for (i, c) in report.cycles.iter().enumerate() {
