@@ -322,14 +322,31 @@ impl Simulation {
                 let c = &options.cell;
                 let ranked = placement::search(&model, &part, c.plate_z, c.max_riser, &options.margins, monitor)?;
                 let placement_s = started.elapsed().as_secs_f64();
-                let mut best: Option<(Simulation, BaseFrame)> = None;
-                let leaders: Vec<_> = ranked.iter().take(2).collect();
-                for cand in &leaders {
-                    let base = cand.base(centre);
+                let leaders: Vec<BaseFrame> = ranked.iter().take(2).map(|cand| cand.base(centre)).collect();
+                let simulate = |base: &BaseFrame, monitor: &Monitor| {
                     let placed = model.placed(base.isometry());
                     let t = Instant::now();
-                    let mut sim = simulate_at(&placed, &collider, lattice, path, options, monitor)?;
-                    sim.summary.simulation_s = t.elapsed().as_secs_f64();
+                    simulate_at(&placed, &collider, lattice, path, options, monitor).map(|mut sim| {
+                        sim.summary.simulation_s = t.elapsed().as_secs_f64();
+                        (sim, *base)
+                    })
+                };
+                // The leaders are independent: the runner-up on a second thread, which polls the
+                // cancel token and reports no progress of its own.
+                let token = monitor.cancel_token();
+                let (first, second) = std::thread::scope(|s| {
+                    let second = leaders
+                        .get(1)
+                        .map(|base| s.spawn(move || simulate(base, &Monitor::new(&mut |_| {}, token))));
+                    let first = leaders.first().map(|base| simulate(base, monitor)).transpose();
+                    let second = second.map(|h| {
+                        h.join()
+                            .unwrap_or_else(|_| Err(Error::SolverFailed("a placement's simulation panicked".into())))
+                    });
+                    (first, second.transpose())
+                });
+                let mut best: Option<(Simulation, BaseFrame)> = first?;
+                if let Some((sim, base)) = second? {
                     if best.as_ref().is_none_or(|(b, _)| better(&sim.summary, &b.summary)) {
                         best = Some((sim, base));
                     }
