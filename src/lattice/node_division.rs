@@ -349,8 +349,9 @@ pub fn layer_counts(graph: &CurveGraph, curves: &[Curve], spacing: Spacing) -> R
 }
 
 /// Per curve, whether it is left without nodes: a layer with nothing above it (the top of its
-/// branch) and something below it, on which no ring is printable (its fewest nodes already have a
-/// chord under the shortest strut). Such a layer is the top of a dome, where the field peaks: in
+/// branch) and one layer below it (not a merge, which must carry its tops), on which no ring is
+/// printable (its fewest nodes already have a chord under the shortest strut). Such a layer is
+/// the top of a dome, where the field peaks: in
 /// a crotch between branches, random tree 239 at 20 mm layers has a 21.7 mm loop between four
 /// children, whose 4 nodes stood 3-9 mm apart. Nothing stands on it, so leaving it out takes no
 /// node's support away; a child branch of that one layer takes no share of its parent ring.
@@ -358,7 +359,7 @@ pub fn ringless(graph: &CurveGraph, curves: &[Curve], spacing: Spacing) -> Vec<b
     (0..curves.len())
         .map(|c| {
             let (upper, lower) = (&graph.upper[c], &graph.lower[c]);
-            upper.is_empty() && !lower.is_empty() && !spacing.holds_ring(&curves[c])
+            upper.is_empty() && lower.len() == 1 && !spacing.holds_ring(&curves[c])
         })
         .collect()
 }
