@@ -2,9 +2,13 @@
 //! prototype next to the paper's.
 //!
 //! `cargo run --release --example bench_pipeline -- [--layer-interval MM] [--node-interval MM]
-//!  [--repeat N] [--large EDGE_MM] [--large-node-interval MM]`
+//!  [--repeat N] [--mesh FILE] [--large EDGE_MM] [--large-node-interval MM]`
 //!
-//! The first part runs the paper's 700 mm two-branch prototype (best of `--repeat` runs per stage).
+//! The first part runs the paper's 700 mm two-branch prototype (best of `--repeat` runs per stage),
+//! or with `--mesh FILE` that mesh, read as `appg run` reads it: with `--repeat 1`, the library in
+//! the state the command line starts its stages in (building the prototype first warms the
+//! process: on a 2-core VM its heat precompute then takes 7.9-8.3 ms, against 8.4-12.8 ms straight
+//! after reading the same mesh from a file).
 //! `--large` adds the same prototype meshed at EDGE_MM (0.9 gives ~300k vertices) with a lattice of
 //! about 100k nodes (strut range scaled with the node interval), and prints each stage's growth
 //! against the small run.
@@ -141,13 +145,21 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let node_interval = arg(&args, "--node-interval").unwrap_or(LatticeOptions::default().node_interval);
     let repeat = arg(&args, "--repeat").map_or(5, |r| r as usize).max(1);
     let t = Instant::now();
-    let mesh = prototype::two_branch(&PrototypeOptions::default())?;
+    let file = args.iter().position(|a| a == "--mesh").and_then(|i| args.get(i + 1));
+    let (mesh, label) = match file {
+        Some(file) => (Mesh::load(file)?, file.as_str()),
+        None => (
+            prototype::two_branch(&PrototypeOptions::default())?,
+            "two-branch 700 mm",
+        ),
+    };
     println!(
-        "two-branch prototype, 700 mm: built in {:.3} s (not part of CT)",
+        "{label}: {} in {:.3} s (not part of CT)",
+        if file.is_some() { "read" } else { "built" },
         t.elapsed().as_secs_f64()
     );
     let small = best_of(&mesh, layer_interval, node_interval, repeat)?;
-    print_stages("two-branch 700 mm", &mesh, &small, None);
+    print_stages(label, &mesh, &small, None);
     let f = &small.figures;
     println!(
         "\nTable 1 (layer interval {layer_interval} mm, node interval {node_interval} mm, offset 30 mm, 0.03 m/s)"

@@ -25,4 +25,5 @@ pub mod slicing;
 pub mod structure;
 
 pub use error::{Error, Result};
+pub use ffi::allocator::keep_freed_memory;
 pub use mesh::Mesh;

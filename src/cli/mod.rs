@@ -208,6 +208,8 @@ fn groups(name: &str) -> &'static [Group] {
 
 /// Parses the arguments, runs the command and turns any failure into one line and an exit code.
 pub fn main() -> ExitCode {
+    // This process is appg's own: freed memory is kept for the stages that follow.
+    appg::keep_freed_memory();
     // A bug must still end in one line, not a backtrace dump.
     std::panic::set_hook(Box::new(|info| {
         let msg = info

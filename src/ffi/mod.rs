@@ -17,6 +17,7 @@
 // Names are the C names: `appg_mesh`, not `AppgMesh`.
 #![allow(non_camel_case_types)]
 
+pub mod allocator;
 mod args;
 mod curve_adjust;
 mod ends;

@@ -30,6 +30,12 @@ const BALANCE: f64 = 0.55;
 /// (`examples/ordering_fill.rs`: 100.9M factor values against 92.5M, numeric factorisation
 /// 2.60 s against 2.64 s; 22.2M against 20.0M at 300k, 0.475 s against 0.467 s).
 pub const SUPERNODE_RELAX: &[(usize, f64)] = &[(4, 1.0), (16, 0.2), (usize::MAX, 0.02)];
+/// Below this many unknowns faer's default amalgamation is used: its larger blocks are faster
+/// where the factor is small (one numeric factorisation, `examples/ordering_fill.rs`-style, the
+/// nested-dissection order: 2.7 against 3.2 ms at 5.4k vertices, 13.1 against 14.9 ms at 20k,
+/// 41 against 45 ms at 50k; at 300k the tight one is as fast, 0.467 against 0.475 s) and the
+/// zeros it stores cost a few MB.
+const TIGHT_RELAX_MIN: usize = 100_000;
 /// Bound on how deep the split descends into the tree.
 const MAX_EXPANSIONS: usize = 64;
 
@@ -57,7 +63,9 @@ impl Symbolic {
             _ => SymmetricOrdering::Amd,
         };
         let mut params = CholeskySymbolicParams::default();
-        params.supernodal_params.relax = Some(SUPERNODE_RELAX);
+        if pattern.nrows() >= TIGHT_RELAX_MIN {
+            params.supernodal_params.relax = Some(SUPERNODE_RELAX);
+        }
         // The nested-dissection order's dense separator blocks suit the supernodal kernels even on
         // small meshes, where faer would pick its scalar simplicial factorisation: 4.4 ms against
         // 6.8 ms per factor on the 5.4k-vertex two-branch prototype (`examples/ordering_fill.rs`;
