@@ -11,7 +11,8 @@
 //! still go back at once: the 1.17M-vertex tube's run keeps its time (CT 5.2 s, 7.4 s wall) and
 //! peaks 50 MB higher (2.31-2.34 -> 2.38-2.39 GB, `/usr/bin/time -f %M`, two runs each).
 
-/// Blocks at least this large are mapped and unmapped on their own (glibc's largest setting).
+/// Blocks at least this large are mapped and unmapped on their own (the ceiling of glibc's own
+/// adjustment of the threshold on 64-bit).
 const MMAP_THRESHOLD: i32 = 32 << 20;
 /// Free memory at the heap's top beyond this goes back to the kernel.
 const TRIM_THRESHOLD: i32 = 64 << 20;
@@ -37,5 +38,15 @@ pub fn keep_freed_memory() -> bool {
     #[cfg(not(all(target_os = "linux", target_env = "gnu")))]
     {
         false
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    #[test]
+    fn glibc_takes_every_setting() {
+        // glibc answers each setting: a value it refused, or a parameter it does not know, fails.
+        assert!(super::keep_freed_memory());
     }
 }
