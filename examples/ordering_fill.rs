@@ -1,6 +1,6 @@
 //! Fill and cost of faer's AMD against appg's geometric nested dissection on the heat-matrix
 //! pattern of a mesh (CPU seconds of this thread; the nested dissection's order in wall seconds, as
-//! it runs on two threads), with the solver's supernode relaxation. METIS as well:
+//! it runs on two threads), with the supernode relaxation the solver uses from 100k vertices. METIS as well:
 //! bench/ordering_probe (with faer's default relaxation).
 //!
 //! `cargo run --release --example ordering_fill -- MESH.obj`

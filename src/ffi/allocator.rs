@@ -5,7 +5,8 @@
 //! buffer then faults in fresh pages, 4 kB at a time: a short run pays for its memory again and
 //! again. Keeping freed memory (blocks below 32 MB from the heap, 64 MB kept at its top before it
 //! shrinks, the heap grown 16 MB at a time) halves that. Measured on the two-branch prototype
-//! (5.4k vertices, `appg run --json`, 25 runs alternating with and without, 2-core VM): CT median
+//! (5.4k vertices, `appg run --json`, 25 runs alternating with and without these settings, given
+//! through glibc's `MALLOC_*_` variables, 2-core VM): CT median
 //! 19.7 -> 18.4 ms, the heat precompute's 11.5 -> 9.6 ms; page faults of the whole run (exports
 //! and pictures too) 12.7k -> 6.6k (`perf stat -r 20 -e page-faults`). Blocks of 32 MB and more
 //! still go back at once: the 1.17M-vertex tube's run keeps its time (CT 5.2 s, 7.4 s wall) and
