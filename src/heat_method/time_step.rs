@@ -14,68 +14,90 @@ use std::collections::BinaryHeap;
 /// double for the faster decay across irregular triangles.
 pub const MAX_DECAY: f64 = 500.0;
 
-/// `max(m h^2, (diameter / MAX_DECAY)^2)` with `h` the mean edge length.
+/// `max(m h^2, (diameter / MAX_DECAY)^2)` with `h` the mean edge length (`edge_lengths` are the
+/// mesh's, in its edge order) and the diameter estimated along edges ([`EdgeGraph`]). The
+/// diameter matters only beyond `MAX_DECAY h sqrt(m)`, and the first sweep's farthest distance
+/// bounds it by twice that distance (triangle inequality): where that bound is below, the second
+/// sweep cannot change `t` and is left out: on the 5.4k-vertex two-branch prototype the first
+/// sweep reaches 792 mm and the limit is 6645 mm, on a 50k-vertex tube 779 and 2401 mm; the
+/// 1.17M-vertex tube (limit 497 mm, diameter 813 mm) takes both sweeps and the larger step.
 pub fn time_step(mesh: &Mesh, factor: f64, edge_lengths: &[f64]) -> f64 {
-    let h = mesh.mean_edge_length();
-    let diameter = edge_diameter(mesh, edge_lengths);
-    (factor * h * h).max((diameter / MAX_DECAY).powi(2))
-}
-
-/// Double-sweep estimate of the largest shortest-path length along edges: the farthest vertex
-/// from any vertex, then the farthest from that one. Exact on trees and very close on tubes; edge
-/// paths are longer than geodesics, which errs on the safe side.
-pub fn edge_diameter(mesh: &Mesh, edge_lengths: &[f64]) -> f64 {
-    let n = mesh.n_vertices();
-    let edges = mesh.topology().edges();
-    // CSR adjacency.
-    let mut start = vec![0usize; n + 1];
-    for &[a, b] in edges {
-        start[a as usize + 1] += 1;
-        start[b as usize + 1] += 1;
-    }
-    for i in 0..n {
-        start[i + 1] += start[i];
-    }
-    let mut fill = start.clone();
-    let mut adj = vec![(0u32, 0.0f64); 2 * edges.len()];
-    for (e, &[a, b]) in edges.iter().enumerate() {
-        adj[fill[a as usize]] = (b, edge_lengths[e]);
-        fill[a as usize] += 1;
-        adj[fill[b as usize]] = (a, edge_lengths[e]);
-        fill[b as usize] += 1;
-    }
-    let Some(first) = mesh.triangles().first().map(|t| t[0]) else {
-        return 0.0;
+    let h = edge_lengths.iter().sum::<f64>() / edge_lengths.len().max(1) as f64;
+    let classic = factor * h * h;
+    let Some(graph) = EdgeGraph::new(mesh, edge_lengths) else {
+        return classic;
     };
-    let (far, _) = farthest(first, &start, &adj);
-    farthest(far, &start, &adj).1
+    let (far, reach) = graph.farthest(graph.first);
+    if 2.0 * reach <= MAX_DECAY * classic.sqrt() {
+        return classic;
+    }
+    classic.max((graph.farthest(far).1 / MAX_DECAY).powi(2))
 }
 
-fn farthest(source: u32, start: &[usize], adj: &[(u32, f64)]) -> (u32, f64) {
-    let n = start.len() - 1;
-    let mut dist = vec![f64::INFINITY; n];
-    let mut heap = BinaryHeap::new();
-    dist[source as usize] = 0.0;
-    // Non-negative doubles order like their bit patterns.
-    heap.push(Reverse((0u64, source)));
-    let mut best = (source, 0.0);
-    while let Some(Reverse((bits, v))) = heap.pop() {
-        let d = f64::from_bits(bits);
-        if d > dist[v as usize] {
-            continue;
+/// The edges as a weighted adjacency (CSR), with a vertex to start the sweeps from. The diameter
+/// is estimated by a double sweep: the farthest vertex from any vertex, then the farthest from
+/// that one. Exact on trees and very close on tubes; edge paths are longer than geodesics, which
+/// errs on the safe side.
+struct EdgeGraph {
+    start: Vec<usize>,
+    adj: Vec<(u32, f64)>,
+    first: u32,
+}
+
+impl EdgeGraph {
+    /// None for a mesh without triangles.
+    fn new(mesh: &Mesh, edge_lengths: &[f64]) -> Option<EdgeGraph> {
+        let first = mesh.triangles().first()?[0];
+        let n = mesh.n_vertices();
+        let edges = mesh.topology().edges();
+        // CSR adjacency.
+        let mut start = vec![0usize; n + 1];
+        for &[a, b] in edges {
+            start[a as usize + 1] += 1;
+            start[b as usize + 1] += 1;
         }
-        if d > best.1 {
-            best = (v, d);
+        for i in 0..n {
+            start[i + 1] += start[i];
         }
-        for &(w, l) in &adj[start[v as usize]..start[v as usize + 1]] {
-            let nd = d + l;
-            if nd < dist[w as usize] {
-                dist[w as usize] = nd;
-                heap.push(Reverse((nd.to_bits(), w)));
+        let mut fill = start.clone();
+        let mut adj = vec![(0u32, 0.0f64); 2 * edges.len()];
+        for (e, &[a, b]) in edges.iter().enumerate() {
+            adj[fill[a as usize]] = (b, edge_lengths[e]);
+            fill[a as usize] += 1;
+            adj[fill[b as usize]] = (a, edge_lengths[e]);
+            fill[b as usize] += 1;
+        }
+        Some(EdgeGraph { start, adj, first })
+    }
+
+    /// The vertex farthest from `source` along edges, and its distance.
+    fn farthest(&self, source: u32) -> (u32, f64) {
+        let (start, adj) = (&self.start, &self.adj);
+        let n = start.len() - 1;
+        let mut dist = vec![f64::INFINITY; n];
+        let mut heap = BinaryHeap::new();
+        dist[source as usize] = 0.0;
+        // Non-negative doubles order like their bit patterns.
+        heap.push(Reverse((0u64, source)));
+        let mut best = (source, 0.0);
+        while let Some(Reverse((bits, v))) = heap.pop() {
+            let d = f64::from_bits(bits);
+            if d > dist[v as usize] {
+                continue;
+            }
+            if d > best.1 {
+                best = (v, d);
+            }
+            for &(w, l) in &adj[start[v as usize]..start[v as usize + 1]] {
+                let nd = d + l;
+                if nd < dist[w as usize] {
+                    dist[w as usize] = nd;
+                    heap.push(Reverse((nd.to_bits(), w)));
+                }
             }
         }
+        best
     }
-    best
 }
 
 #[cfg(test)]
@@ -84,25 +106,50 @@ mod tests {
     use crate::heat_method::operators::edge_lengths;
     use nalgebra::Point3;
 
-    #[test]
-    fn diameter_of_a_strip_is_its_length_along_edges() {
-        // A 1 x 10 strip of unit squares with diagonals (i, 0)-(i + 1, 1). The sweep starts at (0, 0),
-        // finds (10, 1) farthest (9 + sqrt 2 away, one diagonal), and nothing is farther from there.
+    /// A 1 x 10 strip of unit squares with diagonals (i, 0)-(i + 1, 1).
+    fn strip() -> Mesh {
         let mut p = Vec::new();
         for i in 0..=10 {
             p.push(Point3::new(i as f64, 0.0, 0.0));
             p.push(Point3::new(i as f64, 1.0, 0.0));
         }
-        let mut tris = Vec::new();
-        for i in 0..10u32 {
-            let (a, b, c, d) = (2 * i, 2 * i + 1, 2 * i + 2, 2 * i + 3);
-            tris.push([a, c, d]);
-            tris.push([a, d, b]);
-        }
-        let mesh = Mesh::from_triangles(p, &tris).unwrap();
+        let tris: Vec<[u32; 3]> = (0..10u32)
+            .flat_map(|i| [[2 * i, 2 * i + 2, 2 * i + 3], [2 * i, 2 * i + 3, 2 * i + 1]])
+            .collect();
+        Mesh::from_triangles(p, &tris).unwrap()
+    }
+
+    /// The double sweep's diameter, both sweeps always run.
+    fn edge_diameter(mesh: &Mesh, edge_lengths: &[f64]) -> f64 {
+        let g = EdgeGraph::new(mesh, edge_lengths).unwrap();
+        let (far, _) = g.farthest(g.first);
+        g.farthest(far).1
+    }
+
+    #[test]
+    fn diameter_of_a_strip_is_its_length_along_edges() {
+        // The sweep starts at (0, 0), finds (10, 1) farthest (9 + sqrt 2 away, one diagonal), and
+        // nothing is farther from there.
+        let mesh = strip();
         let d = edge_diameter(&mesh, &edge_lengths(&mesh));
         assert!((d - (9.0 + 2f64.sqrt())).abs() < 1e-12, "{d}");
         let t = time_step(&mesh, 1.0, &edge_lengths(&mesh));
         assert!((t - mesh.mean_edge_length().powi(2)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn the_one_sweep_shortcut_gives_the_double_sweeps_step() {
+        // The strip's diameter is 9.5 mean edge lengths: a factor of 1e-4 puts the limit
+        // MAX_DECAY h sqrt(m) at 5 h (the diameter raises t), 4e-4 at 10 h (the second sweep
+        // runs and leaves t), 1 at 500 h (the shortcut).
+        let mesh = strip();
+        let lengths = edge_lengths(&mesh);
+        let h = mesh.mean_edge_length();
+        let diameter = edge_diameter(&mesh, &lengths);
+        for factor in [1e-4, 4e-4, 1.0] {
+            let expected = (factor * h * h).max((diameter / MAX_DECAY).powi(2));
+            assert_eq!(time_step(&mesh, factor, &lengths), expected, "factor {factor}");
+        }
+        assert!(time_step(&mesh, 1e-4, &lengths) > 1e-4 * h * h);
     }
 }
