@@ -60,10 +60,10 @@ struct HeatSystem {
     llt: Factor,
 }
 
-/// The operators of the solve and the symbolic analysis of their pattern.
+/// The symbolic analysis of the systems' pattern, and the intrinsic triangulation with its
+/// operators when the solve runs on it (its flips decide the pattern).
 struct Analysis {
-    intrinsic: Option<IntrinsicTriangulation>,
-    ops: Operators,
+    intrinsic: Option<(IntrinsicTriangulation, Operators)>,
     pattern: Pattern,
     symbolic: Symbolic,
 }
@@ -72,22 +72,24 @@ impl Analysis {
     fn new(mesh: &Mesh, options: &HeatOptions, monitor: &Monitor) -> Result<Analysis> {
         let n = mesh.n_vertices();
         let intrinsic = match options.intrinsic_delaunay {
-            true => Some(IntrinsicTriangulation::delaunay(mesh)?),
+            true => {
+                let tri = IntrinsicTriangulation::delaunay(mesh)?;
+                let ops = tri.operators(n)?;
+                Some((tri, ops))
+            }
             false => None,
         };
-        let ops = match &intrinsic {
-            Some(tri) => tri.operators(n)?,
-            None => Operators::new(mesh)?,
-        };
+        let edges = intrinsic
+            .as_ref()
+            .map_or(mesh.topology().edges(), |(_, ops)| &ops.edges);
         monitor.checkpoint(1, 3)?;
-        let pattern = Pattern::new(n, &ops.edges);
-        let order = (n >= NESTED_DISSECTION_MIN).then(|| nested_dissection(mesh.positions(), &ops.edges));
+        let pattern = Pattern::new(n, edges);
+        let order = (n >= NESTED_DISSECTION_MIN).then(|| nested_dissection(mesh.positions(), edges));
         let symbolic = Symbolic::new(pattern.symbolic.as_ref(), order.as_deref())
             .map_err(|e| Error::SolverFailed(format!("symbolic Cholesky analysis failed: {e:?}")))?;
         monitor.checkpoint(2, 3)?;
         Ok(Analysis {
             intrinsic,
-            ops,
             pattern,
             symbolic,
         })
@@ -106,20 +108,30 @@ impl HeatSolver {
         options.validate()?;
         let n = mesh.n_vertices();
         let edges = mesh.topology().edges().to_vec();
-        // The time step (two shortest-path sweeps over the edges) needs neither the operators nor
-        // the ordering: a second thread computes it meanwhile.
-        let (t, analysis) = std::thread::scope(|s| {
-            let t = s.spawn(|| time_step(mesh, options.time_step_factor, &edge_lengths(mesh)));
+        // The time step (shortest-path sweeps over the edges) and, on the mesh's own edges, the
+        // cotan operators need neither the ordering nor each other: a second thread computes them
+        // meanwhile (on the two-branch prototype the operators took 0.6 ms of the ordering's path).
+        let (helper, analysis) = std::thread::scope(|s| {
+            let helper = s.spawn(|| {
+                let t = time_step(mesh, options.time_step_factor, &edge_lengths(mesh));
+                (t, (!options.intrinsic_delaunay).then(|| Operators::new(mesh)))
+            });
             let analysis = Analysis::new(mesh, options, monitor);
-            (t.join(), analysis)
+            (helper.join(), analysis)
         });
-        let t = t.map_err(|_| Error::SolverFailed("the time-step thread panicked".into()))?;
+        let (t, mesh_ops) = helper.map_err(|_| Error::SolverFailed("the time-step thread panicked".into()))?;
+        // A degenerate triangle is the input's fault: said before anything the analysis found.
+        let mesh_ops = mesh_ops.transpose()?;
         let Analysis {
             intrinsic,
-            ops,
             pattern,
             symbolic,
         } = analysis?;
+        let (intrinsic, ops) = match intrinsic {
+            Some((tri, ops)) => (Some(tri), ops),
+            // The helper assembled them: it does whenever there is no intrinsic triangulation.
+            None => (None, mesh_ops.map_or_else(|| Operators::new(mesh), Ok)?),
+        };
         let mut referenced = vec![false; n];
         for &v in mesh.triangles().iter().flatten() {
             referenced[v as usize] = true;
