@@ -119,7 +119,8 @@ impl HeatSolver {
             let analysis = Analysis::new(mesh, options, monitor);
             (helper.join(), analysis)
         });
-        let (t, mesh_ops) = helper.map_err(|_| Error::SolverFailed("the time-step thread panicked".into()))?;
+        let (t, mesh_ops) =
+            helper.map_err(|_| Error::SolverFailed("the time-step and operators thread panicked".into()))?;
         // A degenerate triangle is the input's fault: said before anything the analysis found.
         let mesh_ops = mesh_ops.transpose()?;
         let Analysis {
