@@ -23,6 +23,7 @@
 //! factorisation. The order uses the vertex positions and the graph only, with no random choice;
 //! the two threads work on disjoint halves: the same mesh gives the same order on any machine.
 
+use super::operators::adjacency;
 use nalgebra::{Matrix3, Point3, SymmetricEigen, Vector3};
 
 /// Pieces of at most this many vertices are ordered along their principal axis instead of split
@@ -39,7 +40,7 @@ const WINDOW: f64 = 0.1;
 /// halves are ordered on two threads; the order is the same as on one.
 pub fn nested_dissection(positions: &[Point3<f64>], edges: &[[u32; 2]]) -> Vec<usize> {
     let n = positions.len();
-    let (start, adjacent) = adjacency(n, edges);
+    let (start, adjacent) = adjacency(n, edges, |_, w| w);
     let graph = Graph {
         positions,
         start: &start,
@@ -330,27 +331,6 @@ fn median_cut(mut keyed: Keyed) -> (Keyed, usize) {
 enum Task {
     Split(Vec<u32>),
     Emit(Vec<u32>),
-}
-
-/// CSR adjacency: the neighbours of `v` are `adjacent[start[v]..start[v + 1]]`.
-fn adjacency(n: usize, edges: &[[u32; 2]]) -> (Vec<usize>, Vec<u32>) {
-    let mut start = vec![0usize; n + 1];
-    for &[a, b] in edges {
-        start[a as usize + 1] += 1;
-        start[b as usize + 1] += 1;
-    }
-    for i in 0..n {
-        start[i + 1] += start[i];
-    }
-    let mut fill = start.clone();
-    let mut adjacent = vec![0u32; start[n]];
-    for &[a, b] in edges {
-        adjacent[fill[a as usize]] = b;
-        fill[a as usize] += 1;
-        adjacent[fill[b as usize]] = a;
-        fill[b as usize] += 1;
-    }
-    (start, adjacent)
 }
 
 /// The directions of the points' spread, largest first (the covariance's eigenvectors); the x

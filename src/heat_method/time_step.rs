@@ -6,6 +6,7 @@
 //! step is therefore the larger of `m h^2` and the value that keeps the farthest heat above
 //! `exp(-MAX_DECAY)`, with the farthest distance bounded by the mesh's diameter along its edges.
 
+use super::operators::adjacency;
 use crate::mesh::Mesh;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -48,25 +49,7 @@ impl EdgeGraph {
     /// None for a mesh without triangles.
     fn new(mesh: &Mesh, edge_lengths: &[f64]) -> Option<EdgeGraph> {
         let first = mesh.triangles().first()?[0];
-        let n = mesh.n_vertices();
-        let edges = mesh.topology().edges();
-        // CSR adjacency.
-        let mut start = vec![0usize; n + 1];
-        for &[a, b] in edges {
-            start[a as usize + 1] += 1;
-            start[b as usize + 1] += 1;
-        }
-        for i in 0..n {
-            start[i + 1] += start[i];
-        }
-        let mut fill = start.clone();
-        let mut adj = vec![(0u32, 0.0f64); 2 * edges.len()];
-        for (e, &[a, b]) in edges.iter().enumerate() {
-            adj[fill[a as usize]] = (b, edge_lengths[e]);
-            fill[a as usize] += 1;
-            adj[fill[b as usize]] = (a, edge_lengths[e]);
-            fill[b as usize] += 1;
-        }
+        let (start, adj) = adjacency(mesh.n_vertices(), mesh.topology().edges(), |e, w| (w, edge_lengths[e]));
         Some(EdgeGraph { start, adj, first })
     }
 
