@@ -23,7 +23,7 @@
 //! factorisation. The order uses the vertex positions and the graph only, with no random choice;
 //! the two threads work on disjoint halves: the same mesh gives the same order on any machine.
 
-use super::operators::adjacency;
+use crate::mesh::adjacency;
 use nalgebra::{Matrix3, Point3, SymmetricEigen, Vector3};
 
 /// Pieces of at most this many vertices are ordered along their principal axis instead of split

@@ -6,7 +6,7 @@
 //! step is therefore the larger of `m h^2` and the value that keeps the farthest heat above
 //! `exp(-MAX_DECAY)`, with the farthest distance bounded by the mesh's diameter along its edges.
 
-use super::operators::adjacency;
+use crate::mesh::adjacency;
 use crate::mesh::Mesh;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;

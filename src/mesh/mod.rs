@@ -14,6 +14,7 @@ mod weld;
 
 pub use boundary::BoundaryLoop;
 pub use source_sinks::{EndsOptions, SourceSelection, SourceSinks};
+pub(crate) use topology::adjacency;
 pub use topology::Topology;
 pub use units::{LengthUnit, MeshOptions};
 

@@ -227,3 +227,30 @@ fn check_single_component(n: usize, triangles: &[[u32; 3]], referenced: &[bool])
     }
     Ok(())
 }
+
+/// CSR adjacency of `n` vertices along `edges`: the entries of `v` are
+/// `entries[start[v]..start[v + 1]]`, `entry(e, w)` for each edge `e` joining `v` to `w`, in edge
+/// order (so the same edges give the same lists on any machine).
+pub(crate) fn adjacency<T: Clone + Default>(
+    n: usize,
+    edges: &[[u32; 2]],
+    entry: impl Fn(usize, u32) -> T,
+) -> (Vec<usize>, Vec<T>) {
+    let mut start = vec![0usize; n + 1];
+    for &[a, b] in edges {
+        start[a as usize + 1] += 1;
+        start[b as usize + 1] += 1;
+    }
+    for i in 0..n {
+        start[i + 1] += start[i];
+    }
+    let mut fill = start.clone();
+    let mut entries = vec![T::default(); start[n]];
+    for (e, &[a, b]) in edges.iter().enumerate() {
+        entries[fill[a as usize]] = entry(e, b);
+        fill[a as usize] += 1;
+        entries[fill[b as usize]] = entry(e, a);
+        fill[b as usize] += 1;
+    }
+    (start, entries)
+}

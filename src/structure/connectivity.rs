@@ -2,30 +2,14 @@
 //! the printed struts from the fixed nodes. Printed nodes it does not reach hang from nothing; they
 //! are grouped into pieces (connected sub-structures) so a report can name each one.
 
+use crate::mesh::adjacency;
 use std::collections::VecDeque;
 
 /// The pieces of the frame `members` that no chain of members links to a fixed node: each piece's
 /// nodes ascending, pieces by their first node.
 pub fn unsupported(fixed: &[bool], members: &[[u32; 2]]) -> Vec<Vec<u32>> {
     let n = fixed.len();
-    // Adjacency in compressed rows.
-    let mut degree = vec![0usize; n + 1];
-    for &[a, b] in members {
-        degree[a as usize + 1] += 1;
-        degree[b as usize + 1] += 1;
-    }
-    for i in 0..n {
-        degree[i + 1] += degree[i];
-    }
-    let ptr = degree;
-    let mut fill = ptr.clone();
-    let mut adjacent = vec![0u32; ptr[n]];
-    for &[a, b] in members {
-        for (from, to) in [(a, b), (b, a)] {
-            adjacent[fill[from as usize]] = to;
-            fill[from as usize] += 1;
-        }
-    }
+    let (ptr, adjacent) = adjacency(n, members, |_, w| w);
     let touched = |v: usize| ptr[v + 1] > ptr[v];
     let mut reached = fixed.to_vec();
     let mut queue: VecDeque<u32> = (0..n as u32).filter(|&v| fixed[v as usize]).collect();
