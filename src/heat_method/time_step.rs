@@ -15,15 +15,14 @@ use std::collections::BinaryHeap;
 /// double for the faster decay across irregular triangles.
 pub const MAX_DECAY: f64 = 500.0;
 
-/// `max(m h^2, (diameter / MAX_DECAY)^2)` with `h` the mean edge length (`edge_lengths` are the
-/// mesh's, in its edge order) and the diameter estimated along edges ([`EdgeGraph`]). The
+/// `max(m h^2, (diameter / MAX_DECAY)^2)` with `h` the mean edge length and the diameter estimated along edges ([`EdgeGraph`]). The
 /// diameter matters only beyond `MAX_DECAY h sqrt(m)`, and the first sweep's farthest distance
 /// bounds it by twice that distance (triangle inequality): where that bound is below, the second
 /// sweep cannot change `t` and is left out: on the 5.4k-vertex two-branch prototype the first
 /// sweep reaches 792 mm and the limit is 6645 mm, on a 50k-vertex tube 779 and 2401 mm; the
 /// 1.17M-vertex tube (limit 497 mm, diameter 813 mm) takes both sweeps and the larger step.
 pub fn time_step(mesh: &Mesh, factor: f64, edge_lengths: &[f64]) -> f64 {
-    let h = edge_lengths.iter().sum::<f64>() / edge_lengths.len().max(1) as f64;
+    let h = mesh.mean_edge_length();
     let classic = factor * h * h;
     let Some(graph) = EdgeGraph::new(mesh, edge_lengths) else {
         return classic;
