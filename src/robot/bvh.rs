@@ -3,10 +3,12 @@
 //! one tree built over the whole lattice serves every moment of the print (struts appear in index
 //! order) without rebuilding.
 
-use super::distance::{box_gap, point_segment, segment_box};
+use super::distance::{box_gap2, point_segment2, segment_box};
 use nalgebra::Point3;
 
-const LEAF: usize = 4;
+/// Struts per leaf. One simulation of the two-branch prototype at 700 mm (364k samples): 1.13 s
+/// with 2, 1.11 s with 4, 1.09 s with 8, 12 and 16 alike; the smallest of the flat ones.
+const LEAF: usize = 8;
 
 #[derive(Debug, Clone)]
 struct Node {
@@ -50,7 +52,7 @@ impl Bvh {
     }
 
     /// The smallest `exact(strut, best)` over struts with index below `limit` whose lower bound
-    /// (see [`Query::bound`]) is below the current best; starts from `best` and returns it with
+    /// (see [`Query::rules_out`]) is below the current best; starts from `best` and returns it with
     /// the strut that gave it. `exact` may return any value >= `best` for a strut it can rule out.
     pub fn nearest(
         &self,
@@ -68,7 +70,7 @@ impl Bvh {
         while top > 0 {
             top -= 1;
             let node = &self.nodes[stack[top] as usize];
-            if node.first >= limit || query.bound(node) >= best {
+            if node.first >= limit || query.rules_out(node, best) {
                 continue;
             }
             if node.count > 0 {
@@ -85,8 +87,8 @@ impl Bvh {
             } else {
                 // Nearer child (by box gap) last, so it is searched first.
                 let (a, b) = (node.start, node.start + 1);
-                let ga = box_gap(&self.nodes[a as usize].bounds, &query.bounds);
-                let gb = box_gap(&self.nodes[b as usize].bounds, &query.bounds);
+                let ga = box_gap2(&self.nodes[a as usize].bounds, &query.bounds);
+                let gb = box_gap2(&self.nodes[b as usize].bounds, &query.bounds);
                 let (far, near) = if ga < gb { (b, a) } else { (a, b) };
                 stack[top] = far;
                 stack[top + 1] = near;
@@ -97,7 +99,7 @@ impl Bvh {
     }
 
     /// Calls `each` for every strut with index below `limit` whose lower bound (see
-    /// [`Query::bound`]) is below `gap`.
+    /// [`Query::rules_out`]) is below `gap`.
     pub fn within(&self, query: &Query, limit: u32, gap: f64, mut each: impl FnMut(u32)) {
         if self.nodes.is_empty() {
             return;
@@ -107,7 +109,7 @@ impl Bvh {
         while top > 0 {
             top -= 1;
             let node = &self.nodes[stack[top] as usize];
-            if node.first >= limit || query.bound(node) >= gap {
+            if node.first >= limit || query.rules_out(node, gap) {
                 continue;
             }
             if node.count > 0 {
@@ -142,21 +144,21 @@ impl Query {
         }
     }
 
-    /// A lower bound of the (signed) clearance between the capsule and any strut below `node`.
+    /// Whether every strut below `node` is at least `best` from the capsule (signed clearance).
     /// Boxes apart by g bound it by g, overlapping boxes bound nothing (the shapes may overlap);
     /// the node's ball bounds it by the axis' distance to its centre less both radii, negative
     /// too, which is what prunes while the shape is inside the part. (A box grown by the strut
     /// radius has a half diagonal at least the strut box's plus that radius, so the ball holds
     /// the strut capsules.) The small allowance keeps rounding from ruling out a strut exactly
-    /// at the bound.
-    fn bound(&self, node: &Node) -> f64 {
-        let ball = point_segment(&node.centre, &self.a, &self.b) - node.reach - self.r - 1e-9;
-        let gap = box_gap(&node.bounds, &self.bounds);
-        if gap > 0.0 {
-            gap.max(ball)
-        } else {
-            ball
+    /// at the bound. Squared distances are compared: a search asks this of every node it
+    /// meets, and the square roots were a tenth of a robot simulation.
+    fn rules_out(&self, node: &Node, best: f64) -> bool {
+        let gap2 = box_gap2(&node.bounds, &self.bounds);
+        if gap2 > 0.0 && (best <= 0.0 || gap2 >= best * best) {
+            return true;
         }
+        let ball = best + node.reach + self.r + 1e-9;
+        ball <= 0.0 || point_segment2(&node.centre, &self.a, &self.b) >= ball * ball
     }
 }
 

@@ -4,7 +4,7 @@
 //! [`Bvh`]; clearances beyond [`NOZZLE_CAP`] / [`ARM_CAP`] are reported as the cap.
 
 use super::bvh::{Bvh, Query};
-use super::distance::{segment_segment, segment_solid, Placed, Solid};
+use super::distance::{segment_segment, segment_segment2, segment_solid, Placed, Solid};
 use super::tool::Tool;
 use super::travel::NO_NODE;
 use crate::lattice::Lattice;
@@ -31,54 +31,57 @@ pub struct Laying {
 }
 
 /// A clearance carried from sample to sample. Clearance is 1-Lipschitz in the shape's motion, so
-/// the last exact value, less how far any point of the shape has moved since, bounds it from
-/// below as long as no strut was added and the same struts are exempt: while that bound stays
-/// at the cap, the capped clearance is known without a search.
+/// a lower bound at one sample, less how far any point of the shape has moved since, bounds it
+/// at the next; struts printed since lower it to their own clearance at most. While that bound
+/// stays at the cap, the capped clearance is known without a search.
 #[derive(Debug, Clone, Copy)]
 pub struct Tracked {
-    exact: f64,
+    low: f64,
     moved: f64,
     done: u32,
-    epoch: u32,
 }
 
 impl Default for Tracked {
     fn default() -> Self {
         Tracked {
-            exact: f64::NEG_INFINITY,
+            low: f64::NEG_INFINITY,
             moved: 0.0,
             done: 0,
-            epoch: u32::MAX,
         }
     }
 }
 
 impl Tracked {
     /// The clearance capped at `cap` after the shape moved by `moved` mm, with `done` struts
-    /// printed, in `epoch` (a change of which struts are exempt); `full(limit)` searches up to
+    /// printed: `added(range)` is the clearance to the struts printed since the last call (any
+    /// value at or above the cap for those beyond it), `full(limit)` searches them all up to
     /// `limit`.
     pub fn update(
         &mut self,
         cap: f64,
         moved: f64,
         done: u32,
-        epoch: u32,
+        added: impl FnOnce(std::ops::Range<u32>) -> f64,
         full: impl FnOnce(f64) -> (f64, Option<u32>),
     ) -> (f64, Option<u32>) {
         self.moved += moved;
-        if epoch == self.epoch && done == self.done && self.exact - self.moved >= cap {
-            return (cap, None);
+        if done >= self.done {
+            let mut low = self.low - self.moved;
+            // A new strut is one check, not a search (the arm searched again at every print
+            // move: 45k searches on the two-branch prototype, 39k without those).
+            if done > self.done && low >= cap {
+                low = low.min(added(self.done..done));
+                *self = Tracked { low, moved: 0.0, done };
+            }
+            if low >= cap {
+                return (cap, None);
+            }
         }
         // Search a little further than reported, so the bound lasts for a while.
-        let (exact, hit) = full(1.5 * cap);
-        *self = Tracked {
-            exact,
-            moved: 0.0,
-            done,
-            epoch,
-        };
-        if exact < cap {
-            (exact, hit)
+        let (low, hit) = full(1.5 * cap);
+        *self = Tracked { low, moved: 0.0, done };
+        if low < cap {
+            (low, hit)
         } else {
             (cap, None)
         }
@@ -113,8 +116,9 @@ impl Bound {
         }
     }
 
-    fn at(&self, shift: &Vector3<f64>) -> f64 {
-        let lip = self.base - shift.norm();
+    /// At a shift of the tip by `shift`, of length `length`.
+    fn at(&self, shift: &Vector3<f64>, length: f64) -> f64 {
+        let lip = self.base - length;
         match self.plane {
             Some((base, n)) => lip.max(base - n.dot(shift)),
             None => lip,
@@ -130,6 +134,13 @@ struct Candidate {
     at_node: bool,
     tip: Point3<f64>,
     up: Vector3<f64>,
+    /// The strut's largest distance from `tip`.
+    far: f64,
+}
+
+/// The largest distance of segment `a b` from `p` (at one of its ends).
+fn far(a: &Point3<f64>, b: &Point3<f64>, p: &Point3<f64>) -> f64 {
+    (a - p).norm_squared().max((b - p).norm_squared()).sqrt()
 }
 
 /// The nozzle's clearance kept from sample to sample: the printed struts within reach of the
@@ -179,7 +190,7 @@ impl NozzleTracker {
         } else if self.motion != Some(motion) {
             self.retarget(c, n, done, nodes, motion);
         }
-        let turn = c.length + c.widest;
+        let whole = c.length + c.widest;
         let Self {
             candidates,
             bounds,
@@ -190,8 +201,13 @@ impl NozzleTracker {
         now.clear();
         now.extend(candidates.iter().zip(bounds.chunks_exact(*stride)).map(|(k, b)| {
             let shift = n.tip - k.tip;
-            let low = b.iter().map(|b| b.at(&shift)).fold(f64::INFINITY, f64::min);
-            low - turn * (n.up - k.up).norm()
+            let length = shift.norm();
+            let low = b.iter().map(|b| b.at(&shift, length)).fold(f64::INFINITY, f64::min);
+            // A turn about the tip moves the nozzle relative to a strut point y by at most
+            // |y - tip| |du|: the strut's far end is the lever, unless it is further than the
+            // nozzle's own far point.
+            let lever = whole.min(k.far + length);
+            low - lever * (n.up - k.up).norm()
         }));
         // Search the struts in the order of their bounds (ties: set order) until the next bound
         // is no lower than the best found; each is searched at most once.
@@ -212,7 +228,7 @@ impl NozzleTracker {
             let [a, b] = &c.segments[cand.strut as usize];
             let kept = &mut bounds[k * *stride..(k + 1) * *stride];
             let d = c.to_segment(n, a, b, cand.at_node, best, Some(kept));
-            (cand.tip, cand.up) = (n.tip, n.up);
+            (cand.tip, cand.up, cand.far) = (n.tip, n.up, far(a, b, &n.tip));
             if d < best {
                 (best, hit) = (d, Some(cand.strut));
             }
@@ -257,6 +273,7 @@ impl NozzleTracker {
                     at_node,
                     tip: n.tip,
                     up: n.up,
+                    far: far(a, b, &n.tip),
                     ..*cand
                 };
                 let kept = &mut self.bounds[k * self.stride..(k + 1) * self.stride];
@@ -274,13 +291,17 @@ impl NozzleTracker {
     /// Adds strut `i` to the set when its clearance may be below `reach`.
     fn consider(&mut self, c: &Collider, n: &Nozzle, i: u32, nodes: [u32; 2], reach: f64) {
         let [a, b] = &c.segments[i as usize];
-        let bound = segment_segment(a, b, &n.tip, &(n.tip + n.up * c.length)).0 - c.widest - c.radius;
-        if bound < reach {
+        // Most struts the tree gives are out of reach: they are ruled out on squared distances.
+        let apart = reach + c.widest + c.radius;
+        let d2 = segment_segment2(a, b, &n.tip, &(n.tip + n.up * c.length)).0;
+        if apart > 0.0 && d2 < apart * apart {
+            let bound = d2.sqrt() - c.widest - c.radius;
             self.candidates.push(Candidate {
                 strut: i,
                 at_node: c.nodes[i as usize].iter().any(|x| *x != NO_NODE && nodes.contains(x)),
                 tip: n.tip,
                 up: n.up,
+                far: far(a, b, &n.tip),
             });
             self.bounds.push(Bound::lipschitz(bound));
             self.bounds.extend(std::iter::repeat_n(Bound::NONE, self.stride - 1));
@@ -512,6 +533,17 @@ impl Collider {
         (best, hit)
     }
 
+    /// The smallest clearance of the link capsules to the struts `range` (no cap).
+    pub fn arm_struts(&self, links: &[Capsule], range: std::ops::Range<u32>) -> f64 {
+        let mut best = f64::INFINITY;
+        for [p, q] in &self.segments[range.start as usize..range.end as usize] {
+            for (a, b, r) in links {
+                best = best.min(segment_segment(a, b, p, q).0 - r - self.radius);
+            }
+        }
+        best
+    }
+
     /// The smallest clearance of the link capsules to the strut being laid (ending at `tip`).
     pub fn arm_laying(&self, links: &[Capsule], laying: Laying, tip: &Point3<f64>) -> f64 {
         links
@@ -605,10 +637,16 @@ mod tests {
         let mut searches = 0;
         let far = at(tip + Vector3::z() * 200.0, Vector3::z());
         for (moved, done) in [(0.0, n), (1.0, n), (1.0, n), (1.0, n - 1), (6.0, n - 1)] {
-            let got = t.update(NOZZLE_CAP, moved, done, 0, |cap| {
-                searches += 1;
-                c.nozzle_far(&far, done, [NO_NODE, NO_NODE], cap)
-            });
+            let got = t.update(
+                NOZZLE_CAP,
+                moved,
+                done,
+                |_| unreachable!("no strut added"),
+                |cap| {
+                    searches += 1;
+                    c.nozzle_far(&far, done, [NO_NODE, NO_NODE], cap)
+                },
+            );
             assert_eq!(got, (NOZZLE_CAP, None));
         }
         assert_eq!(searches, 3, "6 mm moved: 15 - 6 < 10");
@@ -656,6 +694,41 @@ mod tests {
         // A longer free tip lets a strut leave closer to the axis.
         let longer = at(3.0).laying_angle_deg();
         assert!((longer - 46.78).abs() < 0.01, "{longer}");
+    }
+
+    #[test]
+    fn a_tracked_arm_takes_new_struts_without_a_search_and_agrees_with_the_direct_one() {
+        let lattice = tube();
+        let c = Collider::new(&lattice, &Tool::default(), 2.0, [-100.0, -100.0, 100.0, 100.0]);
+        let n = lattice.struts.len() as u32;
+        let top = lattice.nodes.iter().map(|p| p.position.z).fold(0.0, f64::max);
+        // A forearm of radius 30 hovering 27 mm above the tube (over the cap) while its struts
+        // are printed one by one, creeping 1 mm in all, then coming down to 9 mm above it.
+        let (mut tracked, mut searches, mut last) = (Tracked::default(), Vec::new(), None);
+        for done in 1..=n {
+            let f = f64::from(done) / f64::from(n);
+            let down = 18.0 * ((f - 0.5) / 0.5).max(0.0);
+            let a = Point3::new(-80.0 + f, 0.0, top + 58.0 - down);
+            let link = [(a, a + Vector3::new(160.0, 0.0, 0.0), 30.0)];
+            let moved = last.map_or(0.0, |p: Point3<f64>| (a - p).norm());
+            last = Some(a);
+            let got = tracked.update(
+                ARM_CAP,
+                moved,
+                done,
+                |added| c.arm_struts(&link, added),
+                |cap| {
+                    searches.push(done);
+                    c.arm_printed(&link, done, cap)
+                },
+            );
+            assert_eq!(got, c.arm_printed(&link, done, ARM_CAP), "{done} struts");
+        }
+        // Hovering, the first search is the only one: each new strut is one check. Under the
+        // cap the value must be exact, and every step searches.
+        let hovering = searches.iter().filter(|&&d| d <= n / 2).count();
+        assert_eq!(hovering, 1, "{searches:?}");
+        assert_eq!(searches.last(), Some(&n));
     }
 
     #[test]

@@ -6,6 +6,12 @@ use nalgebra::{Point3, Vector3};
 /// Closest distance between segments `p1 q1` and `p2 q2`, and the parameters (s, t) in [0, 1] of
 /// the closest points (Ericson, Real-Time Collision Detection, 5.1.9).
 pub fn segment_segment(p1: &Point3<f64>, q1: &Point3<f64>, p2: &Point3<f64>, q2: &Point3<f64>) -> (f64, f64, f64) {
+    let (d2, s, t) = segment_segment2(p1, q1, p2, q2);
+    (d2.sqrt(), s, t)
+}
+
+/// [`segment_segment`] with the squared distance.
+pub fn segment_segment2(p1: &Point3<f64>, q1: &Point3<f64>, p2: &Point3<f64>, q2: &Point3<f64>) -> (f64, f64, f64) {
     const EPS: f64 = 1e-18;
     let d1 = q1 - p1;
     let d2 = q2 - p2;
@@ -41,14 +47,19 @@ pub fn segment_segment(p1: &Point3<f64>, q1: &Point3<f64>, p2: &Point3<f64>, q2:
         }
     };
     let gap = (p1 + d1 * s) - (p2 + d2 * t);
-    (gap.norm(), s, t)
+    (gap.norm_squared(), s, t)
 }
 
 /// Distance from point `p` to segment `a b`.
 pub fn point_segment(p: &Point3<f64>, a: &Point3<f64>, b: &Point3<f64>) -> f64 {
+    point_segment2(p, a, b).sqrt()
+}
+
+/// Squared distance from point `p` to segment `a b`.
+pub fn point_segment2(p: &Point3<f64>, a: &Point3<f64>, b: &Point3<f64>) -> f64 {
     let d = b - a;
     let t = ((p - a).dot(&d) / d.norm_squared().max(1e-300)).clamp(0.0, 1.0);
-    (a + d * t - p).norm()
+    (a + d * t - p).norm_squared()
 }
 
 /// A convex solid of revolution around an axis: the region under a concave, piecewise linear
@@ -392,14 +403,14 @@ pub fn segment_solid(
     }
 }
 
-/// Gap between two axis-aligned boxes `[min, max]` (0 when they overlap).
-pub fn box_gap(a: &[Point3<f64>; 2], b: &[Point3<f64>; 2]) -> f64 {
+/// Squared gap between two axis-aligned boxes `[min, max]` (0 when they overlap).
+pub fn box_gap2(a: &[Point3<f64>; 2], b: &[Point3<f64>; 2]) -> f64 {
     let mut s = 0.0;
     for i in 0..3 {
         let g = (b[0][i] - a[1][i]).max(a[0][i] - b[1][i]).max(0.0);
         s += g * g;
     }
-    s.sqrt()
+    s
 }
 
 /// The bounding box of segment `a b` grown by `r`.
@@ -498,11 +509,12 @@ mod tests {
         let d = along(p(-20.0, 0.0, 5.0), p(20.0, 0.0, 5.0));
         assert!((d + 5.0 / 2f64.sqrt()).abs() < 1e-6, "{d}");
         assert!(segment_solid(&p(-20.0, 30.0, 5.0), &p(20.0, 30.0, 5.0), &cone, 1e-6, 1.0, None).value >= 1.0);
-        let g = box_gap(
+        let g2 = box_gap2(
             &[p(0.0, 0.0, 0.0), p(1.0, 1.0, 1.0)],
             &[p(4.0, 5.0, 0.5), p(6.0, 6.0, 2.0)],
         );
-        assert!((g - 5.0).abs() < 1e-12);
+        assert!((g2 - 25.0).abs() < 1e-12);
+        assert!((point_segment2(&p(3.0, 4.0, 9.0), &p(0.0, 0.0, -1.0), &p(0.0, 0.0, 1.0)) - 89.0).abs() < 1e-12);
     }
 
     #[test]

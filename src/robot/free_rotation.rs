@@ -337,6 +337,13 @@ fn forward(
                 if !prev.usable[sp] || !prev.acc[sp].is_finite() {
                     return;
                 }
+                let tilt_step = candidates[v][j].tilt_deg - candidates[p][sp / (8 * k)].tilt_deg;
+                let tilt_cost = TILT_STEP * tilt_step * tilt_step;
+                // The motion only adds (a cost >= 0, and rounding keeps the order): a state
+                // already no better than the best so far stays out without it, the same choice.
+                if prev.acc[sp] + tilt_cost >= best.0 {
+                    return;
+                }
                 let (cost, abs) = if let Some(abs) = fresh_abs {
                     let change = if sp % 8 == c { 0.0 } else { CONFIG_CHANGE };
                     (change + 1e-3 * motion_cost(model, &prev.abs[sp], &abs, dt, 1.0), abs)
@@ -344,8 +351,7 @@ fn forward(
                     let abs = continued(base, &prev.abs[sp]);
                     (motion_cost(model, &prev.abs[sp], &abs, dt, margins.speed_fraction), abs)
                 };
-                let tilt_step = candidates[v][j].tilt_deg - candidates[p][sp / (8 * k)].tilt_deg;
-                let total = prev.acc[sp] + cost + TILT_STEP * tilt_step * tilt_step;
+                let total = prev.acc[sp] + cost + tilt_cost;
                 if total < best.0 {
                     best = (total, sp as u32, abs);
                 }
@@ -446,6 +452,9 @@ fn node_cost(
     model.margins(&layer.abs[s], &poses.wrist[s]).penalty(margins) + TILT * tilt * tilt + candidate.cost
 }
 
+/// A pose's joints, wrist centre, margins and the share of its margin penalty from A1 to A5.
+type Known = (Joints, Point3<f64>, PoseMargins, f64);
+
 /// Every state of a visit: IK per candidate axis and rotation, all eight configurations (the
 /// joints and wrist centres into `poses`).
 fn states(
@@ -464,24 +473,28 @@ fn states(
     let mut layer = Layer::new(n);
     let mut hopeful = vec![false; n];
     for (j, cand) in candidates.iter().enumerate() {
-        // Per configuration, the last rotation's joints, wrist centre and margins: a nozzle on
-        // the flange axis turns A6 alone (see `Model::rotations`), and the other margins stay.
-        let mut known: [Option<(Joints, Point3<f64>, PoseMargins)>; 8] = [None; 8];
+        // Per configuration, the last rotation's joints, wrist centre, margins and the penalty's
+        // share of A1 to A5: a nozzle on the flange axis turns A6 alone (see
+        // `Model::rotations`), and the rest stays.
+        let mut known: [Option<Known>; 8] = [None; 8];
         model.rotations(&visit.position, &cand.axis, k, |r, sol, wrist| {
             for (c, q) in sol.iter() {
                 let s = (j * k + r) * 8 + c.index();
                 layer.usable[s] = true;
                 poses.base[s] = *q;
                 poses.wrist[s] = *wrist;
-                let m = match known[c.index()] {
-                    Some((kq, kw, mut m)) if kq[..5] == q[..5] && kw == *wrist => {
+                let (m, head) = match known[c.index()] {
+                    Some((kq, kw, mut m, head)) if kq[..5] == q[..5] && kw == *wrist => {
                         m.limit[5] = model.limit_margin_deg(5, model.limits.best_turn(5, q[5]));
-                        m
+                        (m, head)
                     }
-                    _ => model.margins(&model.limits.best_turns(q), wrist),
+                    _ => {
+                        let m = model.margins(&model.limits.best_turns(q), wrist);
+                        (m, m.head_penalty(margins))
+                    }
                 };
-                known[c.index()] = Some((*q, *wrist, m));
-                hopeful[s] = m.penalty(margins) < HOPELESS;
+                known[c.index()] = Some((*q, *wrist, m, head));
+                hopeful[s] = m.penalty_from(head, margins) < HOPELESS;
             }
         });
     }

@@ -46,11 +46,13 @@ impl Limits {
 }
 
 /// The turn of angle `a` nearest `previous`: what a continuous motion reaches.
+#[inline]
 pub fn nearest_turn(a: f64, previous: f64) -> f64 {
     previous + wrap(a - previous)
 }
 
 /// `q` continued from `previous`, every joint on its nearest turn.
+#[inline]
 pub fn continued(q: &Joints, previous: &Joints) -> Joints {
     std::array::from_fn(|j| nearest_turn(q[j], previous[j]))
 }

@@ -73,11 +73,23 @@ impl PoseMargins {
     /// A cost that grows as margins shrink towards and below their requirements; zero once every
     /// margin is [`SOFT_ZONE_DEG`] past its requirement, so it only steers where it matters.
     pub fn penalty(&self, req: &Margins) -> f64 {
+        self.penalty_from(self.head_penalty(req), req)
+    }
+
+    /// The penalty's share of A1 to A5's limits: what the rotations of a nozzle on the flange
+    /// axis share (they turn A6 alone).
+    pub fn head_penalty(&self, req: &Margins) -> f64 {
         let mut p = 0.0;
-        for m in self.limit {
+        for &m in &self.limit[..5] {
             p += barrier(m, req.limit_deg);
         }
-        p + barrier(self.wrist, req.wrist_deg)
+        p
+    }
+
+    /// The penalty from its [`PoseMargins::head_penalty`], the same sum to the last bit.
+    pub fn penalty_from(&self, head: f64, req: &Margins) -> f64 {
+        head + barrier(self.limit[5], req.limit_deg)
+            + barrier(self.wrist, req.wrist_deg)
             + barrier(self.elbow, req.elbow_deg)
             + barrier(
                 self.shoulder / SHOULDER_MM_PER_DEG,

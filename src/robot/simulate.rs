@@ -87,7 +87,7 @@ pub struct Simulator<'a> {
     time: f64,
     /// The clearances carried between samples, and the previous sample's shapes.
     nozzle: NozzleTracker,
-    arm: Tracked,
+    arm: [Tracked; 3],
     last: Option<(Nozzle, [Capsule; 3])>,
 }
 
@@ -104,7 +104,7 @@ impl<'a> Simulator<'a> {
             config: Configuration(0),
             time: 0.0,
             nozzle: NozzleTracker::default(),
-            arm: Tracked::default(),
+            arm: [Tracked::default(); 3],
             last: None,
         }
     }
@@ -339,23 +339,34 @@ impl<'a> Simulator<'a> {
             from: self.lattice.nodes[self.lattice.struts[strut as usize].a as usize].position,
         });
         let collider = self.collider;
-        let (moved_nozzle, moved_arm) = match &self.last {
+        // How far the nozzle and each link moved since the previous sample (a capsule's points
+        // no further than its ends).
+        let (moved_nozzle, moved_links) = match &self.last {
             Some((n, l)) => (
                 collider.nozzle_motion(n, &nozzle),
-                l.iter()
-                    .zip(&links)
-                    .map(|(a, b)| (a.0 - b.0).norm().max((a.1 - b.1).norm()))
-                    .fold(0.0, f64::max),
+                std::array::from_fn(|i| (l[i].0 - links[i].0).norm().max((l[i].1 - links[i].1).norm())),
             ),
-            None => (0.0, 0.0),
+            None => (0.0, [0.0; 3]),
         };
         self.last = Some((nozzle, links));
         let (nozzle_clearance, nozzle_hit) =
             self.nozzle
                 .update(collider, &nozzle, moved_nozzle, motion.done, laying, motion.nodes, m);
-        let (mut arm, mut arm_hit) = self.arm.update(ARM_CAP, moved_arm, motion.done, 0, |cap| {
-            collider.arm_printed(&links, motion.done, cap)
-        });
+        // Each link is tracked on its own: the upper arm hardly moves while the wrist swings.
+        let (mut arm, mut arm_hit) = (ARM_CAP, None);
+        for (i, link) in links.iter().enumerate() {
+            let link = std::slice::from_ref(link);
+            let (d, hit) = self.arm[i].update(
+                ARM_CAP,
+                moved_links[i],
+                motion.done,
+                |added| collider.arm_struts(link, added),
+                |cap| collider.arm_printed(link, motion.done, cap),
+            );
+            if d < arm {
+                (arm, arm_hit) = (d, hit);
+            }
+        }
         if let Some(l) = laying {
             let d = collider.arm_laying(&links, l, &nozzle.tip);
             if d < arm {
