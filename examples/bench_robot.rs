@@ -8,7 +8,8 @@
 //! runs (and at PTP travels), worst |A5|, worst joint-limit margin, largest joint speed as a share
 //! of its limit at the programmed 0.03 m/s, nozzle / arm / plate clearance (mm, capped at 25),
 //! errors and warnings, the placement found, and the time of the placement search and of one
-//! simulation (one thread). `--no-lean` keeps the nozzle on the path's axes (the robot option
+//! simulation: `sim_s` while the runner-up placement is simulated on the other thread, `alone_s`
+//! the same simulation again at the placement found with nothing beside it (the one-core figure). `--no-lean` keeps the nozzle on the path's axes (the robot option
 //! `free_lean` off). `--by-move` adds, per strut kind and direction of the move (up, down,
 //! level within 3 mm), the share of its samples where the nozzle touches a strut, and how many
 //! samples of the nozzle's collision stretches are worst against the strut being laid.
@@ -20,7 +21,7 @@ use appg::pipeline::{self, PipelineOptions};
 use appg::prototype::{self, PrototypeOptions};
 use appg::robot::model::tcp_pose;
 use appg::robot::opw::Opw;
-use appg::robot::{Arm, IssueKind, RobotOptions, Simulation, Worst};
+use appg::robot::{Arm, IssueKind, Placement, RobotOptions, Simulation, Worst};
 use nalgebra::{Point3, Unit, Vector3};
 use std::hint::black_box;
 use std::time::Instant;
@@ -70,8 +71,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ("multi_level", prototype::multi_level),
     ];
     println!(
-        "\n{:<13} {:>6} {:>6} {:>7} {:>6} {:>5} {:>5} {:>13} {:>15} {:>14} {:>7} {:>7} {:>7} {:>4} {:>5} {:>27} {:>6} {:>6}",
-        "prototype", "height", "visits", "samples", "reach%", "cfgR", "cfgT", "min|A5|deg", "limit deg(A)", "speed/lim(A)", "nozzle", "arm", "plate", "err", "warn", "base x,y,z,A", "place", "sim_s"
+        "\n{:<13} {:>6} {:>6} {:>7} {:>6} {:>5} {:>5} {:>13} {:>15} {:>14} {:>7} {:>7} {:>7} {:>4} {:>5} {:>27} {:>6} {:>6} {:>7}",
+        "prototype", "height", "visits", "samples", "reach%", "cfgR", "cfgT", "min|A5|deg", "limit deg(A)", "speed/lim(A)", "nozzle", "arm", "plate", "err", "warn", "base x,y,z,A", "place", "sim_s", "alone_s"
     );
     for (name, build) in builders {
         if only.as_ref().is_some_and(|o| o != name) {
@@ -93,8 +94,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let sim = Simulation::run(&result.lattice, &result.path, &robot, &Monitor::none())?;
             let s = &sim.summary;
             let b = &sim.placement.base;
+            let at_base = RobotOptions {
+                placement: Placement::Base(*b),
+                ..robot.clone()
+            };
+            let alone = Simulation::run(&result.lattice, &result.path, &at_base, &Monitor::none())?;
             println!(
-                "{name:<13} {height:>6.0} {:>6} {:>7} {:>6.2} {:>5} {:>5} {:>13} {:>15} {:>14} {:>7} {:>7} {:>7} {:>4} {:>5} {:>27} {:>6.2} {:>6.3}",
+                "{name:<13} {height:>6.0} {:>6} {:>7} {:>6.2} {:>5} {:>5} {:>13} {:>15} {:>14} {:>7} {:>7} {:>7} {:>4} {:>5} {:>27} {:>6.2} {:>6.3} {:>7.3}",
                 result.path.visits.len(),
                 s.samples,
                 100.0 * s.reachable_share,
@@ -111,6 +117,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 format!("{:.0},{:.0},{:.0},{:.1}", b.x, b.y, b.z, b.a),
                 s.placement_s,
                 s.simulation_s,
+                alone.summary.simulation_s,
             );
             if !sim.placement.feasible {
                 println!("    placement: {}", sim.placement.message);

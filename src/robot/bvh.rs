@@ -3,8 +3,8 @@
 //! one tree built over the whole lattice serves every moment of the print (struts appear in index
 //! order) without rebuilding.
 
-use super::distance::{box_gap2, point_segment2, segment_box};
-use nalgebra::Point3;
+use super::distance::{box_gap2, segment_box};
+use nalgebra::{Point3, Vector3};
 
 /// Struts per leaf. One simulation of the two-branch prototype at 700 mm (364k samples): 1.13 s
 /// with 2, 1.11 s with 4, 1.09 s with 8, 12 and 16 alike; the smallest of the flat ones.
@@ -129,19 +129,29 @@ impl Bvh {
 #[derive(Debug, Clone, Copy)]
 pub struct Query {
     a: Point3<f64>,
-    b: Point3<f64>,
+    /// `b - a` and 1 / its squared length: a search measures many points against the axis.
+    d: Vector3<f64>,
+    inv_len2: f64,
     r: f64,
     bounds: [Point3<f64>; 2],
 }
 
 impl Query {
     pub fn capsule(a: &Point3<f64>, b: &Point3<f64>, r: f64) -> Query {
+        let d = b - a;
         Query {
             a: *a,
-            b: *b,
+            d,
+            inv_len2: 1.0 / d.norm_squared().max(1e-300),
             r,
             bounds: segment_box(a, b, r),
         }
+    }
+
+    /// Squared distance from `p` to the capsule's axis.
+    fn axis_distance2(&self, p: &Point3<f64>) -> f64 {
+        let t = ((p - self.a).dot(&self.d) * self.inv_len2).clamp(0.0, 1.0);
+        (self.a + self.d * t - p).norm_squared()
     }
 
     /// Whether every strut below `node` is at least `best` from the capsule (signed clearance).
@@ -158,7 +168,7 @@ impl Query {
             return true;
         }
         let ball = best + node.reach + self.r + 1e-9;
-        ball <= 0.0 || point_segment2(&node.centre, &self.a, &self.b) >= ball * ball
+        ball <= 0.0 || self.axis_distance2(&node.centre) >= ball * ball
     }
 }
 

@@ -149,8 +149,9 @@ fn far(a: &Point3<f64>, b: &Point3<f64>, p: &Point3<f64>) -> f64 {
 /// the best found: 3.4 struts a sample on the two-branch prototype (4.9 with the Lipschitz bound
 /// alone), mostly struts at the node within a millimetre of the best; a supporting plane hardly
 /// moves when the nozzle slides past a strut. The set is gathered [`NozzleTracker::SLACK`] further than the
-/// cap and gathered again when the nozzle has moved that far, or when the motion (and so which
-/// struts are at its nodes) changes.
+/// cap and gathered again when some point of the nozzle may be that far from where it was then
+/// (measured from that pose, not summed over the samples: a zigzag of the weave comes back), or
+/// when the motion (and so which struts are at its nodes) changes.
 #[derive(Debug, Default)]
 pub struct NozzleTracker {
     candidates: Vec<Candidate>,
@@ -159,7 +160,8 @@ pub struct NozzleTracker {
     stride: usize,
     /// Each candidate's bound at this sample (infinite once searched).
     now: Vec<f64>,
-    moved: f64,
+    /// Where the nozzle was when the set was gathered.
+    at: Option<Nozzle>,
     motion: Option<u32>,
     /// The struts printed when the set was last brought up to date.
     done: u32,
@@ -171,24 +173,21 @@ impl NozzleTracker {
     /// How much further than the cap the set reaches (mm).
     pub const SLACK: f64 = 10.0;
 
-    /// The nozzle's capped clearance at this sample and the strut it is to; `moved` is how far
-    /// any point of the nozzle moved since the previous sample.
-    #[allow(clippy::too_many_arguments)]
+    /// The nozzle's capped clearance at this sample and the strut it is to.
     pub fn update(
         &mut self,
         c: &Collider,
         n: &Nozzle,
-        moved: f64,
         done: u32,
         laying: Option<Laying>,
         nodes: [u32; 2],
         motion: u32,
     ) -> (f64, Option<u32>) {
-        self.moved += moved;
-        if self.motion.is_none() || self.moved > Self::SLACK || done < self.done {
+        let moved = self.at.map_or(f64::INFINITY, |at| c.nozzle_motion(&at, n));
+        if moved > Self::SLACK || done < self.done {
             self.gather(c, n, done, nodes, motion);
         } else if self.motion != Some(motion) {
-            self.retarget(c, n, done, nodes, motion);
+            self.retarget(c, n, moved, done, nodes, motion);
         }
         let whole = c.length + c.widest;
         let Self {
@@ -248,7 +247,7 @@ impl NozzleTracker {
         self.candidates.clear();
         self.bounds.clear();
         self.stride = c.whole.len();
-        self.moved = 0.0;
+        self.at = Some(*n);
         (self.motion, self.done) = (Some(motion), done);
         let (p, q) = (n.tip, n.tip + n.up * c.length);
         let reach = NOZZLE_CAP + Self::SLACK;
@@ -260,7 +259,7 @@ impl NozzleTracker {
     /// A new motion in the same place: the set stays (no strut outside it came nearer than the
     /// slack allows), the struts printed since join it, and those whose being at the motion's
     /// nodes changed start afresh (another part of the nozzle is checked against them).
-    fn retarget(&mut self, c: &Collider, n: &Nozzle, done: u32, nodes: [u32; 2], motion: u32) {
+    fn retarget(&mut self, c: &Collider, n: &Nozzle, moved: f64, done: u32, nodes: [u32; 2], motion: u32) {
         self.motion = Some(motion);
         let at = |i: u32| c.nodes[i as usize].iter().any(|x| *x != NO_NODE && nodes.contains(x));
         let (p, q) = (n.tip, n.tip + n.up * c.length);
@@ -281,7 +280,7 @@ impl NozzleTracker {
                 kept[0] = Bound::lipschitz(bound);
             }
         }
-        let reach = NOZZLE_CAP + Self::SLACK - self.moved;
+        let reach = NOZZLE_CAP + Self::SLACK - moved;
         for i in self.done..done {
             self.consider(c, n, i, nodes, reach);
         }
@@ -422,7 +421,13 @@ impl Collider {
                 solid,
             };
             let (p, q) = placed.axis();
-            let bound = segment_segment(a, b, &p, &q).0 - solid.max_radius() - self.radius;
+            // The tracker searches a strut only where its kept bound is under `best`: the
+            // capsule bound would hardly ever rule it out (one search in five, for a fifth of
+            // a search's time).
+            let bound = match keep {
+                Some(_) => f64::NEG_INFINITY,
+                None => segment_segment(a, b, &p, &q).0 - solid.max_radius() - self.radius,
+            };
             let (d, kept) = if bound < below {
                 let guess = keep.as_deref().and_then(|k| k[i].guess);
                 let found = segment_solid(a, b, &placed, TOLERANCE_MM, below + self.radius, guess);
@@ -544,12 +549,13 @@ impl Collider {
         best
     }
 
-    /// The smallest clearance of the link capsules to the strut being laid (ending at `tip`).
+    /// The smallest clearance of the link capsules to the strut being laid (ending at `tip`),
+    /// without a cap.
     pub fn arm_laying(&self, links: &[Capsule], laying: Laying, tip: &Point3<f64>) -> f64 {
         links
             .iter()
             .map(|(a, b, r)| segment_segment(a, b, &laying.from, tip).0 - r - self.radius)
-            .fold(ARM_CAP, f64::min)
+            .fold(f64::INFINITY, f64::min)
     }
 
     /// The smallest clearance of the link capsules to the printed struts and the one being laid.
@@ -650,21 +656,20 @@ mod tests {
             assert_eq!(got, (NOZZLE_CAP, None));
         }
         assert_eq!(searches, 3, "6 mm moved: 15 - 6 < 10");
-        // The tracker along a path through the lattice agrees with the direct search everywhere.
+        // The tracker along a zigzag through the lattice (it comes back near where the set was
+        // gathered) agrees with the direct search everywhere.
         let mut tracker = NozzleTracker::default();
-        let mut last: Option<Nozzle> = None;
         let start = lattice.nodes[lattice.struts[0].a as usize].position;
         for k in 0..400 {
             let f = k as f64 / 400.0;
-            let tip = start + Vector3::new(-60.0 * f, 40.0 * f, 50.0 * f);
+            let zig = 15.0 * (1.0 - (2.0 * (10.0 * f).fract() - 1.0).abs());
+            let tip = start + Vector3::new(-60.0 * f, 40.0 * f, 50.0 * f + zig);
             let up = Vector3::new(0.3 * (6.0 * f).sin(), 0.0, 1.0).normalize();
             let now = Nozzle { tip, up };
-            let moved = last.map_or(0.0, |l| c.nozzle_motion(&l, &now));
-            last = Some(now);
             let motion = (k / 50) as u32;
             let nodes = [lattice.struts[motion as usize].a, NO_NODE];
             let direct = c.nozzle(&now, n, None, nodes);
-            let kept = tracker.update(&c, &now, moved, n, None, nodes, motion);
+            let kept = tracker.update(&c, &now, n, None, nodes, motion);
             assert!((direct.0 - kept.0).abs() < 0.05, "sample {k}: {direct:?} vs {kept:?}");
         }
     }

@@ -50,18 +50,6 @@ pub fn segment_segment2(p1: &Point3<f64>, q1: &Point3<f64>, p2: &Point3<f64>, q2
     (gap.norm_squared(), s, t)
 }
 
-/// Distance from point `p` to segment `a b`.
-pub fn point_segment(p: &Point3<f64>, a: &Point3<f64>, b: &Point3<f64>) -> f64 {
-    point_segment2(p, a, b).sqrt()
-}
-
-/// Squared distance from point `p` to segment `a b`.
-pub fn point_segment2(p: &Point3<f64>, a: &Point3<f64>, b: &Point3<f64>) -> f64 {
-    let d = b - a;
-    let t = ((p - a).dot(&d) / d.norm_squared().max(1e-300)).clamp(0.0, 1.0);
-    (a + d * t - p).norm_squared()
-}
-
 /// A convex solid of revolution around an axis: the region under a concave, piecewise linear
 /// radius profile `[h, r]` (h increasing) between its first and last height.
 #[derive(Debug, Clone, PartialEq)]
@@ -514,7 +502,6 @@ mod tests {
             &[p(4.0, 5.0, 0.5), p(6.0, 6.0, 2.0)],
         );
         assert!((g2 - 25.0).abs() < 1e-12);
-        assert!((point_segment2(&p(3.0, 4.0, 9.0), &p(0.0, 0.0, -1.0), &p(0.0, 0.0, 1.0)) - 89.0).abs() < 1e-12);
     }
 
     #[test]

@@ -5,7 +5,7 @@
 //! programmed speed); inside a print run the configuration is fixed, so a run never changes it;
 //! at a travel (a PTP move) any state may follow, a configuration change at a cost.
 
-use super::joints::continued;
+use super::joints::{continued, nearest_turn};
 use super::model::{Model, PoseMargins};
 use super::opw::{wrap, Configuration, Joints};
 use super::Margins;
@@ -324,21 +324,32 @@ fn forward(
         layer.prev = Some(p);
         let dt = step_time(&visits[p], visit);
         let fresh = run_start[p + 1..=v].iter().any(|&s| s);
+        let mut heads = Heads::default();
+        // State s's (candidate, rotation, configuration), counted along instead of divided out.
+        let mut at = (0, 0, 0);
         for s in 0..layer.usable.len() {
+            let (j, r, c) = at;
+            at = match at {
+                (j, r, c) if c < 7 => (j, r, c + 1),
+                (j, r, _) if r + 1 < k => (j, r + 1, 0),
+                (j, _, _) => (j + 1, 0, 0),
+            };
             if !layer.usable[s] {
                 continue;
             }
-            let (j, r, c) = split_state(s, k);
             let base = &poses.base[s];
             // After a travel the state starts on its best turns, whichever state came before.
             let fresh_abs = fresh.then(|| model.limits.best_turns(base));
             let mut best = (f64::INFINITY, u32::MAX, [0.0; 6]);
-            let mut consider = |sp: usize| {
+            // The tilt's change from candidate `jp` of the previous visit costs this.
+            let tilt_cost = |jp: usize| {
+                let tilt_step = candidates[v][j].tilt_deg - candidates[p][jp].tilt_deg;
+                TILT_STEP * tilt_step * tilt_step
+            };
+            let mut consider = |sp: usize, tilt_cost: f64| {
                 if !prev.usable[sp] || !prev.acc[sp].is_finite() {
                     return;
                 }
-                let tilt_step = candidates[v][j].tilt_deg - candidates[p][sp / (8 * k)].tilt_deg;
-                let tilt_cost = TILT_STEP * tilt_step * tilt_step;
                 // The motion only adds (a cost >= 0, and rounding keeps the order): a state
                 // already no better than the best so far stays out without it, the same choice.
                 if prev.acc[sp] + tilt_cost >= best.0 {
@@ -348,25 +359,41 @@ fn forward(
                     let change = if sp % 8 == c { 0.0 } else { CONFIG_CHANGE };
                     (change + 1e-3 * motion_cost(model, &prev.abs[sp], &abs, dt, 1.0), abs)
                 } else {
-                    let abs = continued(base, &prev.abs[sp]);
-                    (motion_cost(model, &prev.abs[sp], &abs, dt, margins.speed_fraction), abs)
+                    let from = &prev.abs[sp];
+                    let (head, mut abs) = heads.continued(model, c, base, from, dt, margins.speed_fraction);
+                    abs[5] = nearest_turn(base[5], from[5]);
+                    (
+                        joint_costs(model, from, &abs, dt, margins.speed_fraction, 5..6, head),
+                        abs,
+                    )
                 };
                 let total = prev.acc[sp] + cost + tilt_cost;
                 if total < best.0 {
                     best = (total, sp as u32, abs);
                 }
             };
+            // The loops give each previous state's candidate: an integer division per pair cost
+            // 2% of a simulation.
             if fresh {
-                (0..prev.usable.len()).for_each(&mut consider);
+                for jp in 0..candidates[p].len() {
+                    let t = tilt_cost(jp);
+                    (jp * 8 * k..(jp + 1) * 8 * k).for_each(|sp| consider(sp, t));
+                }
             } else {
                 for (jp, cp) in candidates[p].iter().enumerate() {
                     if (cp.tilt_deg - candidates[v][j].tilt_deg).abs() > programme.max_tilt_step_deg + 1e-9 {
                         continue;
                     }
-                    let w = programme.window.min(k / 2) as isize;
-                    for dr in -w..=w {
-                        let rp = (r as isize + dr).rem_euclid(k as isize) as usize;
-                        consider((jp * k + rp) * 8 + c);
+                    let t = tilt_cost(jp);
+                    let w = programme.window.min(k / 2);
+                    for dr in 0..=2 * w {
+                        // r + dr - w turned into 0..k, without a division.
+                        let rp = match r + k + dr - w {
+                            x if x >= 2 * k => x - 2 * k,
+                            x if x >= k => x - k,
+                            x => x,
+                        };
+                        consider((jp * k + rp) * 8 + c, t);
                     }
                 }
             }
@@ -429,13 +456,73 @@ pub fn step_time(from: &Visit, to: &Visit) -> f64 {
 }
 
 fn motion_cost(model: &Model, from: &Joints, to: &Joints, dt: f64, fraction: f64) -> f64 {
-    let mut cost = 0.0;
-    for j in 0..6 {
+    joint_costs(model, from, to, dt, fraction, 0..6, 0.0)
+}
+
+/// `cost` plus the motion cost of `joints`, in order: the parts of a split sum add up to
+/// [`motion_cost`] to the last bit.
+fn joint_costs(
+    model: &Model,
+    from: &Joints,
+    to: &Joints,
+    dt: f64,
+    fraction: f64,
+    joints: std::ops::Range<usize>,
+    mut cost: f64,
+) -> f64 {
+    for j in joints {
         let ratio = (to[j] - from[j]).abs() * model.inv_speed[j] / dt;
         let over = (ratio - fraction).max(0.0);
         cost += MOTION * ratio * ratio + OVERSPEED * over * over;
     }
     cost
+}
+
+/// Per configuration, the last continuation of A1 to A5 within a print run. A nozzle on the
+/// flange axis turns A6 alone, so a visit's rotations share A1 to A5 and so do the previous
+/// visit's: most of a layer's transitions repeat one (2% of a simulation of the two-branch
+/// prototype). Reused on equal joints only, so the same to the bit.
+#[derive(Default)]
+struct Heads {
+    last: [Option<Head>; 8],
+}
+
+/// A state's A1 to A5 and the previous state's, the state's joints continued from those and
+/// their share of the motion cost.
+#[derive(Clone, Copy)]
+struct Head {
+    base: [f64; 5],
+    from: [f64; 5],
+    abs: Joints,
+    cost: f64,
+}
+
+impl Heads {
+    /// `base` continued from `from` (A6 left to the caller) and the motion cost of A1 to A5.
+    fn continued(
+        &mut self,
+        model: &Model,
+        c: usize,
+        base: &Joints,
+        from: &Joints,
+        dt: f64,
+        fraction: f64,
+    ) -> (f64, Joints) {
+        let key = |q: &Joints| -> [f64; 5] { std::array::from_fn(|i| q[i]) };
+        let (b5, f5) = (key(base), key(from));
+        if let Some(h) = self.last[c].filter(|h| h.base == b5 && h.from == f5) {
+            return (h.cost, h.abs);
+        }
+        let abs = continued(base, from);
+        let cost = joint_costs(model, from, &abs, dt, fraction, 0..5, 0.0);
+        self.last[c] = Some(Head {
+            base: b5,
+            from: f5,
+            abs,
+            cost,
+        });
+        (cost, abs)
+    }
 }
 
 fn node_cost(
@@ -452,8 +539,9 @@ fn node_cost(
     model.margins(&layer.abs[s], &poses.wrist[s]).penalty(margins) + TILT * tilt * tilt + candidate.cost
 }
 
-/// A pose's joints, wrist centre, margins and the share of its margin penalty from A1 to A5.
-type Known = (Joints, Point3<f64>, PoseMargins, f64);
+/// A pose's joints, wrist centre, margins, the share of its margin penalty from A1 to A5 and
+/// what its penalty is at least whatever A6's margin.
+type Known = (Joints, Point3<f64>, PoseMargins, f64, f64);
 
 /// Every state of a visit: IK per candidate axis and rotation, all eight configurations (the
 /// joints and wrist centres into `poses`).
@@ -473,9 +561,8 @@ fn states(
     let mut layer = Layer::new(n);
     let mut hopeful = vec![false; n];
     for (j, cand) in candidates.iter().enumerate() {
-        // Per configuration, the last rotation's joints, wrist centre, margins and the penalty's
-        // share of A1 to A5: a nozzle on the flange axis turns A6 alone (see
-        // `Model::rotations`), and the rest stays.
+        // Per configuration, the last rotation's [`Known`]: a nozzle on the flange axis turns A6
+        // alone (see `Model::rotations`), and the rest stays.
         let mut known: [Option<Known>; 8] = [None; 8];
         model.rotations(&visit.position, &cand.axis, k, |r, sol, wrist| {
             for (c, q) in sol.iter() {
@@ -483,17 +570,22 @@ fn states(
                 layer.usable[s] = true;
                 poses.base[s] = *q;
                 poses.wrist[s] = *wrist;
-                let (m, head) = match known[c.index()] {
-                    Some((kq, kw, mut m, head)) if kq[..5] == q[..5] && kw == *wrist => {
+                let (m, head, floor) = match known[c.index()] {
+                    Some((kq, kw, mut m, head, floor)) if kq[..5] == q[..5] && kw == *wrist => {
+                        // Hopeless whatever A6 does (most states are): nothing more to learn.
+                        if floor >= HOPELESS {
+                            continue;
+                        }
                         m.limit[5] = model.limit_margin_deg(5, model.limits.best_turn(5, q[5]));
-                        (m, head)
+                        (m, head, floor)
                     }
                     _ => {
                         let m = model.margins(&model.limits.best_turns(q), wrist);
-                        (m, m.head_penalty(margins))
+                        let head = m.head_penalty(margins);
+                        (m, head, m.floor_from(head, margins))
                     }
                 };
-                known[c.index()] = Some((*q, *wrist, m, head));
+                known[c.index()] = Some((*q, *wrist, m, head, floor));
                 hopeful[s] = m.penalty_from(head, margins) < HOPELESS;
             }
         });

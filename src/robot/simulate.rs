@@ -88,7 +88,33 @@ pub struct Simulator<'a> {
     /// The clearances carried between samples, and the previous sample's shapes.
     nozzle: NozzleTracker,
     arm: [Tracked; 3],
+    laid: Laid,
     last: Option<(Nozzle, [Capsule; 3])>,
+}
+
+/// The arm's clearance to the strut being laid, kept over its motion like [`Tracked`]'s: a
+/// lower bound less how far the strut and the links moved since, computed again below the cap.
+#[derive(Debug, Default)]
+struct Laid {
+    motion: Option<u32>,
+    low: f64,
+    moved: f64,
+}
+
+impl Laid {
+    fn clearance(&mut self, motion: u32, moved: f64, exact: impl FnOnce() -> f64) -> f64 {
+        self.moved += moved;
+        if self.motion == Some(motion) && self.low - self.moved >= ARM_CAP {
+            return ARM_CAP;
+        }
+        let low = exact();
+        *self = Laid {
+            motion: Some(motion),
+            low,
+            moved: 0.0,
+        };
+        low.min(ARM_CAP)
+    }
 }
 
 impl<'a> Simulator<'a> {
@@ -105,6 +131,7 @@ impl<'a> Simulator<'a> {
             time: 0.0,
             nozzle: NozzleTracker::default(),
             arm: [Tracked::default(); 3],
+            laid: Laid::default(),
             last: None,
         }
     }
@@ -339,19 +366,17 @@ impl<'a> Simulator<'a> {
             from: self.lattice.nodes[self.lattice.struts[strut as usize].a as usize].position,
         });
         let collider = self.collider;
-        // How far the nozzle and each link moved since the previous sample (a capsule's points
-        // no further than its ends).
-        let (moved_nozzle, moved_links) = match &self.last {
-            Some((n, l)) => (
-                collider.nozzle_motion(n, &nozzle),
-                std::array::from_fn(|i| (l[i].0 - links[i].0).norm().max((l[i].1 - links[i].1).norm())),
-            ),
-            None => (0.0, [0.0; 3]),
+        // How far each link moved since the previous sample (a capsule's points no further than
+        // its ends).
+        let previous = self.last.map(|(n, _)| n);
+        let moved_links: [f64; 3] = match &self.last {
+            Some((_, l)) => std::array::from_fn(|i| (l[i].0 - links[i].0).norm().max((l[i].1 - links[i].1).norm())),
+            None => [0.0; 3],
         };
         self.last = Some((nozzle, links));
         let (nozzle_clearance, nozzle_hit) =
             self.nozzle
-                .update(collider, &nozzle, moved_nozzle, motion.done, laying, motion.nodes, m);
+                .update(collider, &nozzle, motion.done, laying, motion.nodes, m);
         // Each link is tracked on its own: the upper arm hardly moves while the wrist swings.
         let (mut arm, mut arm_hit) = (ARM_CAP, None);
         for (i, link) in links.iter().enumerate() {
@@ -368,7 +393,13 @@ impl<'a> Simulator<'a> {
             }
         }
         if let Some(l) = laying {
-            let d = collider.arm_laying(&links, l, &nozzle.tip);
+            // One end of the strut being laid stays, the other is the tip: none of its points
+            // moves further than the tip.
+            let tip_step = previous.map_or(0.0, |n| (nozzle.tip - n.tip).norm());
+            let moved = tip_step + moved_links.iter().fold(0.0, |a: f64, &b| a.max(b));
+            let d = self
+                .laid
+                .clearance(m, moved, || collider.arm_laying(&links, l, &nozzle.tip));
             if d < arm {
                 (arm, arm_hit) = (d, Some(l.strut));
             }
