@@ -81,6 +81,7 @@ const HOPELESS: f64 = 5.0e3;
 struct Layer {
     /// Per state (candidate, rotation, configuration): whether it is usable.
     usable: Vec<bool>,
+    /// The least cost into each state: infinite where it is not usable or not reached.
     acc: Vec<f64>,
     abs: Vec<Joints>,
     pred: Vec<u32>,
@@ -347,12 +348,11 @@ fn forward(
                 TILT_STEP * tilt_step * tilt_step
             };
             let mut consider = |sp: usize, tilt_cost: f64| {
-                if !prev.usable[sp] || !prev.acc[sp].is_finite() {
-                    return;
-                }
                 // The motion only adds (a cost >= 0, and rounding keeps the order): a state
                 // already no better than the best so far stays out without it, the same choice.
-                if prev.acc[sp] + tilt_cost >= best.0 {
+                // An unusable state's cost is infinite, so this leaves it out too (and NaN).
+                let floor = prev.acc[sp] + tilt_cost;
+                if floor >= best.0 || floor.is_nan() {
                     return;
                 }
                 let (cost, abs) = if let Some(abs) = fresh_abs {
@@ -508,16 +508,15 @@ impl Heads {
         dt: f64,
         fraction: f64,
     ) -> (f64, Joints) {
-        let key = |q: &Joints| -> [f64; 5] { std::array::from_fn(|i| q[i]) };
-        let (b5, f5) = (key(base), key(from));
-        if let Some(h) = self.last[c].filter(|h| h.base == b5 && h.from == f5) {
+        if let Some(h) = self.last[c].filter(|h| h.base[..] == base[..5] && h.from[..] == from[..5]) {
             return (h.cost, h.abs);
         }
         let abs = continued(base, from);
         let cost = joint_costs(model, from, &abs, dt, fraction, 0..5, 0.0);
+        let key = |q: &Joints| -> [f64; 5] { std::array::from_fn(|i| q[i]) };
         self.last[c] = Some(Head {
-            base: b5,
-            from: f5,
+            base: key(base),
+            from: key(from),
             abs,
             cost,
         });
@@ -562,8 +561,10 @@ fn states(
     let mut hopeful = vec![false; n];
     for (j, cand) in candidates.iter().enumerate() {
         // Per configuration, the last rotation's [`Known`]: a nozzle on the flange axis turns A6
-        // alone (see `Model::rotations`), and the rest stays.
+        // alone (see `Model::rotations`), and the rest stays, as it does wherever A1 to A5 and
+        // the wrist centre come out the same.
         let mut known: [Option<Known>; 8] = [None; 8];
+        let axial = model.turns_a6_alone();
         model.rotations(&visit.position, &cand.axis, k, |r, sol, wrist| {
             for (c, q) in sol.iter() {
                 let s = (j * k + r) * 8 + c.index();
@@ -571,7 +572,7 @@ fn states(
                 poses.base[s] = *q;
                 poses.wrist[s] = *wrist;
                 let (m, head, floor) = match known[c.index()] {
-                    Some((kq, kw, mut m, head, floor)) if kq[..5] == q[..5] && kw == *wrist => {
+                    Some((kq, kw, mut m, head, floor)) if axial || (kq[..5] == q[..5] && kw == *wrist) => {
                         // Hopeless whatever A6 does (most states are): nothing more to learn.
                         if floor >= HOPELESS {
                             continue;

@@ -154,6 +154,13 @@ impl Model {
         }
     }
 
+    /// Whether a rotation of the nozzle about its own axis turns A6 alone (the nozzle lies on
+    /// the flange axis): [`Model::rotations`] then gives every rotation the same A1 to A5 and
+    /// wrist centre.
+    pub fn turns_a6_alone(&self) -> bool {
+        self.axial.is_some()
+    }
+
     /// The IK solutions and wrist centre of the nozzle at `tip` along `axis` for `bins` rotations
     /// about it, in turn: one IK in all when the nozzle is on the flange axis.
     pub fn rotations(
