@@ -187,7 +187,7 @@ impl NozzleTracker {
         if moved > Self::SLACK || done < self.done {
             self.gather(c, n, done, nodes, motion);
         } else if self.motion != Some(motion) {
-            self.retarget(c, n, moved, done, nodes, motion);
+            self.retarget(c, n, done, nodes, motion);
         }
         let whole = c.length + c.widest;
         let Self {
@@ -257,9 +257,11 @@ impl NozzleTracker {
     }
 
     /// A new motion in the same place: the set stays (no strut outside it came nearer than the
-    /// slack allows), the struts printed since join it, and those whose being at the motion's
-    /// nodes changed start afresh (another part of the nozzle is checked against them).
-    fn retarget(&mut self, c: &Collider, n: &Nozzle, moved: f64, done: u32, nodes: [u32; 2], motion: u32) {
+    /// slack allows), the struts printed since join it as a gather would have taken them (from
+    /// where the nozzle was then: the set must hold wherever the nozzle stays within the slack
+    /// of that pose), and those whose being at the motion's nodes changed start afresh
+    /// (another part of the nozzle is checked against them).
+    fn retarget(&mut self, c: &Collider, n: &Nozzle, done: u32, nodes: [u32; 2], motion: u32) {
         self.motion = Some(motion);
         let at = |i: u32| c.nodes[i as usize].iter().any(|x| *x != NO_NODE && nodes.contains(x));
         let (p, q) = (n.tip, n.tip + n.up * c.length);
@@ -280,9 +282,9 @@ impl NozzleTracker {
                 kept[0] = Bound::lipschitz(bound);
             }
         }
-        let reach = NOZZLE_CAP + Self::SLACK - moved;
+        let gathered = self.at.unwrap_or(*n);
         for i in self.done..done {
-            self.consider(c, n, i, nodes, reach);
+            self.consider(c, &gathered, i, nodes, NOZZLE_CAP + Self::SLACK);
         }
         self.done = done;
     }
@@ -666,10 +668,12 @@ mod tests {
             let tip = start + Vector3::new(-60.0 * f, 40.0 * f, 50.0 * f + zig);
             let up = Vector3::new(0.3 * (6.0 * f).sin(), 0.0, 1.0).normalize();
             let now = Nozzle { tip, up };
+            // Struts are printed as the motions go: a new motion takes them into the set.
             let motion = (k / 50) as u32;
+            let done = n / 2 + motion * (n / 16);
             let nodes = [lattice.struts[motion as usize].a, NO_NODE];
-            let direct = c.nozzle(&now, n, None, nodes);
-            let kept = tracker.update(&c, &now, n, None, nodes, motion);
+            let direct = c.nozzle(&now, done, None, nodes);
+            let kept = tracker.update(&c, &now, done, None, nodes, motion);
             assert!((direct.0 - kept.0).abs() < 0.05, "sample {k}: {direct:?} vs {kept:?}");
         }
     }
