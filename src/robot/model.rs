@@ -88,17 +88,13 @@ impl PoseMargins {
 
     /// The penalty from its [`PoseMargins::head_penalty`], the same sum to the last bit.
     pub fn penalty_from(&self, head: f64, req: &Margins) -> f64 {
-        self.rest(head + barrier(self.limit[5], req.limit_deg), req)
+        self.floor_from(head + barrier(self.limit[5], req.limit_deg), req)
     }
 
-    /// What [`PoseMargins::penalty_from`] is at least whatever A6's margin (its terms are >= 0
-    /// and rounding keeps the order).
-    pub fn floor_from(&self, head: f64, req: &Margins) -> f64 {
-        self.rest(head, req)
-    }
-
-    /// `p` plus the terms after the joint limits.
-    fn rest(&self, p: f64, req: &Margins) -> f64 {
+    /// `p` plus the terms after the joint limits: from the head, what
+    /// [`PoseMargins::penalty_from`] is at least whatever A6's margin (its terms are >= 0 and
+    /// rounding keeps the order).
+    pub fn floor_from(&self, p: f64, req: &Margins) -> f64 {
         p + barrier(self.wrist, req.wrist_deg)
             + barrier(self.elbow, req.elbow_deg)
             + barrier(
